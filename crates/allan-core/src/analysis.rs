@@ -1,0 +1,180 @@
+//! One call from a series to its variance curve: the estimator on a tau grid, each point
+//! with its term count, eq. (1) error, identified noise type, EDF and confidence interval.
+
+use crate::confidence::{ONE_SIGMA, chi2_interval, relative_error};
+use crate::edf::estimator_edf;
+use crate::estimator::Estimator;
+use crate::grid::{GridError, TauGrid};
+use crate::noise_id::identify;
+use crate::phase::{Phase, phase};
+use crate::series::{SampleKind, Series, SeriesError};
+
+/// What to compute.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisOptions {
+    pub estimator: Estimator,
+    pub grid: TauGrid,
+    /// Two-sided confidence level of the chi-squared intervals; `None` computes none.
+    pub confidence: Option<f64>,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        Self {
+            estimator: Estimator::Overlapping,
+            grid: TauGrid::Octave,
+            confidence: Some(ONE_SIGMA),
+        }
+    }
+}
+
+/// Why an analysis failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AnalysisError {
+    #[error(transparent)]
+    Series(#[from] SeriesError),
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    #[error("the confidence level {0} must lie strictly between 0 and 1")]
+    Level(f64),
+}
+
+/// One point of the variance curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AllanPoint {
+    /// Averaging factor (samples per interval).
+    pub m: usize,
+    pub tau_s: f64,
+    /// The variance of the rate, (physical unit/s)^2.
+    pub avar: f64,
+    /// Number of terms in the estimator's sum.
+    pub terms: usize,
+    /// Relative standard error, METHOD.md eq. (1).
+    pub rel_error: f64,
+    /// Noise type used for the EDF (alpha of `S_y ~ f^alpha`).
+    pub alpha: i32,
+    /// Whether `alpha` was identified at this point (lag-1 ACF needs about 30 averages);
+    /// otherwise it is carried over from the nearest shorter tau that had one.
+    pub alpha_identified: bool,
+    /// Greenhall's equivalent degrees of freedom.
+    pub edf: Option<f64>,
+    /// Bounds of the variance at the requested confidence.
+    pub ci: Option<(f64, f64)>,
+}
+
+impl AllanPoint {
+    /// The deviation, sqrt of the variance.
+    pub fn adev(&self) -> f64 {
+        self.avar.sqrt()
+    }
+}
+
+/// A variance curve of one series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AllanVariance {
+    pub estimator: Estimator,
+    pub dt_s: f64,
+    /// Number of intervals `L`.
+    pub intervals: usize,
+    pub kind: SampleKind,
+    pub confidence: Option<f64>,
+    pub points: Vec<AllanPoint>,
+}
+
+/// The variance curve of `series`.
+pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVariance, AnalysisError> {
+    if let Some(level) = options.confidence
+        && !(level > 0.0 && level < 1.0)
+    {
+        return Err(AnalysisError::Level(level));
+    }
+    let ph = phase(series)?;
+    let intervals = ph.intervals();
+    let est = options.estimator;
+    let factors = options.grid.factors(est.max_m(intervals), intervals)?;
+    let is_phase = series.kind() == SampleKind::Angle;
+    let dt_s = series.dt_s();
+
+    let mut points: Vec<AllanPoint> = par_map(&factors, |&m| {
+        let (avar, terms) = est.variance(&ph, m);
+        let id = options
+            .confidence
+            .and_then(|_| noise_at(&ph, m, is_phase, est));
+        AllanPoint {
+            m,
+            tau_s: m as f64 * dt_s,
+            avar,
+            terms,
+            rel_error: relative_error(intervals, m),
+            alpha: id.unwrap_or(i32::MIN),
+            alpha_identified: id.is_some(),
+            edf: None,
+            ci: None,
+        }
+    });
+
+    if let Some(level) = options.confidence {
+        carry_noise_types(&mut points, est);
+        for pt in &mut points {
+            pt.edf = estimator_edf(est, pt.alpha, pt.m, intervals);
+            pt.ci = pt.edf.and_then(|edf| chi2_interval(pt.avar, edf, level));
+        }
+    }
+    Ok(AllanVariance {
+        estimator: est,
+        dt_s,
+        intervals,
+        kind: series.kind(),
+        confidence: options.confidence,
+        points,
+    })
+}
+
+/// Lag-1 ACF noise type at averaging factor `m`, clamped to what the estimator converges
+/// for (alpha + 2d > 1, alpha <= 2).
+fn noise_at(ph: &Phase, m: usize, is_phase: bool, est: Estimator) -> Option<i32> {
+    let d = est.difference_order();
+    let count = ph.intervals() / m;
+    let x: Vec<f64> = if is_phase {
+        (0..=count).map(|j| ph.p[j * m]).collect()
+    } else {
+        (0..count)
+            .map(|j| ph.p[(j + 1) * m] - ph.p[j * m])
+            .collect()
+    };
+    let id = identify(&x, is_phase, d)?;
+    Some(id.alpha.clamp(2 - 2 * d as i32, 2))
+}
+
+/// Points whose noise could not be identified take the type of the nearest point that had
+/// one, or white FM (alpha = 0) when none had.
+fn carry_noise_types(points: &mut [AllanPoint], est: Estimator) {
+    let order: Vec<usize> = {
+        let mut idx: Vec<usize> = (0..points.len()).collect();
+        idx.sort_by_key(|&i| points[i].m);
+        idx
+    };
+    let fallback = 0.max(2 - 2 * est.difference_order() as i32);
+    let mut last = order
+        .iter()
+        .find(|&&i| points[i].alpha_identified)
+        .map(|&i| points[i].alpha);
+    for &i in &order {
+        if points[i].alpha_identified {
+            last = Some(points[i].alpha);
+        } else {
+            points[i].alpha = last.unwrap_or(fallback);
+        }
+    }
+}
+
+#[cfg(feature = "parallel")]
+fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync + Send) -> Vec<U> {
+    use rayon::prelude::*;
+    items.par_iter().map(f).collect()
+}
+
+#[cfg(not(feature = "parallel"))]
+fn par_map<T, U>(items: &[T], f: impl Fn(&T) -> U) -> Vec<U> {
+    items.iter().map(f).collect()
+}

@@ -1,0 +1,245 @@
+//! The method's multi-parameter optimisation (METHOD.md §4):
+//!
+//! `min_{C >= 0} sum_k | ln sigma^2(tau_k) - ln sum_n C_n tau_k^n |`
+//!
+//! The objective is non-smooth (an L1 norm) and not convex, and a coefficient at its bound
+//! zero is a different model. The search therefore works on *supports* (the set of terms
+//! with a positive coefficient): on a support the coefficients are `C_n = exp(u_n)`, which
+//! keeps them positive without constraints, and argmin's Nelder-Mead polishes `u` with
+//! restarts until it stops improving. The supports are searched from several starts (the
+//! relative and unweighted NNLS fits, and each term alone at its L1-optimal level) by
+//! adding or dropping one term at a time while that lowers the objective. Normalised
+//! variables make the search independent of the data's units.
+
+use argmin::core::{CostFunction, Error, Executor, State};
+use argmin::solver::neldermead::NelderMead;
+
+use super::Normalized;
+
+/// A point of the search: normalised coefficients (0 for terms off the support).
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    d: [f64; 5],
+    cost: f64,
+}
+
+impl Candidate {
+    fn support(&self) -> Vec<usize> {
+        (0..5).filter(|&n| self.d[n] > 0.0).collect()
+    }
+}
+
+struct Problem<'a> {
+    powers: &'a [[f64; 5]],
+    y: Vec<f64>,
+    enabled: Vec<usize>,
+}
+
+impl Problem<'_> {
+    fn cost(&self, d: &[f64; 5]) -> f64 {
+        let mut total = 0.0;
+        for (pw, &y) in self.powers.iter().zip(&self.y) {
+            let model = d[0] * pw[0] + d[1] * pw[1] + d[2] * pw[2] + d[3] * pw[3] + d[4] * pw[4];
+            if !(model > 0.0 && model.is_finite()) {
+                return f64::MAX;
+            }
+            total += (model.ln() - y).abs();
+        }
+        total
+    }
+
+    fn candidate(&self, d: [f64; 5]) -> Candidate {
+        Candidate {
+            d,
+            cost: self.cost(&d),
+        }
+    }
+
+    /// The largest level of term `n` that stays under every point.
+    fn level_under_data(&self, n: usize) -> f64 {
+        self.powers
+            .iter()
+            .zip(&self.y)
+            .map(|(pw, &y)| y.exp() / pw[n])
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Term `n` alone at its L1-optimal level: `ln d = median(y_k - ln t_k^n)`.
+    fn single_term(&self, n: usize) -> Candidate {
+        let mut r: Vec<f64> = self
+            .powers
+            .iter()
+            .zip(&self.y)
+            .map(|(pw, &y)| y - pw[n].ln())
+            .collect();
+        r.sort_by(f64::total_cmp);
+        let mut d = [0.0; 5];
+        d[n] = r[r.len() / 2].exp();
+        self.candidate(d)
+    }
+}
+
+/// The cost on one support, in log coordinates.
+struct SupportCost<'a> {
+    problem: &'a Problem<'a>,
+    support: &'a [usize],
+}
+
+impl SupportCost<'_> {
+    fn expand(&self, u: &[f64]) -> [f64; 5] {
+        let mut d = [0.0; 5];
+        for (&n, &un) in self.support.iter().zip(u) {
+            d[n] = un.exp();
+        }
+        d
+    }
+}
+
+impl CostFunction for SupportCost<'_> {
+    type Param = Vec<f64>;
+    type Output = f64;
+    fn cost(&self, u: &Self::Param) -> Result<f64, Error> {
+        Ok(self.problem.cost(&self.expand(u)))
+    }
+}
+
+/// Nelder-Mead on the support of `start`, restarted with shrinking simplices until a run
+/// no longer improves; terms that end up negligible everywhere are dropped.
+fn polish(problem: &Problem, start: Candidate) -> Candidate {
+    let support = start.support();
+    if support.is_empty() {
+        return start;
+    }
+    let sc = SupportCost {
+        problem,
+        support: &support,
+    };
+    let mut best_u: Vec<f64> = support.iter().map(|&n| start.d[n].ln()).collect();
+    let mut best_cost = problem.cost(&start.d);
+    let dim = support.len();
+    let mut step = 1.0;
+    for _round in 0..8 {
+        let mut simplex = vec![best_u.clone()];
+        for i in 0..dim {
+            let mut v = best_u.clone();
+            v[i] += step;
+            simplex.push(v);
+        }
+        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-13) else {
+            break;
+        };
+        let run = Executor::new(
+            SupportCost {
+                problem,
+                support: &support,
+            },
+            solver,
+        )
+        .configure(|s| s.max_iters(150 * dim as u64 + 100))
+        .run();
+        let Ok(res) = run else { break };
+        let state = res.state();
+        let cost = state.get_best_cost();
+        let gain = best_cost - cost;
+        if let Some(u) = state.get_best_param()
+            && cost < best_cost
+        {
+            best_u = u.clone();
+            best_cost = cost;
+        }
+        if gain <= 1e-12 * (1.0 + best_cost) && step < 0.5 {
+            break;
+        }
+        step *= 0.3;
+    }
+    let mut best = Candidate {
+        d: sc.expand(&best_u),
+        cost: best_cost,
+    };
+    // Drop terms whose contribution is negligible at every point.
+    for n in best.support() {
+        let negligible = problem.powers.iter().all(|pw| {
+            let model: f64 = (0..5).map(|j| best.d[j] * pw[j]).sum();
+            best.d[n] * pw[n] < 1e-10 * model
+        });
+        if negligible && best.support().len() > 1 {
+            let mut d = best.d;
+            d[n] = 0.0;
+            let c = problem.candidate(d);
+            if c.cost <= best.cost + 1e-12 * (1.0 + best.cost) {
+                best = c;
+            }
+        }
+    }
+    best
+}
+
+/// Normalised MPO coefficients, one per entry of `prob.terms`.
+pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
+    let enabled: Vec<usize> = prob.terms.iter().map(|t| t.index()).collect();
+    let problem = Problem {
+        powers: &prob.powers,
+        y: prob.v.iter().map(|v| v.ln()).collect(),
+        enabled,
+    };
+
+    let from_terms = |x: &[f64]| -> [f64; 5] {
+        let mut d = [0.0; 5];
+        for (&n, &v) in problem.enabled.iter().zip(x) {
+            d[n] = v;
+        }
+        d
+    };
+    let mut starts: Vec<Candidate> = Vec::new();
+    for relative in [true, false] {
+        let d = from_terms(&prob.nnls(relative));
+        if d.iter().any(|&v| v > 0.0) {
+            starts.push(problem.candidate(d));
+        }
+    }
+    starts.extend(problem.enabled.iter().map(|&n| problem.single_term(n)));
+
+    let mut best: Option<Candidate> = None;
+    let mut seen: Vec<Vec<usize>> = Vec::new();
+    for start in starts {
+        if seen.contains(&start.support()) {
+            continue;
+        }
+        seen.push(start.support());
+        let c = support_search(&problem, polish(&problem, start));
+        if best.is_none_or(|b| c.cost < b.cost) {
+            best = Some(c);
+        }
+    }
+    let best = best.expect("at least one start");
+    problem.enabled.iter().map(|&n| best.d[n]).collect()
+}
+
+/// Adds or drops one term at a time while that lowers the objective.
+fn support_search(problem: &Problem, mut best: Candidate) -> Candidate {
+    for _ in 0..10 {
+        let support = best.support();
+        let mut moves: Vec<Candidate> = Vec::new();
+        for &n in &problem.enabled {
+            let mut d = best.d;
+            if d[n] > 0.0 {
+                if support.len() == 1 {
+                    continue;
+                }
+                d[n] = 0.0;
+            } else {
+                d[n] = 0.05 * problem.level_under_data(n);
+            }
+            moves.push(problem.candidate(d));
+        }
+        let next = moves
+            .into_iter()
+            .map(|c| polish(problem, c))
+            .min_by(|a, b| a.cost.total_cmp(&b.cost));
+        match next {
+            Some(c) if c.cost < best.cost - 1e-12 * (1.0 + best.cost) => best = c,
+            _ => break,
+        }
+    }
+    best
+}

@@ -1,0 +1,206 @@
+//! The five-term noise polynomial, METHOD.md eq. (2):
+//!
+//! `p^2(tau) = R^2 tau^2 / 2 + K^2 tau / 3 + B^2 (2 ln 2 / pi) + N^2 / tau + 3 Q^2 / tau^2`
+//!
+//! written as `sum_n C_n tau^n` (n = -2..2) with `C_-2 = 3 Q^2`, `C_-1 = N^2`,
+//! `C_0 = (2 ln 2 / pi) B^2`, `C_1 = K^2 / 3`, `C_2 = R^2 / 2` (IEEE Std 952 Annex C).
+
+use std::fmt;
+use std::str::FromStr;
+
+/// One noise term of the polynomial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Term {
+    /// Quantization noise, slope -2 of sigma^2.
+    Q,
+    /// White noise of the increments (angle / velocity random walk), slope -1.
+    N,
+    /// Flicker noise (bias instability), slope 0.
+    B,
+    /// Rate random walk, slope +1.
+    K,
+    /// Rate ramp, slope +2.
+    R,
+}
+
+impl Term {
+    pub const ALL: [Term; 5] = [Term::Q, Term::N, Term::B, Term::K, Term::R];
+
+    /// Exponent of tau in the polynomial (the slope of sigma^2 on log-log axes).
+    pub fn exponent(self) -> i32 {
+        self.index() as i32 - 2
+    }
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    pub fn letter(self) -> char {
+        ['Q', 'N', 'B', 'K', 'R'][self.index()]
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Term::Q => "quantization noise",
+            Term::N => "random walk (white noise)",
+            Term::B => "bias instability (flicker)",
+            Term::K => "rate random walk",
+            Term::R => "rate ramp",
+        }
+    }
+
+    /// `C_n / coefficient^2`: 3, 1, 2 ln 2 / pi, 1/3, 1/2.
+    pub fn weight(self) -> f64 {
+        match self {
+            Term::Q => 3.0,
+            Term::N => 1.0,
+            Term::B => 2.0 * std::f64::consts::LN_2 / std::f64::consts::PI,
+            Term::K => 1.0 / 3.0,
+            Term::R => 0.5,
+        }
+    }
+
+    /// This term alone, `C_n tau^n`, for a coefficient value.
+    pub fn value(self, coefficient: f64, tau_s: f64) -> f64 {
+        self.weight() * coefficient * coefficient * tau_s.powi(self.exponent())
+    }
+
+    /// Coefficient from the polynomial coefficient `C_n >= 0`.
+    pub fn from_poly(self, c: f64) -> f64 {
+        (c.max(0.0) / self.weight()).sqrt()
+    }
+}
+
+impl fmt::Display for Term {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.letter())
+    }
+}
+
+/// A subset of the five terms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct TermSet(u8);
+
+impl TermSet {
+    pub const ALL: TermSet = TermSet(0b11111);
+    pub const EMPTY: TermSet = TermSet(0);
+
+    pub fn contains(self, t: Term) -> bool {
+        self.0 & (1 << t.index()) != 0
+    }
+    pub fn with(self, t: Term) -> Self {
+        TermSet(self.0 | (1 << t.index()))
+    }
+    pub fn without(self, t: Term) -> Self {
+        TermSet(self.0 & !(1 << t.index()))
+    }
+    pub fn iter(self) -> impl Iterator<Item = Term> {
+        Term::ALL.into_iter().filter(move |&t| self.contains(t))
+    }
+    pub fn len(self) -> usize {
+        self.0.count_ones() as usize
+    }
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
+
+impl Default for TermSet {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
+
+impl fmt::Display for TermSet {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for t in self.iter() {
+            write!(f, "{}", t.letter())?;
+        }
+        Ok(())
+    }
+}
+
+impl FromStr for TermSet {
+    type Err = String;
+    /// Letters of `QNBKR` in any order and case, e.g. `QNB`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let mut set = TermSet::EMPTY;
+        for ch in s.trim().chars() {
+            let t = Term::ALL
+                .into_iter()
+                .find(|t| t.letter() == ch.to_ascii_uppercase())
+                .ok_or_else(|| {
+                    format!("'{ch}' in '{s}' is not a noise term (use letters of QNBKR)")
+                })?;
+            if set.contains(t) {
+                return Err(format!("term {t} appears twice in '{s}'"));
+            }
+            set = set.with(t);
+        }
+        if set.is_empty() {
+            return Err("no noise term given (use letters of QNBKR)".into());
+        }
+        Ok(set)
+    }
+}
+
+/// Coefficients Q N B K R in the units of a rate in u/s: Q in u, N in u/sqrt(s), B in u/s,
+/// K in u/s^1.5, R in u/s^2. `None` is a term switched off; `Some(0.0)` a term that was
+/// fitted and came out zero.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Coefficients(pub [Option<f64>; 5]);
+
+impl Coefficients {
+    pub fn get(&self, t: Term) -> Option<f64> {
+        self.0[t.index()]
+    }
+    pub fn set(&mut self, t: Term, v: Option<f64>) {
+        self.0[t.index()] = v;
+    }
+    /// The polynomial `p^2(tau)`.
+    pub fn model(&self, tau_s: f64) -> f64 {
+        Term::ALL
+            .iter()
+            .filter_map(|&t| self.get(t).map(|c| t.value(c, tau_s)))
+            .sum()
+    }
+    /// The terms that are switched on.
+    pub fn terms(&self) -> TermSet {
+        Term::ALL
+            .into_iter()
+            .filter(|&t| self.get(t).is_some())
+            .fold(TermSet::EMPTY, TermSet::with)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn polynomial_matches_eq2() {
+        let (q, n, b, k, r) = (0.3, 0.2, 0.05, 0.01, 0.002);
+        let c = Coefficients([Some(q), Some(n), Some(b), Some(k), Some(r)]);
+        let tau: f64 = 7.5;
+        let expected = r * r * tau * tau / 2.0
+            + k * k * tau / 3.0
+            + b * b * 2.0 * 2f64.ln() / std::f64::consts::PI
+            + n * n / tau
+            + 3.0 * q * q / (tau * tau);
+        assert!((c.model(tau) - expected).abs() < 1e-15 * expected);
+        for t in Term::ALL {
+            let v = c.get(t).unwrap();
+            assert!((t.from_poly(t.weight() * v * v) - v).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn term_sets() {
+        let s: TermSet = "qnb".parse().unwrap();
+        assert_eq!(s.to_string(), "QNB");
+        assert_eq!(s.len(), 3);
+        assert!("QQ".parse::<TermSet>().is_err());
+        assert!("QX".parse::<TermSet>().is_err());
+        assert!("".parse::<TermSet>().is_err());
+    }
+}

@@ -1,0 +1,240 @@
+//! A validated channel: samples, sample interval and what a sample is.
+
+use std::fmt;
+use std::str::FromStr;
+
+/// What one sample of a channel is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum SampleKind {
+    /// Increment of the output over one step, `N(t_i)` (code or unit per sample): the
+    /// method's input (METHOD.md §1). Rate = increment / dt.
+    #[default]
+    Increments,
+    /// Rate samples (unit/s): "frequency" data in clock work.
+    Rate,
+    /// Cumulative output (angle, velocity): "phase" data in clock work.
+    Angle,
+}
+
+impl SampleKind {
+    pub const ALL: [SampleKind; 3] = [Self::Increments, Self::Rate, Self::Angle];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Increments => "increments",
+            Self::Rate => "rate",
+            Self::Angle => "angle",
+        }
+    }
+}
+
+impl fmt::Display for SampleKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for SampleKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.as_str().eq_ignore_ascii_case(s.trim()))
+            .ok_or_else(|| format!("unknown input kind '{s}' (expected increments, rate or angle)"))
+    }
+}
+
+/// Why a series was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SeriesError {
+    #[error("the series is empty")]
+    Empty,
+    #[error("the series has a single sample; the Allan variance needs at least two intervals")]
+    SingleSample,
+    #[error("sample {index} is not a finite number ({value})")]
+    NonFinite { index: usize, value: f64 },
+    #[error("the sample interval dt = {0} s must be a finite number > 0")]
+    BadInterval(f64),
+    #[error("the scale factor {0} must be a finite number other than 0")]
+    BadScale(f64),
+    #[error("the cumulative sum of the integer samples overflows 64 bits near sample {0}")]
+    Overflow(usize),
+}
+
+/// Integers up to this magnitude are exact in an `f64`.
+pub(crate) const F64_EXACT_INT: f64 = 9_007_199_254_740_992.0; // 2^53
+
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Samples {
+    /// Integer codes, summed exactly.
+    Int(Vec<i64>),
+    Float(Vec<f64>),
+}
+
+/// One sensor channel: samples at a uniform interval `dt_s`, of a given [`SampleKind`], and a
+/// scale factor from sample units (codes) to physical units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    pub(crate) samples: Samples,
+    dt_s: f64,
+    kind: SampleKind,
+    scale: f64,
+}
+
+impl Series {
+    /// A series of floating-point samples. Values that are all integers (|v| <= 2^53) are
+    /// kept as integer codes so that their cumulative sums stay exact.
+    pub fn new(samples: Vec<f64>, dt_s: f64, kind: SampleKind) -> Result<Self, SeriesError> {
+        check_len(samples.len())?;
+        check_dt(dt_s)?;
+        if let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(SeriesError::NonFinite { index, value });
+        }
+        let integral = samples
+            .iter()
+            .all(|v| v.fract() == 0.0 && v.abs() <= F64_EXACT_INT);
+        let samples = if integral {
+            Samples::Int(samples.iter().map(|&v| v as i64).collect())
+        } else {
+            Samples::Float(samples)
+        };
+        Ok(Self {
+            samples,
+            dt_s,
+            kind,
+            scale: 1.0,
+        })
+    }
+
+    /// A series of integer codes (the usual output of pendulum accelerometers and FOGs).
+    pub fn from_codes(codes: Vec<i64>, dt_s: f64, kind: SampleKind) -> Result<Self, SeriesError> {
+        check_len(codes.len())?;
+        check_dt(dt_s)?;
+        Ok(Self {
+            samples: Samples::Int(codes),
+            dt_s,
+            kind,
+            scale: 1.0,
+        })
+    }
+
+    /// The same series with a scale factor (physical units per sample unit). The samples
+    /// are kept as they are; the factor is applied to the results, so codes stay exact.
+    pub fn with_scale(mut self, scale: f64) -> Result<Self, SeriesError> {
+        if !scale.is_finite() || scale == 0.0 {
+            return Err(SeriesError::BadScale(scale));
+        }
+        self.scale = scale;
+        Ok(self)
+    }
+
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+    pub fn kind(&self) -> SampleKind {
+        self.kind
+    }
+    pub fn scale(&self) -> f64 {
+        self.scale
+    }
+    /// Number of stored samples.
+    pub fn len(&self) -> usize {
+        match &self.samples {
+            Samples::Int(v) => v.len(),
+            Samples::Float(v) => v.len(),
+        }
+    }
+    /// Never true: constructors reject empty series.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// Whether the samples are integer codes (summed exactly).
+    pub fn is_integer(&self) -> bool {
+        matches!(self.samples, Samples::Int(_))
+    }
+    /// Number of intervals `L` (increments) the series spans: the `L` of METHOD.md §2.
+    pub fn intervals(&self) -> usize {
+        match self.kind {
+            SampleKind::Angle => self.len() - 1,
+            _ => self.len(),
+        }
+    }
+    /// Sample `i` in physical units.
+    pub fn value(&self, i: usize) -> f64 {
+        self.scale
+            * match &self.samples {
+                Samples::Int(v) => v[i] as f64,
+                Samples::Float(v) => v[i],
+            }
+    }
+    /// The rate (physical unit/s) of each interval, for plots of the raw data.
+    pub fn rate(&self) -> Vec<f64> {
+        let n = self.len();
+        match self.kind {
+            SampleKind::Increments => (0..n).map(|i| self.value(i) / self.dt_s).collect(),
+            SampleKind::Rate => (0..n).map(|i| self.value(i)).collect(),
+            SampleKind::Angle => (1..n)
+                .map(|i| (self.value(i) - self.value(i - 1)) / self.dt_s)
+                .collect(),
+        }
+    }
+}
+
+fn check_len(n: usize) -> Result<(), SeriesError> {
+    match n {
+        0 => Err(SeriesError::Empty),
+        1 => Err(SeriesError::SingleSample),
+        _ => Ok(()),
+    }
+}
+
+fn check_dt(dt_s: f64) -> Result<(), SeriesError> {
+    if dt_s.is_finite() && dt_s > 0.0 {
+        Ok(())
+    } else {
+        Err(SeriesError::BadInterval(dt_s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_bad_series() {
+        assert_eq!(
+            Series::new(vec![], 1.0, SampleKind::Rate),
+            Err(SeriesError::Empty)
+        );
+        assert_eq!(
+            Series::new(vec![1.0], 1.0, SampleKind::Rate),
+            Err(SeriesError::SingleSample)
+        );
+        assert_eq!(
+            Series::new(vec![1.0, f64::NAN], 1.0, SampleKind::Rate)
+                .unwrap_err()
+                .to_string(),
+            "sample 1 is not a finite number (NaN)"
+        );
+        for dt in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(matches!(
+                Series::new(vec![1.0, 2.0], dt, SampleKind::Rate),
+                Err(SeriesError::BadInterval(_))
+            ));
+        }
+        let s = Series::new(vec![1.0, 2.0], 1.0, SampleKind::Rate).unwrap();
+        assert!(matches!(s.with_scale(0.0), Err(SeriesError::BadScale(_))));
+    }
+
+    #[test]
+    fn integral_values_become_codes() {
+        let s = Series::new(vec![3.0, -4.0, 5.0], 0.5, SampleKind::Increments).unwrap();
+        assert!(s.is_integer());
+        assert_eq!(s.rate(), vec![6.0, -8.0, 10.0]);
+        let s = Series::new(vec![3.5, -4.0], 0.5, SampleKind::Increments).unwrap();
+        assert!(!s.is_integer());
+        let a = Series::new(vec![0.0, 1.0, 3.0], 0.5, SampleKind::Angle).unwrap();
+        assert_eq!(a.intervals(), 2);
+        assert_eq!(a.rate(), vec![2.0, 4.0]);
+    }
+}
