@@ -26,7 +26,7 @@ pub mod units;
 
 pub use analysis::{AllanPoint, AllanVariance, AnalysisOptions, analyze};
 pub use estimator::Estimator;
-pub use fit::{Fit, FitError, FitMethod, FitOptions};
+pub use fit::{Fit, FitError, FitMethod, FitOptions, fit_curve};
 pub use grid::{GridError, TauGrid};
 pub use model::{Coefficients, Term, TermSet};
 pub use series::{SampleKind, Series, SeriesError};

@@ -118,10 +118,11 @@ fn solve_small(mut a: [[f64; 4]; 3], k: usize) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::{Rng, SeedableRng, rngs::StdRng};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
 
     fn white(n: usize, seed: u64) -> Vec<f64> {
-        let mut rng = StdRng::seed_from_u64(seed);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
         (0..n).map(|_| rng.random::<f64>() - 0.5).collect()
     }
 

@@ -133,7 +133,7 @@ pub fn fit_selection(curve: &AllanVariance, options: &FitOptions) -> Result<Vec<
 }
 
 /// Fits the polynomial to the points of `curve` that `options` selects.
-pub fn fit(curve: &AllanVariance, options: &FitOptions) -> Result<Fit, FitError> {
+pub fn fit_curve(curve: &AllanVariance, options: &FitOptions) -> Result<Fit, FitError> {
     let used = fit_selection(curve, options)?;
     let (tau, avar): (Vec<f64>, Vec<f64>) = curve
         .points

@@ -8,7 +8,8 @@
 //! one-sided PSD tends to `1 / (pi f)` at low frequencies, independent of `dt`, and the
 //! Allan variance of the output tends to `2 ln 2 / pi`.
 
-use rand::{SeedableRng, rngs::StdRng};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use rustfft::{FftPlanner, num_complex::Complex};
 
@@ -17,7 +18,7 @@ pub fn flicker(len: usize, seed: u64) -> Vec<f64> {
     if len == 0 {
         return Vec::new();
     }
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let size = (2 * len).next_power_of_two();
     let mut h = vec![Complex::new(0.0, 0.0); size];
     let mut w = vec![Complex::new(0.0, 0.0); size];
@@ -52,7 +53,7 @@ mod tests {
         let n = 64;
         let y = flicker(n, 9);
         // Rebuild the innovations and the filter, convolve directly.
-        let mut rng = StdRng::seed_from_u64(9);
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
         let w: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();
         let mut h = vec![1.0f64; n];
         for k in 1..n {

@@ -1,4 +1,5 @@
-//! Seedable simulator of the five noise terms, each calibrated so that alone it gives its
+//! Seedable simulator (ChaCha8, so a seed gives the same run on every platform and
+//! version) of the five noise terms, each calibrated so that alone it gives its
 //! term of the polynomial (METHOD.md eq. (2)) in expectation:
 //!
 //! * **Q** — a white, uniformly distributed error of the cumulative output with standard
@@ -17,7 +18,8 @@
 
 mod flicker;
 
-use rand::{Rng, SeedableRng, rngs::StdRng};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 pub use flicker::flicker;
@@ -53,7 +55,7 @@ impl NoiseSpec {
 
 /// `len` increments (u per sample) at interval `dt_s` of the noise `spec`, from `seed`.
 pub fn simulate(spec: &NoiseSpec, dt_s: f64, len: usize, seed: u64) -> Vec<f64> {
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = vec![0.0; len];
     if spec.q > 0.0 {
         let half_width = 3f64.sqrt() * spec.q;
@@ -105,7 +107,7 @@ pub fn simulate(spec: &NoiseSpec, dt_s: f64, len: usize, seed: u64) -> Vec<f64> 
 /// quantises its cumulative output: `codes_i = floor(theta_{i+1}/q + phi) - floor(theta_i/q + phi)`
 /// with a random phase `phi`. Adds a quantisation error of about `code_u / sqrt(12)` to Q.
 pub fn quantize(increments: &[f64], code_u: f64, seed: u64) -> Vec<i64> {
-    let mut rng = StdRng::seed_from_u64(seed);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let phi: f64 = rng.random();
     let mut theta = 0.0f64;
     let mut prev = (phi).floor() as i64;

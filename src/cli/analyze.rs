@@ -1,0 +1,156 @@
+//! `allan-studio analyze`: the variance curve and the fitted noise polynomial of each
+//! channel of each file.
+
+use std::path::PathBuf;
+
+use allan_core::confidence::ONE_SIGMA;
+use allan_core::load::read_csv;
+use allan_core::units::RateUnit;
+use allan_core::{
+    AllanVariance, AnalysisOptions, Estimator, Fit, FitMethod, FitOptions, SampleKind, Series,
+    TauGrid, TermSet, analyze, fit_curve,
+};
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+
+use super::output;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    Table,
+    Csv,
+    Md,
+    Json,
+}
+
+#[derive(Debug, Args)]
+pub struct AnalyzeArgs {
+    /// Sample interval (s).
+    #[arg(long)]
+    pub dt: f64,
+    /// What a sample is: increments (per sample), rate (unit/s) or angle (cumulative).
+    #[arg(long, default_value = "increments", value_parser = parse_from_str::<SampleKind>)]
+    pub input: SampleKind,
+    /// Columns to analyse, by header name or 1-based index, comma-separated (default: all).
+    #[arg(long, value_delimiter = ',')]
+    pub columns: Vec<String>,
+    /// Multiply every sample by this factor (physical units per code).
+    #[arg(long, default_value_t = 1.0)]
+    pub scale: f64,
+    /// Rate unit of the scaled samples (deg/s, deg/h, rad/s, m/s^2, g, ...): adds the
+    /// coefficients in report units (arcsec, deg/sqrt(h), deg/h, ...).
+    #[arg(long, value_parser = parse_from_str::<RateUnit>)]
+    pub unit: Option<RateUnit>,
+    /// Fit method: mpo (log-domain L1), ls (IEEE 952 least squares), wls (relative LS).
+    #[arg(long, default_value = "mpo", value_parser = parse_from_str::<FitMethod>)]
+    pub method: FitMethod,
+    /// Noise terms to fit, letters of QNBKR.
+    #[arg(long, default_value = "QNBKR", value_parser = parse_from_str::<TermSet>)]
+    pub terms: TermSet,
+    /// Tau grid: octave | decade | all | N (points per decade) | m1,m2,... (samples per interval).
+    #[arg(long, default_value = "octave", value_parser = parse_from_str::<TauGrid>)]
+    pub taus: TauGrid,
+    /// Eq. (1) relative-error bound of the points the fit uses.
+    #[arg(long, default_value_t = 0.1)]
+    pub max_error: f64,
+    /// Fit only points with tau >= this (s).
+    #[arg(long)]
+    pub tau_min: Option<f64>,
+    /// Fit only points with tau <= this (s).
+    #[arg(long)]
+    pub tau_max: Option<f64>,
+    /// Estimator: oavar (overlapping Allan), avar, mvar (modified), ohvar, hvar (Hadamard).
+    #[arg(long, default_value = "oavar", value_parser = parse_from_str::<Estimator>)]
+    pub estimator: Estimator,
+    /// Confidence level of the intervals.
+    #[arg(long, default_value_t = ONE_SIGMA)]
+    pub confidence: f64,
+    /// Output format.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Write there instead of stdout.
+    #[arg(long, short)]
+    pub output: Option<PathBuf>,
+    /// Input files (CSV with a header row, one column per channel).
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+}
+
+fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
+where
+    T::Err: std::fmt::Display,
+{
+    s.parse::<T>().map_err(|e| e.to_string())
+}
+
+/// One analysed channel.
+pub struct ChannelResult {
+    pub file: String,
+    pub name: String,
+    pub samples: usize,
+    pub curve: AllanVariance,
+    pub fit: Fit,
+}
+
+pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
+    if !(a.dt.is_finite() && a.dt > 0.0) {
+        bail!("--dt {} must be a number of seconds > 0", a.dt);
+    }
+    if !(a.confidence > 0.0 && a.confidence < 1.0) {
+        bail!(
+            "--confidence {} must lie strictly between 0 and 1",
+            a.confidence
+        );
+    }
+    let tau_range = match (a.tau_min, a.tau_max) {
+        (None, None) => None,
+        (lo, hi) => Some((lo.unwrap_or(0.0), hi.unwrap_or(f64::INFINITY))),
+    };
+    let fit_options = FitOptions {
+        method: a.method,
+        terms: a.terms,
+        max_error: a.max_error,
+        tau_range,
+    };
+    let options = AnalysisOptions {
+        estimator: a.estimator,
+        grid: a.taus.clone(),
+        confidence: Some(a.confidence),
+    };
+    let mut results = Vec::new();
+    for path in &a.files {
+        let file = path.display().to_string();
+        for col in read_csv(path, &a.columns)? {
+            let samples = col.values.len();
+            let where_ = || format!("{file}: column '{}'", col.name);
+            let series = Series::new(col.values, a.dt, a.input)
+                .and_then(|s| s.with_scale(a.scale))
+                .with_context(where_)?;
+            let curve = analyze(&series, &options).with_context(where_)?;
+            let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
+            results.push(ChannelResult {
+                file: file.clone(),
+                name: col.name,
+                samples,
+                curve,
+                fit,
+            });
+        }
+    }
+    let text = match a.format {
+        Format::Json => output::json(&results, a.unit.as_ref())?,
+        Format::Csv => output::csv(&results, a.unit.as_ref()),
+        Format::Md => output::markdown(&results, a.unit.as_ref()),
+        Format::Table => output::table(&results, a.unit.as_ref()),
+    };
+    match &a.output {
+        Some(path) => super::write_atomic(path, text.as_bytes(), &a.files),
+        None => {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())?;
+            out.flush()?;
+            Ok(())
+        }
+    }
+}

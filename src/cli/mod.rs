@@ -1,0 +1,72 @@
+//! Command-line subcommands.
+
+mod analyze;
+mod output;
+mod simulate;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "allan-studio",
+    version,
+    about = "Allan-variance noise analysis of gyros and accelerometers"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Allan variance of each channel with the fitted noise polynomial (Q N B K R).
+    Analyze(analyze::AnalyzeArgs),
+    /// Simulated run of the five noise terms, written as CSV (increments per sample).
+    Simulate(simulate::SimulateArgs),
+}
+
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Analyze(args) => analyze::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
+    }
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename, so a
+/// reader never sees a partial file. Refuses to overwrite any of `inputs`.
+pub fn write_atomic(
+    path: &std::path::Path,
+    bytes: &[u8],
+    inputs: &[std::path::PathBuf],
+) -> anyhow::Result<()> {
+    use anyhow::Context;
+    use std::io::Write;
+    let target = path.canonicalize().ok();
+    for input in inputs {
+        if target.is_some() && input.canonicalize().ok() == target {
+            anyhow::bail!("{}: refusing to overwrite an input file", path.display());
+        }
+    }
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let name = path
+        .file_name()
+        .with_context(|| format!("{}: not a file name", path.display()))?;
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("{}: cannot write", path.display()))
+}

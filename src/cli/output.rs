@@ -1,0 +1,311 @@
+//! The `analyze` output formats: JSON (the stable contract), CSV, Markdown and a
+//! human-readable table.
+
+use std::fmt::Write;
+
+use allan_core::units::{RateUnit, coefficient_unit, to_report};
+use allan_core::{Term, fit::log_residual};
+use serde::Serialize;
+
+use super::analyze::ChannelResult;
+
+const GENERIC_RATE: &str = "u/s";
+
+fn rate_label(unit: Option<&RateUnit>) -> String {
+    unit.map_or(GENERIC_RATE.to_string(), |u| u.label.clone())
+}
+
+#[derive(Serialize)]
+struct JsonDoc<'a> {
+    channels: Vec<JsonChannel<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonChannel<'a> {
+    file: &'a str,
+    name: &'a str,
+    dt: f64,
+    samples: usize,
+    input: &'static str,
+    estimator: &'static str,
+    rate_unit: String,
+    confidence: Option<f64>,
+    tau: Vec<f64>,
+    avar: Vec<f64>,
+    terms_count: Vec<usize>,
+    rel_error: Vec<f64>,
+    alpha: Vec<i32>,
+    edf: Vec<Option<f64>>,
+    ci_low: Vec<Option<f64>>,
+    ci_high: Vec<Option<f64>>,
+    fit_used: Vec<bool>,
+    fit: JsonFit,
+}
+
+#[derive(Serialize)]
+struct JsonFit {
+    method: &'static str,
+    terms: String,
+    objective: f64,
+    coefficients: std::collections::BTreeMap<String, Option<f64>>,
+    coefficient_units: std::collections::BTreeMap<String, String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    report: Option<std::collections::BTreeMap<String, JsonQuantity>>,
+    residuals: Vec<Option<f64>>,
+}
+
+#[derive(Serialize)]
+struct JsonQuantity {
+    value: Option<f64>,
+    unit: &'static str,
+}
+
+pub fn json(results: &[ChannelResult], unit: Option<&RateUnit>) -> anyhow::Result<String> {
+    let rate = rate_label(unit);
+    let channels = results
+        .iter()
+        .map(|r| {
+            let pts = &r.curve.points;
+            let coefficients = Term::ALL
+                .iter()
+                .map(|&t| (t.to_string(), r.fit.coefficients.get(t)))
+                .collect();
+            let coefficient_units = Term::ALL
+                .iter()
+                .map(|&t| (t.to_string(), coefficient_unit(t, &rate)))
+                .collect();
+            let report = unit.map(|u| {
+                Term::ALL
+                    .iter()
+                    .map(|&t| {
+                        let q = to_report(u, t, r.fit.coefficients.get(t).unwrap_or(f64::NAN));
+                        (
+                            t.to_string(),
+                            JsonQuantity {
+                                value: r.fit.coefficients.get(t).map(|_| q.value),
+                                unit: q.unit,
+                            },
+                        )
+                    })
+                    .collect()
+            });
+            JsonChannel {
+                file: &r.file,
+                name: &r.name,
+                dt: r.curve.dt_s,
+                samples: r.samples,
+                input: r.curve.kind.as_str(),
+                estimator: r.curve.estimator.as_str(),
+                rate_unit: rate.clone(),
+                confidence: r.curve.confidence,
+                tau: pts.iter().map(|p| p.tau_s).collect(),
+                avar: pts.iter().map(|p| p.avar).collect(),
+                terms_count: pts.iter().map(|p| p.terms).collect(),
+                rel_error: pts.iter().map(|p| p.rel_error).collect(),
+                alpha: pts.iter().map(|p| p.alpha).collect(),
+                edf: pts.iter().map(|p| p.edf).collect(),
+                ci_low: pts.iter().map(|p| p.ci.map(|c| c.0)).collect(),
+                ci_high: pts.iter().map(|p| p.ci.map(|c| c.1)).collect(),
+                fit_used: r.fit.used.clone(),
+                fit: JsonFit {
+                    method: r.fit.method.as_str(),
+                    terms: r.fit.terms.to_string(),
+                    objective: r.fit.objective,
+                    coefficients,
+                    coefficient_units,
+                    report,
+                    residuals: r.fit.residuals.clone(),
+                },
+            }
+        })
+        .collect();
+    let mut s = serde_json::to_string_pretty(&JsonDoc { channels })?;
+    s.push('\n');
+    Ok(s)
+}
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| format!("{x:.6e}"))
+}
+
+/// Coefficient rows: (letter, value in rate units, its unit, report value, report unit).
+fn coefficient_rows(
+    r: &ChannelResult,
+    unit: Option<&RateUnit>,
+) -> Vec<(Term, Option<f64>, String, Option<(f64, &'static str)>)> {
+    let rate = rate_label(unit);
+    Term::ALL
+        .iter()
+        .map(|&t| {
+            let v = r.fit.coefficients.get(t);
+            let rep = unit
+                .and_then(|u| v.map(|x| to_report(u, t, x)))
+                .map(|q| (q.value, q.unit));
+            (t, v, coefficient_unit(t, &rate), rep)
+        })
+        .collect()
+}
+
+pub fn csv(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
+    let mut s = String::from(
+        "file,name,tau_s,avar,adev,terms,rel_error,alpha,edf,ci_low,ci_high,fit_used,residual\n",
+    );
+    for r in results {
+        for (i, p) in r.curve.points.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{},{},{:e},{:.9e},{:.9e},{},{:.6},{},{},{},{},{},{}",
+                quote(&r.file),
+                quote(&r.name),
+                p.tau_s,
+                p.avar,
+                p.adev(),
+                p.terms,
+                p.rel_error,
+                p.alpha,
+                opt(p.edf),
+                opt(p.ci.map(|c| c.0)),
+                opt(p.ci.map(|c| c.1)),
+                r.fit.used[i],
+                opt(r.fit.residuals[i]),
+            );
+        }
+    }
+    s.push_str("\nfile,name,method,terms,objective,term,value,unit,report_value,report_unit\n");
+    for r in results {
+        for (t, v, u, rep) in coefficient_rows(r, unit) {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{:.9e},{},{},{},{},{}",
+                quote(&r.file),
+                quote(&r.name),
+                r.fit.method,
+                r.fit.terms,
+                r.fit.objective,
+                t,
+                opt(v),
+                quote(&u),
+                opt(rep.map(|x| x.0)),
+                rep.map_or("", |x| x.1),
+            );
+        }
+    }
+    s
+}
+
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn header(r: &ChannelResult) -> String {
+    format!(
+        "{} : {} — {} samples of {} at dt = {} s, {} estimator, {} fit ({}) over {} of {} points",
+        r.file,
+        r.name,
+        r.samples,
+        r.curve.kind,
+        r.curve.dt_s,
+        r.curve.estimator,
+        r.fit.method.as_str().to_uppercase(),
+        r.fit.terms,
+        r.fit.used.iter().filter(|u| **u).count(),
+        r.curve.points.len()
+    )
+}
+
+pub fn markdown(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
+    let mut s = String::new();
+    for r in results {
+        let _ = writeln!(s, "## {}\n", header(r));
+        s.push_str("| tau (s) | sigma^2 | sigma | terms | rel. error | sigma low | sigma high | used | ln residual |\n");
+        s.push_str("|---:|---:|---:|---:|---:|---:|---:|:---:|---:|\n");
+        for (i, p) in r.curve.points.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "| {:.4e} | {:.5e} | {:.5e} | {} | {:.4} | {} | {} | {} | {} |",
+                p.tau_s,
+                p.avar,
+                p.adev(),
+                p.terms,
+                p.rel_error,
+                p.ci.map_or(String::new(), |c| format!("{:.5e}", c.0.sqrt())),
+                p.ci.map_or(String::new(), |c| format!("{:.5e}", c.1.sqrt())),
+                if r.fit.used[i] { "yes" } else { "no" },
+                r.fit.residuals[i].map_or(String::new(), |v| format!("{v:+.4f}")),
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\n| term | coefficient | unit | report value | report unit |\n|---|---:|---|---:|---|"
+        );
+        for (t, v, u, rep) in coefficient_rows(r, unit) {
+            let _ = writeln!(
+                s,
+                "| {} ({}) | {} | {} | {} | {} |",
+                t,
+                t.name(),
+                v.map_or("off".to_string(), |x| format!("{x:.5e}")),
+                u,
+                rep.map_or(String::new(), |x| format!("{:.5e}", x.0)),
+                rep.map_or("", |x| x.1),
+            );
+        }
+        let _ = writeln!(
+            s,
+            "\nObjective ({}): {:.6e}\n",
+            r.fit.method, r.fit.objective
+        );
+    }
+    s
+}
+
+pub fn table(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
+    let mut s = String::new();
+    for r in results {
+        let _ = writeln!(s, "{}", header(r));
+        let _ = writeln!(
+            s,
+            "{:>12} {:>13} {:>13} {:>9} {:>8} {:>13} {:>13} {:>4} {:>9}",
+            "tau_s",
+            "sigma^2",
+            "sigma",
+            "terms",
+            "rel_err",
+            "sigma_low",
+            "sigma_high",
+            "fit",
+            "ln_resid"
+        );
+        for (i, p) in r.curve.points.iter().enumerate() {
+            let model = r.fit.coefficients.model(p.tau_s);
+            let _ = writeln!(
+                s,
+                "{:>12.4e} {:>13.5e} {:>13.5e} {:>9} {:>8.4} {:>13} {:>13} {:>4} {:>9}",
+                p.tau_s,
+                p.avar,
+                p.adev(),
+                p.terms,
+                p.rel_error,
+                p.ci.map_or("-".to_string(), |c| format!("{:.5e}", c.0.sqrt())),
+                p.ci.map_or("-".to_string(), |c| format!("{:.5e}", c.1.sqrt())),
+                if r.fit.used[i] { "*" } else { "" },
+                log_residual(p.avar, model).map_or("-".to_string(), |v| format!("{v:+.4f}")),
+            );
+        }
+        for (t, v, u, rep) in coefficient_rows(r, unit) {
+            let value = v.map_or("off".to_string(), |x| format!("{x:.5e} {u}"));
+            let report = rep.map_or(String::new(), |x| format!("  = {:.5e} {}", x.0, x.1));
+            let _ = writeln!(s, "  {} {:<28} {}{}", t, t.name(), value, report);
+        }
+        let _ = writeln!(
+            s,
+            "  objective ({}): {:.6e}\n",
+            r.fit.method, r.fit.objective
+        );
+    }
+    s
+}
