@@ -3,8 +3,8 @@
 
 use std::fmt::Write;
 
+use allan_core::Term;
 use allan_core::units::{RateUnit, coefficient_unit, to_report};
-use allan_core::{Term, fit::log_residual};
 use serde::Serialize;
 
 use super::analyze::ChannelResult;
@@ -235,7 +235,7 @@ pub fn markdown(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
                 p.ci.map_or(String::new(), |c| format!("{:.5e}", c.0.sqrt())),
                 p.ci.map_or(String::new(), |c| format!("{:.5e}", c.1.sqrt())),
                 if r.fit.used[i] { "yes" } else { "no" },
-                r.fit.residuals[i].map_or(String::new(), |v| format!("{v:+.4f}")),
+                r.fit.residuals[i].map_or(String::new(), |v| format!("{v:+.4}")),
             );
         }
         let _ = writeln!(
@@ -281,7 +281,6 @@ pub fn table(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
             "ln_resid"
         );
         for (i, p) in r.curve.points.iter().enumerate() {
-            let model = r.fit.coefficients.model(p.tau_s);
             let _ = writeln!(
                 s,
                 "{:>12.4e} {:>13.5e} {:>13.5e} {:>9} {:>8.4} {:>13} {:>13} {:>4} {:>9}",
@@ -293,7 +292,7 @@ pub fn table(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
                 p.ci.map_or("-".to_string(), |c| format!("{:.5e}", c.0.sqrt())),
                 p.ci.map_or("-".to_string(), |c| format!("{:.5e}", c.1.sqrt())),
                 if r.fit.used[i] { "*" } else { "" },
-                log_residual(p.avar, model).map_or("-".to_string(), |v| format!("{v:+.4f}")),
+                r.fit.residuals[i].map_or("-".to_string(), |v| format!("{v:+.4}")),
             );
         }
         for (t, v, u, rep) in coefficient_rows(r, unit) {

@@ -29,6 +29,9 @@ pub struct SimulateArgs {
     /// Rate ramp R (u/s^2).
     #[arg(long, default_value_t = 0.0)]
     r: f64,
+    /// Constant rate added to every sample (u/s), e.g. the Earth rate seen by a gyro.
+    #[arg(long, default_value_t = 0.0)]
+    bias: f64,
     /// Output integer codes of this weight (u per code) instead of real increments.
     #[arg(long)]
     code: Option<f64>,
@@ -62,7 +65,11 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
         k: a.k,
         r: a.r,
     };
-    let inc = simulate(&spec, a.dt, a.samples, a.seed);
+    if !a.bias.is_finite() {
+        bail!("--bias {} must be a finite number", a.bias);
+    }
+    let mut inc = simulate(&spec, a.dt, a.samples, a.seed);
+    inc.iter_mut().for_each(|x| *x += a.bias * a.dt);
     let mut out = String::with_capacity(a.samples * 12);
     out.push_str(&a.name);
     out.push('\n');

@@ -143,25 +143,35 @@ impl FromStr for Estimator {
 const BLOCK: usize = 4096;
 const LANES: usize = 8;
 
-/// `sum f(k)^2` over `k < n`, in blocks of independent lanes (vectorisable).
+/// `sum_k (sum_j w_j s_j[k])^2` over equal-length slices `s_j` (the difference of order
+/// `S - 1` with binomial weights `w`), in blocks of independent lanes so that it vectorises.
 #[inline(always)]
-fn blocked_sum_sq(n: usize, f: impl Fn(usize) -> f64) -> f64 {
+fn diff_sum_sq_body<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
+    let n = s[0].len();
     let mut total = 0.0;
     let mut start = 0;
     while start < n {
         let end = (start + BLOCK).min(n);
+        let blk: [&[f64]; S] = std::array::from_fn(|j| &s[j][start..end]);
+        let len = end - start;
         let mut lanes = [0.0f64; LANES];
-        let mut k = start;
-        while k + LANES <= end {
-            for (j, lane) in lanes.iter_mut().enumerate() {
-                let d = f(k + j);
+        let whole = len / LANES * LANES;
+        let mut k = 0;
+        while k < whole {
+            let chunk: [&[f64; LANES]; S] =
+                std::array::from_fn(|j| blk[j][k..k + LANES].try_into().unwrap());
+            for (i, lane) in lanes.iter_mut().enumerate() {
+                let mut d = 0.0;
+                for j in 0..S {
+                    d += w[j] * chunk[j][i];
+                }
                 *lane += d * d;
             }
             k += LANES;
         }
         let mut block: f64 = lanes.iter().sum();
-        for i in k..end {
-            let d = f(i);
+        for i in whole..len {
+            let d: f64 = (0..S).map(|j| w[j] * blk[j][i]).sum();
             block += d * d;
         }
         total += block;
@@ -170,21 +180,57 @@ fn blocked_sum_sq(n: usize, f: impl Fn(usize) -> f64) -> f64 {
     total
 }
 
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn diff_sum_sq_avx2<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
+    diff_sum_sq_body(s, w)
+}
+
+/// [`diff_sum_sq_body`], with AVX2 and FMA where the processor has them.
+fn diff_sum_sq<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the processor supports the features the function was compiled for.
+        return unsafe { diff_sum_sq_avx2(s, w) };
+    }
+    diff_sum_sq_body(s, w)
+}
+
 /// `sum_{k<n} (p_{k+2m} - 2 p_{k+m} + p_k)^2`.
 fn sum_sq_second(p: &[f64], m: usize, n: usize) -> f64 {
-    let (a, b, c) = (&p[..n], &p[m..m + n], &p[2 * m..2 * m + n]);
-    blocked_sum_sq(n, |k| c[k] - 2.0 * b[k] + a[k])
+    diff_sum_sq(
+        [&p[..n], &p[m..m + n], &p[2 * m..2 * m + n]],
+        [1.0, -2.0, 1.0],
+    )
 }
 
 /// `sum_{k<n} (p_{k+3m} - 3 p_{k+2m} + 3 p_{k+m} - p_k)^2`.
 fn sum_sq_third(p: &[f64], m: usize, n: usize) -> f64 {
-    let (a, b, c, d) = (
-        &p[..n],
-        &p[m..m + n],
-        &p[2 * m..2 * m + n],
-        &p[3 * m..3 * m + n],
-    );
-    blocked_sum_sq(n, |k| d[k] - 3.0 * c[k] + 3.0 * b[k] - a[k])
+    diff_sum_sq(
+        [
+            &p[..n],
+            &p[m..m + n],
+            &p[2 * m..2 * m + n],
+            &p[3 * m..3 * m + n],
+        ],
+        [-1.0, 3.0, -3.0, 1.0],
+    )
+}
+
+/// Sum of squares of `f(j)`, `j < n`, blocked like [`diff_sum_sq_body`] (strided access
+/// does not vectorise; these estimators have `L / m` terms only).
+fn blocked_sum_sq(n: usize, f: impl Fn(usize) -> f64) -> f64 {
+    let mut total = 0.0;
+    let mut block = 0.0;
+    for j in 0..n {
+        let d = f(j);
+        block += d * d;
+        if j % BLOCK == BLOCK - 1 {
+            total += block;
+            block = 0.0;
+        }
+    }
+    total + block
 }
 
 /// Non-overlapping second (`order` 2) or third (`order` 3) differences at stride `m`.

@@ -54,13 +54,34 @@ pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
     Ok(Phase { p, to_rate })
 }
 
-/// Exact integration of integer increments: i64 sums after removing the integer nearest to
-/// the mean (computed in i128, exactly).
+/// Exact integration of integer increments after removing the integer nearest to their
+/// mean. When every partial sum is bounded by `L * max |x - offset| < 2^53`, the sums are
+/// formed directly in `f64`, where integer additions below 2^53 are exact (and can be
+/// split across threads, since their order does not matter); otherwise in checked `i64`.
 fn integrate_codes(v: &[i64]) -> Result<Vec<f64>, SeriesError> {
-    let total: i128 = v.iter().map(|&x| x as i128).sum();
+    let (lo, hi) = v
+        .iter()
+        .fold((i64::MAX, i64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
     let n = v.len() as i128;
+    let total: i128 = if (hi as i128).abs().max((lo as i128).abs()) * n < i64::MAX as i128 {
+        v.iter().sum::<i64>() as i128
+    } else {
+        v.iter().map(|&x| x as i128).sum()
+    };
     // Nearest integer to total / n, rounding half away from zero.
-    let offset = ((2 * total + total.signum() * n) / (2 * n)) as i64;
+    let offset = (2 * total + total.signum() * n) / (2 * n);
+    let bound = (hi as i128 - offset).abs().max((lo as i128 - offset).abs()) * n;
+    let exact_in_f64 = (F64_EXACT_INT as i128);
+    if bound < exact_in_f64
+        && (hi as i128).abs() < exact_in_f64
+        && (lo as i128).abs() < exact_in_f64
+    {
+        let off = offset as f64;
+        let mut p = vec![0.0; v.len() + 1];
+        prefix_sum_exact(v, off, &mut p[1..]);
+        return Ok(p);
+    }
+    let offset = i64::try_from(offset).map_err(|_| SeriesError::Overflow(0))?;
     let mut p = Vec::with_capacity(v.len() + 1);
     p.push(0.0);
     let mut acc: i64 = 0;
@@ -76,6 +97,44 @@ fn integrate_codes(v: &[i64]) -> Result<Vec<f64>, SeriesError> {
         p.push(value);
     }
     Ok(p)
+}
+
+/// `out[i] = sum_{j<=i} (v[j] - off)`, exact because every term and partial sum is an
+/// integer below 2^53 (checked by the caller).
+fn prefix_sum_exact(v: &[i64], off: f64, out: &mut [f64]) {
+    let serial = |v: &[i64], out: &mut [f64]| {
+        let mut acc = 0.0;
+        for (o, &x) in out.iter_mut().zip(v) {
+            acc += x as f64 - off;
+            *o = acc;
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        let chunk = v
+            .len()
+            .div_ceil(rayon::current_num_threads().max(1))
+            .max(1 << 16);
+        out.par_chunks_mut(chunk)
+            .zip(v.par_chunks(chunk))
+            .for_each(|(o, x)| serial(x, o));
+        let mut carry = 0.0;
+        let carries: Vec<f64> = out
+            .chunks(chunk)
+            .map(|c| {
+                let before = carry;
+                carry += c[c.len() - 1];
+                before
+            })
+            .collect();
+        out.par_chunks_mut(chunk)
+            .zip(carries)
+            .skip(1)
+            .for_each(|(o, c)| o.iter_mut().for_each(|x| *x += c));
+    }
+    #[cfg(not(feature = "parallel"))]
+    serial(v, out);
 }
 
 /// Neumaier-compensated running sum of `x_i - mean(x)`.

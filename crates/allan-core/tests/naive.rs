@@ -5,9 +5,20 @@ use allan_core::{AnalysisOptions, Estimator, SampleKind, Series, TauGrid, analyz
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Average of `y[k..k+m]`, summed afresh.
+/// Average of `y[k..k+m]`, summed afresh (Neumaier-compensated, so that the reference is
+/// accurate to a few ulps of the cluster mean).
 fn cluster(y: &[f64], k: usize, m: usize) -> f64 {
-    y[k..k + m].iter().sum::<f64>() / m as f64
+    let (mut s, mut c) = (0.0f64, 0.0f64);
+    for &x in &y[k..k + m] {
+        let t = s + x;
+        c += if s.abs() >= x.abs() {
+            (s - t) + x
+        } else {
+            (x - t) + s
+        };
+        s = t;
+    }
+    (s + c) / m as f64
 }
 
 fn naive(est: Estimator, y: &[f64], m: usize) -> f64 {

@@ -103,9 +103,34 @@ impl CostFunction for SupportCost<'_> {
     }
 }
 
+/// How hard [`polish`] works.
+#[derive(Clone, Copy)]
+struct Effort {
+    /// Initial simplex edge in ln(coefficient).
+    step: f64,
+    rounds: usize,
+    sd_tolerance: f64,
+    iters_per_dim: u64,
+}
+
+/// Inside the support search: near a descent's result, a quick look across kinks.
+const QUICK: Effort = Effort {
+    step: 0.05,
+    rounds: 1,
+    sd_tolerance: 1e-10,
+    iters_per_dim: 60,
+};
+/// On the final answer.
+const THOROUGH: Effort = Effort {
+    step: 0.3,
+    rounds: 4,
+    sd_tolerance: 1e-13,
+    iters_per_dim: 150,
+};
+
 /// Nelder-Mead on the support of `start`, restarted with shrinking simplices until a run
 /// no longer improves; terms that end up negligible everywhere are dropped.
-fn polish(problem: &Problem, start: Candidate) -> Candidate {
+fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Candidate {
     let support = start.support();
     if support.is_empty() {
         return start;
@@ -117,15 +142,15 @@ fn polish(problem: &Problem, start: Candidate) -> Candidate {
     let mut best_u: Vec<f64> = support.iter().map(|&n| start.d[n].ln()).collect();
     let mut best_cost = problem.cost(&start.d);
     let dim = support.len();
-    let mut step = 1.0;
-    for _round in 0..8 {
+    let mut step = effort.step;
+    for _round in 0..effort.rounds {
         let mut simplex = vec![best_u.clone()];
         for i in 0..dim {
             let mut v = best_u.clone();
             v[i] += step;
             simplex.push(v);
         }
-        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(1e-13) else {
+        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(effort.sd_tolerance) else {
             break;
         };
         let run = Executor::new(
@@ -135,7 +160,7 @@ fn polish(problem: &Problem, start: Candidate) -> Candidate {
             },
             solver,
         )
-        .configure(|s| s.max_iters(150 * dim as u64 + 100))
+        .configure(|s| s.max_iters(effort.iters_per_dim * dim as u64 + 50))
         .run();
         let Ok(res) = run else { break };
         let state = res.state();
@@ -147,7 +172,7 @@ fn polish(problem: &Problem, start: Candidate) -> Candidate {
             best_u = u.clone();
             best_cost = cost;
         }
-        if gain <= 1e-12 * (1.0 + best_cost) && step < 0.5 {
+        if gain <= 1e-12 * (1.0 + best_cost) && step < effort.step {
             break;
         }
         step *= 0.3;
@@ -173,6 +198,70 @@ fn polish(problem: &Problem, start: Candidate) -> Candidate {
     }
     best
 }
+
+/// Local descent on the support of `start`: Gauss-Newton steps on iteratively reweighted
+/// least squares (weights `1 / sqrt(r_k^2 + eps^2)`, eps shrinking), each step accepted
+/// only if it lowers the true L1 objective. Fast and accurate to about 1e-9; the final
+/// answer is polished by [`polish`].
+fn descend(problem: &Problem, start: Candidate, eps_min: f64) -> Candidate {
+    let support = start.support();
+    let s = support.len();
+    if s == 0 {
+        return start;
+    }
+    let k = problem.y.len();
+    let mut best = start;
+    // Smoothing starts at a tenth of the mean |residual|: near an optimum the descent stays
+    // near it, and points with zero residual keep their large weight.
+    let mut eps = 0.1 * start.cost / k as f64;
+    let mut cols: Vec<Vec<f64>> = vec![vec![0.0; k]; s];
+    let mut rhs = vec![0.0; k];
+    for _ in 0..80 {
+        for (row, (pw, &y)) in problem.powers.iter().zip(&problem.y).enumerate() {
+            let model: f64 = (0..5).map(|n| best.d[n] * pw[n]).sum();
+            let r = model.ln() - y;
+            let sw = 1.0 / (r * r + eps * eps).sqrt().sqrt();
+            for (j, &n) in support.iter().enumerate() {
+                cols[j][row] = sw * best.d[n] * pw[n] / model;
+            }
+            rhs[row] = -sw * r;
+        }
+        let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+        let Some(step) = super::nnls::lstsq(&refs, &rhs) else {
+            break;
+        };
+        let mut lambda = 1.0;
+        let mut accepted = None;
+        for _ in 0..20 {
+            let mut d = best.d;
+            for (j, &n) in support.iter().enumerate() {
+                d[n] = best.d[n] * (lambda * step[j]).clamp(-30.0, 30.0).exp();
+            }
+            let c = problem.candidate(d);
+            if c.cost < best.cost {
+                accepted = Some(c);
+                break;
+            }
+            lambda *= 0.5;
+        }
+        match accepted {
+            Some(c) => {
+                best = c;
+                eps *= 0.6;
+            }
+            None => eps *= 0.1,
+        }
+        if eps < eps_min {
+            break;
+        }
+    }
+    best
+}
+
+/// Smoothing at which the search stops descending a support, and at which the final
+/// descent stops.
+const COARSE: f64 = 1e-6;
+const FINE: f64 = 1e-13;
 
 /// Normalised MPO coefficients, one per entry of `prob.terms`.
 pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
@@ -200,23 +289,70 @@ pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
     starts.extend(problem.enabled.iter().map(|&n| problem.single_term(n)));
 
     let mut best: Option<Candidate> = None;
-    let mut seen: Vec<Vec<usize>> = Vec::new();
+    let mut visited = Visited::default();
     for start in starts {
-        if seen.contains(&start.support()) {
+        if visited.get(&start.support()).is_some() {
             continue;
         }
-        seen.push(start.support());
-        let c = support_search(&problem, polish(&problem, start));
+        let first = visited.descend(&problem, start);
+        let c = support_search(&problem, first, &mut visited);
         if best.is_none_or(|b| c.cost < b.cost) {
             best = Some(c);
         }
     }
     let best = best.expect("at least one start");
+    // The two best supports within 1 % are finished thoroughly: a term whose best level is
+    // almost zero leaves two near-equal supports, and the smaller one converges better.
+    let mut finalists: Vec<Candidate> = visited
+        .0
+        .iter()
+        .map(|(_, c)| *c)
+        .filter(|c| c.cost <= best.cost * 1.01)
+        .collect();
+    finalists.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+    let best = finalists
+        .into_iter()
+        .take(2)
+        .map(|c| polish(&problem, descend(&problem, c, FINE), THOROUGH))
+        .min_by(|a, b| a.cost.total_cmp(&b.cost))
+        .unwrap_or(best);
     problem.enabled.iter().map(|&n| best.d[n]).collect()
 }
 
+/// The best point found on each support so far.
+#[derive(Default)]
+struct Visited(Vec<(Vec<usize>, Candidate)>);
+
+impl Visited {
+    fn get(&self, support: &[usize]) -> Option<Candidate> {
+        self.0.iter().find(|(s, _)| s == support).map(|(_, c)| *c)
+    }
+
+    fn descend(&mut self, problem: &Problem, start: Candidate) -> Candidate {
+        let support = start.support();
+        // A support is descended again only from a start already better than what it gave.
+        if let Some(c) = self.get(&support)
+            && c.cost <= start.cost
+        {
+            return c;
+        }
+        self.record(descend(problem, start, COARSE))
+    }
+
+    /// Keeps `c` if it is the best on its support.
+    fn record(&mut self, c: Candidate) -> Candidate {
+        let support = c.support();
+        match self.0.iter_mut().find(|(s, _)| *s == support) {
+            Some((_, old)) if c.cost < old.cost => *old = c,
+            Some(_) => {}
+            None => self.0.push((support, c)),
+        }
+        c
+    }
+}
+
 /// Adds or drops one term at a time while that lowers the objective.
-fn support_search(problem: &Problem, mut best: Candidate) -> Candidate {
+fn support_search(problem: &Problem, mut best: Candidate, visited: &mut Visited) -> Candidate {
     for _ in 0..10 {
         let support = best.support();
         let mut moves: Vec<Candidate> = Vec::new();
@@ -228,13 +364,27 @@ fn support_search(problem: &Problem, mut best: Candidate) -> Candidate {
                 }
                 d[n] = 0.0;
             } else {
-                d[n] = 0.05 * problem.level_under_data(n);
+                d[n] = 1e-6 * problem.level_under_data(n);
             }
             moves.push(problem.candidate(d));
         }
-        let next = moves
+        // Coarse descents rank the moves; the best two within 1 % of the current best are
+        // polished, since a small gain can hide behind a kink the coarse descent does not cross.
+        let mut coarse: Vec<Candidate> = moves
             .into_iter()
-            .map(|c| polish(problem, c))
+            .map(|c| visited.descend(problem, c))
+            .collect();
+        coarse.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+        let next = coarse
+            .into_iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if i < 2 && c.cost <= best.cost * 1.01 {
+                    visited.record(polish(problem, c, QUICK))
+                } else {
+                    c
+                }
+            })
             .min_by(|a, b| a.cost.total_cmp(&b.cost));
         match next {
             Some(c) if c.cost < best.cost - 1e-12 * (1.0 + best.cost) => best = c,
