@@ -4,12 +4,16 @@
 //!
 //! The objective is non-smooth (an L1 norm) and not convex, and a coefficient at its bound
 //! zero is a different model. The search therefore works on *supports* (the set of terms
-//! with a positive coefficient): on a support the coefficients are `C_n = exp(u_n)`, which
-//! keeps them positive without constraints, and argmin's Nelder-Mead polishes `u` with
-//! restarts until it stops improving. The supports are searched from several starts (the
-//! relative and unweighted NNLS fits, and each term alone at its L1-optimal level) by
-//! adding or dropping one term at a time while that lowers the objective. Normalised
-//! variables make the search independent of the data's units.
+//! with a positive coefficient). On a support the coefficients are `C_n = exp(u_n)`, which
+//! keeps them positive without constraints, and a local minimum is found by Gauss-Newton
+//! steps on iteratively reweighted least squares (IRLS, each step accepted only if it lowers
+//! the true objective); IRLS can stall at a kink of the L1 norm, so the most promising
+//! results are polished with argmin's Nelder-Mead, which crosses kinks. Starting from the
+//! relative and unweighted NNLS fits and from each term alone at its L1-optimal level, the
+//! supports are searched by adding or dropping one term at a time while that lowers the
+//! objective; the best two supports are finished with a fine descent and a thorough
+//! polish. Normalised variables make the search independent of the data's units. The
+//! tests compare the result with an exhaustive vertex enumeration plus multi-start search.
 
 use argmin::core::{CostFunction, Error, Executor, State};
 use argmin::solver::neldermead::NelderMead;
@@ -21,6 +25,8 @@ use super::Normalized;
 struct Candidate {
     d: [f64; 5],
     cost: f64,
+    /// Already polished with [`QUICK`] effort or more (polishing again gains nothing).
+    polished: bool,
 }
 
 impl Candidate {
@@ -52,6 +58,7 @@ impl Problem<'_> {
         Candidate {
             d,
             cost: self.cost(&d),
+            polished: false,
         }
     }
 
@@ -122,17 +129,17 @@ const QUICK: Effort = Effort {
 };
 /// On the final answer.
 const THOROUGH: Effort = Effort {
-    step: 0.3,
-    rounds: 4,
+    step: 0.05,
+    rounds: 3,
     sd_tolerance: 1e-13,
-    iters_per_dim: 150,
+    iters_per_dim: 80,
 };
 
 /// Nelder-Mead on the support of `start`, restarted with shrinking simplices until a run
 /// no longer improves; terms that end up negligible everywhere are dropped.
 fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Candidate {
     let support = start.support();
-    if support.is_empty() {
+    if support.is_empty() || (start.polished && effort.rounds <= QUICK.rounds) {
         return start;
     }
     let sc = SupportCost {
@@ -180,6 +187,7 @@ fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Candidate {
     let mut best = Candidate {
         d: sc.expand(&best_u),
         cost: best_cost,
+        polished: true,
     };
     // Drop terms whose contribution is negligible at every point.
     for n in best.support() {
@@ -192,7 +200,10 @@ fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Candidate {
             d[n] = 0.0;
             let c = problem.candidate(d);
             if c.cost <= best.cost + 1e-12 * (1.0 + best.cost) {
-                best = c;
+                best = Candidate {
+                    polished: true,
+                    ..c
+                };
             }
         }
     }
@@ -343,7 +354,7 @@ impl Visited {
     fn record(&mut self, c: Candidate) -> Candidate {
         let support = c.support();
         match self.0.iter_mut().find(|(s, _)| *s == support) {
-            Some((_, old)) if c.cost < old.cost => *old = c,
+            Some((_, old)) if c.cost < old.cost || (c.cost == old.cost && c.polished) => *old = c,
             Some(_) => {}
             None => self.0.push((support, c)),
         }
