@@ -30,8 +30,23 @@ fn lcg_csv(dir: &Path) -> std::path::PathBuf {
 fn json_contract_on_the_sp1065_set() {
     let dir = tempfile::tempdir().unwrap();
     let csv = lcg_csv(dir.path());
-    let out = run(&["analyze", "--input", "rate", "--dt", "1", "--taus", "1,10,100,200", "--format", "json", csv.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&[
+        "analyze",
+        "--input",
+        "rate",
+        "--dt",
+        "1",
+        "--taus",
+        "1,10,100,200",
+        "--format",
+        "json",
+        csv.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let ch = &doc["channels"][0];
     assert_eq!(ch["name"], "y");
@@ -43,17 +58,29 @@ fn json_contract_on_the_sp1065_set() {
     let avar: Vec<f64> = serde_json::from_value(ch["avar"].clone()).unwrap();
     // SP 1065 Table 31, OADEV.
     for (v, want) in avar.iter().zip([2.922319e-01, 9.159953e-02, 3.241343e-02]) {
-        assert!((v.sqrt() / want - 1.0).abs() < 5e-7, "{} vs {want}", v.sqrt());
+        assert!(
+            (v.sqrt() / want - 1.0).abs() < 5e-7,
+            "{} vs {want}",
+            v.sqrt()
+        );
     }
     let counts: Vec<usize> = serde_json::from_value(ch["terms_count"].clone()).unwrap();
     assert_eq!(counts, vec![999, 981, 801, 601]);
     let rel: Vec<f64> = serde_json::from_value(ch["rel_error"].clone()).unwrap();
     assert!((rel[1] - 1.0 / (2.0f64 * 99.0).sqrt()).abs() < 1e-15);
     // Eq. (1) <= 0.1 keeps tau = 1, 10 only (L/m >= 51).
-    assert_eq!(ch["fit_used"], serde_json::json!([true, true, false, false]));
+    assert_eq!(
+        ch["fit_used"],
+        serde_json::json!([true, true, false, false])
+    );
     let lo: Vec<f64> = serde_json::from_value(ch["ci_low"].clone()).unwrap();
     let hi: Vec<f64> = serde_json::from_value(ch["ci_high"].clone()).unwrap();
-    assert!(lo.iter().zip(&avar).zip(&hi).all(|((l, v), h)| l < v && v < h));
+    assert!(
+        lo.iter()
+            .zip(&avar)
+            .zip(&hi)
+            .all(|((l, v), h)| l < v && v < h)
+    );
     let fit = &ch["fit"];
     assert_eq!(fit["method"], "mpo");
     assert_eq!(fit["terms"], "QNBKR");
@@ -69,13 +96,18 @@ fn terms_switched_off_are_null_and_formats_render() {
     let dir = tempfile::tempdir().unwrap();
     let csv = lcg_csv(dir.path());
     let c = csv.to_str().unwrap();
-    let out = run(&["analyze", "--input", "rate", "--dt", "1", "--terms", "NB", "--method", "ls", "--format", "json", c]);
+    let out = run(&[
+        "analyze", "--input", "rate", "--dt", "1", "--terms", "NB", "--method", "ls", "--format",
+        "json", c,
+    ]);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let coef = &doc["channels"][0]["fit"]["coefficients"];
     assert!(coef["Q"].is_null() && coef["K"].is_null() && coef["R"].is_null());
     assert!(coef["N"].is_number() && coef["B"].is_number());
     for format in ["table", "csv", "md"] {
-        let out = run(&["analyze", "--input", "rate", "--dt", "1", "--format", format, c]);
+        let out = run(&[
+            "analyze", "--input", "rate", "--dt", "1", "--format", format, c,
+        ]);
         assert!(out.status.success());
         let text = String::from_utf8(out.stdout).unwrap();
         assert!(text.contains("2.9223"), "{format}: {text}");
@@ -101,7 +133,10 @@ fn bad_input_fails_cleanly() {
     std::fs::write(&bad, "gx\n1\n2x\n").unwrap();
     let out = run(&["analyze", "--dt", "0.01", bad.to_str().unwrap()]);
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("line 3, column 1 ('gx'): '2x' is not a number"), "{err}");
+    assert!(
+        err.contains("line 3, column 1 ('gx'): '2x' is not a number"),
+        "{err}"
+    );
 
     std::fs::write(&bad, "gx\n5\n").unwrap();
     let out = run(&["analyze", "--dt", "0.01", bad.to_str().unwrap()]);
@@ -110,7 +145,14 @@ fn bad_input_fails_cleanly() {
 
     let out = run(&["analyze", "--dt", "0", bad.to_str().unwrap()]);
     assert!(!out.status.success());
-    let out = run(&["analyze", "--dt", "1", "--terms", "QX", bad.to_str().unwrap()]);
+    let out = run(&[
+        "analyze",
+        "--dt",
+        "1",
+        "--terms",
+        "QX",
+        bad.to_str().unwrap(),
+    ]);
     assert!(!out.status.success());
 }
 
@@ -120,15 +162,38 @@ fn output_file_is_written_and_inputs_are_never_overwritten() {
     let csv = lcg_csv(dir.path());
     let before = std::fs::read(&csv).unwrap();
     let target = dir.path().join("result.json");
-    let out = run(&["analyze", "--input", "rate", "--dt", "1", "--format", "json", "-o", target.to_str().unwrap(), csv.to_str().unwrap()]);
+    let out = run(&[
+        "analyze",
+        "--input",
+        "rate",
+        "--dt",
+        "1",
+        "--format",
+        "json",
+        "-o",
+        target.to_str().unwrap(),
+        csv.to_str().unwrap(),
+    ]);
     assert!(out.status.success() && out.stdout.is_empty());
     let doc: serde_json::Value = serde_json::from_slice(&std::fs::read(&target).unwrap()).unwrap();
     assert_eq!(doc["channels"][0]["samples"], 1000);
-    let out = run(&["analyze", "--input", "rate", "--dt", "1", "-o", csv.to_str().unwrap(), csv.to_str().unwrap()]);
+    let out = run(&[
+        "analyze",
+        "--input",
+        "rate",
+        "--dt",
+        "1",
+        "-o",
+        csv.to_str().unwrap(),
+        csv.to_str().unwrap(),
+    ]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("refusing to overwrite an input"));
     assert_eq!(std::fs::read(&csv).unwrap(), before);
     // No temporary file is left behind.
-    let names: Vec<String> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     assert_eq!(names.len(), 2, "{names:?}");
 }

@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use allan_core::Term;
-use allan_core::units::{RateUnit, coefficient_unit, to_report};
+use allan_core::units::{Quantity, RateUnit, coefficient_unit, to_report};
 use serde::Serialize;
 
 use super::analyze::ChannelResult;
@@ -128,20 +128,27 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x:.6e}"))
 }
 
-/// Coefficient rows: (letter, value in rate units, its unit, report value, report unit).
-fn coefficient_rows(
-    r: &ChannelResult,
-    unit: Option<&RateUnit>,
-) -> Vec<(Term, Option<f64>, String, Option<(f64, &'static str)>)> {
+/// One coefficient: its value for the rate unit, that unit, and the report-unit value.
+struct CoefficientRow {
+    term: Term,
+    value: Option<f64>,
+    unit: String,
+    report: Option<Quantity>,
+}
+
+fn coefficient_rows(r: &ChannelResult, unit: Option<&RateUnit>) -> Vec<CoefficientRow> {
     let rate = rate_label(unit);
     Term::ALL
         .iter()
-        .map(|&t| {
-            let v = r.fit.coefficients.get(t);
-            let rep = unit
-                .and_then(|u| v.map(|x| to_report(u, t, x)))
-                .map(|q| (q.value, q.unit));
-            (t, v, coefficient_unit(t, &rate), rep)
+        .map(|&term| {
+            let value = r.fit.coefficients.get(term);
+            let report = unit.and_then(|u| value.map(|x| to_report(u, term, x)));
+            CoefficientRow {
+                term,
+                value,
+                unit: coefficient_unit(term, &rate),
+                report,
+            }
         })
         .collect()
 }
@@ -173,7 +180,7 @@ pub fn csv(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
     }
     s.push_str("\nfile,name,method,terms,objective,term,value,unit,report_value,report_unit\n");
     for r in results {
-        for (t, v, u, rep) in coefficient_rows(r, unit) {
+        for row in coefficient_rows(r, unit) {
             let _ = writeln!(
                 s,
                 "{},{},{},{},{:.9e},{},{},{},{},{}",
@@ -182,11 +189,11 @@ pub fn csv(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
                 r.fit.method,
                 r.fit.terms,
                 r.fit.objective,
-                t,
-                opt(v),
-                quote(&u),
-                opt(rep.map(|x| x.0)),
-                rep.map_or("", |x| x.1),
+                row.term,
+                opt(row.value),
+                quote(&row.unit),
+                opt(row.report.as_ref().map(|q| q.value)),
+                row.report.as_ref().map_or("", |q| q.unit),
             );
         }
     }
@@ -242,16 +249,18 @@ pub fn markdown(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
             s,
             "\n| term | coefficient | unit | report value | report unit |\n|---|---:|---|---:|---|"
         );
-        for (t, v, u, rep) in coefficient_rows(r, unit) {
+        for row in coefficient_rows(r, unit) {
             let _ = writeln!(
                 s,
                 "| {} ({}) | {} | {} | {} | {} |",
-                t,
-                t.name(),
-                v.map_or("off".to_string(), |x| format!("{x:.5e}")),
-                u,
-                rep.map_or(String::new(), |x| format!("{:.5e}", x.0)),
-                rep.map_or("", |x| x.1),
+                row.term,
+                row.term.name(),
+                row.value.map_or("off".to_string(), |x| format!("{x:.5e}")),
+                row.unit,
+                row.report
+                    .as_ref()
+                    .map_or(String::new(), |q| format!("{:.5e}", q.value)),
+                row.report.as_ref().map_or("", |q| q.unit),
             );
         }
         let _ = writeln!(
@@ -295,10 +304,22 @@ pub fn table(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
                 r.fit.residuals[i].map_or("-".to_string(), |v| format!("{v:+.4}")),
             );
         }
-        for (t, v, u, rep) in coefficient_rows(r, unit) {
-            let value = v.map_or("off".to_string(), |x| format!("{x:.5e} {u}"));
-            let report = rep.map_or(String::new(), |x| format!("  = {:.5e} {}", x.0, x.1));
-            let _ = writeln!(s, "  {} {:<28} {}{}", t, t.name(), value, report);
+        for row in coefficient_rows(r, unit) {
+            let value = row
+                .value
+                .map_or("off".to_string(), |x| format!("{x:.5e} {}", row.unit));
+            let report = row
+                .report
+                .as_ref()
+                .map_or(String::new(), |q| format!("  = {:.5e} {}", q.value, q.unit));
+            let _ = writeln!(
+                s,
+                "  {} {:<28} {}{}",
+                row.term,
+                row.term.name(),
+                value,
+                report
+            );
         }
         let _ = writeln!(
             s,

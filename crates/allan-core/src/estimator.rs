@@ -171,7 +171,7 @@ fn diff_sum_sq_body<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
         }
         let mut block: f64 = lanes.iter().sum();
         for i in whole..len {
-            let d: f64 = (0..S).map(|j| w[j] * blk[j][i]).sum();
+            let d: f64 = blk.iter().zip(&w).map(|(col, wj)| wj * col[i]).sum();
             block += d * d;
         }
         total += block;

@@ -88,6 +88,7 @@ fn detrend(x: &[f64], deg: usize) -> Vec<f64> {
 }
 
 /// Gauss-Jordan with partial pivoting on a k x (k+1) augmented matrix (k <= 3).
+#[allow(clippy::needless_range_loop)] // index loops read best for a 3 x 4 elimination
 fn solve_small(mut a: [[f64; 4]; 3], k: usize) -> [f64; 3] {
     for col in 0..k {
         let piv = (col..k)

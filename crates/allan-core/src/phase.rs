@@ -71,7 +71,7 @@ fn integrate_codes(v: &[i64]) -> Result<Vec<f64>, SeriesError> {
     // Nearest integer to total / n, rounding half away from zero.
     let offset = (2 * total + total.signum() * n) / (2 * n);
     let bound = (hi as i128 - offset).abs().max((lo as i128 - offset).abs()) * n;
-    let exact_in_f64 = (F64_EXACT_INT as i128);
+    let exact_in_f64 = F64_EXACT_INT as i128;
     if bound < exact_in_f64
         && (hi as i128).abs() < exact_in_f64
         && (lo as i128).abs() < exact_in_f64

@@ -110,7 +110,7 @@ pub struct Fit {
 
 /// Which points of `curve` a fit with `options` uses.
 pub fn fit_selection(curve: &AllanVariance, options: &FitOptions) -> Result<Vec<bool>, FitError> {
-    if !(options.max_error > 0.0) {
+    if options.max_error.is_nan() || options.max_error <= 0.0 {
         return Err(FitError::BadBound(options.max_error));
     }
     if let Some((lo, hi)) = options.tau_range

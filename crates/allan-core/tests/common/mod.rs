@@ -151,3 +151,66 @@ pub fn phase_series(values: Vec<f64>) -> Series {
 pub fn rate_series(values: Vec<f64>, dt: f64) -> Series {
     Series::new(values, dt, SampleKind::Rate).unwrap()
 }
+
+// ---- simulated fit cases shared by the fit tests ----
+
+use allan_core::sim::{NoiseSpec, simulate};
+
+/// (tau, avar) of the points with eq. (1) error <= 0.1 of a simulated run.
+pub fn points(
+    spec: NoiseSpec,
+    dt: f64,
+    len: usize,
+    grid: TauGrid,
+    seed: u64,
+) -> (Vec<f64>, Vec<f64>) {
+    let series = Series::new(simulate(&spec, dt, len, seed), dt, SampleKind::Increments).unwrap();
+    let c = analyze(
+        &series,
+        &AnalysisOptions {
+            grid,
+            confidence: None,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    c.points
+        .iter()
+        .filter(|p| p.rel_error <= 0.1)
+        .map(|p| (p.tau_s, p.avar))
+        .unzip()
+}
+
+pub fn cases() -> Vec<(&'static str, Vec<f64>, Vec<f64>)> {
+    let gyro = NoiseSpec {
+        q: 0.13,
+        n: 1.0,
+        b: 0.67,
+        k: 0.0,
+        r: 0.0,
+    };
+    let accel = NoiseSpec {
+        q: 2e-3,
+        n: 1e-5,
+        b: 2e-4,
+        k: 2e-6,
+        r: 0.0,
+    };
+    let all = NoiseSpec {
+        q: 0.05,
+        n: 0.3,
+        b: 0.1,
+        k: 0.02,
+        r: 0.002,
+    };
+    let (a, b) = points(gyro, 0.004, 1 << 18, TauGrid::Octave, 1);
+    let (c, d) = points(gyro, 0.004, 1 << 18, TauGrid::PerDecade(8), 2);
+    let (e, f) = points(accel, 0.004, 1 << 17, TauGrid::Octave, 3);
+    let (g, h) = points(all, 0.01, 1 << 17, TauGrid::PerDecade(5), 4);
+    vec![
+        ("gyro octave", a, b),
+        ("gyro 8/decade", c, d),
+        ("accelerometer", e, f),
+        ("all five terms", g, h),
+    ]
+}
