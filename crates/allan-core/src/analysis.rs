@@ -130,16 +130,22 @@ pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVarian
     })
 }
 
+/// Most values the noise identification looks at: the first `ID_MAX_VALUES` averages (a
+/// contiguous stretch, so the averaging factor is unchanged). The lag-1 autocorrelation of
+/// 2^18 values is known to about 0.002, far finer than the 0.25 steps that separate noise
+/// types, and a 3-hour run at 250 Hz would otherwise spend most of its analysis here.
+const ID_MAX_VALUES: usize = 1 << 18;
+
 /// Lag-1 ACF noise type at averaging factor `m`, clamped to what the estimator converges
 /// for (alpha + 2d > 1, alpha <= 2).
 fn noise_at(ph: &Phase, m: usize, is_phase: bool, est: Estimator) -> Option<i32> {
     let d = est.difference_order();
-    let count = ph.intervals() / m;
+    let count = (ph.intervals() / m).min(ID_MAX_VALUES);
     let x: Vec<f64> = if is_phase {
-        (0..=count).map(|j| ph.p[j * m]).collect()
+        (0..=count).map(|j| ph.at(j * m)).collect()
     } else {
         (0..count)
-            .map(|j| ph.p[(j + 1) * m] - ph.p[j * m])
+            .map(|j| ph.at((j + 1) * m) - ph.at(j * m))
             .collect()
     };
     let id = identify(&x, is_phase, d)?;

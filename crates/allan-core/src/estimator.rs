@@ -17,7 +17,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::phase::Phase;
+use crate::phase::{Phase, PhaseData};
 
 /// Which variance of the Allan family.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -100,21 +100,53 @@ impl Estimator {
     /// The variance at averaging factor `m` (caller checks `1 <= m <= max_m`), in
     /// (physical rate)^2, and its number of terms.
     pub(crate) fn variance(self, phase: &Phase, m: usize) -> (f64, usize) {
-        let p = &phase.p;
         let n = self.terms(phase.intervals(), m);
         debug_assert!(n > 0);
         let mf = m as f64;
-        let (sum, denominator) = match self {
-            Self::Overlapping => (sum_sq_second(p, m, n), 2.0 * mf * mf),
-            Self::NonOverlapping => (sum_sq_strided(p, m, n, 2), 2.0 * mf * mf),
-            Self::Modified => (sum_sq_modified(p, m, n), 2.0 * mf.powi(4)),
-            Self::OverlappingHadamard => (sum_sq_third(p, m, n), 6.0 * mf * mf),
-            Self::Hadamard => (sum_sq_strided(p, m, n, 3), 6.0 * mf * mf),
+        let (sum, denominator) = match &phase.data {
+            PhaseData::Small(p) => (self.sum_of_squares(p, m, n), self.denominator(mf)),
+            PhaseData::Wide(p) => (self.sum_of_squares(p, m, n), self.denominator(mf)),
         };
         (
             phase.to_rate * phase.to_rate * sum / (denominator * n as f64),
             n,
         )
+    }
+
+    /// `2 m^2` (Allan), `2 m^4` (modified), `6 m^2` (Hadamard).
+    fn denominator(self, mf: f64) -> f64 {
+        match self {
+            Self::Overlapping | Self::NonOverlapping => 2.0 * mf * mf,
+            Self::Modified => 2.0 * mf.powi(4),
+            Self::OverlappingHadamard | Self::Hadamard => 6.0 * mf * mf,
+        }
+    }
+
+    /// The sum of squared differences of the estimator, `n` terms.
+    fn sum_of_squares<T: PhaseValue>(self, p: &[T], m: usize, n: usize) -> f64 {
+        match self {
+            Self::Overlapping => {
+                diff_sum_sq([&p[..n], &p[m..m + n], &p[2 * m..2 * m + n]], [1, -2, 1])
+            }
+            Self::OverlappingHadamard => diff_sum_sq(
+                [
+                    &p[..n],
+                    &p[m..m + n],
+                    &p[2 * m..2 * m + n],
+                    &p[3 * m..3 * m + n],
+                ],
+                [-1, 3, -3, 1],
+            ),
+            Self::NonOverlapping => blocked_sum_sq(n, |j| {
+                let k = j * m;
+                T::combine([p[k], p[k + m], p[k + 2 * m]], [1, -2, 1])
+            }),
+            Self::Hadamard => blocked_sum_sq(n, |j| {
+                let k = j * m;
+                T::combine([p[k], p[k + m], p[k + 2 * m], p[k + 3 * m]], [-1, 3, -3, 1])
+            }),
+            Self::Modified => sum_sq_modified(p, m, n),
+        }
     }
 }
 
@@ -138,6 +170,36 @@ impl FromStr for Estimator {
     }
 }
 
+/// A stored value of the cumulative output.
+pub(crate) trait PhaseValue: Copy + Send + Sync {
+    /// `sum_j w_j v_j`, exactly for integer storage.
+    fn combine<const S: usize>(v: [Self; S], w: [i32; S]) -> f64;
+}
+
+impl PhaseValue for f64 {
+    #[inline(always)]
+    fn combine<const S: usize>(v: [f64; S], w: [i32; S]) -> f64 {
+        let mut d = 0.0;
+        for j in 0..S {
+            d += w[j] as f64 * v[j];
+        }
+        d
+    }
+}
+
+impl PhaseValue for i32 {
+    /// Exact: the values are below 2^27 (see `phase::SMALL_LIMIT`), so a difference with
+    /// weights summing to at most 8 in magnitude fits in `i32`.
+    #[inline(always)]
+    fn combine<const S: usize>(v: [i32; S], w: [i32; S]) -> f64 {
+        let mut d = 0i32;
+        for j in 0..S {
+            d += w[j] * v[j];
+        }
+        d as f64
+    }
+}
+
 /// Elements summed per block before the block's sum joins the total: the rounding of a sum
 /// of `n` squares then grows like `BLOCK + n / BLOCK` ulps instead of `n`.
 const BLOCK: usize = 4096;
@@ -146,32 +208,29 @@ const LANES: usize = 8;
 /// `sum_k (sum_j w_j s_j[k])^2` over equal-length slices `s_j` (the difference of order
 /// `S - 1` with binomial weights `w`), in blocks of independent lanes so that it vectorises.
 #[inline(always)]
-fn diff_sum_sq_body<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
+fn diff_sum_sq_body<T: PhaseValue, const S: usize>(s: [&[T]; S], w: [i32; S]) -> f64 {
     let n = s[0].len();
     let mut total = 0.0;
     let mut start = 0;
     while start < n {
         let end = (start + BLOCK).min(n);
-        let blk: [&[f64]; S] = std::array::from_fn(|j| &s[j][start..end]);
+        let blk: [&[T]; S] = std::array::from_fn(|j| &s[j][start..end]);
         let len = end - start;
         let mut lanes = [0.0f64; LANES];
         let whole = len / LANES * LANES;
         let mut k = 0;
         while k < whole {
-            let chunk: [&[f64; LANES]; S] =
+            let chunk: [&[T; LANES]; S] =
                 std::array::from_fn(|j| blk[j][k..k + LANES].try_into().unwrap());
             for (i, lane) in lanes.iter_mut().enumerate() {
-                let mut d = 0.0;
-                for j in 0..S {
-                    d += w[j] * chunk[j][i];
-                }
+                let d = T::combine(std::array::from_fn(|j| chunk[j][i]), w);
                 *lane += d * d;
             }
             k += LANES;
         }
         let mut block: f64 = lanes.iter().sum();
         for i in whole..len {
-            let d: f64 = blk.iter().zip(&w).map(|(col, wj)| wj * col[i]).sum();
+            let d = T::combine(std::array::from_fn(|j| blk[j][i]), w);
             block += d * d;
         }
         total += block;
@@ -182,39 +241,18 @@ fn diff_sum_sq_body<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn diff_sum_sq_avx2<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
+fn diff_sum_sq_avx2<T: PhaseValue, const S: usize>(s: [&[T]; S], w: [i32; S]) -> f64 {
     diff_sum_sq_body(s, w)
 }
 
 /// [`diff_sum_sq_body`], with AVX2 and FMA where the processor has them.
-fn diff_sum_sq<const S: usize>(s: [&[f64]; S], w: [f64; S]) -> f64 {
+fn diff_sum_sq<T: PhaseValue, const S: usize>(s: [&[T]; S], w: [i32; S]) -> f64 {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
         // SAFETY: the processor supports the features the function was compiled for.
         return unsafe { diff_sum_sq_avx2(s, w) };
     }
     diff_sum_sq_body(s, w)
-}
-
-/// `sum_{k<n} (p_{k+2m} - 2 p_{k+m} + p_k)^2`.
-fn sum_sq_second(p: &[f64], m: usize, n: usize) -> f64 {
-    diff_sum_sq(
-        [&p[..n], &p[m..m + n], &p[2 * m..2 * m + n]],
-        [1.0, -2.0, 1.0],
-    )
-}
-
-/// `sum_{k<n} (p_{k+3m} - 3 p_{k+2m} + 3 p_{k+m} - p_k)^2`.
-fn sum_sq_third(p: &[f64], m: usize, n: usize) -> f64 {
-    diff_sum_sq(
-        [
-            &p[..n],
-            &p[m..m + n],
-            &p[2 * m..2 * m + n],
-            &p[3 * m..3 * m + n],
-        ],
-        [-1.0, 3.0, -3.0, 1.0],
-    )
 }
 
 /// Sum of squares of `f(j)`, `j < n`, blocked like [`diff_sum_sq_body`] (strided access
@@ -233,22 +271,10 @@ fn blocked_sum_sq(n: usize, f: impl Fn(usize) -> f64) -> f64 {
     total + block
 }
 
-/// Non-overlapping second (`order` 2) or third (`order` 3) differences at stride `m`.
-fn sum_sq_strided(p: &[f64], m: usize, n: usize, order: usize) -> f64 {
-    blocked_sum_sq(n, |j| {
-        let k = j * m;
-        if order == 2 {
-            p[k + 2 * m] - 2.0 * p[k + m] + p[k]
-        } else {
-            p[k + 3 * m] - 3.0 * p[k + 2 * m] + 3.0 * p[k + m] - p[k]
-        }
-    })
-}
-
 /// `sum_{j<n} (sum_{i=j}^{j+m-1} d_i)^2` with `d_i = p_{i+2m} - 2 p_{i+m} + p_i`, the inner
 /// sum slid along `j` (exact for integer codes, whose `p` and `d` are exact integers).
-fn sum_sq_modified(p: &[f64], m: usize, n: usize) -> f64 {
-    let d = |i: usize| p[i + 2 * m] - 2.0 * p[i + m] + p[i];
+fn sum_sq_modified<T: PhaseValue>(p: &[T], m: usize, n: usize) -> f64 {
+    let d = |i: usize| T::combine([p[i], p[i + m], p[i + 2 * m]], [1, -2, 1]);
     let mut inner: f64 = (0..m).map(d).sum();
     let mut total = 0.0;
     let mut block = 0.0;

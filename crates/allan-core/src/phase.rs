@@ -22,14 +22,39 @@ use crate::series::{F64_EXACT_INT, SampleKind, Samples, Series, SeriesError};
 /// factor that turns `(p_{k+m} - p_k) / m` into the physical rate.
 #[derive(Debug, Clone)]
 pub(crate) struct Phase {
-    pub p: Vec<f64>,
+    pub data: PhaseData,
     pub to_rate: f64,
 }
+
+/// How the cumulative output is stored.
+#[derive(Debug, Clone)]
+pub(crate) enum PhaseData {
+    /// Integer codes whose sums stay below [`SMALL_LIMIT`]: 4 bytes a value, half the memory
+    /// traffic of `f64`, and every difference up to the third is exact in `i32`.
+    Small(Vec<i32>),
+    /// Everything else, as `f64` (exact integers for codes below 2^53).
+    Wide(Vec<f64>),
+}
+
+/// Bound of `|p|` for [`PhaseData::Small`]: a third difference (weights 1 3 3 1) of such
+/// values stays below 2^30 in magnitude.
+pub(crate) const SMALL_LIMIT: i64 = 1 << 27;
 
 impl Phase {
     /// Number of intervals `L`.
     pub fn intervals(&self) -> usize {
-        self.p.len() - 1
+        match &self.data {
+            PhaseData::Small(v) => v.len() - 1,
+            PhaseData::Wide(v) => v.len() - 1,
+        }
+    }
+
+    /// `p_i`.
+    pub fn at(&self, i: usize) -> f64 {
+        match &self.data {
+            PhaseData::Small(v) => v[i] as f64,
+            PhaseData::Wide(v) => v[i],
+        }
     }
 }
 
@@ -39,7 +64,7 @@ pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
         SampleKind::Rate => series.scale(),
         SampleKind::Increments | SampleKind::Angle => series.scale() / series.dt_s(),
     };
-    let p = match (&series.samples, kind) {
+    let data = match (&series.samples, kind) {
         (Samples::Int(v), SampleKind::Angle) => {
             let mut inc = Vec::with_capacity(v.len() - 1);
             for (i, w) in v.windows(2).enumerate() {
@@ -48,17 +73,18 @@ pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
             integrate_codes(&inc)?
         }
         (Samples::Int(v), _) => integrate_codes(v)?,
-        (Samples::Float(v), SampleKind::Angle) => detrend_angle(v),
-        (Samples::Float(v), _) => integrate_floats(v),
+        (Samples::Float(v), SampleKind::Angle) => PhaseData::Wide(detrend_angle(v)),
+        (Samples::Float(v), _) => PhaseData::Wide(integrate_floats(v)),
     };
-    Ok(Phase { p, to_rate })
+    Ok(Phase { data, to_rate })
 }
 
 /// Exact integration of integer increments after removing the integer nearest to their
-/// mean. When every partial sum is bounded by `L * max |x - offset| < 2^53`, the sums are
-/// formed directly in `f64`, where integer additions below 2^53 are exact (and can be
-/// split across threads, since their order does not matter); otherwise in checked `i64`.
-fn integrate_codes(v: &[i64]) -> Result<Vec<f64>, SeriesError> {
+/// mean. A first scan (in chunks, in parallel where enabled) finds the range of the partial
+/// sums exactly; they are then written as `i32` when they stay below [`SMALL_LIMIT`], as
+/// `f64` below 2^53 (integer additions there are exact in any order), or the series is
+/// rejected as overflowing.
+fn integrate_codes(v: &[i64]) -> Result<PhaseData, SeriesError> {
     let (lo, hi) = v
         .iter()
         .fold((i64::MAX, i64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
@@ -70,71 +96,98 @@ fn integrate_codes(v: &[i64]) -> Result<Vec<f64>, SeriesError> {
     };
     // Nearest integer to total / n, rounding half away from zero.
     let offset = (2 * total + total.signum() * n) / (2 * n);
-    let bound = (hi as i128 - offset).abs().max((lo as i128 - offset).abs()) * n;
-    let exact_in_f64 = F64_EXACT_INT as i128;
-    if bound < exact_in_f64
-        && (hi as i128).abs() < exact_in_f64
-        && (lo as i128).abs() < exact_in_f64
-    {
-        let off = offset as f64;
-        let mut p = vec![0.0; v.len() + 1];
-        prefix_sum_exact(v, off, &mut p[1..]);
-        return Ok(p);
+    let worst = (hi as i128 - offset).abs().max((lo as i128 - offset).abs()) * n;
+    if worst >= i64::MAX as i128 / 2 {
+        return Err(SeriesError::Overflow(0));
     }
-    let offset = i64::try_from(offset).map_err(|_| SeriesError::Overflow(0))?;
-    let mut p = Vec::with_capacity(v.len() + 1);
-    p.push(0.0);
-    let mut acc: i64 = 0;
-    for (i, &x) in v.iter().enumerate() {
-        acc = x
-            .checked_sub(offset)
-            .and_then(|d| acc.checked_add(d))
-            .ok_or(SeriesError::Overflow(i))?;
-        let value = acc as f64;
-        if value.abs() > F64_EXACT_INT {
-            return Err(SeriesError::Overflow(i));
+    let offset = offset as i64; // |offset| <= max |x|
+    let chunk = chunk_len(v.len());
+    // Per chunk: (sum, min partial sum, max partial sum), relative to the chunk's start.
+    let stats: Vec<(i64, i64, i64)> = map_chunks(v, chunk, |c| {
+        let (mut acc, mut lo, mut hi) = (0i64, 0i64, 0i64);
+        for &x in c {
+            acc += x - offset;
+            lo = lo.min(acc);
+            hi = hi.max(acc);
         }
-        p.push(value);
+        (acc, lo, hi)
+    });
+    let mut carries = Vec::with_capacity(stats.len());
+    let (mut carry, mut peak) = (0i64, 0i64);
+    for &(sum, lo, hi) in &stats {
+        carries.push(carry);
+        peak = peak.max((carry + lo).abs()).max((carry + hi).abs());
+        carry += sum;
     }
-    Ok(p)
-}
-
-/// `out[i] = sum_{j<=i} (v[j] - off)`, exact because every term and partial sum is an
-/// integer below 2^53 (checked by the caller).
-fn prefix_sum_exact(v: &[i64], off: f64, out: &mut [f64]) {
-    let serial = |v: &[i64], out: &mut [f64]| {
-        let mut acc = 0.0;
-        for (o, &x) in out.iter_mut().zip(v) {
-            acc += x as f64 - off;
-            *o = acc;
+    let write = |out: &mut [f64], x: &[i64], start: i64| {
+        let mut acc = start;
+        for (o, &xi) in out.iter_mut().zip(x) {
+            acc += xi - offset;
+            *o = acc as f64;
         }
     };
+    if peak < SMALL_LIMIT {
+        let mut p = vec![0i32; v.len() + 1];
+        fill_chunks(
+            &mut p[1..],
+            v,
+            chunk,
+            &carries,
+            |out: &mut [i32], x: &[i64], start: i64| {
+                let mut acc = start;
+                for (o, &xi) in out.iter_mut().zip(x) {
+                    acc += xi - offset;
+                    *o = acc as i32;
+                }
+            },
+        );
+        Ok(PhaseData::Small(p))
+    } else if (peak as f64) < F64_EXACT_INT {
+        let mut p = vec![0.0; v.len() + 1];
+        fill_chunks(&mut p[1..], v, chunk, &carries, write);
+        Ok(PhaseData::Wide(p))
+    } else {
+        Err(SeriesError::Overflow(0))
+    }
+}
+
+fn chunk_len(n: usize) -> usize {
+    #[cfg(feature = "parallel")]
+    let threads = rayon::current_num_threads().max(1);
+    #[cfg(not(feature = "parallel"))]
+    let threads = 1;
+    n.div_ceil(threads).max(1 << 16)
+}
+
+fn map_chunks<T: Send>(v: &[i64], chunk: usize, f: impl Fn(&[i64]) -> T + Sync + Send) -> Vec<T> {
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        let chunk = v
-            .len()
-            .div_ceil(rayon::current_num_threads().max(1))
-            .max(1 << 16);
-        out.par_chunks_mut(chunk)
-            .zip(v.par_chunks(chunk))
-            .for_each(|(o, x)| serial(x, o));
-        let mut carry = 0.0;
-        let carries: Vec<f64> = out
-            .chunks(chunk)
-            .map(|c| {
-                let before = carry;
-                carry += c[c.len() - 1];
-                before
-            })
-            .collect();
-        out.par_chunks_mut(chunk)
-            .zip(carries)
-            .skip(1)
-            .for_each(|(o, c)| o.iter_mut().for_each(|x| *x += c));
+        v.par_chunks(chunk).map(f).collect()
     }
     #[cfg(not(feature = "parallel"))]
-    serial(v, out);
+    v.chunks(chunk).map(f).collect()
+}
+
+fn fill_chunks<T: Send>(
+    out: &mut [T],
+    v: &[i64],
+    chunk: usize,
+    carries: &[i64],
+    f: impl Fn(&mut [T], &[i64], i64) + Sync + Send,
+) {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(chunk)
+            .zip(v.par_chunks(chunk))
+            .zip(carries)
+            .for_each(|((o, x), &c)| f(o, x, c));
+    }
+    #[cfg(not(feature = "parallel"))]
+    for ((o, x), &c) in out.chunks_mut(chunk).zip(v.chunks(chunk)).zip(carries) {
+        f(o, x, c);
+    }
 }
 
 /// Neumaier-compensated running sum of `x_i - mean(x)`.
@@ -193,7 +246,8 @@ mod tests {
         let codes: Vec<i64> = (0..1000).map(|i| 1_000_000_000 + (i % 7) - 3).collect();
         let s = Series::from_codes(codes.clone(), 0.01, SampleKind::Increments).unwrap();
         let ph = phase(&s).unwrap();
-        assert_eq!(ph.p.len(), 1001);
+        assert_eq!(ph.intervals(), 1000);
+        assert!(matches!(ph.data, PhaseData::Small(_)));
         // Second differences equal those of the exact integer sums.
         let mut exact = vec![0i128];
         for &c in &codes {
@@ -201,7 +255,7 @@ mod tests {
         }
         for k in 0..990 {
             let d_exact = exact[k + 10] - 2 * exact[k + 5] + exact[k];
-            let d = ph.p[k + 10] - 2.0 * ph.p[k + 5] + ph.p[k];
+            let d = ph.at(k + 10) - 2.0 * ph.at(k + 5) + ph.at(k);
             assert_eq!(d, d_exact as f64);
         }
         assert!((ph.to_rate - 100.0).abs() < 1e-12);
@@ -216,8 +270,8 @@ mod tests {
         }
         let a = phase(&Series::new(ang, 2.0, SampleKind::Angle).unwrap()).unwrap();
         let b = phase(&Series::new(inc.to_vec(), 2.0, SampleKind::Increments).unwrap()).unwrap();
-        for k in 0..a.p.len() {
-            assert!((a.p[k] - b.p[k]).abs() < 1e-12, "{k}");
+        for k in 0..=a.intervals() {
+            assert!((a.at(k) - b.at(k)).abs() < 1e-12, "{k}");
         }
     }
 
