@@ -230,7 +230,7 @@ fn diff_sum_sq_body<T: PhaseValue, const S: usize>(s: [&[T]; S], w: [i32; S]) ->
         }
         let mut block: f64 = lanes.iter().sum();
         for i in whole..len {
-            let d = T::combine(std::array::from_fn(|j| blk[j][i]), w);
+            let d = T::combine(blk.map(|col| col[i]), w);
             block += d * d;
         }
         total += block;
