@@ -4,7 +4,7 @@
 use std::fmt::Write;
 
 use allan_core::Term;
-use allan_core::units::{Quantity, RateUnit, coefficient_unit, to_report};
+use allan_core::units::{Quantity, RateUnit, coefficient_unit, report_unit, to_report};
 use serde::Serialize;
 
 use super::analyze::ChannelResult;
@@ -66,26 +66,21 @@ pub fn json(results: &[ChannelResult], unit: Option<&RateUnit>) -> anyhow::Resul
         .iter()
         .map(|r| {
             let pts = &r.curve.points;
-            let coefficients = Term::ALL
+            let rows = coefficient_rows(r, unit);
+            let coefficients = rows
                 .iter()
-                .map(|&t| (t.to_string(), r.fit.coefficients.get(t)))
+                .map(|row| (row.term.to_string(), row.value))
                 .collect();
-            let coefficient_units = Term::ALL
+            let coefficient_units = rows
                 .iter()
-                .map(|&t| (t.to_string(), coefficient_unit(t, &rate)))
+                .map(|row| (row.term.to_string(), row.unit.clone()))
                 .collect();
             let report = unit.map(|u| {
-                Term::ALL
-                    .iter()
-                    .map(|&t| {
-                        let q = to_report(u, t, r.fit.coefficients.get(t).unwrap_or(f64::NAN));
-                        (
-                            t.to_string(),
-                            JsonQuantity {
-                                value: r.fit.coefficients.get(t).map(|_| q.value),
-                                unit: q.unit,
-                            },
-                        )
+                rows.iter()
+                    .map(|row| {
+                        let (label, _) = report_unit(u.sensor, row.term);
+                        let value = row.report.as_ref().map(|q| q.value);
+                        (row.term.to_string(), JsonQuantity { value, unit: label })
                     })
                     .collect()
             });

@@ -159,14 +159,15 @@ impl fmt::Display for Estimator {
 impl FromStr for Estimator {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let s = s.trim().to_ascii_lowercase();
-        let s = s.replace("dev", "var");
-        Self::ALL
-            .into_iter()
-            .find(|e| e.as_str() == s)
-            .ok_or_else(|| {
-                format!("unknown estimator '{s}' (expected oavar, avar, mvar, ohvar or hvar)")
-            })
+        // The deviations' names (oadev, mdev, ...) are accepted too.
+        crate::by_name(
+            &Self::ALL,
+            Self::as_str,
+            &s.to_ascii_lowercase().replace("dev", "var"),
+        )
+        .ok_or_else(|| {
+            format!("unknown estimator '{s}' (expected oavar, avar, mvar, ohvar or hvar)")
+        })
     }
 }
 

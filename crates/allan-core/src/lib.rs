@@ -24,6 +24,13 @@ pub mod series;
 pub mod sim;
 pub mod units;
 
+/// The member of `all` whose `name` equals `s`, ignoring case and surrounding space.
+pub(crate) fn by_name<T: Copy>(all: &[T], name: impl Fn(T) -> &'static str, s: &str) -> Option<T> {
+    all.iter()
+        .copied()
+        .find(|&v| name(v).eq_ignore_ascii_case(s.trim()))
+}
+
 pub use analysis::{AllanPoint, AllanVariance, AnalysisOptions, analyze};
 pub use estimator::Estimator;
 pub use fit::{Fit, FitError, FitMethod, FitOptions, fit_curve};

@@ -192,20 +192,15 @@ fn fill_chunks<T: Send>(
 
 /// Neumaier-compensated running sum of `x_i - mean(x)`.
 fn integrate_floats(v: &[f64]) -> Vec<f64> {
-    let mean = compensated_sum(v.iter().copied()) / v.len() as f64;
+    let mut mean = Neumaier::default();
+    v.iter().for_each(|&x| mean.add(x));
+    let mean = mean.value() / v.len() as f64;
     let mut p = Vec::with_capacity(v.len() + 1);
     p.push(0.0);
-    let (mut sum, mut comp) = (0.0f64, 0.0f64);
+    let mut sum = Neumaier::default();
     for &x in v {
-        let term = x - mean;
-        let t = sum + term;
-        comp += if sum.abs() >= term.abs() {
-            (sum - t) + term
-        } else {
-            (term - t) + sum
-        };
-        sum = t;
-        p.push(sum + comp);
+        sum.add(x - mean);
+        p.push(sum.value());
     }
     p
 }
@@ -221,19 +216,28 @@ fn detrend_angle(v: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Neumaier's compensated sum.
-pub(crate) fn compensated_sum(values: impl Iterator<Item = f64>) -> f64 {
-    let (mut sum, mut comp) = (0.0f64, 0.0f64);
-    for x in values {
-        let t = sum + x;
-        comp += if sum.abs() >= x.abs() {
-            (sum - t) + x
+/// Neumaier's compensated summation (improved Kahan): the running sum and the rounding
+/// error it has lost so far.
+#[derive(Debug, Default, Clone, Copy)]
+struct Neumaier {
+    sum: f64,
+    lost: f64,
+}
+
+impl Neumaier {
+    fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.lost += if self.sum.abs() >= x.abs() {
+            (self.sum - t) + x
         } else {
-            (x - t) + sum
+            (x - t) + self.sum
         };
-        sum = t;
+        self.sum = t;
     }
-    sum + comp
+
+    fn value(&self) -> f64 {
+        self.sum + self.lost
+    }
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@
 //! sigma^2 over the geometric mean of the fitted variances), so its result does not depend
 //! on the units of the data.
 
+mod local;
 mod mpo;
 pub(crate) mod nnls;
 
@@ -48,9 +49,7 @@ impl fmt::Display for FitMethod {
 impl FromStr for FitMethod {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Self::ALL
-            .into_iter()
-            .find(|m| m.as_str().eq_ignore_ascii_case(s.trim()))
+        crate::by_name(&Self::ALL, Self::as_str, s)
             .ok_or_else(|| format!("unknown fit method '{s}' (expected mpo, ls or wls)"))
     }
 }
