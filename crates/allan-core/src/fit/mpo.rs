@@ -8,12 +8,17 @@
 //! keeps them positive without constraints, and a local minimum is found by Gauss-Newton
 //! steps on iteratively reweighted least squares (IRLS, each step accepted only if it lowers
 //! the true objective); IRLS can stall at a kink of the L1 norm, so the most promising
-//! results are polished with argmin's Nelder-Mead, which crosses kinks. Starting from the
-//! relative and unweighted NNLS fits and from each term alone at its L1-optimal level, the
-//! supports are searched by adding or dropping one term at a time while that lowers the
-//! objective; the best two supports are finished with a fine descent and a thorough
-//! polish. Normalised variables make the search independent of the data's units. The
-//! tests compare the result with an exhaustive vertex enumeration plus multi-start search.
+//! results are polished with argmin's Nelder-Mead, which crosses kinks.
+//!
+//! Every start is descended: the relative and unweighted NNLS fits and each term alone at
+//! its L1-optimal level. From each start that beats the best so far, the supports are
+//! searched by dropping a term or adding one (at three levels) while that lowers the
+//! objective. The best two supports are finished by a fine descent, a *vertex exchange*
+//! (an L1 optimum passes exactly through as many points as it has terms; swapping one
+//! interpolated point for another walks the vertices, as the simplex method does for L1
+//! regression, and finds basins that descents miss) and a thorough polish. Normalised
+//! variables make the search independent of the data's units. The tests compare the result
+//! with an exhaustive vertex enumeration plus a multi-start search on 28 problems.
 
 use super::Normalized;
 use super::local::{COARSE, FINE, QUICK, THOROUGH, descend, polish};
@@ -69,6 +74,74 @@ impl Problem<'_> {
             .fold(f64::INFINITY, f64::min)
     }
 
+    /// The polynomial on `support` through the points `rows` exactly (as many as terms),
+    /// if its coefficients are all positive.
+    fn interpolate(&self, support: &[usize], rows: &[usize]) -> Option<Candidate> {
+        let cols: Vec<Vec<f64>> = support
+            .iter()
+            .map(|&n| rows.iter().map(|&r| self.powers[r][n]).collect())
+            .collect();
+        let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+        let rhs: Vec<f64> = rows.iter().map(|&r| self.y[r].exp()).collect();
+        let x = super::nnls::lstsq(&refs, &rhs)?;
+        if x.iter().any(|&v| v.is_nan() || v <= 0.0) {
+            return None;
+        }
+        let mut d = [0.0; 5];
+        for (&n, &v) in support.iter().zip(&x) {
+            d[n] = v;
+        }
+        Some(self.candidate(d))
+    }
+
+    /// Vertex exchange: an L1 optimum passes exactly through as many points as it has
+    /// terms. From the vertex nearest to `start` (its points of smallest residual), swap one
+    /// interpolated point for another while that lowers the objective (steepest descent on
+    /// the graph of vertices, the nonlinear counterpart of the simplex method for L1
+    /// regression). Returns `start` if no vertex beats it.
+    fn vertex_exchange(&self, start: Candidate) -> Candidate {
+        let support = start.support();
+        let (s, k) = (support.len(), self.y.len());
+        if s == 0 || k <= s {
+            return start;
+        }
+        let residual = |d: &[f64; 5], r: usize| {
+            let model: f64 = (0..5).map(|n| d[n] * self.powers[r][n]).sum();
+            (model.ln() - self.y[r]).abs()
+        };
+        let mut order: Vec<usize> = (0..k).collect();
+        order.sort_by(|&a, &b| residual(&start.d, a).total_cmp(&residual(&start.d, b)));
+        let mut rows: Vec<usize> = order[..s].to_vec();
+        let mut best = start;
+        if let Some(c) = self.interpolate(&support, &rows)
+            && c.cost < best.cost
+        {
+            best = c;
+        }
+        for _ in 0..4 * k {
+            let mut step: Option<(Candidate, usize, usize)> = None;
+            for i in 0..s {
+                for j in (0..k).filter(|j| !rows.contains(j)) {
+                    let mut trial = rows.clone();
+                    trial[i] = j;
+                    if let Some(c) = self.interpolate(&support, &trial)
+                        && c.cost < step.map_or(best.cost, |t| t.0.cost)
+                    {
+                        step = Some((c, i, j));
+                    }
+                }
+            }
+            match step {
+                Some((c, i, j)) if c.cost < best.cost * (1.0 - 1e-14) => {
+                    best = c;
+                    rows[i] = j;
+                }
+                _ => break,
+            }
+        }
+        best
+    }
+
     /// Term `n` alone at its L1-optimal level: `ln d = median(y_k - ln t_k^n)`.
     fn single_term(&self, n: usize) -> Candidate {
         let mut r: Vec<f64> = self
@@ -111,11 +184,13 @@ pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
 
     let mut best: Option<Candidate> = None;
     let mut visited = Visited::default();
+    // Every start is descended; the support search runs from those that beat the best so
+    // far (a start in a support already searched can still lie in a better basin).
     for start in starts {
-        if visited.get(&start.support()).is_some() {
+        let first = visited.record(descend(&problem, start, COARSE));
+        if best.is_some_and(|b| first.cost >= b.cost) {
             continue;
         }
-        let first = visited.descend(&problem, start);
         let c = support_search(&problem, first, &mut visited);
         if best.is_none_or(|b| c.cost < b.cost) {
             best = Some(c);
@@ -134,7 +209,13 @@ pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
     let best = finalists
         .into_iter()
         .take(2)
-        .map(|c| polish(&problem, descend(&problem, c, FINE), THOROUGH))
+        .map(|c| {
+            polish(
+                &problem,
+                problem.vertex_exchange(descend(&problem, c, FINE)),
+                THOROUGH,
+            )
+        })
         .min_by(|a, b| a.cost.total_cmp(&b.cost))
         .unwrap_or(best);
     problem.enabled.iter().map(|&n| best.d[n]).collect()
@@ -176,7 +257,10 @@ impl Visited {
 fn support_search(problem: &Problem, mut best: Candidate, visited: &mut Visited) -> Candidate {
     for _ in 0..10 {
         let support = best.support();
-        let mut moves: Vec<Candidate> = Vec::new();
+        // Dropping a term starts from the current point without it (cached per support);
+        // adding one tries it at three levels, from just under the data to nearly nothing,
+        // since a new term can pay off only in a basin of its own.
+        let mut coarse: Vec<Candidate> = Vec::new();
         for &n in &problem.enabled {
             let mut d = best.d;
             if d[n] > 0.0 {
@@ -184,17 +268,17 @@ fn support_search(problem: &Problem, mut best: Candidate, visited: &mut Visited)
                     continue;
                 }
                 d[n] = 0.0;
+                coarse.push(visited.descend(problem, problem.candidate(d)));
             } else {
-                d[n] = 1e-6 * problem.level_under_data(n);
+                let level = problem.level_under_data(n);
+                for f in [0.3, 1e-2, 1e-6] {
+                    d[n] = f * level;
+                    coarse.push(visited.record(descend(problem, problem.candidate(d), COARSE)));
+                }
             }
-            moves.push(problem.candidate(d));
         }
         // Coarse descents rank the moves; the best two within 1 % of the current best are
         // polished, since a small gain can hide behind a kink the coarse descent does not cross.
-        let mut coarse: Vec<Candidate> = moves
-            .into_iter()
-            .map(|c| visited.descend(problem, c))
-            .collect();
         coarse.sort_by(|a, b| a.cost.total_cmp(&b.cost));
         let next = coarse
             .into_iter()

@@ -207,10 +207,16 @@ pub fn cases() -> Vec<(&'static str, Vec<f64>, Vec<f64>)> {
     let (c, d) = points(gyro, 0.004, 1 << 18, TauGrid::PerDecade(8), 2);
     let (e, f) = points(accel, 0.004, 1 << 17, TauGrid::Octave, 3);
     let (g, h) = points(all, 0.01, 1 << 17, TauGrid::PerDecade(5), 4);
+    let (i, j) = points(all, 0.01, 1 << 13, TauGrid::Octave, 5);
+    let (k, l) = points(gyro, 0.004, 1 << 18, TauGrid::PerDecade(6), 6);
+    let (m, n) = points(accel, 0.004, 1 << 17, TauGrid::PerDecade(8), 7);
     vec![
         ("gyro octave", a, b),
         ("gyro 8/decade", c, d),
         ("accelerometer", e, f),
         ("all five terms", g, h),
+        ("short noisy run", i, j),
+        ("gyro 6/decade", k, l),
+        ("accelerometer 8/decade", m, n),
     ]
 }
