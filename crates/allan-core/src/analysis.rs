@@ -95,7 +95,7 @@ pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVarian
     let is_phase = series.kind() == SampleKind::Angle;
     let dt_s = series.dt_s();
 
-    let mut points: Vec<AllanPoint> = par_map(&factors, |&m| {
+    let mut points: Vec<AllanPoint> = crate::par_map(&factors, |&m| {
         let (avar, terms) = est.variance(&ph, m);
         let id = options
             .confidence
@@ -172,15 +172,4 @@ fn carry_noise_types(points: &mut [AllanPoint], est: Estimator) {
             points[i].alpha = last.unwrap_or(fallback);
         }
     }
-}
-
-#[cfg(feature = "parallel")]
-fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync + Send) -> Vec<U> {
-    use rayon::prelude::*;
-    items.par_iter().map(f).collect()
-}
-
-#[cfg(not(feature = "parallel"))]
-fn par_map<T, U>(items: &[T], f: impl Fn(&T) -> U) -> Vec<U> {
-    items.iter().map(f).collect()
 }

@@ -31,6 +31,19 @@ pub(crate) fn by_name<T: Copy>(all: &[T], name: impl Fn(T) -> &'static str, s: &
         .find(|&v| name(v).eq_ignore_ascii_case(s.trim()))
 }
 
+/// `items.map(f)`, on rayon's pool with the `parallel` feature.
+#[cfg(feature = "parallel")]
+pub(crate) fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync + Send) -> Vec<U> {
+    use rayon::prelude::*;
+    items.par_iter().map(f).collect()
+}
+
+/// `items.map(f)`.
+#[cfg(not(feature = "parallel"))]
+pub(crate) fn par_map<T, U>(items: &[T], f: impl Fn(&T) -> U) -> Vec<U> {
+    items.iter().map(f).collect()
+}
+
 pub use analysis::{AllanPoint, AllanVariance, AnalysisOptions, analyze};
 pub use estimator::Estimator;
 pub use fit::{Fit, FitError, FitMethod, FitOptions, fit_curve};

@@ -206,16 +206,17 @@ pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
         .filter(|c| c.cost <= best.cost * 1.01)
         .collect();
     finalists.sort_by(|a, b| a.cost.total_cmp(&b.cost));
+    finalists.truncate(2);
+    let finish = |c: &Candidate| {
+        polish(
+            &problem,
+            problem.vertex_exchange(descend(&problem, *c, FINE)),
+            THOROUGH,
+        )
+    };
     let best = finalists
-        .into_iter()
-        .take(2)
-        .map(|c| {
-            polish(
-                &problem,
-                problem.vertex_exchange(descend(&problem, c, FINE)),
-                THOROUGH,
-            )
-        })
+        .iter()
+        .map(finish)
         .min_by(|a, b| a.cost.total_cmp(&b.cost))
         .unwrap_or(best);
     problem.enabled.iter().map(|&n| best.d[n]).collect()
