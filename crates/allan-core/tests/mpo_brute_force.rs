@@ -188,20 +188,48 @@ fn mpo_equals_brute_force_on_more_seeds() {
     use allan_core::TauGrid;
     use allan_core::sim::NoiseSpec;
     let specs = [
-        NoiseSpec { q: 0.13, n: 1.0, b: 0.67, k: 0.02, r: 0.0 },
-        NoiseSpec { q: 2e-3, n: 3e-5, b: 2e-4, k: 0.0, r: 1e-7 },
-        NoiseSpec { q: 0.0, n: 0.3, b: 0.2, k: 0.05, r: 0.0 },
+        NoiseSpec {
+            q: 0.13,
+            n: 1.0,
+            b: 0.67,
+            k: 0.02,
+            r: 0.0,
+        },
+        NoiseSpec {
+            q: 2e-3,
+            n: 3e-5,
+            b: 2e-4,
+            k: 0.0,
+            r: 1e-7,
+        },
+        NoiseSpec {
+            q: 0.0,
+            n: 0.3,
+            b: 0.2,
+            k: 0.05,
+            r: 0.0,
+        },
     ];
     for seed in 10..16u64 {
         let spec = specs[seed as usize % 3];
-        let grid = if seed % 2 == 0 { TauGrid::Octave } else { TauGrid::PerDecade(5) };
+        let grid = if seed % 2 == 0 {
+            TauGrid::Octave
+        } else {
+            TauGrid::PerDecade(5)
+        };
         let (tau, avar) = common::points(spec, 0.01, 1 << 16, grid, seed);
         for terms in ["QNBK", "QNBKR"] {
             let terms: TermSet = terms.parse().unwrap();
             let (_, ours) = fit_points(&tau, &avar, FitMethod::Mpo, terms).unwrap();
             let brute = brute_force_mpo(&tau, &avar, terms);
-            eprintln!("seed {seed} {terms}: MPO {ours:.9} brute force {brute:.9} ({} points)", tau.len());
-            assert!(ours <= brute * (1.0 + 1e-7) + 1e-12, "seed {seed} {terms}: MPO {ours} > brute force {brute}");
+            eprintln!(
+                "seed {seed} {terms}: MPO {ours:.9} brute force {brute:.9} ({} points)",
+                tau.len()
+            );
+            assert!(
+                ours <= brute * (1.0 + 1e-7) + 1e-12,
+                "seed {seed} {terms}: MPO {ours} > brute force {brute}"
+            );
         }
     }
 }
