@@ -80,17 +80,24 @@ pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
 }
 
 /// Exact integration of integer increments after removing the integer nearest to their
-/// mean. A first scan (in chunks, in parallel where enabled) finds the range of the partial
-/// sums exactly; they are then written as `i32` when they stay below [`SMALL_LIMIT`], as
+/// mean. The partial sums are written as `i32` when they stay below [`SMALL_LIMIT`], as
 /// `f64` below 2^53 (integer additions there are exact in any order), or the series is
-/// rejected as overflowing.
+/// rejected as overflowing. Two passes over the codes, split across threads where enabled:
+/// range and sum; then each chunk's partial sums relative to its start, the chunks' carries
+/// added afterwards.
 fn integrate_codes(v: &[i64]) -> Result<PhaseData, SeriesError> {
-    let (lo, hi) = v
-        .iter()
-        .fold((i64::MAX, i64::MIN), |(lo, hi), &x| (lo.min(x), hi.max(x)));
+    let chunk = chunk_len(v.len());
+    let parts = map_chunks(v, chunk, |c| {
+        c.iter()
+            .fold((i64::MAX, i64::MIN, 0i64), |(lo, hi, sum), &x| {
+                (lo.min(x), hi.max(x), sum.wrapping_add(x))
+            })
+    });
+    let lo = parts.iter().map(|p| p.0).min().unwrap_or(0);
+    let hi = parts.iter().map(|p| p.1).max().unwrap_or(0);
     let n = v.len() as i128;
     let total: i128 = if (hi as i128).abs().max((lo as i128).abs()) * n < i64::MAX as i128 {
-        v.iter().sum::<i64>() as i128
+        parts.iter().map(|p| p.2 as i128).sum() // no partial sum wrapped
     } else {
         v.iter().map(|&x| x as i128).sum()
     };
@@ -100,55 +107,52 @@ fn integrate_codes(v: &[i64]) -> Result<PhaseData, SeriesError> {
     if worst >= i64::MAX as i128 / 2 {
         return Err(SeriesError::Overflow(0));
     }
-    let offset = offset as i64; // |offset| <= max |x|
-    let chunk = chunk_len(v.len());
-    // Per chunk: (sum, min partial sum, max partial sum), relative to the chunk's start.
-    let stats: Vec<(i64, i64, i64)> = map_chunks(v, chunk, |c| {
-        let (mut acc, mut lo, mut hi) = (0i64, 0i64, 0i64);
-        for &x in c {
-            acc += x - offset;
+    let offset = offset as i64; // |offset| <= max |x|, and no partial sum below overflows
+    let local = |out: &mut [i32], x: &[i64], start: i64| {
+        let (mut acc, mut lo, mut hi) = (start, start, start);
+        for (o, &xi) in out.iter_mut().zip(x) {
+            acc += xi - offset;
             lo = lo.min(acc);
             hi = hi.max(acc);
+            *o = acc as i32; // exact when the range check below passes
         }
         (acc, lo, hi)
-    });
+    };
+    let mut small = vec![0i32; v.len() + 1];
+    let zeros = vec![0i64; v.len().div_ceil(chunk)];
+    let stats = fill_chunks(&mut small[1..], v, chunk, &zeros, local);
     let mut carries = Vec::with_capacity(stats.len());
-    let (mut carry, mut peak) = (0i64, 0i64);
+    let (mut carry, mut peak, mut local_peak) = (0i64, 0i64, 0i64);
     for &(sum, lo, hi) in &stats {
         carries.push(carry);
         peak = peak.max((carry + lo).abs()).max((carry + hi).abs());
+        local_peak = local_peak.max(lo.abs()).max(hi.abs());
         carry += sum;
     }
-    let write = |out: &mut [f64], x: &[i64], start: i64| {
-        let mut acc = start;
-        for (o, &xi) in out.iter_mut().zip(x) {
-            acc += xi - offset;
-            *o = acc as f64;
-        }
-    };
-    if peak < SMALL_LIMIT {
-        let mut p = vec![0i32; v.len() + 1];
-        fill_chunks(
-            &mut p[1..],
-            v,
-            chunk,
-            &carries,
-            |out: &mut [i32], x: &[i64], start: i64| {
-                let mut acc = start;
-                for (o, &xi) in out.iter_mut().zip(x) {
-                    acc += xi - offset;
-                    *o = acc as i32;
-                }
-            },
-        );
-        Ok(PhaseData::Small(p))
-    } else if (peak as f64) < F64_EXACT_INT {
-        let mut p = vec![0.0; v.len() + 1];
-        fill_chunks(&mut p[1..], v, chunk, &carries, write);
-        Ok(PhaseData::Wide(p))
-    } else {
-        Err(SeriesError::Overflow(0))
+    if peak < SMALL_LIMIT && local_peak < i32::MAX as i64 {
+        // Every local sum fitted in i32; shift each chunk by its carry.
+        add_carries(&mut small[1..], chunk, &carries);
+        return Ok(PhaseData::Small(small));
     }
+    drop(small);
+    if (peak as f64) >= F64_EXACT_INT {
+        return Err(SeriesError::Overflow(0));
+    }
+    let mut wide = vec![0.0; v.len() + 1];
+    fill_chunks(
+        &mut wide[1..],
+        v,
+        chunk,
+        &carries,
+        |out: &mut [f64], x: &[i64], start: i64| {
+            let mut acc = start;
+            for (o, &xi) in out.iter_mut().zip(x) {
+                acc += xi - offset;
+                *o = acc as f64;
+            }
+        },
+    );
+    Ok(PhaseData::Wide(wide))
 }
 
 fn chunk_len(n: usize) -> usize {
@@ -169,25 +173,48 @@ fn map_chunks<T: Send>(v: &[i64], chunk: usize, f: impl Fn(&[i64]) -> T + Sync +
     v.chunks(chunk).map(f).collect()
 }
 
-fn fill_chunks<T: Send>(
+/// `f(out_chunk, v_chunk, start)` for matching chunks and their start values, collecting
+/// what each returns.
+fn fill_chunks<T: Send, R: Send>(
     out: &mut [T],
     v: &[i64],
     chunk: usize,
-    carries: &[i64],
-    f: impl Fn(&mut [T], &[i64], i64) + Sync + Send,
-) {
+    starts: &[i64],
+    f: impl Fn(&mut [T], &[i64], i64) -> R + Sync + Send,
+) -> Vec<R> {
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
         out.par_chunks_mut(chunk)
             .zip(v.par_chunks(chunk))
-            .zip(carries)
-            .for_each(|((o, x), &c)| f(o, x, c));
+            .zip(starts)
+            .map(|((o, x), &s)| f(o, x, s))
+            .collect()
     }
     #[cfg(not(feature = "parallel"))]
-    for ((o, x), &c) in out.chunks_mut(chunk).zip(v.chunks(chunk)).zip(carries) {
-        f(o, x, c);
+    out.chunks_mut(chunk)
+        .zip(v.chunks(chunk))
+        .zip(starts)
+        .map(|((o, x), &s)| f(o, x, s))
+        .collect()
+}
+
+/// Adds `carries[i]` to every value of chunk `i` (the caller checked that the sums stay
+/// below [`SMALL_LIMIT`], so the carries fit in `i32`).
+fn add_carries(out: &mut [i32], chunk: usize, carries: &[i64]) {
+    let add = |(o, &c): (&mut [i32], &i64)| {
+        if c != 0 {
+            let c = c as i32;
+            o.iter_mut().for_each(|x| *x += c);
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(chunk).zip(carries).for_each(add);
     }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(chunk).zip(carries).for_each(add);
 }
 
 /// Neumaier-compensated running sum of `x_i - mean(x)`.
@@ -263,6 +290,28 @@ mod tests {
             assert_eq!(d, d_exact as f64);
         }
         assert!((ph.to_rate - 100.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn large_sums_are_stored_wide_and_exact() {
+        // Partial sums up to 500 * 2^25 (beyond i32): the f64 storage, still exact.
+        let codes: Vec<i64> = (0..1000)
+            .map(|i| if i < 500 { 1 << 25 } else { -(1 << 25) } + (i % 3))
+            .collect();
+        let s = Series::from_codes(codes.clone(), 1.0, SampleKind::Increments).unwrap();
+        let ph = phase(&s).unwrap();
+        assert!(matches!(ph.data, PhaseData::Wide(_)));
+        let mut exact = vec![0i128];
+        for &c in &codes {
+            exact.push(exact.last().unwrap() + c as i128);
+        }
+        for k in 0..980 {
+            let d_exact = exact[k + 20] - 2 * exact[k + 10] + exact[k];
+            assert_eq!(
+                ph.at(k + 20) - 2.0 * ph.at(k + 10) + ph.at(k),
+                d_exact as f64
+            );
+        }
     }
 
     #[test]
