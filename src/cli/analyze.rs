@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use allan_core::confidence::ONE_SIGMA;
-use allan_core::load::read_csv;
+use allan_core::load::{BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load};
 use allan_core::units::RateUnit;
 use allan_core::{
     AllanVariance, AnalysisOptions, Estimator, Fit, FitMethod, FitOptions, SampleKind, Series,
@@ -25,9 +25,9 @@ pub enum Format {
 
 #[derive(Debug, Args)]
 pub struct AnalyzeArgs {
-    /// Sample interval (s).
+    /// Sample interval (s); overrides a time column. Required when the file has none.
     #[arg(long)]
-    pub dt: f64,
+    pub dt: Option<f64>,
     /// What a sample is: increments (per sample), rate (unit/s) or angle (cumulative).
     #[arg(long, default_value = "increments", value_parser = parse_from_str::<SampleKind>)]
     pub input: SampleKind,
@@ -65,6 +65,26 @@ pub struct AnalyzeArgs {
     /// Confidence level of the intervals.
     #[arg(long, default_value_t = ONE_SIGMA)]
     pub confidence: f64,
+    /// Field separator of text files (default: detected).
+    #[arg(long, value_enum)]
+    pub delimiter: Option<DelimiterArg>,
+    /// Text numbers use a decimal comma (default: detected).
+    #[arg(long)]
+    pub decimal_comma: bool,
+    /// Text files have no header row (default: detected).
+    #[arg(long)]
+    pub no_header: bool,
+    /// Column holding the time (s), by name or 1-based number (default: one named t, time,
+    /// time_s, timestamp, sec, ...); it gives dt when --dt is not given.
+    #[arg(long)]
+    pub time_column: Option<String>,
+    /// Read on over gaps in the time column instead of failing.
+    #[arg(long)]
+    pub ignore_gaps: bool,
+    /// Raw binary input: TYPE:CHANNELS[:HEADER_BYTES], TYPE one of i16le i32le i64le
+    /// f32le f64le (or ..be), e.g. i32le:8:0.
+    #[arg(long, value_parser = parse_from_str::<BinaryFormat>)]
+    pub binary: Option<BinaryFormat>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -74,6 +94,14 @@ pub struct AnalyzeArgs {
     /// Input files (CSV with a header row, one column per channel).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DelimiterArg {
+    Comma,
+    Semicolon,
+    Tab,
+    Space,
 }
 
 fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
@@ -93,9 +121,24 @@ pub struct ChannelResult {
 }
 
 pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
-    if !(a.dt.is_finite() && a.dt > 0.0) {
-        bail!("--dt {} must be a number of seconds > 0", a.dt);
+    if let Some(dt) = a.dt
+        && !(dt.is_finite() && dt > 0.0)
+    {
+        bail!("--dt {dt} must be a number of seconds > 0");
     }
+    let text = TextOptions {
+        delimiter: a.delimiter.map(|d| match d {
+            DelimiterArg::Comma => Delimiter::Comma,
+            DelimiterArg::Semicolon => Delimiter::Semicolon,
+            DelimiterArg::Tab => Delimiter::Tab,
+            DelimiterArg::Space => Delimiter::Whitespace,
+        }),
+        decimal_comma: a.decimal_comma.then_some(true),
+        header: a.no_header.then_some(false),
+        time_column: a.time_column.clone(),
+        ignore_gaps: a.ignore_gaps,
+    };
+    let file_format = a.binary.map_or(FileFormat::Text, FileFormat::Binary);
     if !(a.confidence > 0.0 && a.confidence < 1.0) {
         bail!(
             "--confidence {} must lie strictly between 0 and 1",
@@ -120,10 +163,14 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     let mut results = Vec::new();
     for path in &a.files {
         let file = path.display().to_string();
-        for col in read_csv(path, &a.columns)? {
+        let table = load(path, &file_format, &text, &a.columns, None)?;
+        let Some(dt) = a.dt.or(table.dt_s) else {
+            bail!("{file}: no sample interval: give --dt, or a time column (--time-column)");
+        };
+        for col in table.columns {
             let samples = col.values.len();
             let where_ = || format!("{file}: column '{}'", col.name);
-            let series = Series::new(col.values, a.dt, a.input)
+            let series = Series::new(col.values, dt, a.input)
                 .and_then(|s| s.with_scale(a.scale))
                 .with_context(where_)?;
             let curve = analyze(&series, &options).with_context(where_)?;

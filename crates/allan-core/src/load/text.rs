@@ -1,0 +1,254 @@
+//! Delimited text as bench software writes it: `,` `;` tab or runs of spaces between
+//! fields (detected), decimal commas (detected), a header row or none, `#` comment lines,
+//! a UTF-8 byte-order mark, CRLF line ends, and gzip compression (`.gz`).
+
+use std::io::BufRead;
+use std::path::Path;
+
+use super::stream::{io_error, open};
+use super::time::{TIME_NAMES, check};
+use super::{Column, LoadError, Progress, Table, no_column, select};
+
+/// The field separator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Delimiter {
+    Comma,
+    Semicolon,
+    Tab,
+    /// One or more spaces or tabs.
+    Whitespace,
+}
+
+/// How to read text; `None` means detect.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TextOptions {
+    pub delimiter: Option<Delimiter>,
+    pub decimal_comma: Option<bool>,
+    pub header: Option<bool>,
+    /// The time column (name or 1-based number); `None` takes a column named like a time
+    /// (t, time, time_s, timestamp, sec, ...) if there is one.
+    pub time_column: Option<String>,
+    /// Read on over gaps in the time column instead of failing.
+    pub ignore_gaps: bool,
+}
+
+/// Lines looked at to detect the layout.
+const SNIFF_LINES: usize = 50;
+
+fn split<'a>(line: &'a str, d: Delimiter) -> Box<dyn Iterator<Item = &'a str> + 'a> {
+    let unquote = |f: &'a str| {
+        let f = f.trim();
+        f.strip_prefix('"')
+            .and_then(|g| g.strip_suffix('"'))
+            .unwrap_or(f)
+    };
+    match d {
+        Delimiter::Comma => Box::new(line.split(',').map(unquote)),
+        Delimiter::Semicolon => Box::new(line.split(';').map(unquote)),
+        Delimiter::Tab => Box::new(line.split('\t').map(unquote)),
+        Delimiter::Whitespace => Box::new(line.split_whitespace().map(unquote)),
+    }
+}
+
+fn parse_number(field: &str, decimal_comma: bool) -> Option<f64> {
+    if decimal_comma && field.contains(',') {
+        field.replace(',', ".").parse().ok()
+    } else {
+        field.parse().ok()
+    }
+}
+
+/// Delimiter, decimal comma and header from the first lines (with their numbers).
+fn sniff(lines: &[(u64, String)], opts: &TextOptions) -> (Delimiter, bool, bool) {
+    let delimiter = opts.delimiter.unwrap_or_else(|| {
+        let data: Vec<&str> = lines.iter().map(|(_, l)| l.as_str()).collect();
+        // A separator that the first line has, as often as most lines have it (a ragged
+        // line is then reported, not taken for another layout).
+        let consistent = |c: char| {
+            let counts: Vec<usize> = data.iter().map(|l| l.matches(c).count()).collect();
+            let first = counts.first().copied().unwrap_or(0);
+            first > 0 && 2 * counts.iter().filter(|&&m| m == first).count() > counts.len()
+        };
+        if consistent('\t') {
+            Delimiter::Tab
+        } else if consistent(';') {
+            Delimiter::Semicolon
+        } else if consistent(',')
+            && !data
+                .iter()
+                .any(|l| l.split(',').any(|f| f.trim().contains(char::is_whitespace)))
+        {
+            // (fields with spaces inside mean spaces separate and commas are decimal)
+            Delimiter::Comma
+        } else {
+            Delimiter::Whitespace
+        }
+    });
+    let decimal_comma = opts.decimal_comma.unwrap_or_else(|| {
+        delimiter != Delimiter::Comma
+            && lines.iter().any(|(_, l)| {
+                split(l, delimiter).any(|f| f.contains(',') && parse_number(f, true).is_some())
+            })
+    });
+    let header = opts.header.unwrap_or_else(|| {
+        lines.first().is_some_and(|(_, l)| {
+            split(l, delimiter).any(|f| parse_number(f, decimal_comma).is_none())
+        })
+    });
+    (delimiter, decimal_comma, header)
+}
+
+pub(super) fn read(
+    path: &Path,
+    opts: &TextOptions,
+    columns: &[String],
+    progress: Option<&Progress>,
+) -> Result<Table, LoadError> {
+    let pb = || path.to_path_buf();
+    let mut reader = open(path, progress)?;
+    let mut buf = Vec::new();
+    let mut line_no = 0u64;
+    // The next meaningful line (not blank, not a comment) and its number.
+    let mut next_line = |reader: &mut dyn BufRead| -> Result<Option<(u64, String)>, LoadError> {
+        loop {
+            buf.clear();
+            let n = reader
+                .read_until(b'\n', &mut buf)
+                .map_err(|e| io_error(path, e))?;
+            if n == 0 {
+                return Ok(None);
+            }
+            line_no += 1;
+            let mut bytes = &buf[..];
+            if line_no == 1 {
+                bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+            }
+            let text = std::str::from_utf8(bytes).map_err(|_| LoadError::Syntax {
+                path: pb(),
+                line: line_no,
+                message: "not text (invalid UTF-8): a binary file needs the binary format".into(),
+            })?;
+            let text = text.trim_end_matches(['\n', '\r']).trim();
+            if text.is_empty() || text.starts_with('#') {
+                continue;
+            }
+            return Ok(Some((line_no, text.to_string())));
+        }
+    };
+    let mut first: Vec<(u64, String)> = Vec::new();
+    while first.len() < SNIFF_LINES {
+        match next_line(&mut *reader)? {
+            Some(l) => first.push(l),
+            None => break,
+        }
+    }
+    if first.is_empty() {
+        return Err(LoadError::Empty { path: pb() });
+    }
+    let (delimiter, decimal_comma, has_header) = sniff(&first, opts);
+    let width = split(&first[0].1, delimiter).count();
+    let header: Vec<String> = if has_header {
+        split(&first[0].1, delimiter).map(str::to_string).collect()
+    } else {
+        (1..=width).map(|i| format!("column {i}")).collect()
+    };
+    // The time column, and the channels.
+    let time_index = match &opts.time_column {
+        Some(t) => {
+            Some(select(&header, std::slice::from_ref(t)).map_err(no_column(path, &header))?[0])
+        }
+        None if has_header => header
+            .iter()
+            .position(|h| TIME_NAMES.iter().any(|n| n.eq_ignore_ascii_case(h))),
+        None => None,
+    };
+    let channel_header: Vec<String> = header
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| Some(*i) != time_index)
+        .map(|(_, h)| h.clone())
+        .collect();
+    let chosen: Vec<usize> = {
+        let pick = select(&channel_header, columns).map_err(no_column(path, &channel_header))?;
+        // Back to indices of the full row.
+        let full: Vec<usize> = (0..header.len())
+            .filter(|&i| Some(i) != time_index)
+            .collect();
+        pick.into_iter().map(|i| full[i]).collect()
+    };
+    let mut out: Vec<Column> = chosen
+        .iter()
+        .map(|&i| Column {
+            name: header[i].clone(),
+            values: Vec::new(),
+        })
+        .collect();
+    let mut times: Vec<f64> = Vec::new();
+    let mut time_lines: Vec<u64> = Vec::new();
+    let mut row = |line: u64, text: &str, out: &mut Vec<Column>| -> Result<(), LoadError> {
+        let fields: Vec<&str> = split(text, delimiter).collect();
+        if fields.len() != width {
+            return Err(LoadError::Ragged {
+                path: pb(),
+                line,
+                found: fields.len(),
+                expected: width,
+            });
+        }
+        let number = |i: usize| -> Result<f64, LoadError> {
+            let field = fields[i];
+            let v = parse_number(field, decimal_comma).ok_or_else(|| LoadError::NotANumber {
+                path: pb(),
+                line,
+                column: i + 1,
+                name: header[i].clone(),
+                value: field.to_string(),
+            })?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(LoadError::NonFinite {
+                    path: pb(),
+                    line,
+                    column: i + 1,
+                    name: header[i].clone(),
+                    value: field.to_string(),
+                })
+            }
+        };
+        for (col, &i) in out.iter_mut().zip(&chosen) {
+            col.values.push(number(i)?);
+        }
+        if let Some(t) = time_index {
+            times.push(number(t)?);
+            time_lines.push(line);
+        }
+        Ok(())
+    };
+    for (line, text) in first.iter().skip(has_header as usize) {
+        row(*line, text, &mut out)?;
+    }
+    while let Some((line, text)) = next_line(&mut *reader)? {
+        row(line, &text, &mut out)?;
+    }
+    if out.first().is_none_or(|c| c.values.is_empty()) && times.is_empty() {
+        return Err(LoadError::NoRows { path: pb() });
+    }
+    let timing = match time_index {
+        Some(_) => check(&times, &time_lines, opts.ignore_gaps).map_err(|(line, message)| {
+            LoadError::Time {
+                path: pb(),
+                line,
+                message,
+            }
+        })?,
+        None => None,
+    };
+    Ok(Table {
+        path: pb(),
+        columns: out,
+        dt_s: timing.map(|t| t.0),
+        time_column: time_index.map(|i| header[i].clone()),
+        time_jitter: timing.map(|t| t.1),
+    })
+}
