@@ -184,14 +184,8 @@ fn round_trip_text_gzip_and_binary() {
     let d = tempfile::tempdir().unwrap();
     let codes = sample_codes();
     let mut csv = String::from("time,gx,gy,gz\n");
-    for i in 0..codes[0].len() {
-        csv.push_str(&format!(
-            "{},{},{},{}\n",
-            i as f64 * 0.004,
-            codes[0][i],
-            codes[1][i],
-            codes[2][i]
-        ));
+    for (i, ((a, b), c)) in codes[0].iter().zip(&codes[1]).zip(&codes[2]).enumerate() {
+        csv.push_str(&format!("{},{a},{b},{c}\n", i as f64 * 0.004));
     }
     let plain = write(d.path(), "run.csv", csv.as_bytes());
     let gz_path = d.path().join("run.csv.gz");
