@@ -197,3 +197,59 @@ fn output_file_is_written_and_inputs_are_never_overwritten() {
         .collect();
     assert_eq!(names.len(), 2, "{names:?}");
 }
+
+#[test]
+fn dt_from_a_time_column_and_binary_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut text = String::from("Time;Gx\r\n");
+    let mut bin = Vec::new();
+    let mut x: u64 = 12345;
+    for i in 0..2000 {
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let code = (x >> 60) as i32 - 8;
+        text.push_str(&format!(
+            "{};{code}\r\n",
+            format!("{:.3}", i as f64 * 0.004).replace('.', ",")
+        ));
+        bin.extend_from_slice(&code.to_le_bytes());
+    }
+    let csv = dir.path().join("run.csv");
+    std::fs::write(&csv, text).unwrap();
+    let raw = dir.path().join("run.bin");
+    std::fs::write(&raw, bin).unwrap();
+    let out = run(&["analyze", "--format", "json", csv.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let a: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!((a["channels"][0]["dt"].as_f64().unwrap() - 0.004).abs() < 1e-12);
+    assert_eq!(a["channels"][0]["name"], "Gx");
+    let out = run(&[
+        "analyze",
+        "--dt",
+        "0.004",
+        "--binary",
+        "i32le:1",
+        "--format",
+        "json",
+        raw.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let b: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        a["channels"][0]["avar"], b["channels"][0]["avar"],
+        "the same codes give the same variance"
+    );
+    // Without a time column and without --dt: a clear error.
+    let out = run(&["analyze", "--binary", "i32le:1", raw.to_str().unwrap()]);
+    assert!(!out.status.success() && out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no sample interval"));
+}

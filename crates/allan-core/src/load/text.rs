@@ -35,22 +35,62 @@ pub struct TextOptions {
 /// Lines looked at to detect the layout.
 const SNIFF_LINES: usize = 50;
 
-fn split<'a>(line: &'a str, d: Delimiter) -> Box<dyn Iterator<Item = &'a str> + 'a> {
-    let unquote = |f: &'a str| {
-        let f = f.trim();
-        f.strip_prefix('"')
-            .and_then(|g| g.strip_suffix('"'))
-            .unwrap_or(f)
-    };
+/// The fields of a line, trimmed and unquoted.
+fn split(line: &str, d: Delimiter) -> Fields<'_> {
     match d {
-        Delimiter::Comma => Box::new(line.split(',').map(unquote)),
-        Delimiter::Semicolon => Box::new(line.split(';').map(unquote)),
-        Delimiter::Tab => Box::new(line.split('\t').map(unquote)),
-        Delimiter::Whitespace => Box::new(line.split_whitespace().map(unquote)),
+        Delimiter::Comma => Fields::Char(line.split(',')),
+        Delimiter::Semicolon => Fields::Char(line.split(';')),
+        Delimiter::Tab => Fields::Char(line.split('\t')),
+        Delimiter::Whitespace => Fields::Space(line.split_whitespace()),
     }
 }
 
+enum Fields<'a> {
+    Char(std::str::Split<'a, char>),
+    Space(std::str::SplitWhitespace<'a>),
+}
+
+impl<'a> Iterator for Fields<'a> {
+    type Item = &'a str;
+    fn next(&mut self) -> Option<&'a str> {
+        let f = match self {
+            Fields::Char(it) => it.next()?.trim(),
+            Fields::Space(it) => it.next()?,
+        };
+        Some(
+            f.strip_prefix('"')
+                .and_then(|g| g.strip_suffix('"'))
+                .unwrap_or(f),
+        )
+    }
+}
+
+/// A plain integer of up to 15 digits (exact in f64), parsed without the general float
+/// parser: bench files are mostly integer codes.
+fn parse_int(field: &str) -> Option<f64> {
+    let b = field.as_bytes();
+    let (neg, digits) = match b.first() {
+        Some(b'-') => (true, &b[1..]),
+        Some(b'+') => (false, &b[1..]),
+        _ => (false, b),
+    };
+    if digits.is_empty() || digits.len() > 15 {
+        return None;
+    }
+    let mut v: i64 = 0;
+    for &c in digits {
+        if !c.is_ascii_digit() {
+            return None;
+        }
+        v = v * 10 + (c - b'0') as i64;
+    }
+    Some(if neg { -v } else { v } as f64)
+}
+
 fn parse_number(field: &str, decimal_comma: bool) -> Option<f64> {
+    if let Some(v) = parse_int(field) {
+        return Some(v);
+    }
     if decimal_comma && field.contains(',') {
         field.replace(',', ".").parse().ok()
     } else {
@@ -108,37 +148,10 @@ pub(super) fn read(
     let mut reader = open(path, progress)?;
     let mut buf = Vec::new();
     let mut line_no = 0u64;
-    // The next meaningful line (not blank, not a comment) and its number.
-    let mut next_line = |reader: &mut dyn BufRead| -> Result<Option<(u64, String)>, LoadError> {
-        loop {
-            buf.clear();
-            let n = reader
-                .read_until(b'\n', &mut buf)
-                .map_err(|e| io_error(path, e))?;
-            if n == 0 {
-                return Ok(None);
-            }
-            line_no += 1;
-            let mut bytes = &buf[..];
-            if line_no == 1 {
-                bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-            }
-            let text = std::str::from_utf8(bytes).map_err(|_| LoadError::Syntax {
-                path: pb(),
-                line: line_no,
-                message: "not text (invalid UTF-8): a binary file needs the binary format".into(),
-            })?;
-            let text = text.trim_end_matches(['\n', '\r']).trim();
-            if text.is_empty() || text.starts_with('#') {
-                continue;
-            }
-            return Ok(Some((line_no, text.to_string())));
-        }
-    };
     let mut first: Vec<(u64, String)> = Vec::new();
     while first.len() < SNIFF_LINES {
-        match next_line(&mut *reader)? {
-            Some(l) => first.push(l),
+        match next_line(&mut *reader, &mut buf, &mut line_no, path)? {
+            Some((n, l)) => first.push((n, l.to_string())),
             None => break,
         }
     }
@@ -185,51 +198,68 @@ pub(super) fn read(
         .collect();
     let mut times: Vec<f64> = Vec::new();
     let mut time_lines: Vec<u64> = Vec::new();
+    // Where each field goes: a channel, the time, or nowhere.
+    let mut slot: Vec<Option<usize>> = vec![None; width];
+    for (k, &i) in chosen.iter().enumerate() {
+        slot[i] = Some(k);
+    }
     let mut row = |line: u64, text: &str, out: &mut Vec<Column>| -> Result<(), LoadError> {
-        let fields: Vec<&str> = split(text, delimiter).collect();
-        if fields.len() != width {
+        let mut count = 0;
+        for (i, field) in split(text, delimiter).enumerate() {
+            count += 1;
+            let time = Some(i) == time_index;
+            let Some(target) = slot.get(i).copied().filter(|t| t.is_some() || time) else {
+                continue;
+            };
+            let bad = |finite: bool| {
+                let (path, column, name, value) =
+                    (pb(), i + 1, header[i].clone(), field.to_string());
+                if finite {
+                    LoadError::NonFinite {
+                        path,
+                        line,
+                        column,
+                        name,
+                        value,
+                    }
+                } else {
+                    LoadError::NotANumber {
+                        path,
+                        line,
+                        column,
+                        name,
+                        value,
+                    }
+                }
+            };
+            let v = parse_number(field, decimal_comma).ok_or_else(|| bad(false))?;
+            if !v.is_finite() {
+                return Err(bad(true));
+            }
+            match target {
+                Some(k) => out[k].values.push(v),
+                None => {
+                    times.push(v);
+                    time_lines.push(line);
+                }
+            }
+        }
+        if count != width {
+            // The table is discarded: nothing partial leaves this function.
             return Err(LoadError::Ragged {
                 path: pb(),
                 line,
-                found: fields.len(),
+                found: count,
                 expected: width,
             });
-        }
-        let number = |i: usize| -> Result<f64, LoadError> {
-            let field = fields[i];
-            let v = parse_number(field, decimal_comma).ok_or_else(|| LoadError::NotANumber {
-                path: pb(),
-                line,
-                column: i + 1,
-                name: header[i].clone(),
-                value: field.to_string(),
-            })?;
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(LoadError::NonFinite {
-                    path: pb(),
-                    line,
-                    column: i + 1,
-                    name: header[i].clone(),
-                    value: field.to_string(),
-                })
-            }
-        };
-        for (col, &i) in out.iter_mut().zip(&chosen) {
-            col.values.push(number(i)?);
-        }
-        if let Some(t) = time_index {
-            times.push(number(t)?);
-            time_lines.push(line);
         }
         Ok(())
     };
     for (line, text) in first.iter().skip(has_header as usize) {
         row(*line, text, &mut out)?;
     }
-    while let Some((line, text)) = next_line(&mut *reader)? {
-        row(line, &text, &mut out)?;
+    while let Some((line, text)) = next_line(&mut *reader, &mut buf, &mut line_no, path)? {
+        row(line, text, &mut out)?;
     }
     if out.first().is_none_or(|c| c.values.is_empty()) && times.is_empty() {
         return Err(LoadError::NoRows { path: pb() });
@@ -251,4 +281,45 @@ pub(super) fn read(
         time_column: time_index.map(|i| header[i].clone()),
         time_jitter: timing.map(|t| t.1),
     })
+}
+
+/// The next meaningful line (not blank, not a comment) with its number, from `reader`
+/// through the buffer `buf`.
+fn next_line<'b>(
+    reader: &mut dyn BufRead,
+    buf: &'b mut Vec<u8>,
+    line_no: &mut u64,
+    path: &Path,
+) -> Result<Option<(u64, &'b str)>, LoadError> {
+    let (start, end) = loop {
+        buf.clear();
+        let n = reader
+            .read_until(b'\n', buf)
+            .map_err(|e| io_error(path, e))?;
+        if n == 0 {
+            return Ok(None);
+        }
+        *line_no += 1;
+        let mut start = if *line_no == 1 && buf.starts_with(b"\xEF\xBB\xBF") {
+            3
+        } else {
+            0
+        };
+        let mut end = buf.len();
+        while start < end && buf[start].is_ascii_whitespace() {
+            start += 1;
+        }
+        while end > start && buf[end - 1].is_ascii_whitespace() {
+            end -= 1;
+        }
+        if start < end && buf[start] != b'#' {
+            break (start, end);
+        }
+    };
+    let text = std::str::from_utf8(&buf[start..end]).map_err(|_| LoadError::Syntax {
+        path: path.to_path_buf(),
+        line: *line_no,
+        message: "not text (invalid UTF-8): a binary file needs the binary format".into(),
+    })?;
+    Ok(Some((*line_no, text)))
 }
