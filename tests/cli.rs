@@ -13,6 +13,17 @@ fn run(args: &[&str]) -> Output {
     bin().args(args).output().unwrap()
 }
 
+/// Runs a command that must succeed and parses its JSON output.
+fn run_json(args: &[&str]) -> serde_json::Value {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 /// The SP 1065 sec. 12.4 LCG set as rate samples.
 fn lcg_csv(dir: &Path) -> std::path::PathBuf {
     let mut x: u64 = 1_234_567_890;
@@ -30,7 +41,7 @@ fn lcg_csv(dir: &Path) -> std::path::PathBuf {
 fn json_contract_on_the_sp1065_set() {
     let dir = tempfile::tempdir().unwrap();
     let csv = lcg_csv(dir.path());
-    let out = run(&[
+    let doc = run_json(&[
         "analyze",
         "--input",
         "rate",
@@ -42,12 +53,6 @@ fn json_contract_on_the_sp1065_set() {
         "json",
         csv.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let ch = &doc["channels"][0];
     assert_eq!(ch["name"], "y");
     assert_eq!(ch["samples"], 1000);
@@ -219,16 +224,10 @@ fn dt_from_a_time_column_and_binary_input() {
     std::fs::write(&csv, text).unwrap();
     let raw = dir.path().join("run.bin");
     std::fs::write(&raw, bin).unwrap();
-    let out = run(&["analyze", "--format", "json", csv.to_str().unwrap()]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let a: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = run_json(&["analyze", "--format", "json", csv.to_str().unwrap()]);
     assert!((a["channels"][0]["dt"].as_f64().unwrap() - 0.004).abs() < 1e-12);
     assert_eq!(a["channels"][0]["name"], "Gx");
-    let out = run(&[
+    let b = run_json(&[
         "analyze",
         "--dt",
         "0.004",
@@ -238,12 +237,6 @@ fn dt_from_a_time_column_and_binary_input() {
         "json",
         raw.to_str().unwrap(),
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let b: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(
         a["channels"][0]["avar"], b["channels"][0]["avar"],
         "the same codes give the same variance"
