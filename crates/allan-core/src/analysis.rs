@@ -51,8 +51,9 @@ pub struct AllanPoint {
     pub terms: usize,
     /// Relative standard error, METHOD.md eq. (1).
     pub rel_error: f64,
-    /// Noise type used for the EDF (alpha of `S_y ~ f^alpha`).
-    pub alpha: i32,
+    /// Noise type used for the EDF (alpha of `S_y ~ f^alpha`); `None` when no confidence
+    /// interval was asked for.
+    pub alpha: Option<i32>,
     /// Whether `alpha` was identified at this point (lag-1 ACF needs about 30 averages);
     /// otherwise it is carried over from the nearest shorter tau that had one.
     pub alpha_identified: bool,
@@ -106,7 +107,7 @@ pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVarian
             avar,
             terms,
             rel_error: relative_error(intervals, m),
-            alpha: id.unwrap_or(i32::MIN),
+            alpha: id,
             alpha_identified: id.is_some(),
             edf: None,
             ci: None,
@@ -116,7 +117,9 @@ pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVarian
     if let Some(level) = options.confidence {
         carry_noise_types(&mut points, est);
         for pt in &mut points {
-            pt.edf = estimator_edf(est, pt.alpha, pt.m, intervals);
+            pt.edf = pt
+                .alpha
+                .and_then(|alpha| estimator_edf(est, alpha, pt.m, intervals));
             pt.ci = pt.edf.and_then(|edf| chi2_interval(pt.avar, edf, level));
         }
     }
@@ -164,12 +167,12 @@ fn carry_noise_types(points: &mut [AllanPoint], est: Estimator) {
     let mut last = order
         .iter()
         .find(|&&i| points[i].alpha_identified)
-        .map(|&i| points[i].alpha);
+        .and_then(|&i| points[i].alpha);
     for &i in &order {
         if points[i].alpha_identified {
-            last = Some(points[i].alpha);
+            last = points[i].alpha;
         } else {
-            points[i].alpha = last.unwrap_or(fallback);
+            points[i].alpha = Some(last.unwrap_or(fallback));
         }
     }
 }

@@ -111,7 +111,7 @@ fn phase_dat_octave_with_confidence() {
         // Our lag-1 ACF noise identification gives Stable32's alpha where it runs.
         for (row, pt) in read_stable32(&file).iter().zip(&curve.points) {
             if pt.alpha_identified {
-                assert_eq!(pt.alpha, row.alpha, "{file} m = {}", row.af);
+                assert_eq!(pt.alpha, Some(row.alpha), "{file} m = {}", row.af);
             }
         }
     }
@@ -172,7 +172,7 @@ fn gps_octave_with_confidence() {
         let agree = rows
             .iter()
             .zip(&curve.points)
-            .filter(|(r, p)| p.alpha_identified && r.alpha == p.alpha)
+            .filter(|(r, p)| p.alpha_identified && p.alpha == Some(r.alpha))
             .count();
         eprintln!(
             "{file}: noise type agrees with Stable32 at {agree} of {identified} identified points"
