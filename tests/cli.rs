@@ -246,3 +246,24 @@ fn dt_from_a_time_column_and_binary_input() {
     assert!(!out.status.success() && out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no sample interval"));
 }
+
+#[test]
+fn an_underdetermined_fit_is_flagged() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = lcg_csv(dir.path());
+    let c = csv.to_str().unwrap();
+    let out = run(&[
+        "analyze", "--input", "rate", "--dt", "1", "--taus", "1,2", c,
+    ]);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("the fit uses 2 points for 5 terms"), "{err}");
+    let out = run(&[
+        "analyze", "--input", "rate", "--dt", "1", "--taus", "1,2", "--terms", "NB", c,
+    ]);
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

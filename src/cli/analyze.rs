@@ -175,6 +175,14 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
                 .with_context(where_)?;
             let curve = analyze(&series, &options).with_context(where_)?;
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
+            let used = fit.used.iter().filter(|u| **u).count();
+            if used < fit.terms.len() {
+                eprintln!(
+                    "allan-studio: warning: {}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
+                    where_(),
+                    fit.terms.len()
+                );
+            }
             results.push(ChannelResult {
                 file: file.clone(),
                 name: col.name,
