@@ -12,6 +12,7 @@ use allan_core::{
 };
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
+use rayon::prelude::*;
 
 use super::output;
 
@@ -167,9 +168,10 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         let Some(dt) = a.dt.or(table.dt_s) else {
             bail!("{file}: no sample interval: give --dt, or a time column (--time-column)");
         };
-        for col in table.columns {
-            let samples = col.values.len();
+        // Channels in parallel (each one's taus are parallel too); results in column order.
+        let channel = |col: allan_core::load::Column| -> anyhow::Result<ChannelResult> {
             let where_ = || format!("{file}: column '{}'", col.name);
+            let samples = col.values.len();
             let series = Series::new(col.values, dt, a.input)
                 .and_then(|s| s.with_scale(a.scale))
                 .with_context(where_)?;
@@ -183,13 +185,18 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
                     fit.terms.len()
                 );
             }
-            results.push(ChannelResult {
+            Ok(ChannelResult {
                 file: file.clone(),
                 name: col.name,
                 samples,
                 curve,
                 fit,
-            });
+            })
+        };
+        let done: Vec<anyhow::Result<ChannelResult>> =
+            table.columns.into_par_iter().map(channel).collect();
+        for r in done {
+            results.push(r?);
         }
     }
     let text = match a.format {

@@ -4,6 +4,7 @@
 //! column, never a panic and never a partial table.
 
 mod binary;
+mod rows;
 mod stream;
 mod text;
 mod time;

@@ -2,12 +2,16 @@
 //! fields (detected), decimal commas (detected), a header row or none, `#` comment lines,
 //! a UTF-8 byte-order mark, CRLF line ends, and gzip compression (`.gz`).
 
-use std::io::BufRead;
+use std::io::Read;
 use std::path::Path;
 
+use super::rows::{RowParser, Sink, next_line, parse_number, split};
 use super::stream::{io_error, open};
 use super::time::{TIME_NAMES, check};
 use super::{Column, LoadError, Progress, Table, no_column, select};
+
+/// Plain files at least this large are parsed on all threads.
+const PARALLEL_BYTES: u64 = 4 << 20;
 
 /// The field separator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,69 +38,6 @@ pub struct TextOptions {
 
 /// Lines looked at to detect the layout.
 const SNIFF_LINES: usize = 50;
-
-/// The fields of a line, trimmed and unquoted.
-fn split(line: &str, d: Delimiter) -> Fields<'_> {
-    match d {
-        Delimiter::Comma => Fields::Char(line.split(',')),
-        Delimiter::Semicolon => Fields::Char(line.split(';')),
-        Delimiter::Tab => Fields::Char(line.split('\t')),
-        Delimiter::Whitespace => Fields::Space(line.split_whitespace()),
-    }
-}
-
-enum Fields<'a> {
-    Char(std::str::Split<'a, char>),
-    Space(std::str::SplitWhitespace<'a>),
-}
-
-impl<'a> Iterator for Fields<'a> {
-    type Item = &'a str;
-    fn next(&mut self) -> Option<&'a str> {
-        let f = match self {
-            Fields::Char(it) => it.next()?.trim(),
-            Fields::Space(it) => it.next()?,
-        };
-        Some(
-            f.strip_prefix('"')
-                .and_then(|g| g.strip_suffix('"'))
-                .unwrap_or(f),
-        )
-    }
-}
-
-/// A plain integer of up to 15 digits (exact in f64), parsed without the general float
-/// parser: bench files are mostly integer codes.
-fn parse_int(field: &str) -> Option<f64> {
-    let b = field.as_bytes();
-    let (neg, digits) = match b.first() {
-        Some(b'-') => (true, &b[1..]),
-        Some(b'+') => (false, &b[1..]),
-        _ => (false, b),
-    };
-    if digits.is_empty() || digits.len() > 15 {
-        return None;
-    }
-    let mut v: i64 = 0;
-    for &c in digits {
-        if !c.is_ascii_digit() {
-            return None;
-        }
-        v = v * 10 + (c - b'0') as i64;
-    }
-    Some(if neg { -v } else { v } as f64)
-}
-
-fn parse_number(field: &str, decimal_comma: bool) -> Option<f64> {
-    if let Some(v) = parse_int(field) {
-        return Some(v);
-    }
-    if decimal_comma && field.contains(',') {
-        field.replace(',', ".").parse().ok()
-    } else {
-        field.parse().ok()
-    }
-}
 
 /// Delimiter, decimal comma and header from the first lines (with their numbers).
 fn sniff(lines: &[(u64, String)], opts: &TextOptions) -> (Delimiter, bool, bool) {
@@ -196,70 +137,46 @@ pub(super) fn read(
             values: Vec::new(),
         })
         .collect();
-    let mut times: Vec<f64> = Vec::new();
-    let mut time_lines: Vec<u64> = Vec::new();
     // Where each field goes: a channel, the time, or nowhere.
     let mut slot: Vec<Option<usize>> = vec![None; width];
     for (k, &i) in chosen.iter().enumerate() {
         slot[i] = Some(k);
     }
-    let mut row = |line: u64, text: &str, out: &mut Vec<Column>| -> Result<(), LoadError> {
-        let mut count = 0;
-        for (i, field) in split(text, delimiter).enumerate() {
-            count += 1;
-            let time = Some(i) == time_index;
-            let Some(target) = slot.get(i).copied().filter(|t| t.is_some() || time) else {
-                continue;
-            };
-            let bad = |finite: bool| {
-                let (path, column, name, value) =
-                    (pb(), i + 1, header[i].clone(), field.to_string());
-                if finite {
-                    LoadError::NonFinite {
-                        path,
-                        line,
-                        column,
-                        name,
-                        value,
-                    }
-                } else {
-                    LoadError::NotANumber {
-                        path,
-                        line,
-                        column,
-                        name,
-                        value,
-                    }
-                }
-            };
-            let v = parse_number(field, decimal_comma).ok_or_else(|| bad(false))?;
-            if !v.is_finite() {
-                return Err(bad(true));
-            }
-            match target {
-                Some(k) => out[k].values.push(v),
-                None => {
-                    times.push(v);
-                    time_lines.push(line);
-                }
-            }
-        }
-        if count != width {
-            // The table is discarded: nothing partial leaves this function.
-            return Err(LoadError::Ragged {
-                path: pb(),
-                line,
-                found: count,
-                expected: width,
-            });
-        }
-        Ok(())
+    let parser = RowParser {
+        delimiter,
+        decimal_comma,
+        width,
+        slot,
+        time_index,
+        header: &header,
+        path,
     };
+    let mut sink = Sink::new(chosen.len());
     for (line, text) in first.iter().skip(has_header as usize) {
-        row(*line, text, &mut out)?;
+        parser.row(*line, text, &mut sink)?;
     }
-    while let Some((line, text)) = next_line(&mut *reader, &mut buf, &mut line_no, path)? {
-        row(line, text, &mut out)?;
+    let big = std::fs::metadata(path).is_ok_and(|m| m.len() >= PARALLEL_BYTES);
+    let gz = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
+    if big && !gz && cfg!(feature = "parallel") {
+        let mut rest = Vec::new();
+        reader
+            .read_to_end(&mut rest)
+            .map_err(|e| io_error(path, e))?;
+        parser.parse_parallel(rest, line_no + 1, &mut sink, progress)?;
+    } else {
+        while let Some((line, text)) = next_line(&mut *reader, &mut buf, &mut line_no, path)? {
+            parser.row(line, text, &mut sink)?;
+        }
+    }
+    let Sink {
+        columns: values,
+        times,
+        time_lines,
+    } = sink;
+    for (col, v) in out.iter_mut().zip(values) {
+        col.values = v;
     }
     if out.first().is_none_or(|c| c.values.is_empty()) && times.is_empty() {
         return Err(LoadError::NoRows { path: pb() });
@@ -281,45 +198,4 @@ pub(super) fn read(
         time_column: time_index.map(|i| header[i].clone()),
         time_jitter: timing.map(|t| t.1),
     })
-}
-
-/// The next meaningful line (not blank, not a comment) with its number, from `reader`
-/// through the buffer `buf`.
-fn next_line<'b>(
-    reader: &mut dyn BufRead,
-    buf: &'b mut Vec<u8>,
-    line_no: &mut u64,
-    path: &Path,
-) -> Result<Option<(u64, &'b str)>, LoadError> {
-    let (start, end) = loop {
-        buf.clear();
-        let n = reader
-            .read_until(b'\n', buf)
-            .map_err(|e| io_error(path, e))?;
-        if n == 0 {
-            return Ok(None);
-        }
-        *line_no += 1;
-        let mut start = if *line_no == 1 && buf.starts_with(b"\xEF\xBB\xBF") {
-            3
-        } else {
-            0
-        };
-        let mut end = buf.len();
-        while start < end && buf[start].is_ascii_whitespace() {
-            start += 1;
-        }
-        while end > start && buf[end - 1].is_ascii_whitespace() {
-            end -= 1;
-        }
-        if start < end && buf[start] != b'#' {
-            break (start, end);
-        }
-    };
-    let text = std::str::from_utf8(&buf[start..end]).map_err(|_| LoadError::Syntax {
-        path: path.to_path_buf(),
-        line: *line_no,
-        message: "not text (invalid UTF-8): a binary file needs the binary format".into(),
-    })?;
-    Ok(Some((*line_no, text)))
 }
