@@ -321,3 +321,47 @@ fn progress_is_reported_and_cancel_stops_the_load() {
     .unwrap_err();
     assert!(matches!(e, LoadError::Cancelled { .. }), "{e}");
 }
+
+#[test]
+fn parallel_parse_of_a_large_file_matches_the_stream_and_counts_lines() {
+    let d = tempfile::tempdir().unwrap();
+    let mut csv = String::from("# header comment\ntime;a;b\n");
+    let rows = 400_000;
+    for i in 0..rows {
+        if i % 1000 == 7 {
+            csv.push_str("# marker\n\n");
+        }
+        csv.push_str(&format!(
+            "{};{};{}\r\n",
+            format!("{:.3}", i as f64 * 0.01).replace('.', ","),
+            i % 101,
+            -(i as i64 % 37)
+        ));
+    }
+    assert!(csv.len() > 5 << 20, "large enough for the parallel path");
+    let plain = write(d.path(), "big.csv", csv.as_bytes());
+    let gz_path = d.path().join("big.csv.gz");
+    let mut gz = flate2::write::GzEncoder::new(
+        std::fs::File::create(&gz_path).unwrap(),
+        flate2::Compression::fast(),
+    );
+    gz.write_all(csv.as_bytes()).unwrap();
+    gz.finish().unwrap();
+    let a = text(&plain).unwrap();
+    let b = text(&gz_path).unwrap(); // gzip is read as a stream, one thread
+    assert_eq!(a.columns, b.columns);
+    assert_eq!(a.columns[0].values.len(), rows);
+    assert!((a.dt_s.unwrap() - 0.01).abs() < 1e-9);
+    // A bad value near the end: the line number counts every line before it.
+    let bad_row = rows - 10;
+    let line = 2 + bad_row + 2 * (bad_row / 1000 + usize::from(bad_row % 1000 > 7)) + 1;
+    let mut lines: Vec<&str> = csv.split('\n').collect();
+    let broken = lines[line - 1].replace(';', ";x");
+    lines[line - 1] = &broken;
+    let p = write(d.path(), "broken.csv", lines.join("\n").as_bytes());
+    let e = err(&p);
+    assert!(
+        e.contains(&format!("line {line}, column 2 ('a'): 'x")),
+        "{e}"
+    );
+}
