@@ -347,7 +347,28 @@ fn parallel_parse_of_a_large_file_matches_the_stream_and_counts_lines() {
     );
     gz.write_all(csv.as_bytes()).unwrap();
     gz.finish().unwrap();
-    let a = text(&plain).unwrap();
+    let last = AtomicU64::new(0);
+    let (report, cancel) = (
+        |read: u64, total: u64| last.store(read * 1000 / total, Ordering::Relaxed),
+        AtomicBool::new(false),
+    );
+    let progress = Progress {
+        report: &report,
+        cancel: &cancel,
+    };
+    let a = load(
+        &plain,
+        &Format::Text,
+        &TextOptions::default(),
+        &[],
+        Some(&progress),
+    )
+    .unwrap();
+    assert_eq!(
+        last.load(Ordering::Relaxed),
+        1000,
+        "the parse reports its progress up to the end"
+    );
     let b = text(&gz_path).unwrap(); // gzip is read as a stream, one thread
     assert_eq!(a.columns, b.columns);
     assert_eq!(a.columns[0].values.len(), rows);

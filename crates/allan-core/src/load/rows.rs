@@ -237,11 +237,20 @@ impl RowParser<'_> {
         }
         let jobs: Vec<((usize, usize), u64)> = ranges.into_iter().zip(starts).collect();
         let channels = sink.columns.len();
+        let total = rest.len() as u64;
+        let done = std::sync::atomic::AtomicU64::new(0);
         let results: Vec<Result<Sink, LoadError>> = crate::par_map(&jobs, |&((a, b), start)| {
             let mut part = Sink::new(channels);
             // A chunk ends with its newline; drop it so the last split is not an extra line.
             let bytes = rest[a..b].strip_suffix(b"\n").unwrap_or(&rest[a..b]);
-            self.chunk(bytes, start, &mut part, progress).map(|()| part)
+            let r = self.chunk(bytes, start, &mut part, progress).map(|()| part);
+            if let Some(p) = progress {
+                (p.report)(
+                    done.fetch_add((b - a) as u64, Ordering::Relaxed) + (b - a) as u64,
+                    total,
+                );
+            }
+            r
         });
         drop(rest);
         for r in results {

@@ -86,7 +86,26 @@ pub(super) fn read(
     progress: Option<&Progress>,
 ) -> Result<Table, LoadError> {
     let pb = || path.to_path_buf();
-    let mut reader = open(path, progress)?;
+    // Large plain files are read whole, then parsed on all threads; their progress is that
+    // of the parse (the read only watches the cancel flag).
+    let big = std::fs::metadata(path).is_ok_and(|m| m.len() >= PARALLEL_BYTES);
+    let gz = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
+    let parallel = big && !gz && cfg!(feature = "parallel");
+    let quiet = |_: u64, _: u64| {};
+    let read_progress = progress.map(|p| Progress {
+        report: &quiet,
+        cancel: p.cancel,
+    });
+    let mut reader = open(
+        path,
+        if parallel {
+            read_progress.as_ref()
+        } else {
+            progress
+        },
+    )?;
     let mut buf = Vec::new();
     let mut line_no = 0u64;
     let mut first: Vec<(u64, String)> = Vec::new();
@@ -155,11 +174,7 @@ pub(super) fn read(
     for (line, text) in first.iter().skip(has_header as usize) {
         parser.row(*line, text, &mut sink)?;
     }
-    let big = std::fs::metadata(path).is_ok_and(|m| m.len() >= PARALLEL_BYTES);
-    let gz = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
-    if big && !gz && cfg!(feature = "parallel") {
+    if parallel {
         let mut rest = Vec::new();
         reader
             .read_to_end(&mut rest)
