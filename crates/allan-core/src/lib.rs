@@ -22,6 +22,7 @@ pub mod noise_id;
 mod phase;
 pub mod series;
 pub mod sim;
+pub mod unit;
 pub mod units;
 
 /// The member of `all` whose `name` equals `s`, ignoring case and surrounding space.

@@ -1,0 +1,247 @@
+//! The unit under test: a TOML file, written once, that names the channels (kind, column,
+//! scale factor, rate unit), the runs (files relative to the TOML) and the datasheet limits
+//! ("not more than", in report units). See README for a complete example.
+
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::load::{BinaryFormat, Delimiter, Format, TextOptions};
+use crate::model::Term;
+use crate::series::SampleKind;
+use crate::units::{RateUnit, SensorKind};
+
+/// A validated unit description.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitSpec {
+    pub path: PathBuf,
+    pub name: String,
+    /// Sample interval; `None` takes it from the time column of each run.
+    pub dt_s: Option<f64>,
+    pub input: SampleKind,
+    pub format: Format,
+    pub text: TextOptions,
+    /// Run files, resolved against the TOML's folder.
+    pub runs: Vec<PathBuf>,
+    pub channels: Vec<ChannelSpec>,
+}
+
+/// One channel of the unit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelSpec {
+    pub name: String,
+    pub sensor: SensorKind,
+    /// Column in the run files: header name or 1-based number (`chN` for binary).
+    pub column: String,
+    /// Physical units per code.
+    pub scale: f64,
+    /// Rate unit after scaling.
+    pub unit: RateUnit,
+    /// Datasheet limits per term (Q N B K R), in the report unit of the sensor.
+    pub limits: [Option<f64>; 5],
+}
+
+/// Why a unit file was refused. Every message names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum UnitError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Toml { path: PathBuf, message: String },
+    #[error("{path}: {message}")]
+    Invalid { path: PathBuf, message: String },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawUnit {
+    name: Option<String>,
+    dt: Option<f64>,
+    time_column: Option<String>,
+    #[serde(default)]
+    ignore_gaps: bool,
+    input: Option<String>,
+    delimiter: Option<String>,
+    decimal_comma: Option<bool>,
+    header: Option<bool>,
+    binary: Option<String>,
+    runs: Vec<String>,
+    #[serde(rename = "channel")]
+    channels: Vec<RawChannel>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawChannel {
+    name: String,
+    kind: String,
+    column: ColumnKey,
+    scale: Option<f64>,
+    unit: Option<String>,
+    #[serde(default)]
+    limits: RawLimits,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum ColumnKey {
+    Name(String),
+    Number(u64),
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)] // the letters of the method
+struct RawLimits {
+    Q: Option<f64>,
+    N: Option<f64>,
+    B: Option<f64>,
+    K: Option<f64>,
+    R: Option<f64>,
+}
+
+/// Reads and validates the unit file at `path`.
+pub fn read_unit(path: &Path) -> Result<UnitSpec, UnitError> {
+    let text = std::fs::read_to_string(path).map_err(|source| UnitError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_unit(&text, path)
+}
+
+/// Parses unit TOML `text`; `path` names it in errors and anchors the run files.
+pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
+    let invalid = |message: String| UnitError::Invalid {
+        path: path.to_path_buf(),
+        message,
+    };
+    let raw: RawUnit = toml::from_str(text).map_err(|e| UnitError::Toml {
+        path: path.to_path_buf(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    if raw.runs.is_empty() {
+        return Err(invalid("'runs' lists no file".into()));
+    }
+    if raw.channels.is_empty() {
+        return Err(invalid("no [[channel]] is described".into()));
+    }
+    match raw.dt {
+        Some(dt) if !(dt.is_finite() && dt > 0.0) => {
+            return Err(invalid(format!(
+                "dt = {dt} must be a number of seconds > 0"
+            )));
+        }
+        None if raw.time_column.is_none() && raw.binary.is_some() => {
+            return Err(invalid("binary runs have no time column: give dt".into()));
+        }
+        _ => {}
+    }
+    let input = match &raw.input {
+        Some(s) => s.parse::<SampleKind>().map_err(invalid)?,
+        None => SampleKind::Increments,
+    };
+    let delimiter = match raw.delimiter.as_deref() {
+        None => None,
+        Some("comma") => Some(Delimiter::Comma),
+        Some("semicolon") => Some(Delimiter::Semicolon),
+        Some("tab") => Some(Delimiter::Tab),
+        Some("space") => Some(Delimiter::Whitespace),
+        Some(other) => {
+            return Err(invalid(format!(
+                "delimiter '{other}' is not one of comma, semicolon, tab, space"
+            )));
+        }
+    };
+    let format = match &raw.binary {
+        Some(b) => Format::Binary(b.parse::<BinaryFormat>().map_err(invalid)?),
+        None => Format::Text,
+    };
+    let base = path.parent().unwrap_or(Path::new("."));
+    let runs: Vec<PathBuf> = raw.runs.iter().map(|r| base.join(r)).collect();
+    for (r, resolved) in raw.runs.iter().zip(&runs) {
+        if !resolved.is_file() {
+            return Err(invalid(format!(
+                "run '{r}' ({}) is not a file",
+                resolved.display()
+            )));
+        }
+    }
+    let mut channels: Vec<ChannelSpec> = Vec::with_capacity(raw.channels.len());
+    for c in raw.channels {
+        let at = |m: String| invalid(format!("channel '{}': {m}", c.name));
+        if channels.iter().any(|o| o.name == c.name) {
+            return Err(at("the name is used twice".into()));
+        }
+        let sensor = match c.kind.to_ascii_lowercase().as_str() {
+            "gyro" => SensorKind::Gyro,
+            "accelerometer" | "accel" => SensorKind::Accelerometer,
+            other => return Err(at(format!("kind '{other}' is not gyro or accelerometer"))),
+        };
+        let unit: RateUnit = match &c.unit {
+            Some(u) => u.parse().map_err(at)?,
+            None => (if sensor == SensorKind::Gyro {
+                "deg/s"
+            } else {
+                "m/s^2"
+            })
+            .parse()
+            .expect("known unit"),
+        };
+        if unit.sensor != sensor {
+            return Err(at(format!(
+                "unit '{}' does not belong to a {}",
+                unit.label, c.kind
+            )));
+        }
+        let scale = c.scale.unwrap_or(1.0);
+        if !(scale.is_finite() && scale != 0.0) {
+            return Err(at(format!(
+                "scale = {scale} must be a finite number other than 0"
+            )));
+        }
+        let column = match c.column {
+            ColumnKey::Name(n) => n,
+            ColumnKey::Number(0) => return Err(at("column numbers start at 1".into())),
+            ColumnKey::Number(n) => n.to_string(),
+        };
+        let l = c.limits;
+        let limits = [l.Q, l.N, l.B, l.K, l.R];
+        for (t, v) in Term::ALL.iter().zip(limits) {
+            if let Some(v) = v
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(at(format!("limit {t} = {v} must be a number > 0")));
+            }
+        }
+        channels.push(ChannelSpec {
+            name: c.name,
+            sensor,
+            column,
+            scale,
+            unit,
+            limits,
+        });
+    }
+    Ok(UnitSpec {
+        path: path.to_path_buf(),
+        name: raw.name.unwrap_or_else(|| {
+            path.file_stem()
+                .map_or("unit".into(), |s| s.to_string_lossy().into_owned())
+        }),
+        dt_s: raw.dt,
+        input,
+        format,
+        text: TextOptions {
+            delimiter,
+            decimal_comma: raw.decimal_comma,
+            header: raw.header,
+            time_column: raw.time_column,
+            ignore_gaps: raw.ignore_gaps,
+        },
+        runs,
+        channels,
+    })
+}

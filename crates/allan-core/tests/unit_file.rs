@@ -1,0 +1,131 @@
+//! The unit description: a complete file, and each way one can be wrong.
+
+use std::path::Path;
+
+use allan_core::load::{Delimiter, Format};
+use allan_core::unit::{parse_unit, read_unit};
+use allan_core::units::SensorKind;
+
+const EXAMPLE: &str = r#"
+name = "BINS-01 SN 0421"
+dt = 0.004
+delimiter = "semicolon"
+decimal_comma = true
+runs = ["run1.csv", "run2.csv"]
+
+[[channel]]
+name = "MA1"
+kind = "accelerometer"
+column = "ax"
+scale = 1.0e-6
+unit = "m/s^2"
+limits = { B = 400e-6, Q = 0.24e-6 }
+
+[[channel]]
+name = "FOG1"
+kind = "gyro"
+column = 5
+scale = 1.0e-7
+limits = { B = 30e-3, N = 5e-3 }
+"#;
+
+fn dir_with_runs() -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    for r in ["run1.csv", "run2.csv"] {
+        std::fs::write(d.path().join(r), "ax\n1\n").unwrap();
+    }
+    d
+}
+
+#[test]
+fn a_complete_unit() {
+    let d = dir_with_runs();
+    let path = d.path().join("unit.toml");
+    std::fs::write(&path, EXAMPLE).unwrap();
+    let u = read_unit(&path).unwrap();
+    assert_eq!(u.name, "BINS-01 SN 0421");
+    assert_eq!(u.dt_s, Some(0.004));
+    assert_eq!(u.format, Format::Text);
+    assert_eq!(u.text.delimiter, Some(Delimiter::Semicolon));
+    assert_eq!(u.text.decimal_comma, Some(true));
+    assert_eq!(
+        u.runs,
+        vec![d.path().join("run1.csv"), d.path().join("run2.csv")]
+    );
+    let (a, g) = (&u.channels[0], &u.channels[1]);
+    assert_eq!(
+        (a.sensor, a.column.as_str(), a.scale),
+        (SensorKind::Accelerometer, "ax", 1e-6)
+    );
+    assert_eq!(a.limits, [Some(0.24e-6), None, Some(400e-6), None, None]);
+    assert_eq!(
+        (g.sensor, g.column.as_str(), g.unit.label.as_str()),
+        (SensorKind::Gyro, "5", "deg/s")
+    );
+    assert_eq!(g.limits[1], Some(5e-3));
+}
+
+#[test]
+fn wrong_units_are_refused_with_the_reason() {
+    let d = dir_with_runs();
+    let path = d.path().join("unit.toml");
+    let cases: [(&str, &str, &str); 9] = [
+        (
+            "dt = 0.004",
+            "dt = -1",
+            "dt = -1 must be a number of seconds > 0",
+        ),
+        (
+            "kind = \"gyro\"",
+            "kind = \"magnetometer\"",
+            "channel 'FOG1': kind 'magnetometer' is not gyro or accelerometer",
+        ),
+        (
+            "unit = \"m/s^2\"",
+            "unit = \"deg/s\"",
+            "channel 'MA1': unit 'deg/s' does not belong to a accelerometer",
+        ),
+        (
+            "name = \"FOG1\"",
+            "name = \"MA1\"",
+            "channel 'MA1': the name is used twice",
+        ),
+        (
+            "Q = 0.24e-6",
+            "Q = -0.24e-6",
+            "channel 'MA1': limit Q = -0.00000024 must be a number > 0",
+        ),
+        ("\"run2.csv\"]", "\"run3.csv\"]", "run 'run3.csv'"),
+        (
+            "decimal_comma = true",
+            "decimal_coma = true",
+            "unknown field `decimal_coma`",
+        ),
+        (
+            "delimiter = \"semicolon\"",
+            "delimiter = \"pipe\"",
+            "delimiter 'pipe' is not one of",
+        ),
+        (
+            "column = 5",
+            "column = 0",
+            "channel 'FOG1': column numbers start at 1",
+        ),
+    ];
+    for (from, to, want) in cases {
+        let text = EXAMPLE.replacen(from, to, 1);
+        assert_ne!(text, EXAMPLE, "{from}");
+        let e = parse_unit(&text, &path).unwrap_err().to_string();
+        assert!(e.starts_with(&path.display().to_string()), "{e}");
+        assert!(e.contains(want), "{to}: {e}");
+    }
+    let e = parse_unit("runs = [\n", &path).unwrap_err().to_string();
+    assert!(
+        e.contains("line 1") || e.contains("TOML parse error"),
+        "{e}"
+    );
+    let e = read_unit(Path::new("/nonexistent/unit.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("/nonexistent/unit.toml"), "{e}");
+}
