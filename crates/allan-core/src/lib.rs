@@ -20,6 +20,7 @@ pub mod load;
 pub mod model;
 pub mod noise_id;
 mod phase;
+pub mod report;
 pub mod series;
 pub mod sim;
 pub mod unit;

@@ -1,0 +1,186 @@
+//! The report of a unit: every run of every channel analysed and fitted by MPO and LS, the
+//! coefficients in report units, averaged over runs (mean and spread), against the
+//! datasheet limits — the paper's Tables 2 and 3 (METHOD.md §5).
+
+use crate::analysis::{AnalysisError, AnalysisOptions, analyze};
+use crate::fit::{Fit, FitError, FitMethod, FitOptions, fit_curve};
+use crate::load::{LoadError, load};
+use crate::model::Term;
+use crate::series::{Series, SeriesError};
+use crate::unit::UnitSpec;
+use crate::units::to_report;
+
+/// What the report computes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportOptions {
+    pub analysis: AnalysisOptions,
+    /// Fit options; the method is set per column of the report.
+    pub fit: FitOptions,
+    pub methods: Vec<FitMethod>,
+}
+
+impl Default for ReportOptions {
+    fn default() -> Self {
+        Self {
+            analysis: AnalysisOptions::default(),
+            fit: FitOptions::default(),
+            methods: vec![FitMethod::Mpo, FitMethod::Ls],
+        }
+    }
+}
+
+/// Why a report failed; each names the run file and channel where that applies.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    #[error("{run}: no sample interval: give dt in the unit file, or a time column")]
+    NoInterval { run: String },
+    #[error("{run}: channel '{channel}': {source}")]
+    Series {
+        run: String,
+        channel: String,
+        source: SeriesError,
+    },
+    #[error("{run}: channel '{channel}': {source}")]
+    Analysis {
+        run: String,
+        channel: String,
+        source: AnalysisError,
+    },
+    #[error("{run}: channel '{channel}': {source}")]
+    Fit {
+        run: String,
+        channel: String,
+        source: FitError,
+    },
+}
+
+/// One characteristic of one channel by one method.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Entry {
+    pub channel: usize,
+    pub term: Term,
+    pub method: FitMethod,
+    /// Report unit of the values.
+    pub unit: &'static str,
+    /// The value of each run, in report units.
+    pub per_run: Vec<f64>,
+    pub mean: f64,
+    /// Sample standard deviation between runs (0 for a single run).
+    pub spread: f64,
+    pub limit: Option<f64>,
+    /// `mean <= limit`, where there is a limit.
+    pub pass: Option<bool>,
+}
+
+/// The whole report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Report {
+    pub unit: UnitSpec,
+    /// `fits[run][channel][method]`, methods in the order of the options.
+    pub fits: Vec<Vec<Vec<Fit>>>,
+    pub entries: Vec<Entry>,
+}
+
+/// Analyses every run of `unit` and builds its report.
+pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, ReportError> {
+    let columns: Vec<String> = unit.channels.iter().map(|c| c.column.clone()).collect();
+    let mut fits: Vec<Vec<Vec<Fit>>> = Vec::with_capacity(unit.runs.len());
+    for path in &unit.runs {
+        let run = path.display().to_string();
+        let table = load(path, &unit.format, &unit.text, &columns, None)?;
+        let dt = unit
+            .dt_s
+            .or(table.dt_s)
+            .ok_or_else(|| ReportError::NoInterval { run: run.clone() })?;
+        let per_channel: Vec<Result<Vec<Fit>, ReportError>> = crate::par_map(
+            &table
+                .columns
+                .into_iter()
+                .zip(&unit.channels)
+                .collect::<Vec<_>>(),
+            |(col, spec)| {
+                let ctx = |_: ()| (run.clone(), spec.name.clone());
+                let series = Series::new(col.values.clone(), dt, unit.input)
+                    .and_then(|s| s.with_scale(spec.scale))
+                    .map_err(|source| {
+                        let (run, channel) = ctx(());
+                        ReportError::Series {
+                            run,
+                            channel,
+                            source,
+                        }
+                    })?;
+                let curve = analyze(&series, &options.analysis).map_err(|source| {
+                    let (run, channel) = ctx(());
+                    ReportError::Analysis {
+                        run,
+                        channel,
+                        source,
+                    }
+                })?;
+                options
+                    .methods
+                    .iter()
+                    .map(|&method| {
+                        fit_curve(
+                            &curve,
+                            &FitOptions {
+                                method,
+                                ..options.fit
+                            },
+                        )
+                        .map_err(|source| {
+                            let (run, channel) = ctx(());
+                            ReportError::Fit {
+                                run,
+                                channel,
+                                source,
+                            }
+                        })
+                    })
+                    .collect()
+            },
+        );
+        fits.push(per_channel.into_iter().collect::<Result<_, _>>()?);
+    }
+    let mut entries = Vec::new();
+    for (ci, spec) in unit.channels.iter().enumerate() {
+        for (mi, &method) in options.methods.iter().enumerate() {
+            for term in options.fit.terms.iter() {
+                let per_run: Vec<f64> = fits
+                    .iter()
+                    .map(|run| {
+                        let c = run[ci][mi].coefficients.get(term).unwrap_or(f64::NAN);
+                        to_report(&spec.unit, term, c).value
+                    })
+                    .collect();
+                let n = per_run.len() as f64;
+                let mean = per_run.iter().sum::<f64>() / n;
+                let spread = if per_run.len() > 1 {
+                    (per_run.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+                } else {
+                    0.0
+                };
+                let limit = spec.limits[term.index()];
+                entries.push(Entry {
+                    channel: ci,
+                    term,
+                    method,
+                    unit: to_report(&spec.unit, term, 0.0).unit,
+                    per_run,
+                    mean,
+                    spread,
+                    limit,
+                    pass: limit.map(|l| mean <= l),
+                });
+            }
+        }
+    }
+    Ok(Report {
+        unit: unit.clone(),
+        fits,
+        entries,
+    })
+}

@@ -1,0 +1,98 @@
+//! The report of a simulated unit: the truth comes back within the engine's tolerances,
+//! averaged over runs, and the verdicts follow the limits.
+
+use allan_core::FitMethod;
+use allan_core::model::Term;
+use allan_core::report::{ReportOptions, build_report};
+use allan_core::sim::{NoiseSpec, quantize, simulate};
+use allan_core::unit::read_unit;
+
+#[test]
+fn simulated_unit_report() {
+    let d = tempfile::tempdir().unwrap();
+    let dt = 0.004;
+    let len = 1 << 19;
+    // Gyro in deg (rate deg/s): N = 1e-4 deg/sqrt(s), B = 2e-5 deg/s; codes of 1e-6 deg.
+    let gyro = NoiseSpec {
+        q: 0.0,
+        n: 1e-4,
+        b: 2e-5,
+        k: 0.0,
+        r: 0.0,
+    };
+    // Accelerometer in m/s (rate m/s^2): Q dominant, codes of 1e-5 m/s.
+    let accel = NoiseSpec {
+        q: 2e-5,
+        n: 2e-6,
+        b: 1e-5,
+        k: 0.0,
+        r: 0.0,
+    };
+    for run in 0..2u64 {
+        let g = quantize(&simulate(&gyro, dt, len, 10 + run), 1e-6, run);
+        let a = quantize(&simulate(&accel, dt, len, 20 + run), 1e-5, run);
+        let mut text = String::from("gx,ax\n");
+        for (x, y) in g.iter().zip(&a) {
+            text.push_str(&format!("{x},{y}\n"));
+        }
+        std::fs::write(d.path().join(format!("run{run}.csv")), text).unwrap();
+    }
+    let toml = r#"
+        name = "sim"
+        dt = 0.004
+        runs = ["run0.csv", "run1.csv"]
+        [[channel]]
+        name = "G"
+        kind = "gyro"
+        column = "gx"
+        scale = 1e-6
+        limits = { N = 5e-3, B = 0.05 }
+        [[channel]]
+        name = "A"
+        kind = "accelerometer"
+        column = "ax"
+        scale = 1e-5
+        limits = { Q = 1e-5, B = 1e-3 }
+    "#;
+    let path = d.path().join("unit.toml");
+    std::fs::write(&path, toml).unwrap();
+    let unit = read_unit(&path).unwrap();
+    let report = build_report(&unit, &ReportOptions::default()).unwrap();
+    let entry = |ch: usize, term: Term, method: FitMethod| {
+        report
+            .entries
+            .iter()
+            .find(|e| e.channel == ch && e.term == term && e.method == method)
+            .unwrap()
+    };
+    // Truth in report units: gyro N 1e-4 deg/sqrt(s) = 6e-3 deg/sqrt(h); B 2e-5 deg/s = 0.072 deg/h.
+    let n = entry(0, Term::N, FitMethod::Mpo);
+    assert_eq!(n.unit, "deg/sqrt(h)");
+    assert_eq!(n.per_run.len(), 2);
+    assert!((n.mean / 6e-3 - 1.0).abs() < 0.03, "N {}", n.mean);
+    let b = entry(0, Term::B, FitMethod::Mpo);
+    assert!((b.mean / 0.072 - 1.0).abs() < 0.15, "B {}", b.mean);
+    // Verdicts: N 6e-3 > 5e-3 fails, B 0.072 > 0.05 fails; the accelerometer's Q (the
+    // simulated 2e-5 plus the 1e-5/sqrt(12) of its codes, about 2.1e-5 m/s) is over 1e-5.
+    assert_eq!(n.pass, Some(false));
+    let q = entry(1, Term::Q, FitMethod::Mpo);
+    assert_eq!(q.unit, "m/s");
+    let q_truth = (2e-5f64.powi(2) + 1e-10 / 12.0).sqrt();
+    assert!(
+        (q.mean / q_truth - 1.0).abs() < 0.05,
+        "Q {} vs {q_truth}",
+        q.mean
+    );
+    assert_eq!(q.pass, Some(false));
+    let ab = entry(1, Term::B, FitMethod::Mpo);
+    assert_eq!(ab.pass, Some(true), "B {} under 1e-3", ab.mean);
+    assert_eq!(
+        entry(1, Term::K, FitMethod::Ls).pass,
+        None,
+        "no limit, no verdict"
+    );
+    // Mean and spread are those of the runs.
+    let m = n.per_run.iter().sum::<f64>() / 2.0;
+    assert!((n.mean - m).abs() < 1e-15);
+    assert!((n.spread - (n.per_run[0] - n.per_run[1]).abs() / 2f64.sqrt()).abs() < 1e-12);
+}
