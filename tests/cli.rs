@@ -267,3 +267,69 @@ fn an_underdetermined_fit_is_flagged() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+#[test]
+fn report_of_a_unit_in_every_layout() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mut x: u64 = 7;
+    for run in ["r1.csv", "r2.csv"] {
+        let mut text = String::from("time;gx\n");
+        for i in 0..20_000 {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            text.push_str(&format!(
+                "{};{}\n",
+                format!("{:.3}", i as f64 * 0.01).replace('.', ","),
+                (x >> 61) as i64 - 4
+            ));
+        }
+        std::fs::write(d.join(run), text).unwrap();
+    }
+    let unit = d.join("unit.toml");
+    std::fs::write(
+        &unit,
+        "name = \"U\"\ntime_column = \"time\"\nruns = [\"r1.csv\", \"r2.csv\"]\n[[channel]]\nname = \"G\"\nkind = \"gyro\"\ncolumn = \"gx\"\nscale = 1e-3\nlimits = { N = 1e3 }\n",
+    )
+    .unwrap();
+    let u = unit.to_str().unwrap();
+    let doc = run_json(&["report", u, "--format", "json", "--terms", "NB"]);
+    let entries = doc["entries"].as_array().unwrap();
+    assert_eq!(entries.len(), 4, "2 terms x 2 methods");
+    assert_eq!(entries[0]["method"], "mpo");
+    let n = entries
+        .iter()
+        .find(|e| e["term"] == "N" && e["method"] == "mpo")
+        .unwrap();
+    assert_eq!(n["unit"], "deg/sqrt(h)");
+    assert_eq!(n["pass"], true);
+    assert_eq!(n["per_run"].as_array().unwrap().len(), 2);
+    let out = run(&["report", u, "--terms", "NB"]);
+    let md = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        md.contains("| characteristic | unit | G MPO | G LS |"),
+        "{md}"
+    );
+    let out = run(&[
+        "report",
+        u,
+        "--terms",
+        "NB",
+        "--layout",
+        "long",
+        "--format",
+        "csv",
+        "--decimal-comma",
+    ]);
+    let csv = String::from_utf8(out.stdout).unwrap();
+    assert!(csv.starts_with("unit;channel;kind;run;method;term;value;report_unit;limit;verdict\n"));
+    assert_eq!(
+        csv.lines().count(),
+        1 + 4 * 4,
+        "4 entries x (2 runs, mean, spread)"
+    );
+    // The unit file and the runs are never overwritten.
+    let out = run(&["report", u, "-o", d.join("r1.csv").to_str().unwrap()]);
+    assert!(!out.status.success());
+}

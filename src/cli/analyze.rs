@@ -105,7 +105,7 @@ pub enum DelimiterArg {
     Space,
 }
 
-fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
+pub(super) fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
 where
     T::Err: std::fmt::Display,
 {
@@ -205,14 +205,5 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         Format::Md => output::markdown(&results, a.unit.as_ref()),
         Format::Table => output::table(&results, a.unit.as_ref()),
     };
-    match &a.output {
-        Some(path) => super::write_atomic(path, text.as_bytes(), &a.files),
-        None => {
-            use std::io::Write;
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
-            out.flush()?;
-            Ok(())
-        }
-    }
+    super::emit(&text, a.output.as_deref(), &a.files)
 }

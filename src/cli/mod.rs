@@ -2,6 +2,7 @@
 
 mod analyze;
 mod output;
+mod report;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -21,6 +22,9 @@ pub struct Cli {
 pub enum Command {
     /// Allan variance of each channel with the fitted noise polynomial (Q N B K R).
     Analyze(analyze::AnalyzeArgs),
+    /// Report of a unit (TOML): each characteristic per channel, averaged over runs, MPO
+    /// beside LS, against the datasheet limits.
+    Report(report::ReportArgs),
     /// Simulated run of the five noise terms, written as CSV (increments per sample).
     Simulate(simulate::SimulateArgs),
 }
@@ -28,7 +32,26 @@ pub enum Command {
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Analyze(args) => analyze::run(&args),
+        Command::Report(args) => report::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+    }
+}
+
+/// Writes `text` to `path` (atomically, never over one of `inputs`) or to stdout.
+pub fn emit(
+    text: &str,
+    path: Option<&std::path::Path>,
+    inputs: &[std::path::PathBuf],
+) -> anyhow::Result<()> {
+    match path {
+        Some(p) => write_atomic(p, text.as_bytes(), inputs),
+        None => {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())?;
+            out.flush()?;
+            Ok(())
+        }
     }
 }
 

@@ -87,12 +87,5 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
             }
         }
     }
-    match &a.output {
-        Some(path) => super::write_atomic(path, out.as_bytes(), &[]),
-        None => {
-            use std::io::Write;
-            std::io::stdout().write_all(out.as_bytes())?;
-            Ok(())
-        }
-    }
+    super::emit(&out, a.output.as_deref(), &[])
 }
