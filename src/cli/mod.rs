@@ -3,6 +3,7 @@
 mod analyze;
 mod output;
 mod report;
+mod sample_unit;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +26,8 @@ pub enum Command {
     /// Report of a unit (TOML): each characteristic per channel, averaged over runs, MPO
     /// beside LS, against the datasheet limits.
     Report(report::ReportArgs),
+    /// Writes the synthetic sample unit (4 accelerometers, 4 FOGs, two runs) into a folder.
+    SampleUnit(sample_unit::SampleUnitArgs),
     /// Simulated run of the five noise terms, written as CSV (increments per sample).
     Simulate(simulate::SimulateArgs),
 }
@@ -33,6 +36,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Analyze(args) => analyze::run(&args),
         Command::Report(args) => report::run(&args),
+        Command::SampleUnit(args) => sample_unit::run(&args),
         Command::Simulate(args) => simulate::run(&args),
     }
 }
