@@ -305,6 +305,11 @@ fn report_of_a_unit_in_every_layout() {
     assert_eq!(n["unit"], "deg/sqrt(h)");
     assert_eq!(n["pass"], true);
     assert_eq!(n["per_run"].as_array().unwrap().len(), 2);
+    let un = n["uncertainty"].as_f64().unwrap();
+    assert!(
+        un > 0.0 && un < n["mean"].as_f64().unwrap(),
+        "bootstrap uncertainty {un}"
+    );
     let out = run(&["report", u, "--terms", "NB"]);
     let md = String::from_utf8(out.stdout).unwrap();
     assert!(
@@ -323,7 +328,10 @@ fn report_of_a_unit_in_every_layout() {
         "--decimal-comma",
     ]);
     let csv = String::from_utf8(out.stdout).unwrap();
-    assert!(csv.starts_with("unit;channel;kind;run;method;term;value;report_unit;limit;verdict\n"));
+    assert!(csv.starts_with(
+        "unit;channel;kind;run;method;term;value;uncertainty;report_unit;limit;verdict\n"
+    ));
+    assert!(csv.lines().all(|l| l.split(';').count() == 11), "{csv}");
     assert_eq!(
         csv.lines().count(),
         1 + 4 * 4,

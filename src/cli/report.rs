@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use allan_core::report::{Entry, Report, ReportOptions, build_report};
 use allan_core::unit::read_unit;
-use allan_core::units::SensorKind;
+use allan_core::units::{SensorKind, to_report};
 use allan_core::{AnalysisOptions, FitOptions, TauGrid, TermSet};
 use clap::{Args, ValueEnum};
 use serde_json::json;
@@ -43,6 +43,9 @@ pub struct ReportArgs {
     layout: Layout,
     #[arg(long, value_enum, default_value_t = ReportFormat::Md)]
     format: ReportFormat,
+    /// Bootstrap refits per fit for the coefficient uncertainty (0: none).
+    #[arg(long, default_value_t = 40)]
+    bootstrap: usize,
     /// CSV with decimal commas (fields are then separated by semicolons).
     #[arg(long)]
     decimal_comma: bool,
@@ -145,7 +148,7 @@ fn paper(r: &Report, style: Style) -> String {
     if let Style::Markdown = style {
         let _ = writeln!(
             s,
-            "# {}\n\nRuns: {}; mean ± spread (standard deviation) over the runs; FAIL = mean over the datasheet limit.\n",
+            "# {}\n\nRuns: {}; each cell: mean over the runs ± its standard uncertainty (parametric bootstrap), then the spread (standard deviation) between the runs; FAIL = mean over the datasheet limit.\n",
             r.unit.name,
             r.unit.runs.len()
         );
@@ -202,7 +205,11 @@ fn paper(r: &Report, style: Style) -> String {
                         .iter()
                         .find(|e| e.channel == c && e.term == term && e.method == m)
                         .expect("entry");
-                    let mut cell = format!("{} ± {}", style.number(e.mean), style.number(e.spread));
+                    let mut cell = match e.uncertainty {
+                        Some(u) => format!("{} ± {}", style.number(e.mean), style.number(u)),
+                        None => style.number(e.mean),
+                    };
+                    let _ = write!(cell, "; spread {}", style.number(e.spread));
                     if let Some(l) = e.limit {
                         let _ = write!(cell, " (limit {}, {})", style.number(l), verdict(e));
                     }
@@ -226,6 +233,7 @@ fn long(r: &Report, style: Style) -> String {
         "method",
         "term",
         "value",
+        "uncertainty",
         "report_unit",
         "limit",
         "verdict",
@@ -242,15 +250,29 @@ fn long(r: &Report, style: Style) -> String {
             "accelerometer"
         };
         let limit = e.limit.map_or(String::new(), |l| style.number(l));
+        // The method's index among the report's methods, for the per-run uncertainties.
+        let mi = r
+            .entries
+            .iter()
+            .filter(|x| x.channel == e.channel && x.term == e.term)
+            .position(|x| x.method == e.method)
+            .unwrap_or(0);
+        let fit_u = |run: usize| {
+            r.fits[run][e.channel][mi]
+                .uncertainty
+                .and_then(|u| u[e.term.index()])
+                .map(|u| to_report(&ch.unit, e.term, u).value)
+        };
         let runs = e
             .per_run
             .iter()
             .enumerate()
-            .map(|(i, v)| (r.unit.runs[i].display().to_string(), *v, ""));
-        for (run, value, verdict_text) in runs.chain([
-            ("mean".to_string(), e.mean, verdict(e)),
-            ("spread".to_string(), e.spread, ""),
-        ]) {
+            .map(|(i, v)| (r.unit.runs[i].display().to_string(), *v, fit_u(i), ""));
+        let summary = [
+            ("mean".to_string(), e.mean, e.uncertainty, verdict(e)),
+            ("spread".to_string(), e.spread, None, ""),
+        ];
+        for (run, value, u, verdict_text) in runs.chain(summary) {
             s.push_str(&style.row(&[
                 r.unit.name.clone(),
                 ch.name.clone(),
@@ -259,6 +281,7 @@ fn long(r: &Report, style: Style) -> String {
                 e.method.as_str().to_string(),
                 e.term.to_string(),
                 style.number(value),
+                u.map_or(String::new(), |u| style.number(u)),
                 e.unit.to_string(),
                 limit.clone(),
                 verdict_text.to_string(),
@@ -280,6 +303,7 @@ fn to_json(r: &Report) -> serde_json::Value {
             "unit": e.unit,
             "per_run": e.per_run,
             "mean": e.mean,
+            "uncertainty": e.uncertainty,
             "spread": e.spread,
             "limit": e.limit,
             "pass": e.pass,

@@ -3,7 +3,7 @@
 //! datasheet limits — the paper's Tables 2 and 3 (METHOD.md §5).
 
 use crate::analysis::{AnalysisError, AnalysisOptions, analyze};
-use crate::fit::{Fit, FitError, FitMethod, FitOptions, fit_curve};
+use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
 use crate::load::{LoadError, load};
 use crate::model::Term;
 use crate::series::{Series, SeriesError};
@@ -17,6 +17,8 @@ pub struct ReportOptions {
     /// Fit options; the method is set per column of the report.
     pub fit: FitOptions,
     pub methods: Vec<FitMethod>,
+    /// Bootstrap refits per fit for the coefficient uncertainty (0: none).
+    pub bootstrap: usize,
 }
 
 impl Default for ReportOptions {
@@ -25,6 +27,7 @@ impl Default for ReportOptions {
             analysis: AnalysisOptions::default(),
             fit: FitOptions::default(),
             methods: vec![FitMethod::Mpo, FitMethod::Ls],
+            bootstrap: 40,
         }
     }
 }
@@ -67,6 +70,9 @@ pub struct Entry {
     /// The value of each run, in report units.
     pub per_run: Vec<f64>,
     pub mean: f64,
+    /// Standard uncertainty of the mean from the bootstrap of each run,
+    /// `sqrt(sum u_run^2) / runs` (`None` without bootstrap).
+    pub uncertainty: Option<f64>,
     /// Sample standard deviation between runs (0 for a single run).
     pub spread: f64,
     pub limit: Option<f64>,
@@ -74,19 +80,27 @@ pub struct Entry {
     pub pass: Option<bool>,
 }
 
+/// One fit of one channel in one run, with the bootstrap uncertainty of its coefficients
+/// (in the units of the fit, not report units; `None` without bootstrap).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFit {
+    pub fit: Fit,
+    pub uncertainty: Option<[Option<f64>; 5]>,
+}
+
 /// The whole report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
     pub unit: UnitSpec,
     /// `fits[run][channel][method]`, methods in the order of the options.
-    pub fits: Vec<Vec<Vec<Fit>>>,
+    pub fits: Vec<Vec<Vec<RunFit>>>,
     pub entries: Vec<Entry>,
 }
 
 /// Analyses every run of `unit` and builds its report.
 pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, ReportError> {
     let columns: Vec<String> = unit.channels.iter().map(|c| c.column.clone()).collect();
-    let mut fits: Vec<Vec<Vec<Fit>>> = Vec::with_capacity(unit.runs.len());
+    let mut fits: Vec<Vec<Vec<RunFit>>> = Vec::with_capacity(unit.runs.len());
     for path in &unit.runs {
         let run = path.display().to_string();
         let table = load(path, &unit.format, &unit.text, &columns, None)?;
@@ -94,7 +108,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
             .dt_s
             .or(table.dt_s)
             .ok_or_else(|| ReportError::NoInterval { run: run.clone() })?;
-        let per_channel: Vec<Result<Vec<Fit>, ReportError>> = crate::par_map(
+        let per_channel: Vec<Result<Vec<RunFit>, ReportError>> = crate::par_map(
             &table
                 .columns
                 .into_iter()
@@ -124,20 +138,28 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
                     .methods
                     .iter()
                     .map(|&method| {
-                        fit_curve(
-                            &curve,
-                            &FitOptions {
-                                method,
-                                ..options.fit
-                            },
-                        )
-                        .map_err(|source| {
+                        let fo = FitOptions {
+                            method,
+                            ..options.fit
+                        };
+                        let fit_err = |source| {
                             let (run, channel) = ctx(());
                             ReportError::Fit {
                                 run,
                                 channel,
                                 source,
                             }
+                        };
+                        let fit = fit_curve(&curve, &fo).map_err(fit_err)?;
+                        let u = (options.bootstrap > 0)
+                            .then(|| {
+                                coefficient_uncertainty(&curve, &fo, options.bootstrap, 0x5eed)
+                            })
+                            .transpose()
+                            .map_err(fit_err)?;
+                        Ok(RunFit {
+                            fit,
+                            uncertainty: u,
                         })
                     })
                     .collect()
@@ -152,10 +174,20 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
                 let per_run: Vec<f64> = fits
                     .iter()
                     .map(|run| {
-                        let c = run[ci][mi].coefficients.get(term).unwrap_or(f64::NAN);
+                        let c = run[ci][mi].fit.coefficients.get(term).unwrap_or(f64::NAN);
                         to_report(&spec.unit, term, c).value
                     })
                     .collect();
+                let uncertainty = fits
+                    .iter()
+                    .map(|run| {
+                        run[ci][mi]
+                            .uncertainty
+                            .and_then(|u| u[term.index()])
+                            .map(|u| to_report(&spec.unit, term, u).value)
+                    })
+                    .collect::<Option<Vec<f64>>>()
+                    .map(|u| u.iter().map(|x| x * x).sum::<f64>().sqrt() / u.len() as f64);
                 let n = per_run.len() as f64;
                 let mean = per_run.iter().sum::<f64>() / n;
                 let spread = if per_run.len() > 1 {
@@ -171,6 +203,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
                     unit: to_report(&spec.unit, term, 0.0).unit,
                     per_run,
                     mean,
+                    uncertainty,
                     spread,
                     limit,
                     pass: limit.map(|l| mean <= l),

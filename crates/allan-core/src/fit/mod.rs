@@ -10,12 +10,15 @@
 //! sigma^2 over the geometric mean of the fitted variances), so its result does not depend
 //! on the units of the data.
 
+mod bootstrap;
 mod local;
 mod mpo;
 pub(crate) mod nnls;
 
 use std::fmt;
 use std::str::FromStr;
+
+pub use bootstrap::coefficient_uncertainty;
 
 use crate::analysis::AllanVariance;
 use crate::model::{Coefficients, Term, TermSet};

@@ -1,0 +1,71 @@
+//! Uncertainty of the fitted coefficients by a parametric bootstrap: each used point is
+//! redrawn from its chi-squared distribution, `sigma^2* = sigma^2 chi2_nu / nu` with the
+//! point's equivalent degrees of freedom `nu` (Greenhall's EDF, or `2 / sigma_e^2` from
+//! eq. (1) where no EDF was computed), and the polynomial is fitted again; the standard
+//! deviation of the refitted coefficients is their standard uncertainty. The points are
+//! drawn independently, which ignores the positive correlation between overlapping
+//! estimates at neighbouring taus.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{ChiSquared, Distribution};
+
+use super::{FitError, FitOptions, fit_points, fit_selection};
+use crate::analysis::AllanVariance;
+use crate::model::Term;
+
+/// Standard uncertainty of each coefficient (`None` for terms off), from `replicates`
+/// refits drawn with `seed`.
+pub fn coefficient_uncertainty(
+    curve: &AllanVariance,
+    options: &FitOptions,
+    replicates: usize,
+    seed: u64,
+) -> Result<[Option<f64>; 5], FitError> {
+    let used = fit_selection(curve, options)?;
+    let pts: Vec<(f64, f64, f64)> = curve
+        .points
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| **u)
+        .map(|(p, _)| {
+            (
+                p.tau_s,
+                p.avar,
+                p.edf.unwrap_or(2.0 / (p.rel_error * p.rel_error)),
+            )
+        })
+        .collect();
+    if pts.is_empty() {
+        return Err(FitError::NoPoints {
+            total: curve.points.len(),
+            max_error: options.max_error,
+        });
+    }
+    let tau: Vec<f64> = pts.iter().map(|p| p.0).collect();
+    let draws: Vec<Option<ChiSquared<f64>>> =
+        pts.iter().map(|p| ChiSquared::new(p.2).ok()).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut samples: Vec<[f64; 5]> = Vec::with_capacity(replicates);
+    for _ in 0..replicates {
+        let avar: Vec<f64> = pts
+            .iter()
+            .zip(&draws)
+            .map(|(p, d)| d.as_ref().map_or(p.1, |d| p.1 * d.sample(&mut rng) / p.2))
+            .collect();
+        let (c, _) = fit_points(&tau, &avar, options.method, options.terms)?;
+        samples.push(Term::ALL.map(|t| c.get(t).unwrap_or(f64::NAN)));
+    }
+    let n = samples.len() as f64;
+    Ok(Term::ALL.map(|t| {
+        options.terms.contains(t).then(|| {
+            let mean = samples.iter().map(|s| s[t.index()]).sum::<f64>() / n;
+            (samples
+                .iter()
+                .map(|s| (s[t.index()] - mean).powi(2))
+                .sum::<f64>()
+                / (n - 1.0).max(1.0))
+            .sqrt()
+        })
+    }))
+}
