@@ -115,11 +115,12 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
                 .zip(&unit.channels)
                 .collect::<Vec<_>>(),
             |(col, spec)| {
-                let ctx = |_: ()| (run.clone(), spec.name.clone());
+                // Where an error happened: the run file and the channel.
+                let ctx = || (run.clone(), spec.name.clone());
                 let series = Series::new(col.values.clone(), dt, unit.input)
                     .and_then(|s| s.with_scale(spec.scale))
                     .map_err(|source| {
-                        let (run, channel) = ctx(());
+                        let (run, channel) = ctx();
                         ReportError::Series {
                             run,
                             channel,
@@ -127,7 +128,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
                         }
                     })?;
                 let curve = analyze(&series, &options.analysis).map_err(|source| {
-                    let (run, channel) = ctx(());
+                    let (run, channel) = ctx();
                     ReportError::Analysis {
                         run,
                         channel,
@@ -143,7 +144,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
                             ..options.fit
                         };
                         let fit_err = |source| {
-                            let (run, channel) = ctx(());
+                            let (run, channel) = ctx();
                             ReportError::Fit {
                                 run,
                                 channel,
