@@ -6,7 +6,11 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let dir = std::env::temp_dir();
-    let name = if data.first() == Some(&0x1f) { "fuzz-input.csv.gz" } else { "fuzz-input.csv" };
+    let name = if data.first() == Some(&0x1f) {
+        "fuzz-input.csv.gz"
+    } else {
+        "fuzz-input.csv"
+    };
     let path = dir.join(format!("{}-{name}", std::process::id()));
     std::fs::write(&path, data).unwrap();
     if let Ok(t) = load(&path, &Format::Text, &TextOptions::default(), &[], None) {
