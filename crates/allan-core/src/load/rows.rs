@@ -180,25 +180,44 @@ impl RowParser<'_> {
         sink: &mut Sink,
         progress: Option<&Progress>,
     ) -> Result<(), LoadError> {
-        for (k, raw) in bytes.split(|&b| b == b'\n').enumerate() {
-            let line = first_line + k as u64;
+        // Valid UTF-8 as a whole (the usual case): lines found by the fast `str` search.
+        // Otherwise line by line, so that the error names the first bad line.
+        let whole = std::str::from_utf8(bytes).ok();
+        let mut lines_str = whole.map(|t| t.split('\n'));
+        let mut lines_raw = bytes.split(|&b| b == b'\n');
+        for k in 0u64.. {
+            let line = first_line + k;
             if let Some(p) = progress
-                && (k as u64).is_multiple_of(CANCEL_EVERY)
+                && k.is_multiple_of(CANCEL_EVERY)
                 && p.cancel.load(Ordering::Relaxed)
             {
                 return Err(LoadError::Cancelled {
                     path: self.path.to_path_buf(),
                 });
             }
-            let raw = raw.trim_ascii();
-            if raw.is_empty() || raw[0] == b'#' {
+            let text = match lines_str.as_mut() {
+                Some(it) => match it.next() {
+                    Some(t) => t.trim(),
+                    None => break,
+                },
+                None => match lines_raw.next() {
+                    // Comments are skipped before their bytes are checked, as in a stream.
+                    Some(raw) if raw.trim_ascii().first().is_none_or(|&b| b == b'#') => continue,
+                    Some(raw) => {
+                        std::str::from_utf8(raw.trim_ascii()).map_err(|_| LoadError::Syntax {
+                            path: self.path.to_path_buf(),
+                            line,
+                            message:
+                                "not text (invalid UTF-8): a binary file needs the binary format"
+                                    .into(),
+                        })?
+                    }
+                    None => break,
+                },
+            };
+            if text.is_empty() || text.starts_with('#') {
                 continue;
             }
-            let text = std::str::from_utf8(raw).map_err(|_| LoadError::Syntax {
-                path: self.path.to_path_buf(),
-                line,
-                message: "not text (invalid UTF-8): a binary file needs the binary format".into(),
-            })?;
             self.row(line, text, sink)?;
         }
         Ok(())
