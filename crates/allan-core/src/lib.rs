@@ -54,6 +54,22 @@ pub(crate) fn par_map<T, U>(items: &[T], f: impl Fn(&T) -> U) -> Vec<U> {
     items.iter().map(f).collect()
 }
 
+/// `items.into_iter().map(f)`, consuming the items, on rayon's pool with `parallel`.
+#[cfg(feature = "parallel")]
+pub(crate) fn par_map_into<T: Send, U: Send>(
+    items: Vec<T>,
+    f: impl Fn(T) -> U + Sync + Send,
+) -> Vec<U> {
+    use rayon::prelude::*;
+    items.into_par_iter().map(f).collect()
+}
+
+/// `items.into_iter().map(f)`.
+#[cfg(not(feature = "parallel"))]
+pub(crate) fn par_map_into<T, U>(items: Vec<T>, f: impl Fn(T) -> U) -> Vec<U> {
+    items.into_iter().map(f).collect()
+}
+
 pub use analysis::{AllanPoint, AllanVariance, AnalysisOptions, analyze};
 pub use estimator::Estimator;
 pub use fit::{Fit, FitError, FitMethod, FitOptions, fit_curve};

@@ -108,8 +108,8 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
             .dt_s
             .or(table.dt_s)
             .ok_or_else(|| ReportError::NoInterval { run: run.clone() })?;
-        let per_channel: Vec<Result<Vec<RunFit>, ReportError>> = crate::par_map(
-            &table
+        let per_channel: Vec<Result<Vec<RunFit>, ReportError>> = crate::par_map_into(
+            table
                 .columns
                 .into_iter()
                 .zip(&unit.channels)
@@ -117,7 +117,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
             |(col, spec)| {
                 // Where an error happened: the run file and the channel.
                 let ctx = || (run.clone(), spec.name.clone());
-                let series = Series::new(col.values.clone(), dt, unit.input)
+                let series = Series::new(col.values, dt, unit.input)
                     .and_then(|s| s.with_scale(spec.scale))
                     .map_err(|source| {
                         let (run, channel) = ctx();
