@@ -7,8 +7,8 @@ use allan_core::confidence::ONE_SIGMA;
 use allan_core::load::{BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load};
 use allan_core::units::RateUnit;
 use allan_core::{
-    AllanVariance, AnalysisOptions, Estimator, Fit, FitMethod, FitOptions, SampleKind, Series,
-    TauGrid, TermSet, analyze, fit_curve,
+    AllanVariance, AnalysisOptions, Estimator, Fit, FitMethod, FitOptions, SampleKind, TauGrid,
+    TermSet, analyze_samples, fit_curve,
 };
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -172,10 +172,8 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         let channel = |col: allan_core::load::Column| -> anyhow::Result<ChannelResult> {
             let where_ = || format!("{file}: column '{}'", col.name);
             let samples = col.values.len();
-            let series = Series::new(col.values, dt, a.input)
-                .and_then(|s| s.with_scale(a.scale))
-                .with_context(where_)?;
-            let curve = analyze(&series, &options).with_context(where_)?;
+            let curve =
+                analyze_samples(col.values, dt, a.input, a.scale, &options).with_context(where_)?;
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
             let used = fit.used.iter().filter(|u| **u).count();
             if used < fit.terms.len() {

@@ -153,13 +153,7 @@ fn paper(r: &Report, style: Style) -> String {
             r.unit.runs.len()
         );
     }
-    // Methods in the order the report computed them (MPO, then LS).
-    let mut methods = Vec::new();
-    for e in &r.entries {
-        if !methods.contains(&e.method) {
-            methods.push(e.method);
-        }
-    }
+    let methods = &r.methods;
     for (sensor, title) in [
         (SensorKind::Accelerometer, "Accelerometers"),
         (SensorKind::Gyro, "Gyros"),
@@ -175,7 +169,7 @@ fn paper(r: &Report, style: Style) -> String {
         }
         let mut head = vec!["characteristic".to_string(), "unit".to_string()];
         for &c in &chans {
-            for m in &methods {
+            for m in methods {
                 head.push(format!(
                     "{} {}",
                     r.unit.channels[c].name,
@@ -185,13 +179,7 @@ fn paper(r: &Report, style: Style) -> String {
         }
         s.push_str(&style.row(&head));
         s.push_str(&style.rule(head.len()));
-        let terms: Vec<_> = {
-            let mut t: Vec<_> = r.entries.iter().map(|e| e.term).collect();
-            t.sort();
-            t.dedup();
-            t
-        };
-        for term in terms {
+        for term in r.terms.iter() {
             let any = r
                 .entries
                 .iter()
@@ -199,7 +187,7 @@ fn paper(r: &Report, style: Style) -> String {
                 .expect("entry");
             let mut row = vec![term.name().to_string(), any.unit.to_string()];
             for &c in &chans {
-                for &m in &methods {
+                for &m in methods.iter() {
                     let e = r
                         .entries
                         .iter()
@@ -250,13 +238,7 @@ fn long(r: &Report, style: Style) -> String {
             "accelerometer"
         };
         let limit = e.limit.map_or(String::new(), |l| style.number(l));
-        // The method's index among the report's methods, for the per-run uncertainties.
-        let mi = r
-            .entries
-            .iter()
-            .filter(|x| x.channel == e.channel && x.term == e.term)
-            .position(|x| x.method == e.method)
-            .unwrap_or(0);
+        let mi = r.methods.iter().position(|&m| m == e.method).unwrap_or(0);
         let fit_u = |run: usize| {
             r.fits[run][e.channel][mi]
                 .uncertainty

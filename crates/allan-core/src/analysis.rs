@@ -82,6 +82,19 @@ pub struct AllanVariance {
     pub points: Vec<AllanPoint>,
 }
 
+/// The variance curve of raw `samples` (as loaded) with interval `dt_s`, kind and scale
+/// factor: the series validated, then [`analyze`]d.
+pub fn analyze_samples(
+    samples: Vec<f64>,
+    dt_s: f64,
+    kind: SampleKind,
+    scale: f64,
+    options: &AnalysisOptions,
+) -> Result<AllanVariance, AnalysisError> {
+    let series = Series::new(samples, dt_s, kind)?.with_scale(scale)?;
+    analyze(&series, options)
+}
+
 /// The variance curve of `series`.
 pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVariance, AnalysisError> {
     if let Some(level) = options.confidence

@@ -70,7 +70,7 @@ pub(crate) fn par_map_into<T, U>(items: Vec<T>, f: impl Fn(T) -> U) -> Vec<U> {
     items.into_iter().map(f).collect()
 }
 
-pub use analysis::{AllanPoint, AllanVariance, AnalysisOptions, analyze};
+pub use analysis::{AllanPoint, AllanVariance, AnalysisOptions, analyze, analyze_samples};
 pub use estimator::Estimator;
 pub use fit::{Fit, FitError, FitMethod, FitOptions, fit_curve};
 pub use grid::{GridError, TauGrid};

@@ -2,13 +2,12 @@
 //! coefficients in report units, averaged over runs (mean and spread), against the
 //! datasheet limits — the paper's Tables 2 and 3 (METHOD.md §5).
 
-use crate::analysis::{AnalysisError, AnalysisOptions, analyze};
+use crate::analysis::{AnalysisError, AnalysisOptions, analyze_samples};
 use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
 use crate::load::{LoadError, load};
-use crate::model::Term;
-use crate::series::{Series, SeriesError};
+use crate::model::{Term, TermSet};
 use crate::unit::UnitSpec;
-use crate::units::to_report;
+use crate::units::{report_unit, to_report};
 
 /// What the report computes.
 #[derive(Debug, Clone, PartialEq)]
@@ -39,12 +38,6 @@ pub enum ReportError {
     Load(#[from] LoadError),
     #[error("{run}: no sample interval: give dt in the unit file, or a time column")]
     NoInterval { run: String },
-    #[error("{run}: channel '{channel}': {source}")]
-    Series {
-        run: String,
-        channel: String,
-        source: SeriesError,
-    },
     #[error("{run}: channel '{channel}': {source}")]
     Analysis {
         run: String,
@@ -92,6 +85,10 @@ pub struct RunFit {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
     pub unit: UnitSpec,
+    /// Methods in the order of the options (the third index of `fits`).
+    pub methods: Vec<FitMethod>,
+    /// The terms fitted.
+    pub terms: TermSet,
     /// `fits[run][channel][method]`, methods in the order of the options.
     pub fits: Vec<Vec<Vec<RunFit>>>,
     pub entries: Vec<Entry>,
@@ -117,24 +114,16 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
             |(col, spec)| {
                 // Where an error happened: the run file and the channel.
                 let ctx = || (run.clone(), spec.name.clone());
-                let series = Series::new(col.values, dt, unit.input)
-                    .and_then(|s| s.with_scale(spec.scale))
-                    .map_err(|source| {
-                        let (run, channel) = ctx();
-                        ReportError::Series {
-                            run,
-                            channel,
-                            source,
-                        }
-                    })?;
-                let curve = analyze(&series, &options.analysis).map_err(|source| {
-                    let (run, channel) = ctx();
-                    ReportError::Analysis {
-                        run,
-                        channel,
-                        source,
-                    }
-                })?;
+                let curve =
+                    analyze_samples(col.values, dt, unit.input, spec.scale, &options.analysis)
+                        .map_err(|source| {
+                            let (run, channel) = ctx();
+                            ReportError::Analysis {
+                                run,
+                                channel,
+                                source,
+                            }
+                        })?;
                 options
                     .methods
                     .iter()
@@ -201,7 +190,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
                     channel: ci,
                     term,
                     method,
-                    unit: to_report(&spec.unit, term, 0.0).unit,
+                    unit: report_unit(spec.unit.sensor, term).0,
                     per_run,
                     mean,
                     uncertainty,
@@ -214,6 +203,8 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
     }
     Ok(Report {
         unit: unit.clone(),
+        methods: options.methods.clone(),
+        terms: options.fit.terms,
         fits,
         entries,
     })
