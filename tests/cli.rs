@@ -310,6 +310,21 @@ fn report_of_a_unit_in_every_layout() {
         un > 0.0 && un < n["mean"].as_f64().unwrap(),
         "bootstrap uncertainty {un}"
     );
+    let plain = run_json(&[
+        "report",
+        u,
+        "--format",
+        "json",
+        "--terms",
+        "NB",
+        "--bootstrap",
+        "0",
+    ]);
+    assert!(
+        plain["entries"][0]["uncertainty"].is_null(),
+        "--bootstrap 0 gives no uncertainty: {}",
+        plain["entries"][0]
+    );
     let out = run(&["report", u, "--terms", "NB"]);
     let md = String::from_utf8(out.stdout).unwrap();
     assert!(

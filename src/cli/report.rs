@@ -66,6 +66,7 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
             max_error: a.max_error,
             ..Default::default()
         },
+        bootstrap: a.bootstrap,
         ..Default::default()
     };
     let report = build_report(&unit, &options)?;

@@ -33,14 +33,6 @@ pub(crate) fn by_name<T: Copy>(all: &[T], name: impl Fn(T) -> &'static str, s: &
         .find(|&v| name(v).eq_ignore_ascii_case(s.trim()))
 }
 
-/// Threads [`par_map`] spreads work over.
-pub(crate) fn par_threads() -> usize {
-    #[cfg(feature = "parallel")]
-    return rayon::current_num_threads().max(1);
-    #[cfg(not(feature = "parallel"))]
-    1
-}
-
 /// `items.map(f)`, on rayon's pool with the `parallel` feature.
 #[cfg(feature = "parallel")]
 pub(crate) fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync + Send) -> Vec<U> {

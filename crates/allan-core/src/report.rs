@@ -2,11 +2,11 @@
 //! coefficients in report units, averaged over runs (mean and spread), against the
 //! datasheet limits — the paper's Tables 2 and 3 (METHOD.md §5).
 
-use crate::analysis::{AnalysisError, AnalysisOptions, analyze_samples};
+use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
 use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
-use crate::load::{LoadError, load};
+use crate::load::{LoadError, Progress, load};
 use crate::model::{Term, TermSet};
-use crate::unit::UnitSpec;
+use crate::unit::{ChannelSpec, UnitSpec};
 use crate::units::{report_unit, to_report};
 
 /// What the report computes.
@@ -81,6 +81,28 @@ pub struct RunFit {
     pub uncertainty: Option<[Option<f64>; 5]>,
 }
 
+/// `curve` fitted by each method of `options`, with its bootstrap uncertainty when asked.
+pub fn fit_methods(
+    curve: &AllanVariance,
+    options: &ReportOptions,
+) -> Result<Vec<RunFit>, FitError> {
+    options
+        .methods
+        .iter()
+        .map(|&method| {
+            let fo = FitOptions {
+                method,
+                ..options.fit
+            };
+            let fit = fit_curve(curve, &fo)?;
+            let uncertainty = (options.bootstrap > 0)
+                .then(|| coefficient_uncertainty(curve, &fo, options.bootstrap, 0x5eed))
+                .transpose()?;
+            Ok(RunFit { fit, uncertainty })
+        })
+        .collect()
+}
+
 /// The whole report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
@@ -96,66 +118,77 @@ pub struct Report {
 
 /// Analyses every run of `unit` and builds its report.
 pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, ReportError> {
+    let mut curves = Vec::with_capacity(unit.runs.len());
+    for run in 0..unit.runs.len() {
+        let (columns, dt_s) = load_run(unit, run, None)?;
+        curves.push(analyze_run(unit, run, columns, dt_s, &options.analysis)?);
+    }
+    report_from_curves(unit, &curves, options)
+}
+
+/// The channels of run `run` of `unit` (in the unit's channel order) and its sample
+/// interval (the unit's, else the file's time column).
+pub fn load_run(
+    unit: &UnitSpec,
+    run: usize,
+    progress: Option<&Progress>,
+) -> Result<(Vec<Vec<f64>>, f64), ReportError> {
     let columns: Vec<String> = unit.channels.iter().map(|c| c.column.clone()).collect();
-    let mut fits: Vec<Vec<Vec<RunFit>>> = Vec::with_capacity(unit.runs.len());
-    for path in &unit.runs {
-        let run = path.display().to_string();
-        let table = load(path, &unit.format, &unit.text, &columns, None)?;
-        let dt = unit
-            .dt_s
-            .or(table.dt_s)
-            .ok_or_else(|| ReportError::NoInterval { run: run.clone() })?;
-        let per_channel: Vec<Result<Vec<RunFit>, ReportError>> = crate::par_map_into(
-            table
-                .columns
-                .into_iter()
-                .zip(&unit.channels)
-                .collect::<Vec<_>>(),
-            |(col, spec)| {
-                // Where an error happened: the run file and the channel.
-                let ctx = || (run.clone(), spec.name.clone());
-                let curve =
-                    analyze_samples(col.values, dt, unit.input, spec.scale, &options.analysis)
-                        .map_err(|source| {
-                            let (run, channel) = ctx();
-                            ReportError::Analysis {
-                                run,
-                                channel,
-                                source,
-                            }
-                        })?;
-                options
-                    .methods
-                    .iter()
-                    .map(|&method| {
-                        let fo = FitOptions {
-                            method,
-                            ..options.fit
-                        };
-                        let fit_err = |source| {
-                            let (run, channel) = ctx();
-                            ReportError::Fit {
-                                run,
-                                channel,
-                                source,
-                            }
-                        };
-                        let fit = fit_curve(&curve, &fo).map_err(fit_err)?;
-                        let u = (options.bootstrap > 0)
-                            .then(|| {
-                                coefficient_uncertainty(&curve, &fo, options.bootstrap, 0x5eed)
-                            })
-                            .transpose()
-                            .map_err(fit_err)?;
-                        Ok(RunFit {
-                            fit,
-                            uncertainty: u,
-                        })
-                    })
-                    .collect()
-            },
-        );
-        fits.push(per_channel.into_iter().collect::<Result<_, _>>()?);
+    let path = &unit.runs[run];
+    let table = load(path, &unit.format, &unit.text, &columns, progress)?;
+    let dt_s = unit
+        .dt_s
+        .or(table.dt_s)
+        .ok_or_else(|| ReportError::NoInterval {
+            run: path.display().to_string(),
+        })?;
+    Ok((table.columns.into_iter().map(|c| c.values).collect(), dt_s))
+}
+
+/// The variance curve of each channel of run `run` (raw samples as loaded, in the unit's
+/// channel order), analysed in parallel.
+pub fn analyze_run(
+    unit: &UnitSpec,
+    run: usize,
+    columns: Vec<Vec<f64>>,
+    dt_s: f64,
+    analysis: &AnalysisOptions,
+) -> Result<Vec<AllanVariance>, ReportError> {
+    let name = unit.runs[run].display().to_string();
+    let jobs: Vec<(Vec<f64>, &ChannelSpec)> = columns.into_iter().zip(&unit.channels).collect();
+    crate::par_map_into(jobs, |(values, spec)| {
+        analyze_samples(values, dt_s, unit.input, spec.scale, analysis).map_err(|source| {
+            ReportError::Analysis {
+                run: name.clone(),
+                channel: spec.name.clone(),
+                source,
+            }
+        })
+    })
+    .into_iter()
+    .collect()
+}
+
+/// The report of `unit` from its analysed curves, `curves[run][channel]`: each fitted by
+/// every method (in parallel), with the bootstrap uncertainty when asked.
+pub fn report_from_curves(
+    unit: &UnitSpec,
+    curves: &[Vec<AllanVariance>],
+    options: &ReportOptions,
+) -> Result<Report, ReportError> {
+    let jobs: Vec<(usize, usize)> = (0..curves.len())
+        .flat_map(|r| (0..curves[r].len()).map(move |c| (r, c)))
+        .collect();
+    let results: Vec<Result<Vec<RunFit>, ReportError>> = crate::par_map(&jobs, |&(r, c)| {
+        fit_methods(&curves[r][c], options).map_err(|source| ReportError::Fit {
+            run: unit.runs[r].display().to_string(),
+            channel: unit.channels[c].name.clone(),
+            source,
+        })
+    });
+    let mut fits: Vec<Vec<Vec<RunFit>>> = curves.iter().map(|_| Vec::new()).collect();
+    for (&(r, _), res) in jobs.iter().zip(results) {
+        fits[r].push(res?);
     }
     let mut entries = Vec::new();
     for (ci, spec) in unit.channels.iter().enumerate() {

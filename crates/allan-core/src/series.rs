@@ -88,11 +88,13 @@ impl Series {
         if let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
             return Err(SeriesError::NonFinite { index, value });
         }
+        // (A round trip through i64 is exact only for integers; no libm call per sample.)
         let integral = samples
             .iter()
-            .all(|v| v.fract() == 0.0 && v.abs() <= F64_EXACT_INT);
+            .all(|&v| v.abs() <= F64_EXACT_INT && (v as i64) as f64 == v);
         let samples = if integral {
-            Samples::Int(samples.iter().map(|&v| v as i64).collect())
+            // Collected in place: the f64 buffer becomes the i64 one.
+            Samples::Int(samples.into_iter().map(|v| v as i64).collect())
         } else {
             Samples::Float(samples)
         };

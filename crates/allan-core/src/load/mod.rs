@@ -4,6 +4,8 @@
 //! column, never a panic and never a partial table.
 
 mod binary;
+mod fast;
+mod parallel;
 mod rows;
 mod stream;
 mod text;

@@ -1,13 +1,11 @@
-//! One row of delimited text: its fields, their numbers, where they go; and the parallel
-//! parse of a large file's rows.
+//! One row of delimited text: its fields, their numbers, where they go.
 
 use std::io::BufRead;
 use std::path::Path;
-use std::sync::atomic::Ordering;
 
+use super::LoadError;
 use super::stream::io_error;
 use super::text::Delimiter;
-use super::{LoadError, Progress};
 
 /// The fields of a line, trimmed and unquoted.
 pub(super) fn split(line: &str, d: Delimiter) -> Fields<'_> {
@@ -89,12 +87,9 @@ impl Sink {
         }
     }
 
-    fn append(&mut self, mut other: Sink) {
-        for (a, b) in self.columns.iter_mut().zip(other.columns.iter_mut()) {
-            a.append(b);
-        }
-        self.times.append(&mut other.times);
-        self.time_lines.append(&mut other.time_lines);
+    /// Rows held.
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(self.times.len(), |c| c.len())
     }
 }
 
@@ -110,12 +105,38 @@ pub(super) struct RowParser<'a> {
     pub path: &'a Path,
 }
 
-/// Lines between two looks at the cancel flag in a parallel parse.
-const CANCEL_EVERY: u64 = 1 << 16;
+/// One parsed row: a value per channel and the time (if the file has a time column).
+pub(super) struct RowValues {
+    pub values: Vec<f64>,
+    pub time: f64,
+}
+
+impl RowValues {
+    pub fn new(channels: usize) -> Self {
+        Self {
+            values: vec![0.0; channels],
+            time: 0.0,
+        }
+    }
+}
 
 impl RowParser<'_> {
     /// Reads the row `text` (line `line`) into `sink`.
     pub fn row(&self, line: u64, text: &str, sink: &mut Sink) -> Result<(), LoadError> {
+        let mut row = RowValues::new(sink.columns.len());
+        self.values(line, text, &mut row)?;
+        for (c, v) in sink.columns.iter_mut().zip(&row.values) {
+            c.push(*v);
+        }
+        if self.time_index.is_some() {
+            sink.times.push(row.time);
+            sink.time_lines.push(line);
+        }
+        Ok(())
+    }
+
+    /// Parses the row `text` (line `line`) into `row`.
+    pub fn values(&self, line: u64, text: &str, row: &mut RowValues) -> Result<(), LoadError> {
         let mut count = 0;
         for (i, field) in split(text, self.delimiter).enumerate() {
             count += 1;
@@ -153,11 +174,8 @@ impl RowParser<'_> {
                 return Err(bad(true));
             }
             match target {
-                Some(k) => sink.columns[k].push(v),
-                None => {
-                    sink.times.push(v);
-                    sink.time_lines.push(line);
-                }
+                Some(k) => row.values[k] = v,
+                None => row.time = v,
             }
         }
         if count != self.width {
@@ -168,112 +186,6 @@ impl RowParser<'_> {
                 found: count,
                 expected: self.width,
             });
-        }
-        Ok(())
-    }
-
-    /// The rows of `bytes` (whole lines, the first being line `first_line`) into `sink`.
-    fn chunk(
-        &self,
-        bytes: &[u8],
-        first_line: u64,
-        sink: &mut Sink,
-        progress: Option<&Progress>,
-    ) -> Result<(), LoadError> {
-        // Valid UTF-8 as a whole (the usual case): lines found by the fast `str` search.
-        // Otherwise line by line, so that the error names the first bad line.
-        let whole = std::str::from_utf8(bytes).ok();
-        let mut lines_str = whole.map(|t| t.split('\n'));
-        let mut lines_raw = bytes.split(|&b| b == b'\n');
-        for k in 0u64.. {
-            let line = first_line + k;
-            if let Some(p) = progress
-                && k.is_multiple_of(CANCEL_EVERY)
-                && p.cancel.load(Ordering::Relaxed)
-            {
-                return Err(LoadError::Cancelled {
-                    path: self.path.to_path_buf(),
-                });
-            }
-            let text = match lines_str.as_mut() {
-                Some(it) => match it.next() {
-                    Some(t) => t.trim(),
-                    None => break,
-                },
-                None => match lines_raw.next() {
-                    // Comments are skipped before their bytes are checked, as in a stream.
-                    Some(raw) if raw.trim_ascii().first().is_none_or(|&b| b == b'#') => continue,
-                    Some(raw) => {
-                        std::str::from_utf8(raw.trim_ascii()).map_err(|_| LoadError::Syntax {
-                            path: self.path.to_path_buf(),
-                            line,
-                            message:
-                                "not text (invalid UTF-8): a binary file needs the binary format"
-                                    .into(),
-                        })?
-                    }
-                    None => break,
-                },
-            };
-            if text.is_empty() || text.starts_with('#') {
-                continue;
-            }
-            self.row(line, text, sink)?;
-        }
-        Ok(())
-    }
-
-    /// The rows of `rest` (starting at line `first_line`), split at line ends into chunks
-    /// parsed on rayon's pool, appended to `sink` in order. The first error by line wins.
-    pub fn parse_parallel(
-        &self,
-        rest: Vec<u8>,
-        first_line: u64,
-        sink: &mut Sink,
-        progress: Option<&Progress>,
-    ) -> Result<(), LoadError> {
-        let parts = 4 * crate::par_threads();
-        let mut bounds = vec![0usize];
-        for p in 1..parts {
-            let target = (rest.len() * p / parts).max(*bounds.last().unwrap());
-            let cut = rest[target..]
-                .iter()
-                .position(|&b| b == b'\n')
-                .map_or(rest.len(), |i| target + i + 1);
-            bounds.push(cut);
-        }
-        bounds.push(rest.len());
-        bounds.dedup();
-        let ranges: Vec<(usize, usize)> = bounds.windows(2).map(|w| (w[0], w[1])).collect();
-        let newlines: Vec<u64> = crate::par_map(&ranges, |&(a, b)| {
-            rest[a..b].iter().filter(|&&c| c == b'\n').count() as u64
-        });
-        let mut starts = Vec::with_capacity(ranges.len());
-        let mut line = first_line;
-        for n in &newlines {
-            starts.push(line);
-            line += n;
-        }
-        let jobs: Vec<((usize, usize), u64)> = ranges.into_iter().zip(starts).collect();
-        let channels = sink.columns.len();
-        let total = rest.len() as u64;
-        let done = std::sync::atomic::AtomicU64::new(0);
-        let results: Vec<Result<Sink, LoadError>> = crate::par_map(&jobs, |&((a, b), start)| {
-            let mut part = Sink::new(channels);
-            // A chunk ends with its newline; drop it so the last split is not an extra line.
-            let bytes = rest[a..b].strip_suffix(b"\n").unwrap_or(&rest[a..b]);
-            let r = self.chunk(bytes, start, &mut part, progress).map(|()| part);
-            if let Some(p) = progress {
-                (p.report)(
-                    done.fetch_add((b - a) as u64, Ordering::Relaxed) + (b - a) as u64,
-                    total,
-                );
-            }
-            r
-        });
-        drop(rest);
-        for r in results {
-            sink.append(r?);
         }
         Ok(())
     }

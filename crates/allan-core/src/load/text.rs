@@ -2,11 +2,11 @@
 //! fields (detected), decimal commas (detected), a header row or none, `#` comment lines,
 //! a UTF-8 byte-order mark, CRLF line ends, and gzip compression (`.gz`).
 
-use std::io::Read;
 use std::path::Path;
 
+use super::parallel::parse_parallel;
 use super::rows::{RowParser, Sink, next_line, parse_number, split};
-use super::stream::{io_error, open};
+use super::stream::open;
 use super::time::{TIME_NAMES, check};
 use super::{Column, LoadError, Progress, Table, no_column, select};
 
@@ -175,11 +175,7 @@ pub(super) fn read(
         parser.row(*line, text, &mut sink)?;
     }
     if parallel {
-        let mut rest = Vec::new();
-        reader
-            .read_to_end(&mut rest)
-            .map_err(|e| io_error(path, e))?;
-        parser.parse_parallel(rest, line_no + 1, &mut sink, progress)?;
+        parse_parallel(&parser, &mut *reader, line_no + 1, &mut sink, progress)?;
     } else {
         while let Some((line, text)) = next_line(&mut *reader, &mut buf, &mut line_no, path)? {
             parser.row(line, text, &mut sink)?;

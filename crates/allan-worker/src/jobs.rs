@@ -1,0 +1,247 @@
+//! The jobs the GUI runs: open a unit file or data files (load, analyse every channel of
+//! every run, keep an envelope of the samples for drawing), re-fit one curve, and build the
+//! report table from curves already computed.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
+use allan_core::load::{Format, Progress, TextOptions, load};
+use allan_core::report::{Report, ReportOptions, analyze_run, load_run, report_from_curves};
+use allan_core::unit::{ChannelSpec, UnitSpec, read_unit};
+use allan_core::units::RateUnit;
+use allan_core::{AllanVariance, AnalysisOptions, SampleKind};
+
+use crate::envelope::Envelope;
+use crate::worker::{Context, WorkerError};
+
+/// A job's result.
+#[derive(Debug)]
+pub enum Output {
+    Unit(Box<LoadedUnit>),
+    /// The fits of one curve, one per method asked, in that order.
+    Fits(Vec<Fit>),
+    Report(Box<Report>),
+}
+
+/// One channel of one run: its variance curve and its samples for drawing.
+#[derive(Debug, Clone)]
+pub struct ChannelRun {
+    pub curve: Arc<AllanVariance>,
+    pub envelope: Arc<Envelope>,
+}
+
+/// One run: its sample interval and its channels, in the unit's channel order.
+#[derive(Debug, Clone)]
+pub struct LoadedRun {
+    pub dt_s: f64,
+    pub channels: Vec<ChannelRun>,
+}
+
+/// A unit (from a unit file, or made up for data files) with every run analysed.
+#[derive(Debug, Clone)]
+pub struct LoadedUnit {
+    pub spec: UnitSpec,
+    /// Made up from data files, not read from a unit file: the channels' units are
+    /// assumed (see [`FileDefaults`]).
+    pub assumed: bool,
+    pub runs: Vec<LoadedRun>,
+}
+
+impl LoadedUnit {
+    /// `curves[run][channel]`, for the report.
+    pub fn curves(&self) -> Vec<Vec<AllanVariance>> {
+        self.runs
+            .iter()
+            .map(|r| r.channels.iter().map(|c| (*c.curve).clone()).collect())
+            .collect()
+    }
+}
+
+/// How data files without a unit file are read: every column is a channel of this sensor
+/// kind and unit, sampled every `dt_s` unless the file has a time column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileDefaults {
+    pub dt_s: Option<f64>,
+    pub unit: RateUnit,
+    pub input: SampleKind,
+}
+
+fn job_error(e: impl std::fmt::Display) -> WorkerError {
+    WorkerError::Job(e.to_string())
+}
+
+/// Opens the unit file `path` and analyses every run.
+pub fn open_unit(
+    path: PathBuf,
+    analysis: AnalysisOptions,
+) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+    move |ctx| {
+        ctx.progress("reading the unit file", 0.0);
+        let spec = read_unit(&path).map_err(job_error)?;
+        analyse(ctx, spec, None, &analysis)
+    }
+}
+
+/// Opens data files as one unit (each file a run, each column a channel; the columns of
+/// the first file name the channels, and the first file is read once).
+pub fn open_files(
+    paths: Vec<PathBuf>,
+    defaults: FileDefaults,
+    analysis: AnalysisOptions,
+) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+    move |ctx| {
+        let first = paths
+            .first()
+            .ok_or_else(|| WorkerError::Job("no file to open".into()))?;
+        let report = |read: u64, total: u64| {
+            let f = if total == 0 {
+                0.0
+            } else {
+                read as f32 / total as f32
+            };
+            ctx.progress("reading", 0.8 * f / paths.len() as f32);
+        };
+        let progress = Progress {
+            report: &report,
+            cancel: ctx.cancel_flag(),
+        };
+        let table = load(
+            first,
+            &Format::Text,
+            &TextOptions::default(),
+            &[],
+            Some(&progress),
+        )
+        .map_err(job_error)?;
+        let dt_s = table.dt_s.or(defaults.dt_s).ok_or_else(|| {
+            WorkerError::Job(format!(
+                "{}: no time column: give the sample interval for data files in the settings, or open a unit file",
+                first.display()
+            ))
+        })?;
+        let spec = UnitSpec {
+            path: first.clone(),
+            name: first
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "data".into()),
+            dt_s: Some(dt_s),
+            input: defaults.input,
+            format: Format::Text,
+            text: TextOptions::default(),
+            runs: paths.clone(),
+            channels: table
+                .columns
+                .iter()
+                .map(|c| ChannelSpec {
+                    name: c.name.clone(),
+                    sensor: defaults.unit.sensor,
+                    column: c.name.clone(),
+                    scale: 1.0,
+                    unit: defaults.unit.clone(),
+                    limits: [None; 5],
+                })
+                .collect(),
+        };
+        let columns = table.columns.into_iter().map(|c| c.values).collect();
+        analyse(ctx, spec, Some((columns, dt_s)), &analysis)
+    }
+}
+
+/// Loads and analyses every run of `spec`, with progress per run; `first`, when given, is
+/// the first run already read (data files: the channels of a made-up unit, whose units are
+/// then assumed).
+fn analyse(
+    ctx: &Context,
+    spec: UnitSpec,
+    mut first: Option<(Vec<Vec<f64>>, f64)>,
+    analysis: &AnalysisOptions,
+) -> Result<Output, WorkerError> {
+    let assumed = first.is_some();
+    let runs = spec.runs.len();
+    let mut out = Vec::with_capacity(runs);
+    for run in 0..runs {
+        let name = spec.runs[run]
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let stage = format!("reading {name} ({}/{runs})", run + 1);
+        let report = |read: u64, total: u64| {
+            let f = if total == 0 {
+                0.0
+            } else {
+                read as f32 / total as f32
+            };
+            ctx.progress(&stage, (run as f32 + 0.8 * f) / runs as f32);
+        };
+        let progress = Progress {
+            report: &report,
+            cancel: ctx.cancel_flag(),
+        };
+        let (columns, dt_s) = match first.take() {
+            Some(read) => read,
+            None => load_run(&spec, run, Some(&progress)).map_err(job_error)?,
+        };
+        ctx.progress(
+            &format!("analysing {name} ({}/{runs})", run + 1),
+            (run as f32 + 0.8) / runs as f32,
+        );
+        let envelopes: Vec<Arc<Envelope>> = columns
+            .iter()
+            .zip(&spec.channels)
+            .map(|(v, c)| Arc::new(Envelope::new(v, c.scale, dt_s)))
+            .collect();
+        if ctx.cancelled() {
+            return Err(WorkerError::Job("cancelled".into()));
+        }
+        let curves = analyze_run(&spec, run, columns, dt_s, analysis).map_err(job_error)?;
+        out.push(LoadedRun {
+            dt_s,
+            channels: curves
+                .into_iter()
+                .zip(envelopes)
+                .map(|(c, envelope)| ChannelRun {
+                    curve: Arc::new(c),
+                    envelope,
+                })
+                .collect(),
+        });
+    }
+    ctx.progress("done", 1.0);
+    Ok(Output::Unit(Box::new(LoadedUnit {
+        spec,
+        assumed,
+        runs: out,
+    })))
+}
+
+/// Fits `curve` by each of `methods` with `options` (the method field is replaced).
+pub fn fit(
+    curve: Arc<AllanVariance>,
+    options: FitOptions,
+    methods: Vec<FitMethod>,
+) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+    move |_ctx| {
+        methods
+            .iter()
+            .map(|&method| fit_curve(&curve, &FitOptions { method, ..options }))
+            .collect::<Result<Vec<Fit>, _>>()
+            .map(Output::Fits)
+            .map_err(job_error)
+    }
+}
+
+/// The report of `unit` from its computed curves (no file is read again).
+pub fn report(
+    unit: Arc<LoadedUnit>,
+    options: ReportOptions,
+) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+    move |ctx| {
+        ctx.progress("fitting the report", 0.0);
+        let curves = unit.curves();
+        report_from_curves(&unit.spec, &curves, &options)
+            .map(|r| Output::Report(Box::new(r)))
+            .map_err(job_error)
+    }
+}

@@ -1,0 +1,19 @@
+//! Background jobs for Allan Studio: loading runs, computing variance curves and fitting
+//! them run on a rayon pool, away from the UI thread.
+//!
+//! A job reports progress (a stage and a fraction) and can be cancelled: dropping its
+//! [`JobHandle`] cancels it. Results, typed errors and progress come back as [`Event`]s
+//! over a bounded channel; a wake-up callback (the GUI sets it to `request_repaint`) is
+//! called after each event. A job that fails or panics becomes an [`Event::Failed`], never
+//! a hung or crashed caller. A newer job submitted in the same [`Slot`] supersedes the
+//! older one: the older is cancelled and its result, if it still comes, is dropped.
+//!
+//! Nothing here knows about egui.
+
+pub mod envelope;
+pub mod jobs;
+mod worker;
+
+pub use envelope::Envelope;
+pub use jobs::{ChannelRun, FileDefaults, LoadedRun, LoadedUnit, Output};
+pub use worker::{Context, Event, JobHandle, JobId, Slot, Worker, WorkerError};
