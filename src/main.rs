@@ -1,16 +1,20 @@
 //! Allan Studio: Allan-variance noise analysis of gyros and accelerometers.
 //!
-//! `allan-studio analyze ...` runs the engine from the command line; see `--help`.
-
-mod cli;
+//! With no subcommand the window opens (on the bundled sample unit, or on the files
+//! given); `allan-studio analyze ...`, `report ...` and the others run without a display.
 
 use std::process::ExitCode;
 
+use allan_studio::{app, cli};
 use clap::Parser;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
-    match cli::run(args) {
+    let result = match args.command {
+        Some(command) => cli::run(command),
+        None => app::run_window(args.files, args.screenshot),
+    };
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("allan-studio: {e:#}");

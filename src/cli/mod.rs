@@ -2,7 +2,7 @@
 
 mod analyze;
 mod output;
-mod report;
+pub mod report;
 mod sample_unit;
 mod simulate;
 
@@ -14,9 +14,17 @@ use clap::{Parser, Subcommand};
     version,
     about = "Allan-variance noise analysis of gyros and accelerometers"
 )]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    /// Data files or unit files (.toml) to open in the window; none opens the bundled
+    /// sample unit.
+    pub files: Vec<std::path::PathBuf>,
+    /// Writes a PNG of the window once the analysis is shown, then exits (smoke tests,
+    /// README figures).
+    #[arg(long, value_name = "PATH")]
+    pub screenshot: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -32,8 +40,9 @@ pub enum Command {
     Simulate(simulate::SimulateArgs),
 }
 
-pub fn run(cli: Cli) -> anyhow::Result<()> {
-    match cli.command {
+/// Runs a subcommand.
+pub fn run(command: Command) -> anyhow::Result<()> {
+    match command {
         Command::Analyze(args) => analyze::run(&args),
         Command::Report(args) => report::run(&args),
         Command::SampleUnit(args) => sample_unit::run(&args),

@@ -92,8 +92,9 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
     super::emit(&text, a.output.as_deref(), &inputs)
 }
 
+/// How a report table is written.
 #[derive(Clone, Copy)]
-enum Style {
+pub enum Style {
     Markdown,
     Csv { decimal_comma: bool },
 }
@@ -144,7 +145,7 @@ fn verdict(e: &Entry) -> &'static str {
 }
 
 /// Rows = characteristics, columns = channels x methods, one table per sensor kind.
-fn paper(r: &Report, style: Style) -> String {
+pub fn paper(r: &Report, style: Style) -> String {
     let mut s = String::new();
     if let Style::Markdown = style {
         let _ = writeln!(
@@ -213,7 +214,7 @@ fn paper(r: &Report, style: Style) -> String {
 }
 
 /// One row per channel x run x method x characteristic, then the mean of the runs.
-fn long(r: &Report, style: Style) -> String {
+pub fn long(r: &Report, style: Style) -> String {
     let head: Vec<String> = [
         "unit",
         "channel",

@@ -1,0 +1,217 @@
+//! The worker's contract: cancellation, errors and panics as events, superseding, and the
+//! jobs' results against the engine called directly.
+
+use std::path::PathBuf;
+use std::sync::mpsc;
+use std::time::Duration;
+
+use allan_core::fit::{FitMethod, FitOptions, fit_curve};
+use allan_core::report::{analyze_run, load_run};
+use allan_core::unit::read_unit;
+use allan_core::{AnalysisOptions, TermSet};
+use allan_worker::jobs::{fit, open_files, open_unit};
+use allan_worker::{Event, FileDefaults, Output, Slot, Worker, WorkerError};
+
+const WAIT: Duration = Duration::from_secs(60);
+
+fn next(w: &Worker) -> Event {
+    loop {
+        match w.wait(WAIT).expect("an event within a minute") {
+            Event::Progress { .. } => continue,
+            e => return e,
+        }
+    }
+}
+
+fn sample_unit() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../sample_data/bins/unit.toml")
+}
+
+/// A job that holds the only thread until told to go.
+fn blocker(w: &mut Worker, slot: Slot) -> (mpsc::Sender<()>, allan_worker::JobHandle) {
+    let (go, wait) = mpsc::channel::<()>();
+    let h = w.submit(slot, move |_| {
+        let _ = wait.recv_timeout(WAIT);
+        Ok(Output::Fits(Vec::new()))
+    });
+    (go, h)
+}
+
+#[test]
+fn dropping_a_handle_cancels_its_job() {
+    let mut w = Worker::new(1, 64);
+    let (go, first) = blocker(&mut w, Slot::Load(1));
+    // Queued behind the blocker, then dropped before it starts: it never runs.
+    let queued = w.submit(
+        Slot::Load(2),
+        open_unit(sample_unit(), AnalysisOptions::default()),
+    );
+    let queued_id = queued.id;
+    drop(queued);
+    go.send(()).unwrap();
+    assert!(matches!(next(&w), Event::Done { job, .. } if job == first.id));
+    assert!(matches!(next(&w), Event::Cancelled { job, .. } if job == queued_id));
+    // A running job that watches its flag stops when its handle goes.
+    let (started, is_started) = mpsc::channel::<()>();
+    let running = w.submit(Slot::Load(3), move |ctx| {
+        started.send(()).unwrap();
+        while !ctx.cancelled() {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        Err(WorkerError::Job("stopped".into()))
+    });
+    let id = running.id;
+    is_started.recv_timeout(WAIT).unwrap();
+    drop(running);
+    assert!(matches!(next(&w), Event::Cancelled { job, .. } if job == id));
+}
+
+#[test]
+fn a_real_load_is_cancelled_mid_way() {
+    let mut w = Worker::new(1, 1024);
+    let h = w.submit(
+        Slot::Load(1),
+        open_unit(sample_unit(), AnalysisOptions::default()),
+    );
+    // Cancel at the first progress report of the gzip reader.
+    loop {
+        match w.wait(WAIT).expect("progress") {
+            Event::Progress { stage, .. } if stage.starts_with("reading run1") => break,
+            Event::Progress { .. } => {}
+            e => panic!("finished before it was cancelled: {e:?}"),
+        }
+    }
+    h.cancel();
+    assert!(matches!(next(&w), Event::Cancelled { .. }));
+}
+
+#[test]
+fn errors_and_panics_come_back_as_events() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "gx,gy\n1,2\n3,x\n").unwrap();
+    let mut w = Worker::new(2, 64);
+    let defaults = FileDefaults {
+        dt_s: Some(0.01),
+        unit: "deg/s".parse().unwrap(),
+        input: allan_core::SampleKind::Increments,
+    };
+    let _h = w.submit(
+        Slot::Load(1),
+        open_files(vec![bad.clone()], defaults, AnalysisOptions::default()),
+    );
+    match next(&w) {
+        Event::Failed {
+            error: WorkerError::Job(m),
+            ..
+        } => assert!(
+            m.contains("bad.csv") && m.contains("line 3, column 2 ('gy'): 'x' is not a number"),
+            "{m}"
+        ),
+        e => panic!("{e:?}"),
+    }
+    let _h = w.submit(
+        Slot::Load(2),
+        open_unit(dir.path().join("missing.toml"), AnalysisOptions::default()),
+    );
+    match next(&w) {
+        Event::Failed {
+            error: WorkerError::Job(m),
+            ..
+        } => assert!(m.contains("missing.toml"), "{m}"),
+        e => panic!("{e:?}"),
+    }
+    let _h = w.submit(Slot::Load(3), |_| panic!("index out of range"));
+    match next(&w) {
+        Event::Failed {
+            error: WorkerError::Panic(m),
+            ..
+        } => assert_eq!(m, "index out of range"),
+        e => panic!("{e:?}"),
+    }
+    // The worker goes on after a panic.
+    let _h = w.submit(Slot::Load(4), |_| Ok(Output::Fits(Vec::new())));
+    assert!(matches!(next(&w), Event::Done { .. }));
+}
+
+#[test]
+fn a_newer_job_supersedes_an_older_one_in_its_slot() {
+    let mut w = Worker::new(1, 64);
+    let slot = Slot::Fit(1, 0, 0);
+    let (go, older) = blocker(&mut w, slot.clone());
+    let (seen_tx, seen) = mpsc::channel::<bool>();
+    let older_id = older.id;
+    // The newer job runs after the older one (one thread) and reports; the older one
+    // finishes first but its result is dropped.
+    let newer = w.submit(slot.clone(), move |ctx| {
+        seen_tx.send(ctx.cancelled()).unwrap();
+        Ok(Output::Fits(Vec::new()))
+    });
+    go.send(()).unwrap();
+    match next(&w) {
+        Event::Done { job, slot: s, .. } => {
+            assert_eq!(job, newer.id);
+            assert_eq!(s, slot);
+        }
+        e => panic!("{e:?}"),
+    }
+    assert!(!seen.recv().unwrap(), "the newer job is not cancelled");
+    assert!(
+        w.wait(Duration::from_millis(200)).is_none(),
+        "nothing from job {older_id}"
+    );
+    drop(older);
+}
+
+/// The unit job's curves and a re-fit equal the engine called directly on the same files.
+#[test]
+fn jobs_give_the_engines_numbers() {
+    let mut w = Worker::new(0, 1024);
+    let _h = w.submit(
+        Slot::Load(1),
+        open_unit(sample_unit(), AnalysisOptions::default()),
+    );
+    let unit = match next(&w) {
+        Event::Done {
+            output: Output::Unit(u),
+            ..
+        } => u,
+        e => panic!("{e:?}"),
+    };
+    assert_eq!(unit.runs.len(), 2);
+    assert_eq!(unit.runs[0].channels.len(), 8);
+    let spec = read_unit(&sample_unit()).unwrap();
+    let (cols, dt) = load_run(&spec, 1, None).unwrap();
+    assert_eq!(unit.runs[1].channels[5].envelope.len(), cols[5].len());
+    let direct = analyze_run(&spec, 1, cols, dt, &AnalysisOptions::default()).unwrap();
+    for (c, d) in unit.runs[1].channels.iter().zip(&direct) {
+        assert_eq!(*c.curve, *d);
+    }
+    let options = FitOptions {
+        terms: "QNB".parse::<TermSet>().unwrap(),
+        ..FitOptions::default()
+    };
+    let curve = unit.runs[1].channels[5].curve.clone();
+    let _f = w.submit(
+        Slot::Fit(1, 1, 5),
+        fit(curve.clone(), options, vec![FitMethod::Mpo, FitMethod::Ls]),
+    );
+    let fits = match next(&w) {
+        Event::Done {
+            output: Output::Fits(f),
+            ..
+        } => f,
+        e => panic!("{e:?}"),
+    };
+    let ls = fit_curve(
+        &curve,
+        &FitOptions {
+            method: FitMethod::Ls,
+            ..options
+        },
+    )
+    .unwrap();
+    assert_eq!(fits.len(), 2);
+    assert_eq!(fits[1], ls);
+    assert_eq!(fits[0].method, FitMethod::Mpo);
+}
