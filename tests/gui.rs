@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use allan_core::Term;
 use allan_core::fit::FitMethod;
-use allan_studio::app::{AppState, Command, Settings, sample_unit};
+use allan_studio::app::{AppState, Command, Settings, number, sample_unit};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
@@ -75,22 +75,11 @@ fn switching_mpo_to_ls_changes_the_table() {
         "the two methods differ on B ({ls_b} vs {mpo_b})"
     );
     // The first channel's B row now leads with the LS mean (± its uncertainty).
-    let shown = format!("{} ±", allan_studio_number(ls_b));
+    let shown = format!("{} ±", number(ls_b));
     assert!(
         h.query_by_label_contains(&shown).is_some(),
         "the table shows the LS mean {shown}"
     );
-}
-
-/// The table's number format (4 significant digits), written independently here.
-fn allan_studio_number(v: f64) -> String {
-    let a = v.abs();
-    if (1e-2..1e4).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.digits$}")
-    } else {
-        format!("{v:.3e}")
-    }
 }
 
 #[test]

@@ -108,6 +108,16 @@ impl AppState {
         }
     }
 
+    /// Adds an analysed unit (as a finished open job would) and fits it.
+    pub fn add_loaded(&mut self, opened: Vec<PathBuf>, unit: LoadedUnit) {
+        self.add_source(opened, unit);
+    }
+
+    /// Tracks an open job started elsewhere (its progress bar is drawn).
+    pub fn track_open(&mut self, handle: allan_worker::JobHandle, opened: Vec<PathBuf>) {
+        self.track(handle, JobKind::Open(opened), "queued");
+    }
+
     fn add_source(&mut self, opened: Vec<PathBuf>, unit: LoadedUnit) {
         let id = self.next_source;
         self.next_source += 1;
@@ -211,15 +221,7 @@ impl AppState {
         static LOADS: AtomicU64 = AtomicU64::new(1);
         let slot = Slot::Load(LOADS.fetch_add(1, Ordering::Relaxed));
         let handle = self.worker.submit(slot, job);
-        self.jobs.insert(
-            handle.id,
-            Job {
-                handle,
-                kind: JobKind::Open(opened),
-                stage: "queued".into(),
-                fraction: 0.0,
-            },
-        );
+        self.track_open(handle, opened);
     }
 
     fn fit_options(&self) -> FitOptions {
@@ -250,23 +252,13 @@ impl AppState {
                 }
             }
         }
-        // A newer fit of the same curve replaces the older job (dropping it cancels it).
         for (handle, source, run, channel) in submitted {
             let kind = JobKind::Fit {
                 source,
                 run,
                 channel,
             };
-            self.jobs.retain(|_, j| j.kind != kind);
-            self.jobs.insert(
-                handle.id,
-                Job {
-                    handle,
-                    kind,
-                    stage: "fitting".into(),
-                    fraction: 0.0,
-                },
-            );
+            self.track(handle, kind, "fitting");
         }
         self.refit_reports_of(only);
     }
@@ -293,18 +285,23 @@ impl AppState {
             submitted.push((self.worker.submit(Slot::Report(s.id), job), s.id));
         }
         for (handle, source) in submitted {
-            let kind = JobKind::Report { source };
-            self.jobs.retain(|_, j| j.kind != kind);
-            self.jobs.insert(
-                handle.id,
-                Job {
-                    handle,
-                    kind,
-                    stage: "report".into(),
-                    fraction: 0.0,
-                },
-            );
+            self.track(handle, JobKind::Report { source }, "report");
         }
+    }
+
+    /// Tracks a submitted job; an older job of the same kind is dropped, which cancels it
+    /// (the worker has superseded it already).
+    fn track(&mut self, handle: allan_worker::JobHandle, kind: JobKind, stage: &str) {
+        self.jobs.retain(|_, j| j.kind != kind);
+        self.jobs.insert(
+            handle.id,
+            Job {
+                handle,
+                kind,
+                stage: stage.into(),
+                fraction: 0.0,
+            },
+        );
     }
 }
 

@@ -17,6 +17,7 @@ use std::path::PathBuf;
 
 use allan_core::fit::FitMethod;
 
+pub use axes::number;
 pub use state::{AppState, FitSettings, Settings, Source, View};
 
 /// What a frame's widgets ask for; applied by `logic` before the next frame.

@@ -1,0 +1,53 @@
+//! The real window under a display (`.ci/run` runs this under Xvfb with Mesa's software
+//! GL): it opens on the sample unit, draws the analysis, writes a PNG and exits; the PNG
+//! must show the plot, not a blank window.
+
+use std::process::Command;
+
+#[test]
+#[ignore = "needs a display: .ci/run runs it under xvfb-run (cargo test --test window -- --ignored)"]
+fn window_opens_on_the_sample_unit_and_draws_it() {
+    assert!(
+        std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some(),
+        "no display: run under xvfb-run"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("window.png");
+    let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
+        .arg("--screenshot")
+        .arg(&png)
+        .env("XDG_RUNTIME_DIR", dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(&png).expect("a PNG").to_rgb8();
+    let (w, h) = img.dimensions();
+    assert!(w >= 800 && h >= 600, "{w}x{h}");
+    // Not blank: many colours, and the colours of the two runs' curves (#1f77b4,
+    // #ff7f0e) drawn (points and fitted lines).
+    let mut colours = std::collections::HashSet::new();
+    let mut curve = 0usize;
+    for p in img.pixels() {
+        colours.insert(p.0);
+        let d = |a: u8, b: u8| (a as i32 - b as i32).abs();
+        for c in [[0x1f, 0x77, 0xb4], [0xff, 0x7f, 0x0e]] {
+            if (0..3).all(|i| d(p.0[i], c[i]) < 24) {
+                curve += 1;
+            }
+        }
+    }
+    assert!(
+        colours.len() > 200,
+        "only {} colours: blank?",
+        colours.len()
+    );
+    assert!(curve > 1000, "the curves cover {curve} pixels");
+    if let Some(keep) = std::env::var_os("ALLAN_SCREENSHOT") {
+        std::fs::copy(&png, keep).unwrap();
+    }
+}
