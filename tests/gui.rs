@@ -168,3 +168,35 @@ fn export_writes_the_table() {
     h.get_by_label_contains("refusing to overwrite an input file");
     assert_eq!(std::fs::metadata(&input).unwrap().len(), before);
 }
+
+#[test]
+fn every_view_draws_and_a_session_reopens() {
+    let mut h = harness();
+    // The other views and the sigma plot lay out (the harness fails on a missing glyph).
+    let titles = |h: &Harness<'static, AppState>| h.query_all_by_label("FOG4").count();
+    let before = titles(&h);
+    h.get_by_label("Compare").click();
+    h.run_steps(3);
+    assert_eq!(titles(&h), before + 1, "the grid has a plot titled FOG4");
+    h.get_by_label("Raw").click();
+    h.run_steps(3);
+    h.get_by_label_contains("1350000 samples every 0.004 s");
+    h.get_by_label("Curves").click();
+    h.get_by_label("plot σ instead of σ²").click();
+    h.run_steps(3);
+    assert!(h.state().settings.sigma);
+    // Save the session, then open it: the same unit again, as a second source.
+    let dir = tempfile::tempdir().unwrap();
+    let session = dir.path().join("session.json");
+    h.state_mut()
+        .commands
+        .push(Command::SaveSession(session.clone()));
+    h.step();
+    h.state_mut().commands.push(Command::Open(vec![session]));
+    settle(&mut h);
+    assert_eq!(h.state().sources.len(), 2);
+    assert_eq!(
+        h.state().sources[1].unit.spec.name,
+        h.state().sources[0].unit.spec.name
+    );
+}

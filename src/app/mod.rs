@@ -142,8 +142,10 @@ impl AppState {
                 self.write_png(&path, &image, rect, ppp);
             } else if let Some(path) = self.screenshot.take() {
                 self.write_png(&path, &image, None, ppp);
+                // The picture shows what went wrong; the exit status says it too.
                 for e in &self.errors {
                     eprintln!("allan-studio: {}", e.text);
+                    SCREENSHOT_ERRORS.store(true, std::sync::atomic::Ordering::Relaxed);
                 }
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
@@ -169,6 +171,9 @@ impl AppState {
         }
     }
 }
+
+/// Set when a `--screenshot` run showed errors (the process then exits non-zero).
+static SCREENSHOT_ERRORS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
 
 /// Opens the window (blocking until it closes).
 pub fn run_window(files: Vec<PathBuf>, screenshot: Option<PathBuf>) -> anyhow::Result<()> {
@@ -199,5 +204,9 @@ pub fn run_window(files: Vec<PathBuf>, screenshot: Option<PathBuf>) -> anyhow::R
             Ok(Box::new(app))
         }),
     )
-    .map_err(|e| anyhow::anyhow!("the window could not open: {e}"))
+    .map_err(|e| anyhow::anyhow!("the window could not open: {e}"))?;
+    if SCREENSHOT_ERRORS.load(std::sync::atomic::Ordering::Relaxed) {
+        anyhow::bail!("the window showed errors (above)");
+    }
+    Ok(())
 }
