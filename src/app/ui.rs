@@ -182,10 +182,7 @@ impl AppState {
     fn menu_ui(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
-                if ui
-                    .add(egui::Button::new("Open…").shortcut_text(ui.ctx().format_shortcut(&OPEN)))
-                    .clicked()
-                {
+                if shortcut_button(ui, "Open…", &OPEN) {
                     self.open_dialog();
                 }
                 ui.menu_button("Open recent", |ui| {
@@ -195,31 +192,13 @@ impl AppState {
                         }
                     }
                 });
-                if ui
-                    .add(
-                        egui::Button::new("Export table…")
-                            .shortcut_text(ui.ctx().format_shortcut(&EXPORT)),
-                    )
-                    .clicked()
-                {
+                if shortcut_button(ui, "Export table…", &EXPORT) {
                     self.export_dialog();
                 }
-                if ui
-                    .add(
-                        egui::Button::new("Export plot as PNG…")
-                            .shortcut_text(ui.ctx().format_shortcut(&EXPORT_PNG)),
-                    )
-                    .clicked()
-                {
+                if shortcut_button(ui, "Export plot as PNG…", &EXPORT_PNG) {
                     self.export_png_dialog();
                 }
-                if ui
-                    .add(
-                        egui::Button::new("Save session…")
-                            .shortcut_text(ui.ctx().format_shortcut(&SAVE_SESSION)),
-                    )
-                    .clicked()
-                {
+                if shortcut_button(ui, "Save session…", &SAVE_SESSION) {
                     self.save_session_dialog();
                 }
                 ui.checkbox(
@@ -229,17 +208,12 @@ impl AppState {
                 .on_hover_text("For spreadsheets in locales that write 0,5");
             });
             ui.menu_button("View", |ui| {
-                if ui
-                    .add(
-                        egui::Button::new(if self.settings.dark {
-                            "Light theme"
-                        } else {
-                            "Dark theme"
-                        })
-                        .shortcut_text(ui.ctx().format_shortcut(&THEME)),
-                    )
-                    .clicked()
-                {
+                let theme = if self.settings.dark {
+                    "Light theme"
+                } else {
+                    "Dark theme"
+                };
+                if shortcut_button(ui, theme, &THEME) {
                     self.settings.dark = !self.settings.dark;
                 }
             });
@@ -343,13 +317,11 @@ impl AppState {
     }
 
     fn export_dialog(&mut self) {
-        if let Some(path) = rfd::FileDialog::new()
-            .set_title("Export the results table")
-            .add_filter("CSV (long layout)", &["csv"])
-            .add_filter("Markdown (paper layout)", &["md"])
-            .set_file_name("report.csv")
-            .save_file()
-        {
+        let filters = [
+            ("CSV (long layout)", "csv"),
+            ("Markdown (paper layout)", "md"),
+        ];
+        if let Some(path) = save_dialog("Export the results table", &filters, "report.csv") {
             let markdown = path
                 .extension()
                 .is_some_and(|e| e.eq_ignore_ascii_case("md"));
@@ -358,24 +330,33 @@ impl AppState {
     }
 
     fn export_png_dialog(&mut self) {
-        if let Some(path) = rfd::FileDialog::new()
-            .set_title("Export the curves plot")
-            .add_filter("PNG", &["png"])
-            .set_file_name("curves.png")
-            .save_file()
-        {
+        if let Some(path) = save_dialog("Export the curves plot", &[("PNG", "png")], "curves.png") {
             self.commands.push(Command::ExportPlot(path));
         }
     }
 
     fn save_session_dialog(&mut self) {
-        if let Some(path) = rfd::FileDialog::new()
-            .set_title("Save the session")
-            .add_filter("Allan Studio session", &["json"])
-            .set_file_name("session.json")
-            .save_file()
-        {
+        let filters = [("Allan Studio session", "json")];
+        if let Some(path) = save_dialog("Save the session", &filters, "session.json") {
             self.commands.push(Command::SaveSession(path));
         }
     }
+}
+
+/// The save dialog with `filters` (name, extension); `None` when the user cancels.
+fn save_dialog(title: &str, filters: &[(&str, &str)], name: &str) -> Option<PathBuf> {
+    filters
+        .iter()
+        .fold(rfd::FileDialog::new().set_title(title), |d, (n, e)| {
+            d.add_filter(*n, &[*e])
+        })
+        .set_file_name(name)
+        .save_file()
+}
+
+/// A menu button showing its keyboard shortcut; true when clicked.
+fn shortcut_button(ui: &mut egui::Ui, text: &str, shortcut: &KeyboardShortcut) -> bool {
+    let hint = ui.ctx().format_shortcut(shortcut);
+    ui.add(egui::Button::new(text).shortcut_text(hint))
+        .clicked()
 }
