@@ -1,7 +1,7 @@
 //! What happens between frames: worker events drained into the state, and the commands
 //! the last frame's widgets asked for, applied.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -12,7 +12,7 @@ use allan_worker::jobs::{fit, open_files, open_unit, report};
 use allan_worker::{Event, FileDefaults, LoadedUnit, Output, Slot, WorkerError};
 
 use super::Command;
-use super::state::{AppState, Job, JobKind, Notice, Source};
+use super::state::{AppState, FitSettings, Job, JobKind, Notice, Source};
 
 /// Recent files kept.
 const RECENT: usize = 10;
@@ -41,12 +41,12 @@ impl AppState {
             }
             Event::Done { output, .. } => {
                 if let Some(job) = self.jobs.remove(&id) {
-                    self.on_output(job.kind, output);
+                    self.on_output(job.kind, job.fit, output);
                 }
             }
             Event::Failed { error, .. } => {
                 if let Some(job) = self.jobs.remove(&id) {
-                    self.on_error(job.kind, error);
+                    self.on_error(job.kind, job.fit, error);
                 }
             }
             Event::Cancelled { .. } => {
@@ -55,7 +55,7 @@ impl AppState {
         }
     }
 
-    fn on_output(&mut self, kind: JobKind, output: Output) {
+    fn on_output(&mut self, kind: JobKind, fit: FitSettings, output: Output) {
         match (kind, output) {
             (JobKind::Open(opened), Output::Unit(unit)) => self.add_source(opened, *unit),
             (
@@ -71,7 +71,6 @@ impl AppState {
                 }
             }
             (JobKind::Report { source }, Output::Report(r)) => {
-                let fit = self.settings.fit.clone();
                 if let Some(s) = self.source_mut(source) {
                     s.report = Some(Ok(*r));
                     s.report_for = Some(fit);
@@ -83,7 +82,7 @@ impl AppState {
         }
     }
 
-    fn on_error(&mut self, kind: JobKind, error: WorkerError) {
+    fn on_error(&mut self, kind: JobKind, fit: FitSettings, error: WorkerError) {
         match kind {
             // A bad file: the error panel says why; what was open stays as it was.
             JobKind::Open(paths) => self.errors.push(Notice {
@@ -99,7 +98,6 @@ impl AppState {
                 }
             }
             JobKind::Report { source } => {
-                let fit = self.settings.fit.clone();
                 if let Some(s) = self.source_mut(source) {
                     s.report = Some(Err(error.to_string()));
                     s.report_for = Some(fit);
@@ -298,6 +296,7 @@ impl AppState {
             Job {
                 handle,
                 kind,
+                fit: self.settings.fit.clone(),
                 stage: stage.into(),
                 fraction: 0.0,
             },
@@ -309,11 +308,7 @@ impl AppState {
 pub fn names(paths: &[PathBuf]) -> String {
     paths
         .iter()
-        .map(|p| display_name(p))
+        .map(|p| p.display().to_string())
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-fn display_name(p: &Path) -> String {
-    p.display().to_string()
 }

@@ -75,6 +75,8 @@ pub enum JobKind {
 pub struct Job {
     pub handle: JobHandle,
     pub kind: JobKind,
+    /// The fit settings when the job was submitted (what a report was computed for).
+    pub fit: FitSettings,
     pub stage: String,
     pub fraction: f32,
 }

@@ -2,6 +2,8 @@
 //! coefficients in report units, averaged over runs (mean and spread), against the
 //! datasheet limits — the paper's Tables 2 and 3 (METHOD.md §5).
 
+use std::borrow::Borrow;
+
 use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
 use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
 use crate::load::{LoadError, Progress, load};
@@ -171,16 +173,16 @@ pub fn analyze_run(
 
 /// The report of `unit` from its analysed curves, `curves[run][channel]`: each fitted by
 /// every method (in parallel), with the bootstrap uncertainty when asked.
-pub fn report_from_curves(
+pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
     unit: &UnitSpec,
-    curves: &[Vec<AllanVariance>],
+    curves: &[Vec<C>],
     options: &ReportOptions,
 ) -> Result<Report, ReportError> {
     let jobs: Vec<(usize, usize)> = (0..curves.len())
         .flat_map(|r| (0..curves[r].len()).map(move |c| (r, c)))
         .collect();
     let results: Vec<Result<Vec<RunFit>, ReportError>> = crate::par_map(&jobs, |&(r, c)| {
-        fit_methods(&curves[r][c], options).map_err(|source| ReportError::Fit {
+        fit_methods(curves[r][c].borrow(), options).map_err(|source| ReportError::Fit {
             run: unit.runs[r].display().to_string(),
             channel: unit.channels[c].name.clone(),
             source,

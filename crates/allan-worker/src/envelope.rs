@@ -18,9 +18,18 @@ impl Envelope {
     /// The envelope of `samples` (each multiplied by `scale`) taken every `dt_s`.
     pub fn new(samples: &[f64], scale: f64, dt_s: f64) -> Self {
         let samples: Vec<f32> = samples.iter().map(|&v| (v * scale) as f32).collect();
-        let mut levels: Vec<Vec<(f32, f32)>> = Vec::new();
-        let mut below: Vec<(f32, f32)> = samples.iter().map(|&v| (v, v)).collect();
-        while below.len() > 1 {
+        let mut levels: Vec<Vec<(f32, f32)>> = vec![
+            samples
+                .chunks(FANOUT)
+                .map(|c| {
+                    c.iter()
+                        .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), &v| {
+                            (lo.min(v), hi.max(v))
+                        })
+                })
+                .collect(),
+        ];
+        while let Some(below) = levels.last().filter(|l| l.len() > 1) {
             let next: Vec<(f32, f32)> = below
                 .chunks(FANOUT)
                 .map(|c| {
@@ -30,8 +39,7 @@ impl Envelope {
                         })
                 })
                 .collect();
-            levels.push(next.clone());
-            below = next;
+            levels.push(next);
         }
         Self {
             dt_s,

@@ -49,11 +49,11 @@ pub struct LoadedUnit {
 }
 
 impl LoadedUnit {
-    /// `curves[run][channel]`, for the report.
-    pub fn curves(&self) -> Vec<Vec<AllanVariance>> {
+    /// `curves[run][channel]`, for the report (shared, not copied).
+    pub fn curves(&self) -> Vec<Vec<Arc<AllanVariance>>> {
         self.runs
             .iter()
-            .map(|r| r.channels.iter().map(|c| (*c.curve).clone()).collect())
+            .map(|r| r.channels.iter().map(|c| c.curve.clone()).collect())
             .collect()
     }
 }
@@ -94,14 +94,7 @@ pub fn open_files(
         let first = paths
             .first()
             .ok_or_else(|| WorkerError::Job("no file to open".into()))?;
-        let report = |read: u64, total: u64| {
-            let f = if total == 0 {
-                0.0
-            } else {
-                read as f32 / total as f32
-            };
-            ctx.progress("reading", 0.8 * f / paths.len() as f32);
-        };
+        let report = read_progress(ctx, "reading".into(), 0, paths.len());
         let progress = Progress {
             report: &report,
             cancel: ctx.cancel_flag(),
@@ -149,6 +142,24 @@ pub fn open_files(
     }
 }
 
+/// The loaders' progress hook for run `run` of `runs`: reading takes the first 80 % of a
+/// run's share of the job, analysing the rest.
+fn read_progress(
+    ctx: &Context,
+    stage: String,
+    run: usize,
+    runs: usize,
+) -> impl Fn(u64, u64) + Sync + '_ {
+    move |read, total| {
+        let f = if total == 0 {
+            0.0
+        } else {
+            read as f32 / total as f32
+        };
+        ctx.progress(&stage, (run as f32 + 0.8 * f) / runs as f32);
+    }
+}
+
 /// Loads and analyses every run of `spec`, with progress per run; `first`, when given, is
 /// the first run already read (data files: the channels of a made-up unit, whose units are
 /// then assumed).
@@ -167,14 +178,7 @@ fn analyse(
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         let stage = format!("reading {name} ({}/{runs})", run + 1);
-        let report = |read: u64, total: u64| {
-            let f = if total == 0 {
-                0.0
-            } else {
-                read as f32 / total as f32
-            };
-            ctx.progress(&stage, (run as f32 + 0.8 * f) / runs as f32);
-        };
+        let report = read_progress(ctx, stage, run, runs);
         let progress = Progress {
             report: &report,
             cancel: ctx.cancel_flag(),

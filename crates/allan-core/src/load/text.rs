@@ -86,8 +86,8 @@ pub(super) fn read(
     progress: Option<&Progress>,
 ) -> Result<Table, LoadError> {
     let pb = || path.to_path_buf();
-    // Large plain files are read whole, then parsed on all threads; their progress is that
-    // of the parse (the read only watches the cancel flag).
+    // Large plain files are read in blocks, then parsed on all threads (`parallel.rs`);
+    // their progress is that of the parse (the read only watches the cancel flag).
     let big = std::fs::metadata(path).is_ok_and(|m| m.len() >= PARALLEL_BYTES);
     let gz = path
         .extension()
