@@ -85,16 +85,19 @@ impl Series {
     pub fn new(samples: Vec<f64>, dt_s: f64, kind: SampleKind) -> Result<Self, SeriesError> {
         check_len(samples.len())?;
         check_dt(dt_s)?;
-        if let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        let (integral, small) = integer_codes(&samples);
+        if !integral
+            && let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite())
+        {
             return Err(SeriesError::NonFinite { index, value });
         }
-        // (A round trip through i64 is exact only for integers; no libm call per sample.)
-        let integral = samples
-            .iter()
-            .all(|&v| v.abs() <= F64_EXACT_INT && (v as i64) as f64 == v);
         let samples = if integral {
             // Collected in place: the f64 buffer becomes the i64 one.
-            Samples::Int(samples.into_iter().map(|v| v as i64).collect())
+            Samples::Int(if small {
+                samples.into_iter().map(small_to_i64).collect()
+            } else {
+                samples.into_iter().map(|v| v as i64).collect()
+            })
         } else {
             Samples::Float(samples)
         };
@@ -236,5 +239,69 @@ mod tests {
         let a = Series::new(vec![0.0, 1.0, 3.0], 0.5, SampleKind::Angle).unwrap();
         assert_eq!(a.intervals(), 2);
         assert_eq!(a.rate(), vec![2.0, 4.0]);
+    }
+}
+
+/// 1.5 * 2^52: added to |v| < 2^51, it puts v in the units of the mantissa.
+const MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// Whether every sample is an integer no larger than 2^53 in magnitude (so not NaN nor
+/// infinite), and whether all are below 2^51 (for [`small_to_i64`]). Branch-free so that
+/// it vectorises: an f64 below 2^52 is an integer exactly when adding and subtracting 2^52
+/// (which rounds it to an integer) gives it back; every f64 from 2^52 on is an integer.
+fn integer_codes(v: &[f64]) -> (bool, bool) {
+    const TWO52: f64 = 4_503_599_627_370_496.0;
+    let (mut integral, mut small) = (true, true);
+    for chunk in v.chunks(4096) {
+        // Eight lanes of flags, so that the loop has no dependency chain nor branch.
+        let (mut int8, mut small8) = ([true; 8], [true; 8]);
+        let mut lanes = chunk.chunks_exact(8);
+        for c in &mut lanes {
+            for k in 0..8 {
+                let a = c[k].abs();
+                int8[k] &= (a <= F64_EXACT_INT) & ((a >= TWO52) | ((a + TWO52) - TWO52 == a));
+                small8[k] &= a < MAGIC - TWO52;
+            }
+        }
+        for &x in lanes.remainder() {
+            let a = x.abs();
+            integral &= (a <= F64_EXACT_INT) & ((a >= TWO52) | ((a + TWO52) - TWO52 == a));
+            small &= a < MAGIC - TWO52;
+        }
+        integral &= int8.iter().all(|&b| b);
+        small &= small8.iter().all(|&b| b);
+        if !integral {
+            break;
+        }
+    }
+    (integral, integral && small)
+}
+
+/// An integer-valued f64 of magnitude below 2^51 as i64, by its bits (vectorises, unlike
+/// the saturating `as`).
+fn small_to_i64(v: f64) -> i64 {
+    (v + MAGIC).to_bits() as i64 - MAGIC.to_bits() as i64
+}
+
+#[cfg(test)]
+mod code_tests {
+    use super::*;
+
+    #[test]
+    fn integer_codes_are_recognised_and_converted_exactly() {
+        let ints = [0.0, -0.0, 1.0, -1.0, 12345.0, -2f64.powi(50), 2f64.powi(51) - 1.0];
+        assert_eq!(integer_codes(&ints), (true, true));
+        for &x in &ints {
+            assert_eq!(small_to_i64(x), x as i64, "{x}");
+        }
+        assert_eq!(integer_codes(&[1.0, 2f64.powi(52) + 2.0]), (true, false));
+        assert_eq!(integer_codes(&[1.0, 2f64.powi(53)]), (true, false));
+        for bad in [0.5, -1e-300, f64::NAN, f64::INFINITY, 2f64.powi(54), 3.0000001] {
+            assert_eq!(integer_codes(&[1.0, bad]).0, false, "{bad}");
+        }
+        let s = Series::new(vec![3.0, -7.0, 1e15], 1.0, SampleKind::Rate).unwrap();
+        assert!(matches!(&s.samples, Samples::Int(v) if v == &[3, -7, 1_000_000_000_000_000]));
+        let e = Series::new(vec![1.0, f64::NAN], 1.0, SampleKind::Rate).unwrap_err();
+        assert!(matches!(e, SeriesError::NonFinite { index: 1, .. }));
     }
 }
