@@ -45,6 +45,10 @@ pub struct PlotStyle {
     pub link_both: [bool; 2],
 }
 
+/// Width of the y axes (points), the same for the curves and residual plots so that their
+/// tau axes line up.
+const Y_AXIS_WIDTH: f32 = 64.0;
+
 /// Term colours, Q N B K R.
 const TERM_COLORS: [Color32; 5] = [
     Color32::from_rgb(0x4e, 0x9a, 0xf0),
@@ -82,6 +86,7 @@ pub fn curves_plot_ui(
         .height(height)
         .x_axis_label("τ (s)")
         .y_axis_label(y_label)
+        .y_axis_min_width(Y_AXIS_WIDTH)
         .x_grid_spacer(decade_marks)
         .y_grid_spacer(decade_marks)
         .x_axis_formatter(|m, _| decade_label(m))
@@ -101,6 +106,9 @@ pub fn curves_plot_ui(
         });
     if style.legend {
         plot = plot.legend(Legend::default());
+    }
+    if let Some((lo, hi)) = x_range(curves) {
+        plot = plot.default_x_bounds(lo, hi);
     }
     let response = plot.show(ui, |pui| {
         for (i, c) in curves.iter().enumerate() {
@@ -309,6 +317,18 @@ fn readout(
     s
 }
 
+/// The log10 tau range every plot of `curves` starts from (the same for the curves plot
+/// and the residuals under it, so that their axes line up): the points, a margin each side.
+fn x_range(curves: &[PlotCurve<'_>]) -> Option<(f64, f64)> {
+    let taus = curves
+        .iter()
+        .flat_map(|c| c.curve.points.iter().map(|p| p.tau_s.log10()));
+    let (lo, hi) = taus.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+        (lo.min(x), hi.max(x))
+    });
+    (lo < hi).then_some((lo - 0.3, hi + 0.3))
+}
+
 /// The residuals in ln sigma^2 of MPO (circles) and LS (squares) for each curve.
 pub fn residuals_plot_ui(
     ui: &mut egui::Ui,
@@ -317,10 +337,14 @@ pub fn residuals_plot_ui(
     curves: &[PlotCurve<'_>],
     height: f32,
 ) {
-    Plot::new(format!("{id}-residuals"))
-        .height(height)
+    let mut plot = Plot::new(format!("{id}-residuals"));
+    if let Some((lo, hi)) = x_range(curves) {
+        plot = plot.default_x_bounds(lo, hi);
+    }
+    plot.height(height)
         .x_axis_label("τ (s)")
         .y_axis_label("residual ln σ²")
+        .y_axis_min_width(Y_AXIS_WIDTH)
         .x_grid_spacer(decade_marks)
         .x_axis_formatter(|m, _| decade_label(m))
         .link_axis(egui::Id::unique(("link", link)), [true, false])

@@ -289,14 +289,29 @@ mod code_tests {
 
     #[test]
     fn integer_codes_are_recognised_and_converted_exactly() {
-        let ints = [0.0, -0.0, 1.0, -1.0, 12345.0, -2f64.powi(50), 2f64.powi(51) - 1.0];
+        let ints = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            12345.0,
+            -2f64.powi(50),
+            2f64.powi(51) - 1.0,
+        ];
         assert_eq!(integer_codes(&ints), (true, true));
         for &x in &ints {
             assert_eq!(small_to_i64(x), x as i64, "{x}");
         }
         assert_eq!(integer_codes(&[1.0, 2f64.powi(52) + 2.0]), (true, false));
         assert_eq!(integer_codes(&[1.0, 2f64.powi(53)]), (true, false));
-        for bad in [0.5, -1e-300, f64::NAN, f64::INFINITY, 2f64.powi(54), 3.0000001] {
+        for bad in [
+            0.5,
+            -1e-300,
+            f64::NAN,
+            f64::INFINITY,
+            2f64.powi(54),
+            3.0000001,
+        ] {
             assert_eq!(integer_codes(&[1.0, bad]).0, false, "{bad}");
         }
         let s = Series::new(vec![3.0, -7.0, 1e15], 1.0, SampleKind::Rate).unwrap();
