@@ -312,7 +312,7 @@ mod code_tests {
             2f64.powi(54),
             3.0000001,
         ] {
-            assert_eq!(integer_codes(&[1.0, bad]).0, false, "{bad}");
+            assert!(!integer_codes(&[1.0, bad]).0, "{bad}");
         }
         let s = Series::new(vec![3.0, -7.0, 1e15], 1.0, SampleKind::Rate).unwrap();
         assert!(matches!(&s.samples, Samples::Int(v) if v == &[3, -7, 1_000_000_000_000_000]));
