@@ -182,23 +182,27 @@ impl AppState {
     fn menu_ui(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
-                if shortcut_button(ui, "Open…", &OPEN) {
+                if shortcut_button(ui, "Open…", &OPEN, "Open unit files (.toml), data files (each a run of one unit) or a session (.json)") {
                     self.open_dialog();
                 }
                 ui.menu_button("Open recent", |ui| {
                     for p in self.settings.recent.clone() {
-                        if ui.button(p.display().to_string()).clicked() {
+                        if ui
+                            .button(p.display().to_string())
+                            .on_hover_text("Open this file again")
+                            .clicked()
+                        {
                             self.commands.push(Command::Open(vec![p]));
                         }
                     }
                 });
-                if shortcut_button(ui, "Export table…", &EXPORT) {
+                if shortcut_button(ui, "Export table…", &EXPORT, "Write the results table: .csv (one row per channel, run, method and characteristic) or .md (the paper's layout)") {
                     self.export_dialog();
                 }
-                if shortcut_button(ui, "Export plot as PNG…", &EXPORT_PNG) {
+                if shortcut_button(ui, "Export plot as PNG…", &EXPORT_PNG, "Write the curves plot as it is on screen") {
                     self.export_png_dialog();
                 }
-                if shortcut_button(ui, "Save session…", &SAVE_SESSION) {
+                if shortcut_button(ui, "Save session…", &SAVE_SESSION, "Write the list of open units and files, to reopen them later") {
                     self.save_session_dialog();
                 }
                 ui.checkbox(
@@ -213,7 +217,7 @@ impl AppState {
                 } else {
                     "Dark theme"
                 };
-                if shortcut_button(ui, theme, &THEME) {
+                if shortcut_button(ui, theme, &THEME, "Switch between the dark and the light theme") {
                     self.settings.dark = !self.settings.dark;
                 }
             });
@@ -248,7 +252,11 @@ impl AppState {
         for (i, e) in self.errors.iter().enumerate() {
             ui.horizontal(|ui| {
                 ui.colored_label(ui.visuals().error_fg_color, format!("Error: {}", e.text));
-                if ui.small_button("dismiss").clicked() {
+                if ui
+                    .small_button("dismiss")
+                    .on_hover_text("Remove this message")
+                    .clicked()
+                {
                     dismiss = Some(i);
                 }
             });
@@ -355,8 +363,9 @@ fn save_dialog(title: &str, filters: &[(&str, &str)], name: &str) -> Option<Path
 }
 
 /// A menu button showing its keyboard shortcut; true when clicked.
-fn shortcut_button(ui: &mut egui::Ui, text: &str, shortcut: &KeyboardShortcut) -> bool {
+fn shortcut_button(ui: &mut egui::Ui, text: &str, shortcut: &KeyboardShortcut, tip: &str) -> bool {
     let hint = ui.ctx().format_shortcut(shortcut);
     ui.add(egui::Button::new(text).shortcut_text(hint))
+        .on_hover_text(tip)
         .clicked()
 }
