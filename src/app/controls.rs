@@ -74,19 +74,23 @@ impl AppState {
         if let Some((lo, hi)) = &mut f.tau_range {
             ui.horizontal(|ui| {
                 ui.label("τ from");
-                let a = ui.add(
-                    egui::DragValue::new(lo)
-                        .speed(0.01)
-                        .range(1e-6..=*hi)
-                        .suffix(" s"),
-                );
+                let a = ui
+                    .add(
+                        egui::DragValue::new(lo)
+                            .speed(0.01)
+                            .range(1e-6..=*hi)
+                            .suffix(" s"),
+                    )
+                    .on_hover_text("Smallest tau of the points fitted");
                 ui.label("to");
-                let b = ui.add(
-                    egui::DragValue::new(hi)
-                        .speed(1.0)
-                        .range(*lo..=1e9)
-                        .suffix(" s"),
-                );
+                let b = ui
+                    .add(
+                        egui::DragValue::new(hi)
+                            .speed(1.0)
+                            .range(*lo..=1e9)
+                            .suffix(" s"),
+                    )
+                    .on_hover_text("Largest tau of the points fitted");
                 refit |= a.changed() || b.changed();
             });
         }
