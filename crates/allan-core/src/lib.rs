@@ -33,6 +33,21 @@ pub(crate) fn by_name<T: Copy>(all: &[T], name: impl Fn(T) -> &'static str, s: &
         .find(|&v| name(v).eq_ignore_ascii_case(s.trim()))
 }
 
+/// `(a(), b())`, the two at once on rayon's pool with the `parallel` feature.
+#[cfg(feature = "parallel")]
+pub(crate) fn par_join<A: Send, B: Send>(
+    a: impl FnOnce() -> A + Send,
+    b: impl FnOnce() -> B + Send,
+) -> (A, B) {
+    rayon::join(a, b)
+}
+
+/// `(a(), b())`.
+#[cfg(not(feature = "parallel"))]
+pub(crate) fn par_join<A, B>(a: impl FnOnce() -> A, b: impl FnOnce() -> B) -> (A, B) {
+    (a(), b())
+}
+
 /// `items.map(f)`, on rayon's pool with the `parallel` feature.
 #[cfg(feature = "parallel")]
 pub(crate) fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync + Send) -> Vec<U> {

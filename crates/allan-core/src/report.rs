@@ -119,11 +119,20 @@ pub struct Report {
 }
 
 /// Analyses every run of `unit` and builds its report.
+/// Each run is analysed while the next one loads (the load's serial reading then overlaps
+/// the analysis), so at most two runs' samples are held at once.
 pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, ReportError> {
-    let mut curves = Vec::with_capacity(unit.runs.len());
-    for run in 0..unit.runs.len() {
-        let (columns, dt_s) = load_run(unit, run, None)?;
-        curves.push(analyze_run(unit, run, columns, dt_s, &options.analysis)?);
+    let runs = unit.runs.len();
+    let mut curves = Vec::with_capacity(runs);
+    let mut next = (runs > 0).then(|| load_run(unit, 0, None)).transpose()?;
+    for run in 0..runs {
+        let (columns, dt_s) = next.take().expect("loaded above");
+        let (analysed, loaded) = crate::par_join(
+            || analyze_run(unit, run, columns, dt_s, &options.analysis),
+            || (run + 1 < runs).then(|| load_run(unit, run + 1, None)).transpose(),
+        );
+        curves.push(analysed?);
+        next = loaded?;
     }
     report_from_curves(unit, &curves, options)
 }
