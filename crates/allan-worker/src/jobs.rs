@@ -171,24 +171,24 @@ fn analyse(
 ) -> Result<Output, WorkerError> {
     let assumed = first.is_some();
     let runs = spec.runs.len();
-    let mut out = Vec::with_capacity(runs);
-    for run in 0..runs {
-        let name = spec.runs[run]
+    let name = |run: usize| {
+        spec.runs[run]
             .file_name()
             .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let stage = format!("reading {name} ({}/{runs})", run + 1);
+            .unwrap_or_default()
+    };
+    let load = |run: usize| {
+        let stage = format!("reading {} ({}/{runs})", name(run), run + 1);
         let report = read_progress(ctx, stage, run, runs);
         let progress = Progress {
             report: &report,
             cancel: ctx.cancel_flag(),
         };
-        let (columns, dt_s) = match first.take() {
-            Some(read) => read,
-            None => load_run(&spec, run, Some(&progress)).map_err(job_error)?,
-        };
+        load_run(&spec, run, Some(&progress)).map_err(job_error)
+    };
+    let analyse_run = |run: usize, columns: Vec<Vec<f64>>, dt_s: f64| {
         ctx.progress(
-            &format!("analysing {name} ({}/{runs})", run + 1),
+            &format!("analysing {} ({}/{runs})", name(run), run + 1),
             (run as f32 + 0.8) / runs as f32,
         );
         let envelopes: Vec<Arc<Envelope>> = columns
@@ -200,7 +200,7 @@ fn analyse(
             return Err(WorkerError::Job("cancelled".into()));
         }
         let curves = analyze_run(&spec, run, columns, dt_s, analysis).map_err(job_error)?;
-        out.push(LoadedRun {
+        Ok(LoadedRun {
             dt_s,
             channels: curves
                 .into_iter()
@@ -210,7 +210,22 @@ fn analyse(
                     envelope,
                 })
                 .collect(),
-        });
+        })
+    };
+    let mut out = Vec::with_capacity(runs);
+    // Each run is analysed while the next one loads (as the report does).
+    let mut next = match first.take() {
+        Some(read) => Some(read),
+        None => (runs > 0).then(|| load(0)).transpose()?,
+    };
+    for run in 0..runs {
+        let (columns, dt_s) = next.take().expect("loaded above");
+        let (analysed, loaded) = rayon::join(
+            || analyse_run(run, columns, dt_s),
+            || (run + 1 < runs).then(|| load(run + 1)).transpose(),
+        );
+        out.push(analysed?);
+        next = loaded?;
     }
     ctx.progress("done", 1.0);
     Ok(Output::Unit(Box::new(LoadedUnit {
