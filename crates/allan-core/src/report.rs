@@ -129,7 +129,11 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
         let (columns, dt_s) = next.take().expect("loaded above");
         let (analysed, loaded) = crate::par_join(
             || analyze_run(unit, run, columns, dt_s, &options.analysis),
-            || (run + 1 < runs).then(|| load_run(unit, run + 1, None)).transpose(),
+            || {
+                (run + 1 < runs)
+                    .then(|| load_run(unit, run + 1, None))
+                    .transpose()
+            },
         );
         curves.push(analysed?);
         next = loaded?;
