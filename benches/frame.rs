@@ -66,6 +66,7 @@ fn unit() -> LoadedUnit {
             path: "bench.toml".into(),
             name: "bench".into(),
             dt_s: Some(dt),
+            fallback_dt_s: None,
             input: SampleKind::Rate,
             format: Default::default(),
             text: Default::default(),

@@ -3,25 +3,48 @@
 
 use egui_plot::{GridInput, GridMark};
 
-/// Grid marks of a log10 axis.
-pub fn decade_marks(input: GridInput) -> Vec<GridMark> {
+/// Points per plot unit that egui_plot's `base_step_size` stands for (its default minimum
+/// grid spacing, 8 points).
+const GRID_SPACING_MIN: f64 = 8.0;
+
+/// Decade marks of a log10 tau axis: labelled steps at least 64 points apart (egui_plot
+/// labels an x step only from 60 points).
+pub fn decade_marks_x(input: GridInput) -> Vec<GridMark> {
+    decade_marks(input, 64.0)
+}
+
+/// Decade marks of a log10 variance axis: labelled steps at least 22 points apart.
+pub fn decade_marks_y(input: GridInput) -> Vec<GridMark> {
+    decade_marks(input, 22.0)
+}
+
+/// Grid marks of a log10 axis, the labelled ones every 1, 2, 3, 5 or 10 decades so that
+/// they are `min_points` apart. Marks within 4 % of an end are left out: their labels
+/// would stick out of the plot and print over a neighbouring plot's.
+pub fn decade_marks(input: GridInput, min_points: f64) -> Vec<GridMark> {
     let (lo, hi) = input.bounds;
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
         return Vec::new();
     }
     let span = hi - lo;
-    // Many decades: every decade (or every other) only.
-    let step = if span > 24.0 { 2.0 } else { 1.0 };
+    let inside = |v: f64| v > lo + 0.04 * span && v < hi - 0.04 * span;
+    let points_per_decade = GRID_SPACING_MIN / input.base_step_size.max(1e-12);
+    let step = [1.0, 2.0, 3.0, 5.0, 10.0]
+        .into_iter()
+        .find(|s| s * points_per_decade >= min_points)
+        .unwrap_or(10.0);
     let mut out = Vec::new();
     let mut d = (lo / step).floor() * step;
     while d <= hi + 1e-9 {
-        out.push(GridMark {
-            value: d,
-            step_size: step,
-        });
-        if span <= 8.0 {
+        if inside(d) {
+            out.push(GridMark {
+                value: d,
+                step_size: step,
+            });
+        }
+        if step == 1.0 && points_per_decade > 40.0 {
             for k in 2..10 {
-                let v = d + (k as f64).log10();
+                let v = d + f64::from(k).log10();
                 if v > lo && v < hi {
                     out.push(GridMark {
                         value: v,
@@ -49,18 +72,33 @@ pub fn decade_label(mark: GridMark) -> String {
     }
 }
 
-/// A value for readouts: 4 significant digits, exponent form when needed.
-pub fn number(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
+/// Tick marks of a linear axis (the residuals): about five, at least 24 points apart, at
+/// 1, 2 or 5 times a power of ten, none within 4 % of an end.
+pub fn linear_marks(input: GridInput) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+        return Vec::new();
     }
-    let a = v.abs();
-    if (1e-2..1e4).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.digits$}")
-    } else {
-        format!("{v:.3e}")
+    let span = hi - lo;
+    let raw = (span / 5.0).max(24.0 * input.base_step_size.max(1e-12) / GRID_SPACING_MIN);
+    let p = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|k| k * p)
+        .find(|&s| s >= raw)
+        .unwrap_or(10.0 * p);
+    let mut v = (lo / step).ceil() * step;
+    let mut out = Vec::new();
+    while v < hi {
+        if v > lo + 0.04 * span && v < hi - 0.04 * span {
+            out.push(GridMark {
+                value: v,
+                step_size: step,
+            });
+        }
+        v += step;
     }
+    out
 }
 
 #[cfg(test)]
@@ -75,7 +113,34 @@ mod tests {
         assert_eq!(decade_label(m(3.0, 1.0)), "1000");
         assert_eq!(decade_label(m(-7.0, 1.0)), "1e-7");
         assert_eq!(decade_label(m(0.301, 0.1)), "");
-        assert_eq!(number(0.012345), "0.01235");
-        assert_eq!(number(2.5e-7), "2.500e-7");
+    }
+
+    #[test]
+    fn no_labelled_mark_at_the_ends() {
+        // 5 decades on 800 points: every decade labelled.
+        let marks = decade_marks_x(GridInput {
+            bounds: (-3.0, 2.0),
+            base_step_size: 5.0 * 8.0 / 800.0,
+        });
+        let decades: Vec<f64> = marks
+            .iter()
+            .filter(|m| m.step_size >= 1.0)
+            .map(|m| m.value)
+            .collect();
+        assert_eq!(decades, vec![-2.0, -1.0, 0.0, 1.0]);
+        // 9 decades on 130 points (14 per decade): every second decade is 29 points apart,
+        // enough for the y axis (22).
+        let marks = decade_marks_y(GridInput {
+            bounds: (-16.0, -7.0),
+            base_step_size: 9.0 * 8.0 / 130.0,
+        });
+        let steps: Vec<f64> = marks.iter().filter(|m| m.step_size >= 1.0).map(|m| m.step_size).collect();
+        assert!(!steps.is_empty() && steps.iter().all(|&s| s == 2.0), "{steps:?}");
+        let lin = linear_marks(GridInput {
+            bounds: (-1.0, 1.0),
+            base_step_size: 0.1,
+        });
+        let v: Vec<f64> = lin.iter().map(|m| m.value).collect();
+        assert_eq!(v, vec![-0.5, 0.0, 0.5]);
     }
 }

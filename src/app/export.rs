@@ -1,14 +1,13 @@
-//! Exports: the report table (CSV, with `;` and decimal commas as an option, or Markdown),
-//! the plot as PNG (cropped from a screenshot of the window), and session files. Every
-//! file is written atomically and never over an opened file.
+//! The window's exports: the report tables of every source (through the shared table
+//! writers), the plot as PNG (cropped from a screenshot of the window) and session files.
+//! Every file is written atomically and never over an opened file.
 
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use super::state::{AppState, Notice};
-use crate::cli::report::{Style, long, paper};
-use crate::cli::write_atomic;
+use super::source::Source;
+use crate::export::{Style, long, paper, write_atomic};
 
 /// What a session file holds: the groups of files opened together, in order.
 #[derive(Debug, Serialize, Deserialize)]
@@ -17,92 +16,48 @@ struct SessionFile {
     sources: Vec<Vec<PathBuf>>,
 }
 
-impl AppState {
-    /// Every file opened (they are never overwritten).
-    fn inputs(&self) -> Vec<PathBuf> {
-        let mut v: Vec<PathBuf> = self
-            .sources
-            .iter()
-            .flat_map(|s| s.opened.iter().chain(&s.unit.spec.runs).cloned())
-            .collect();
-        v.extend(self.sources.iter().map(|s| s.unit.spec.path.clone()));
-        v
-    }
+/// Writes `bytes` to `path` atomically, never over one of `inputs`.
+pub fn write(path: &Path, bytes: &[u8], inputs: &[PathBuf]) -> Result<(), String> {
+    write_atomic(path, bytes, inputs).map_err(|e| e.to_string())
+}
 
-    /// The text of the report tables of every source: the paper's layout in Markdown, or
-    /// the long layout in CSV. `None` while a table is still being computed.
-    pub fn table_text(&self, markdown: bool) -> Result<String, String> {
-        let style = if markdown {
-            Style::Markdown
-        } else {
-            Style::Csv {
-                decimal_comma: self.settings.decimal_comma,
-            }
-        };
-        let mut out = String::new();
-        for s in &self.sources {
-            match &s.report {
-                Some(Ok(r)) if markdown => out.push_str(&paper(r, style)),
-                Some(Ok(r)) => {
-                    let t = long(r, style);
-                    // One header for all sources.
-                    let skip = if out.is_empty() { 0 } else { 1 };
-                    for line in t.lines().skip(skip) {
-                        out.push_str(line);
-                        out.push('\n');
-                    }
+/// The report tables of every source: the paper's layout in Markdown, or the long layout
+/// in CSV (one header for all). An error while a table is still being computed.
+pub fn table_text(sources: &[Source], markdown: bool, decimal_comma: bool) -> Result<String, String> {
+    let style = if markdown {
+        Style::Markdown
+    } else {
+        Style::Csv { decimal_comma }
+    };
+    let mut out = String::new();
+    for s in sources {
+        match &s.report {
+            Some((Ok(r), _)) if markdown => out.push_str(&paper(r, style)),
+            Some((Ok(r), _)) => {
+                let t = long(r, style);
+                let skip = usize::from(!out.is_empty());
+                for line in t.lines().skip(skip) {
+                    out.push_str(line);
+                    out.push('\n');
                 }
-                Some(Err(e)) => return Err(format!("{}: {e}", s.name())),
-                None => return Err(format!("{}: the table is still being computed", s.name())),
             }
-        }
-        if out.is_empty() {
-            return Err("nothing to export: open a unit or data files first".into());
-        }
-        Ok(out)
-    }
-
-    pub fn export_table(&mut self, path: &Path, markdown: bool) {
-        let result = self.table_text(markdown).and_then(|t| {
-            write_atomic(path, t.as_bytes(), &self.inputs()).map_err(|e| e.to_string())
-        });
-        self.report_write(path, result);
-    }
-
-    fn report_write(&mut self, path: &Path, result: Result<(), String>) {
-        match result {
-            Ok(()) => self.status = format!("wrote {}", path.display()),
-            Err(e) => self.errors.push(Notice {
-                text: format!("Export to {}: {e}", path.display()),
-            }),
+            Some((Err(e), _)) => return Err(format!("{}: {e}", s.name())),
+            None => return Err(format!("{}: the table is still being computed", s.name())),
         }
     }
-
-    /// Writes the window's screenshot `image`, cropped to `rect` (points) when given.
-    pub fn write_png(
-        &mut self,
-        path: &Path,
-        image: &egui::ColorImage,
-        rect: Option<egui::Rect>,
-        pixels_per_point: f32,
-    ) {
-        let result = png_bytes(image, rect, pixels_per_point)
-            .and_then(|b| write_atomic(path, &b, &self.inputs()).map_err(|e| e.to_string()));
-        self.report_write(path, result);
+    if out.is_empty() {
+        return Err("nothing to export: open a unit or data files first".into());
     }
+    Ok(out)
+}
 
-    pub fn save_session(&mut self, path: &Path) {
-        let file = SessionFile {
-            allan_studio_session: 1,
-            sources: self.sources.iter().map(|s| s.opened.clone()).collect(),
-        };
-        let result = serde_json::to_string_pretty(&file)
-            .map_err(|e| e.to_string())
-            .and_then(|t| {
-                write_atomic(path, t.as_bytes(), &self.inputs()).map_err(|e| e.to_string())
-            });
-        self.report_write(path, result);
-    }
+/// The session file of the open sources.
+pub fn session_text(sources: &[Source]) -> Result<String, String> {
+    let file = SessionFile {
+        allan_studio_session: 1,
+        sources: sources.iter().map(|s| s.opened.clone()).collect(),
+    };
+    serde_json::to_string_pretty(&file).map_err(|e| e.to_string())
 }
 
 /// The groups of files of a session file.
@@ -114,7 +69,7 @@ pub fn read_session(path: &Path) -> Result<Vec<Vec<PathBuf>>, String> {
 }
 
 /// PNG bytes of `image`, cropped to `rect` (in points) when given.
-fn png_bytes(
+pub fn png_bytes(
     image: &egui::ColorImage,
     rect: Option<egui::Rect>,
     pixels_per_point: f32,
@@ -122,8 +77,9 @@ fn png_bytes(
     let [w, h] = image.size;
     let (x0, y0, x1, y1) = match rect {
         Some(r) => {
-            let s = pixels_per_point;
-            let clamp = |v: f32, max: usize| (v * s).round().clamp(0.0, max as f32) as usize;
+            let clamp = |v: f32, max: usize| {
+                (v * pixels_per_point).round().clamp(0.0, max as f32) as usize
+            };
             (
                 clamp(r.min.x, w),
                 clamp(r.min.y, h),

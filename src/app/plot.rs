@@ -1,381 +1,348 @@
-//! The log-log variance plot (points with intervals, points left out of the fit drawn
-//! hollow, the fitted polynomial, each term's line with its slope, tangents at the
-//! characteristic slopes with the value read off) and the residual plot under it.
+//! The log-log variance plot: points with their intervals, points left out of the fit
+//! hollow, the fitted polynomial, and for one chosen curve each term's line with its slope
+//! and the tangents at the characteristic slopes with the value read off, labels placed
+//! clear of each other and of the data. The y range comes from the data and intervals.
 
-use allan_core::fit::{Fit, FitMethod};
+use allan_core::fit::FitMethod;
 use allan_core::units::{RateUnit, to_report};
-use allan_core::{AllanVariance, Term};
-use egui::{Color32, PointerButton};
-use egui_plot::{
-    HoverPosition, Legend, Line, LineStyle, MarkerShape, Plot, PlotPoint, Points, Text,
-};
+use allan_core::AllanVariance;
+use egui::{Align2, Color32, PointerButton, Pos2};
+use egui_plot::{Line, LineStyle, Plot, PlotPoint, PlotTransform, Points, VLine};
 
-use super::axes::{decade_label, decade_marks, number};
+use super::axes::{decade_label, decade_marks_x, decade_marks_y};
+use super::colors::term_color;
+use super::command::CurveId;
+use super::labels::{Placer, text_size};
+use super::numfmt::number;
+use super::settings::Quantity;
+use super::source::MethodFits;
+use super::tangent::tangent;
 
-/// One curve as drawn: the variance, its fits in [`FitMethod::ALL`] order, how it is
-/// named and coloured.
+/// One curve as drawn.
 pub struct PlotCurve<'a> {
+    pub id: CurveId,
     pub name: String,
     pub color: Color32,
     pub curve: &'a AllanVariance,
-    pub fits: Option<&'a [Fit]>,
+    pub fits: Option<&'a MethodFits>,
+    /// The channel's rate unit (report units of the tangents' read-off).
     pub unit: &'a RateUnit,
-}
-
-impl PlotCurve<'_> {
-    fn fit(&self, method: FitMethod) -> Option<&Fit> {
-        let i = FitMethod::ALL.iter().position(|&m| m == method)?;
-        self.fits?.get(i)
-    }
+    /// sigma^2 in the channel's unit times this is sigma^2 in the drawn unit.
+    pub k2: f64,
+    /// The rate unit the curve is drawn in.
+    pub shown_unit: &'static str,
 }
 
 /// How the plot is drawn.
-pub struct PlotStyle {
-    /// sigma instead of sigma^2 (every log value halves).
-    pub sigma: bool,
+pub struct PlotStyle<'a> {
+    pub quantity: Quantity,
     pub method: FitMethod,
-    /// Term lines and tangents (drawn for the first curve only, to stay readable).
+    pub max_error: f64,
+    pub tau_range: Option<(f64, f64)>,
+    pub intervals: bool,
     pub terms: bool,
     pub tangents: bool,
-    pub legend: bool,
-    /// Points with a larger eq. (1) error are not fitted (shown hollow) when no fit says.
-    pub max_error: f64,
-    /// Plots with the same link group share their x axis (and y when `link_both[1]`).
-    pub link: &'static str,
-    pub link_both: [bool; 2],
+    /// The curve the terms and tangents belong to.
+    pub decorated: Option<CurveId>,
+    pub y_label: String,
+    /// Plots with the same link group share their x axis.
+    pub link: &'a str,
+    /// Back to the default bounds this frame.
+    pub reset: bool,
+}
+
+impl PlotStyle<'_> {
+    /// The drawn y of a variance: log10 sigma^2, or log10 sigma.
+    pub fn y(&self, avar: f64) -> f64 {
+        match self.quantity {
+            Quantity::Variance => avar.log10(),
+            Quantity::Deviation => 0.5 * avar.log10(),
+        }
+    }
 }
 
 /// Width of the y axes (points), the same for the curves and residual plots so that their
 /// tau axes line up.
-const Y_AXIS_WIDTH: f32 = 64.0;
+pub const Y_AXIS_WIDTH: f32 = 64.0;
 
-/// Term colours, Q N B K R.
-const TERM_COLORS: [Color32; 5] = [
-    Color32::from_rgb(0x4e, 0x9a, 0xf0),
-    Color32::from_rgb(0xe0, 0x6c, 0x4c),
-    Color32::from_rgb(0x6c, 0xc0, 0x5c),
-    Color32::from_rgb(0xc0, 0x7c, 0xd8),
-    Color32::from_rgb(0xd8, 0xb0, 0x3c),
-];
+/// What the user did on the plot.
+pub struct PlotOutput {
+    pub response: egui::Response,
+    /// A tau range (s) dragged with the right button.
+    pub tau_range: Option<(f64, f64)>,
+}
 
-/// The curves plot; returns its response and a tau range (s) dragged with the right
-/// button.
-pub fn curves_plot_ui(
+/// The log10 tau range every plot of `curves` starts from: the points, a margin each side.
+pub fn x_bounds(curves: &[PlotCurve<'_>]) -> Option<(f64, f64)> {
+    let (lo, hi) = curves
+        .iter()
+        .flat_map(|c| c.curve.points.iter().map(|p| p.tau_s.log10()))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    (lo < hi).then_some((lo - 0.3, hi + 0.3))
+}
+
+/// The y range of the data and their intervals (never of the term lines), with a margin.
+fn y_bounds(curves: &[PlotCurve<'_>], style: &PlotStyle<'_>) -> Option<(f64, f64)> {
+    let values = curves.iter().flat_map(|c| {
+        c.curve.points.iter().flat_map(move |p| {
+            let (lo, hi) = p.ci.unwrap_or((p.avar, p.avar));
+            [p.avar, lo, hi]
+                .into_iter()
+                .filter(|v| *v > 0.0 && v.is_finite())
+                .map(move |v| v * c.k2)
+        })
+    });
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(style.y(v)), b.max(style.y(v)))
+    });
+    let margin = 0.08 * (hi - lo).max(0.5);
+    (lo <= hi).then_some((lo - margin, hi + margin))
+}
+
+/// The curves plot.
+pub fn curves_plot(
     ui: &mut egui::Ui,
     id: &str,
     curves: &[PlotCurve<'_>],
-    style: &PlotStyle,
+    style: &PlotStyle<'_>,
     height: f32,
-) -> (egui::Response, Option<(f64, f64)>) {
-    let k = if style.sigma { 0.5 } else { 1.0 };
-    let ly = move |v: f64| k * v.log10();
-    let units: Vec<&str> = curves.iter().map(|c| c.unit.label.as_str()).collect();
-    let y_name = if style.sigma { "σ" } else { "σ²" };
-    let y_label = match units.first() {
-        Some(u) if units.iter().all(|v| v == u) && style.sigma => format!("{y_name} ({u})"),
-        Some(u) if units.iter().all(|v| v == u) => format!("{y_name} (({u})²)"),
-        _ => format!("{y_name} (each channel's unit)"),
-    };
-    // The hover readout: the nearest point of the hovered curve.
-    let readouts: Vec<(String, &AllanVariance, Option<&Fit>)> = curves
-        .iter()
-        .map(|c| (c.name.clone(), c.curve, c.fit(style.method)))
-        .collect();
-    let sigma = style.sigma;
+) -> PlotOutput {
+    let link = egui::Id::unique(("plot-link", style.link));
     let mut plot = Plot::new(id)
         .height(height)
         .x_axis_label("τ (s)")
-        .y_axis_label(y_label)
+        .y_axis_label(style.y_label.clone())
         .y_axis_min_width(Y_AXIS_WIDTH)
-        .x_grid_spacer(decade_marks)
-        .y_grid_spacer(decade_marks)
+        .x_grid_spacer(decade_marks_x)
+        .y_grid_spacer(decade_marks_y)
         .x_axis_formatter(|m, _| decade_label(m))
         .y_axis_formatter(|m, _| decade_label(m))
         .allow_boxed_zoom(false)
-        .link_axis(egui::Id::unique(("link", style.link)), style.link_both)
-        .link_cursor(egui::Id::unique(("link", style.link)), [true, false])
-        .label_formatter(move |h| {
-            Some(match h {
-                HoverPosition::NearDataPoint {
-                    plot_name,
-                    position,
-                    ..
-                } => readout(&readouts, plot_name, position, sigma),
-                HoverPosition::Elsewhere { position } => readout(&readouts, "", position, sigma),
-            })
-        });
-    if style.legend {
-        plot = plot.legend(Legend::default());
-    }
-    if let Some((lo, hi)) = x_range(curves) {
+        .show_crosshair(false)
+        .label_formatter(|_| None)
+        .link_axis(link, [true, false])
+        .link_cursor(link, [true, false]);
+    if let Some((lo, hi)) = x_bounds(curves) {
         plot = plot.default_x_bounds(lo, hi);
     }
+    if let Some((lo, hi)) = y_bounds(curves, style) {
+        plot = plot.default_y_bounds(lo, hi);
+    }
+    // A new data extent (curves shown or hidden, another unit or quantity) starts from the
+    // whole data again; otherwise the user's zoom stays.
+    let extent = (x_bounds(curves), y_bounds(curves, style));
+    let key = ui.make_persistent_id((id, "extent"));
+    let changed = ui.data(|d| d.get_temp::<String>(key)) != Some(format!("{extent:?}"));
+    ui.data_mut(|d| d.insert_temp(key, format!("{extent:?}")));
+    if style.reset || changed {
+        plot = plot.reset();
+    }
+    let neutral = term_color(ui.visuals());
     let response = plot.show(ui, |pui| {
-        for (i, c) in curves.iter().enumerate() {
-            draw_curve(pui, c, style, &ly, i == 0);
+        for c in curves {
+            draw_curve(pui, c, style);
         }
-        pui.pointer_coordinate()
+        if let Some((lo, hi)) = style.tau_range {
+            for x in [lo, hi] {
+                pui.vline(VLine::new("", x.log10()).color(neutral.gamma_multiply(0.5)).style(LineStyle::dashed_loose()));
+            }
+        }
+        let labels = match curves.iter().find(|c| Some(c.id) == style.decorated) {
+            Some(c) => decorate(pui, c, curves, style, neutral),
+            None => Vec::new(),
+        };
+        (pui.pointer_coordinate(), labels)
     });
+    let (pointer, labels) = response.inner;
+    // The labels over everything, on the plot's background, so no line cuts through them.
+    let painter = ui.painter_at(*response.transform.frame());
+    let bg = ui.visuals().extreme_bg_color.gamma_multiply(0.85);
+    for (rect, text) in labels {
+        painter.rect_filled(rect, 2.0, bg);
+        painter.text(rect.center(), Align2::CENTER_CENTER, text, egui::FontId::proportional(12.0), neutral);
+    }
+    hover_readout(&response.response, &response.transform, curves, style);
     // Right-button drag: the fit's tau range.
     let r = &response.response;
     let drag_id = r.id.with("tau-drag");
-    let mut range = None;
+    let mut tau_range = None;
     if r.drag_started_by(PointerButton::Secondary)
-        && let Some(p) = response.inner
+        && let Some(p) = pointer
     {
         ui.data_mut(|d| d.insert_temp(drag_id, p.x));
     }
     if r.drag_stopped_by(PointerButton::Secondary)
-        && let (Some(start), Some(p)) = (ui.data(|d| d.get_temp::<f64>(drag_id)), response.inner)
+        && let (Some(start), Some(p)) = (ui.data(|d| d.get_temp::<f64>(drag_id)), pointer)
     {
         let (a, b) = (start.min(p.x), start.max(p.x));
         if b - a > 0.05 {
-            range = Some((10f64.powf(a), 10f64.powf(b)));
+            tau_range = Some((10f64.powf(a), 10f64.powf(b)));
         }
     }
-    (response.response, range)
+    PlotOutput {
+        response: response.response,
+        tau_range,
+    }
 }
 
-fn draw_curve(
-    pui: &mut egui_plot::PlotUi<'_>,
-    c: &PlotCurve<'_>,
-    style: &PlotStyle,
-    ly: &impl Fn(f64) -> f64,
-    first: bool,
-) {
-    let fit = c.fit(style.method);
+fn draw_curve(pui: &mut egui_plot::PlotUi<'_>, c: &PlotCurve<'_>, style: &PlotStyle<'_>) {
+    let fit = c.fits.and_then(|f| f.get(style.method));
     let pts = &c.curve.points;
     let used = |i: usize| match fit {
         Some(f) => f.used.get(i).copied().unwrap_or(false),
         None => pts[i].rel_error <= style.max_error,
     };
-    let at = |i: usize| [pts[i].tau_s.log10(), ly(pts[i].avar)];
-    let filled: Vec<[f64; 2]> = (0..pts.len()).filter(|&i| used(i)).map(at).collect();
-    let hollow: Vec<[f64; 2]> = (0..pts.len()).filter(|&i| !used(i)).map(at).collect();
-    pui.points(
-        Points::new(c.name.clone(), filled)
-            .color(c.color)
-            .radius(3.5),
-    );
-    pui.points(
-        Points::new(c.name.clone(), hollow)
-            .color(c.color.gamma_multiply(0.7))
-            .filled(false)
-            .radius(3.5),
-    );
-    let bar_name = format!("{} interval", c.name);
-    for p in pts {
-        if let Some((lo, hi)) = p.ci {
-            let x = p.tau_s.log10();
-            pui.line(
-                Line::new(bar_name.clone(), vec![[x, ly(lo)], [x, ly(hi)]])
-                    .color(c.color.gamma_multiply(0.6))
-                    .width(1.0)
-                    .allow_hover(false),
-            );
+    let at = |i: usize| [pts[i].tau_s.log10(), style.y(pts[i].avar * c.k2)];
+    if style.intervals {
+        for p in pts {
+            if let Some((lo, hi)) = p.ci.filter(|(lo, _)| *lo > 0.0) {
+                let x = p.tau_s.log10();
+                pui.line(
+                    Line::new("", vec![[x, style.y(lo * c.k2)], [x, style.y(hi * c.k2)]])
+                        .color(c.color.gamma_multiply(0.6))
+                        .width(1.0)
+                        .allow_hover(false),
+                );
+            }
         }
     }
-    let (Some(f), Some(t0), Some(t1)) = (fit, pts.first(), pts.last()) else {
+    let filled: Vec<[f64; 2]> = (0..pts.len()).filter(|&i| used(i)).map(at).collect();
+    let hollow: Vec<[f64; 2]> = (0..pts.len()).filter(|&i| !used(i)).map(at).collect();
+    pui.points(Points::new("", filled).color(c.color).radius(3.5).allow_hover(false));
+    pui.points(
+        Points::new("", hollow)
+            .color(c.color)
+            .filled(false)
+            .radius(3.5)
+            .allow_hover(false),
+    );
+    let (Some(f), Some((x0, x1))) = (fit, x_bounds(std::slice::from_ref(c))) else {
         return;
     };
-    let (x0, x1) = (t0.tau_s.log10() - 0.2, t1.tau_s.log10() + 0.2);
-    let xs: Vec<f64> = (0..200)
-        .map(|i| x0 + (x1 - x0) * i as f64 / 199.0)
+    let model: Vec<[f64; 2]> = (0..200)
+        .map(|i| x0 + (x1 - x0) * f64::from(i) / 199.0)
+        .map(|x| [x, style.y(f.coefficients.model(10f64.powf(x)) * c.k2)])
         .collect();
-    let model: Vec<[f64; 2]> = xs
+    pui.line(Line::new("", model).color(c.color).width(2.0).allow_hover(false));
+}
+
+/// Term lines and tangents of `c`, and their labels (screen rectangle, text) placed
+/// clear of each other and of the points and fitted lines of every curve shown.
+fn decorate(
+    pui: &mut egui_plot::PlotUi<'_>,
+    c: &PlotCurve<'_>,
+    all: &[PlotCurve<'_>],
+    style: &PlotStyle<'_>,
+    neutral: Color32,
+) -> Vec<(egui::Rect, String)> {
+    let Some(fit) = c.fits.and_then(|f| f.get(style.method)) else {
+        return Vec::new();
+    };
+    let t: PlotTransform = *pui.transform();
+    let b = pui.plot_bounds();
+    let (x0, x1, y0, y1) = (b.min()[0], b.max()[0], b.min()[1], b.max()[1]);
+    let screen = |x: f64, y: f64| t.position_from_point(&PlotPoint::new(x, y));
+    let xs: Vec<f64> = (0..=60).map(|i| x0 + (x1 - x0) * f64::from(i) / 60.0).collect();
+    let points: Vec<Pos2> = all
         .iter()
-        .map(|&x| [x, ly(f.coefficients.model(10f64.powf(x)))])
+        .flat_map(|o| o.curve.points.iter().map(move |p| (p, o.k2)))
+        .map(|(p, k2)| screen(p.tau_s.log10(), style.y(p.avar * k2)))
         .collect();
-    pui.line(
-        Line::new(
-            format!("{} {} fit", c.name, f.method.as_str().to_uppercase()),
-            model,
-        )
-        .color(c.color)
-        .width(2.0),
-    );
-    if !first {
-        return;
+    // The fitted lines too, sampled densely enough that no label fits between samples.
+    let fine: Vec<f64> = (0..=240).map(|i| x0 + (x1 - x0) * f64::from(i) / 240.0).collect();
+    let mut lines = Vec::new();
+    for o in all {
+        if let Some(f) = o.fits.and_then(|f| f.get(style.method)) {
+            lines.extend(fine.iter().map(|&x| screen(x, style.y(f.coefficients.model(10f64.powf(x)) * o.k2))));
+        }
     }
-    let slope_k = if style.sigma { 0.5 } else { 1.0 };
+    let mut placer = Placer::new(*t.frame(), points, lines);
+    let mut labels = Vec::new();
+    let slope_k = match style.quantity {
+        Quantity::Variance => 1.0,
+        Quantity::Deviation => 0.5,
+    };
+    let mut label = |text: String, centres: Vec<Pos2>| {
+        if let Some(r) = placer.place(text_size(&text), &centres) {
+            labels.push((r, text));
+        }
+    };
     if style.terms {
-        for t in f.terms.iter() {
-            let Some(coef) = f.coefficients.get(t).filter(|&v| v > 0.0) else {
+        for term in fit.terms.iter() {
+            let Some(coef) = fit.coefficients.get(term).filter(|&v| v > 0.0) else {
                 continue;
             };
-            let line: Vec<[f64; 2]> = xs
+            let y = |x: f64| style.y(term.value(coef, 10f64.powf(x)) * c.k2);
+            let line: Vec<[f64; 2]> = xs.iter().map(|&x| [x, y(x)]).filter(|p| p[1] > y0 - 1.0 && p[1] < y1 + 1.0).collect();
+            pui.line(Line::new("", line).color(neutral).style(LineStyle::dashed_dense()).width(1.2).allow_hover(false));
+            // Below the term's line, where it is inside the plot; nearest first to where the
+            // term dominates the fit (there the line meets the curve, so not at it).
+            let share = |x: f64| term.value(coef, 10f64.powf(x)) / fit.coefficients.model(10f64.powf(x));
+            let home = xs.iter().copied().max_by(|a, b| share(*a).total_cmp(&share(*b))).unwrap_or(x0);
+            let mut cands: Vec<f64> = xs.iter().copied().filter(|&x| share(x) < 0.5).collect();
+            cands.sort_by(|a, b| (a - home).abs().total_cmp(&(b - home).abs()));
+            let centres = [11.0, 27.0, 43.0]
                 .iter()
-                .map(|&x| [x, ly(t.value(coef, 10f64.powf(x)))])
+                .flat_map(|&dy| cands.iter().map(move |&x| (x, dy)))
+                .map(|(x, dy)| screen(x, y(x)) + egui::vec2(0.0, dy))
                 .collect();
-            let label_at = line[if t.exponent() < 0 { 10 } else { 189 }];
-            pui.line(
-                Line::new(format!("{} term", t.letter()), line)
-                    .color(TERM_COLORS[t.index()])
-                    .style(LineStyle::dashed_dense())
-                    .width(1.2)
-                    .allow_hover(false),
-            );
-            let slope = slope_k * t.exponent() as f64;
-            pui.text(
-                Text::new(
-                    format!("{} term", t.letter()),
-                    PlotPoint::new(label_at[0], label_at[1]),
-                    format!("{} ({:+})", t.letter(), slope),
-                )
-                .color(TERM_COLORS[t.index()]),
-            );
+            let text = format!("{} ({:+})", term.letter(), slope_k * f64::from(term.exponent()));
+            label(text, centres);
         }
     }
     if style.tangents {
-        for t in f.terms.iter() {
-            tangent(pui, c, t, ly, slope_k);
+        for term in fit.terms.iter() {
+            let Some(tg) = tangent(&c.curve.points, term, style.max_error) else {
+                continue;
+            };
+            let y = |x: f64| style.y(10f64.powf(tg.at(x)) * c.k2);
+            let seg: Vec<[f64; 2]> = [tg.log_tau - 1.0, tg.log_tau + 1.0].iter().map(|&x| [x, y(x)]).collect();
+            pui.line(Line::new("", seg).color(neutral).style(LineStyle::dotted_loose()).width(1.0).allow_hover(false));
+            let q = to_report(c.unit, term, tg.coefficient);
+            let text = format!("{} ≤ {} {}", term.letter(), number(q.value), q.unit);
+            let centres = [14.0, 30.0, 46.0, 62.0]
+                .iter()
+                .flat_map(|&dy| (0..12).flat_map(move |k| [(f64::from(k) * 0.08, dy), (-f64::from(k) * 0.08, dy)]))
+                .map(|(dx, dy)| screen(tg.log_tau + dx, y(tg.log_tau + dx)) + egui::vec2(0.0, dy))
+                .collect();
+            label(text, centres);
         }
     }
+    labels
 }
 
-/// The line of slope `t.exponent()` (in sigma^2) touching the measured curve from below,
-/// and the coefficient read off it (IEEE 952 slope reading): an upper bound of the term.
-fn tangent(
-    pui: &mut egui_plot::PlotUi<'_>,
-    c: &PlotCurve<'_>,
-    t: Term,
-    ly: &impl Fn(f64) -> f64,
-    slope_k: f64,
-) {
-    let s = t.exponent() as f64;
-    let Some((x, icpt)) = c
-        .curve
-        .points
+/// Shows the nearest measured point (within 24 px of the pointer) of any curve: tau, m,
+/// the value, its interval, the eq. (1) error and the residual of the drawn fit.
+fn hover_readout(r: &egui::Response, t: &PlotTransform, curves: &[PlotCurve<'_>], style: &PlotStyle<'_>) {
+    let Some(pointer) = r.hover_pos() else { return };
+    let nearest = curves
         .iter()
-        .filter(|p| p.avar > 0.0)
-        .map(|p| (p.tau_s.log10(), p.avar.log10() - s * p.tau_s.log10()))
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-    else {
-        return;
-    };
-    // sigma^2 = w C^2 tau^s on the line, so C = sqrt(10^icpt / w).
-    let coef = (10f64.powf(icpt) / t.weight()).sqrt();
-    let q = to_report(c.unit, t, coef);
-    let name = format!("{} tangent", t.letter());
-    let line = vec![
-        [x - 1.0, ly(10f64.powf(icpt + s * (x - 1.0)))],
-        [x + 1.0, ly(10f64.powf(icpt + s * (x + 1.0)))],
-    ];
-    pui.line(
-        Line::new(name.clone(), line)
-            .color(TERM_COLORS[t.index()].gamma_multiply(0.8))
-            .style(LineStyle::dotted_loose())
-            .width(1.0)
-            .allow_hover(false),
-    );
-    let y = ly(10f64.powf(icpt + s * x)) - 0.25 * slope_k;
-    pui.text(
-        Text::new(
-            name,
-            PlotPoint::new(x, y),
-            format!("{} ≈ {} {}", t.letter(), number(q.value), q.unit),
-        )
-        .color(TERM_COLORS[t.index()]),
-    );
-}
-
-/// The hover text: the nearest point of the curve named `name`.
-fn readout(
-    curves: &[(String, &AllanVariance, Option<&Fit>)],
-    name: &str,
-    p: &PlotPoint,
-    sigma: bool,
-) -> String {
-    let Some((n, curve, fit)) = curves.iter().find(|(n, _, _)| n == name) else {
-        let (x, y) = (
-            10f64.powf(p.x),
-            10f64.powf(if sigma { 2.0 * p.y } else { p.y }),
-        );
-        return format!("τ = {} s\nσ² = {}", number(x), number(y));
-    };
-    let Some((i, pt)) = curve.points.iter().enumerate().min_by(|a, b| {
-        (a.1.tau_s.log10() - p.x)
-            .abs()
-            .total_cmp(&(b.1.tau_s.log10() - p.x).abs())
-    }) else {
-        return n.clone();
-    };
-    let mut s = format!(
-        "{n}\nτ = {} s (m = {})\nσ² = {}\nσ = {}",
-        number(pt.tau_s),
-        pt.m,
-        number(pt.avar),
-        number(pt.avar.sqrt())
-    );
-    if let Some((lo, hi)) = pt.ci {
-        s += &format!("\ninterval σ² {} .. {}", number(lo), number(hi));
+        .flat_map(|c| c.curve.points.iter().enumerate().map(move |(i, p)| (c, i, p)))
+        .map(|(c, i, p)| {
+            let s = t.position_from_point(&PlotPoint::new(p.tau_s.log10(), style.y(p.avar * c.k2)));
+            (s.distance(pointer), s, c, i, p)
+        })
+        .min_by(|a, b| a.0.total_cmp(&b.0));
+    let Some((_, at, c, i, p)) = nearest.filter(|n| n.0 < 24.0) else { return };
+    r.ctx
+        .layer_painter(egui::LayerId::new(egui::Order::Tooltip, r.id.with("ring")))
+        .circle_stroke(at, 6.0, egui::Stroke::new(2.0, c.color));
+    let u = c.shown_unit;
+    let mut s = format!("{}\nτ = {} s (m = {})\n", c.name, number(p.tau_s), p.m);
+    match style.quantity {
+        Quantity::Variance => s += &format!("σ² = {} ({u})²", number(p.avar * c.k2)),
+        Quantity::Deviation => s += &format!("σ = {} {u}", number((p.avar * c.k2).sqrt())),
     }
-    s += &format!("\neq. (1) error {:.1} %", 100.0 * pt.rel_error);
-    if let Some(r) = fit.and_then(|f| f.residuals.get(i).copied().flatten()) {
-        s += &format!("\nresidual ln σ² {r:+.3}");
+    if let Some((lo, hi)) = p.ci {
+        s += &match style.quantity {
+            Quantity::Variance => format!("\ninterval {} .. {} ({u})²", number(lo * c.k2), number(hi * c.k2)),
+            Quantity::Deviation => format!("\ninterval {} .. {} {u}", number((lo * c.k2).sqrt()), number((hi * c.k2).sqrt())),
+        };
     }
-    s
-}
-
-/// The log10 tau range every plot of `curves` starts from (the same for the curves plot
-/// and the residuals under it, so that their axes line up): the points, a margin each side.
-fn x_range(curves: &[PlotCurve<'_>]) -> Option<(f64, f64)> {
-    let taus = curves
-        .iter()
-        .flat_map(|c| c.curve.points.iter().map(|p| p.tau_s.log10()));
-    let (lo, hi) = taus.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-        (lo.min(x), hi.max(x))
-    });
-    (lo < hi).then_some((lo - 0.3, hi + 0.3))
-}
-
-/// The residuals in ln sigma^2 of MPO (circles) and LS (squares) for each curve.
-pub fn residuals_plot_ui(
-    ui: &mut egui::Ui,
-    id: &str,
-    link: &str,
-    curves: &[PlotCurve<'_>],
-    height: f32,
-) {
-    let mut plot = Plot::new(format!("{id}-residuals"));
-    if let Some((lo, hi)) = x_range(curves) {
-        plot = plot.default_x_bounds(lo, hi);
+    s += &format!("\neq. (1) error {:.1} %", 100.0 * p.rel_error);
+    if let Some(res) = c.fits.and_then(|f| f.get(style.method)).and_then(|f| f.residuals.get(i).copied().flatten()) {
+        s += &format!("\nresidual ln σ² − ln p² ({}) {res:+.3}", style.method.label());
     }
-    plot.height(height)
-        .x_axis_label("τ (s)")
-        .y_axis_label("residual ln σ²")
-        .y_axis_min_width(Y_AXIS_WIDTH)
-        .x_grid_spacer(decade_marks)
-        .x_axis_formatter(|m, _| decade_label(m))
-        .link_axis(egui::Id::unique(("link", link)), [true, false])
-        .link_cursor(egui::Id::unique(("link", link)), [true, false])
-        .legend(Legend::default())
-        .show(ui, |pui| {
-            pui.hline(egui_plot::HLine::new("zero", 0.0).color(Color32::GRAY));
-            for c in curves {
-                for (method, shape) in [
-                    (FitMethod::Mpo, MarkerShape::Circle),
-                    (FitMethod::Ls, MarkerShape::Square),
-                ] {
-                    let Some(f) = c.fit(method) else { continue };
-                    let pts: Vec<[f64; 2]> = c
-                        .curve
-                        .points
-                        .iter()
-                        .zip(&f.residuals)
-                        .filter_map(|(p, r)| r.map(|r| [p.tau_s.log10(), r]))
-                        .collect();
-                    pui.points(
-                        Points::new(
-                            format!("{} {}", c.name, method.as_str().to_uppercase()),
-                            pts,
-                        )
-                        .shape(shape)
-                        .filled(method == FitMethod::Mpo)
-                        .color(c.color)
-                        .radius(3.0),
-                    );
-                }
-            }
-        });
+    egui::Tooltip::always_open(r.ctx.clone(), r.layer_id, r.id.with("readout"), egui::PopupAnchor::Pointer)
+        .show(|ui| ui.label(s));
 }

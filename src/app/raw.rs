@@ -1,30 +1,34 @@
-//! The raw view: one channel's samples in time as a min/max envelope decimated to the
-//! plot's width, so millions of samples draw fast; jumps and drift show before the
+//! The raw view: the chosen channel's samples in time as a min/max envelope decimated to
+//! the plot's width, so millions of samples draw fast; jumps and drift show before the
 //! variance is trusted.
 
 use egui_plot::{Line, Plot};
 
-use super::state::AppState;
+use super::command::Command;
+use super::model::Model;
 
-impl AppState {
-    pub fn raw_ui(&mut self, ui: &mut egui::Ui) {
-        let Some((sid, c, r)) = self.selected else {
-            ui.label("Choose a channel's \"raw\" button in the data panel.");
-            return;
+#[derive(Default)]
+pub struct RawView;
+
+impl RawView {
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
+        let Some(id) = model.selected else {
+            ui.label("Choose a run of a channel in the data panel.");
+            return Vec::new();
         };
-        let Some(s) = self.source(sid) else {
+        let Some(s) = model.source(id.source) else {
             ui.label("The channel's unit was closed.");
-            return;
+            return Vec::new();
         };
-        let Some(ch) = s.unit.runs.get(r).and_then(|run| run.channels.get(c)) else {
-            return;
+        let Some(ch) = s.unit.runs.get(id.run).and_then(|r| r.channels.get(id.channel)) else {
+            return Vec::new();
         };
-        let spec = &s.unit.spec.channels[c];
+        let spec = &s.unit.spec.channels[id.channel];
         let env = ch.envelope.clone();
         ui.label(format!(
             "{} {} — {} samples every {} s ({:.1} min), times the scale factor, in {}",
             spec.name,
-            s.run_name(r),
+            s.run_name(id.run),
             env.len(),
             env.dt_s,
             env.duration_s() / 60.0,
@@ -33,19 +37,15 @@ impl AppState {
         let width = ui.available_width().max(100.0) as usize;
         Plot::new("raw")
             .x_axis_label("t (s)")
-            .y_axis_label(format!("rate ({})", spec.unit))
+            .y_axis_label(format!("sample × scale ({})", spec.unit))
             .include_x(0.0)
             .include_x(env.duration_s())
             .show(ui, |pui| {
                 let b = pui.plot_bounds();
                 let (t0, t1) = (b.min()[0], b.max()[0]);
-                let (t0, t1) = if t1 > t0 {
-                    (t0, t1)
-                } else {
-                    (0.0, env.duration_s())
-                };
-                let pts = env.points(t0, t1, width);
-                pui.line(Line::new(spec.name.clone(), pts).width(1.0));
+                let (t0, t1) = if t1 > t0 { (t0, t1) } else { (0.0, env.duration_s()) };
+                pui.line(Line::new("", env.points(t0, t1, width)).width(1.0));
             });
+        Vec::new()
     }
 }

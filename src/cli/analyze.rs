@@ -4,17 +4,19 @@
 use std::path::PathBuf;
 
 use allan_core::confidence::ONE_SIGMA;
-use allan_core::load::{BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load};
+use allan_core::load::{
+    BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load, sample_interval,
+};
 use allan_core::units::RateUnit;
 use allan_core::{
-    AllanVariance, AnalysisOptions, Estimator, Fit, FitMethod, FitOptions, SampleKind, TauGrid,
+    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid,
     TermSet, analyze_samples, fit_curve,
 };
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 
-use super::output;
+use super::output::{self, ChannelResult};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -30,7 +32,7 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub dt: Option<f64>,
     /// What a sample is: increments (per sample), rate (unit/s) or angle (cumulative).
-    #[arg(long, default_value = "increments", value_parser = parse_from_str::<SampleKind>)]
+    #[arg(long, default_value = "increments", value_parser = super::args::parse_from_str::<SampleKind>)]
     pub input: SampleKind,
     /// Columns to analyse, by header name or 1-based index, comma-separated (default: all).
     #[arg(long, value_delimiter = ',')]
@@ -40,16 +42,16 @@ pub struct AnalyzeArgs {
     pub scale: f64,
     /// Rate unit of the scaled samples (deg/s, deg/h, rad/s, m/s^2, g, ...): adds the
     /// coefficients in report units (arcsec, deg/sqrt(h), deg/h, ...).
-    #[arg(long, value_parser = parse_from_str::<RateUnit>)]
+    #[arg(long, value_parser = super::args::parse_from_str::<RateUnit>)]
     pub unit: Option<RateUnit>,
     /// Fit method: mpo (log-domain L1), ls (IEEE 952 least squares), wls (relative LS).
-    #[arg(long, default_value = "mpo", value_parser = parse_from_str::<FitMethod>)]
+    #[arg(long, default_value = "mpo", value_parser = super::args::parse_from_str::<FitMethod>)]
     pub method: FitMethod,
     /// Noise terms to fit, letters of QNBKR.
-    #[arg(long, default_value = "QNBKR", value_parser = parse_from_str::<TermSet>)]
+    #[arg(long, default_value = "QNBKR", value_parser = super::args::parse_from_str::<TermSet>)]
     pub terms: TermSet,
     /// Tau grid: octave | decade | all | N (points per decade) | m1,m2,... (samples per interval).
-    #[arg(long, default_value = "octave", value_parser = parse_from_str::<TauGrid>)]
+    #[arg(long, default_value = "octave", value_parser = super::args::parse_from_str::<TauGrid>)]
     pub taus: TauGrid,
     /// Eq. (1) relative-error bound of the points the fit uses.
     #[arg(long, default_value_t = 0.1)]
@@ -61,7 +63,7 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub tau_max: Option<f64>,
     /// Estimator: oavar (overlapping Allan), avar, mvar (modified), ohvar, hvar (Hadamard).
-    #[arg(long, default_value = "oavar", value_parser = parse_from_str::<Estimator>)]
+    #[arg(long, default_value = "oavar", value_parser = super::args::parse_from_str::<Estimator>)]
     pub estimator: Estimator,
     /// Confidence level of the intervals.
     #[arg(long, default_value_t = ONE_SIGMA)]
@@ -84,7 +86,7 @@ pub struct AnalyzeArgs {
     pub ignore_gaps: bool,
     /// Raw binary input: TYPE:CHANNELS[:HEADER_BYTES], TYPE one of i16le i32le i64le
     /// f32le f64le (or ..be), e.g. i32le:8:0.
-    #[arg(long, value_parser = parse_from_str::<BinaryFormat>)]
+    #[arg(long, value_parser = super::args::parse_from_str::<BinaryFormat>)]
     pub binary: Option<BinaryFormat>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
@@ -103,22 +105,6 @@ pub enum DelimiterArg {
     Semicolon,
     Tab,
     Space,
-}
-
-pub(super) fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
-where
-    T::Err: std::fmt::Display,
-{
-    s.parse::<T>().map_err(|e| e.to_string())
-}
-
-/// One analysed channel.
-pub struct ChannelResult {
-    pub file: String,
-    pub name: String,
-    pub samples: usize,
-    pub curve: AllanVariance,
-    pub fit: Fit,
 }
 
 pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
@@ -165,9 +151,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     for path in &a.files {
         let file = path.display().to_string();
         let table = load(path, &file_format, &text, &a.columns, None)?;
-        let Some(dt) = a.dt.or(table.dt_s) else {
-            bail!("{file}: no sample interval: give --dt, or a time column (--time-column)");
-        };
+        let (dt, _) = sample_interval(a.dt, &table, None)?;
         // Channels in parallel (each one's taus are parallel too); results in column order.
         let channel = |col: allan_core::load::Column| -> anyhow::Result<ChannelResult> {
             let where_ = || format!("{file}: column '{}'", col.name);

@@ -1,8 +1,9 @@
 //! Command-line subcommands.
 
 mod analyze;
+mod args;
 mod output;
-pub mod report;
+mod report;
 mod sample_unit;
 mod simulate;
 
@@ -57,7 +58,7 @@ pub fn emit(
     inputs: &[std::path::PathBuf],
 ) -> anyhow::Result<()> {
     match path {
-        Some(p) => write_atomic(p, text.as_bytes(), inputs),
+        Some(p) => Ok(crate::export::write_atomic(p, text.as_bytes(), inputs)?),
         None => {
             use std::io::Write;
             let mut out = std::io::stdout().lock();
@@ -66,43 +67,4 @@ pub fn emit(
             Ok(())
         }
     }
-}
-
-/// Writes `bytes` to `path` atomically: a temporary file beside it, then a rename, so a
-/// reader never sees a partial file. Refuses to overwrite any of `inputs`.
-pub fn write_atomic(
-    path: &std::path::Path,
-    bytes: &[u8],
-    inputs: &[std::path::PathBuf],
-) -> anyhow::Result<()> {
-    use anyhow::Context;
-    use std::io::Write;
-    let target = path.canonicalize().ok();
-    for input in inputs {
-        if target.is_some() && input.canonicalize().ok() == target {
-            anyhow::bail!("{}: refusing to overwrite an input file", path.display());
-        }
-    }
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    let name = path
-        .file_name()
-        .with_context(|| format!("{}: not a file name", path.display()))?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("{}: cannot write", path.display()))
 }

@@ -5,9 +5,17 @@ use std::fmt::Write;
 
 use allan_core::Term;
 use allan_core::units::{Quantity, RateUnit, coefficient_unit, report_unit, to_report};
+use allan_core::{AllanVariance, Fit};
 use serde::Serialize;
 
-use super::analyze::ChannelResult;
+/// One analysed channel.
+pub struct ChannelResult {
+    pub file: String,
+    pub name: String,
+    pub samples: usize,
+    pub curve: AllanVariance,
+    pub fit: Fit,
+}
 
 const GENERIC_RATE: &str = "u/s";
 

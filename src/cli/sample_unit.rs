@@ -110,7 +110,7 @@ pub fn run(a: &SampleUnitArgs) -> anyhow::Result<()> {
         }
         let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
         gz.write_all(text.as_bytes())?;
-        super::write_atomic(&a.dir.join(format!("run{run}.csv.gz")), &gz.finish()?, &[])?;
+        crate::export::write_atomic(&a.dir.join(format!("run{run}.csv.gz")), &gz.finish()?, &[])?;
     }
     let mut toml = format!(
         "# Synthetic strapdown unit, written by `allan-studio sample-unit` ({} min runs at 250 Hz).\n\
@@ -129,5 +129,6 @@ pub fn run(a: &SampleUnitArgs) -> anyhow::Result<()> {
             c.name, c.name, c.code
         ));
     }
-    super::write_atomic(&a.dir.join("unit.toml"), toml.as_bytes(), &[])
+    crate::export::write_atomic(&a.dir.join("unit.toml"), toml.as_bytes(), &[])?;
+    Ok(())
 }

@@ -20,7 +20,10 @@ use std::str::FromStr;
 use crate::phase::{Phase, PhaseData};
 
 /// Which variance of the Allan family.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum Estimator {
     /// Overlapping Allan variance (the method's estimator, the default).
     #[default]

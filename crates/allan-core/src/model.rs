@@ -78,8 +78,22 @@ impl fmt::Display for Term {
 }
 
 /// A subset of the five terms.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(try_from = "String", into = "String")]
 pub struct TermSet(u8);
+
+impl TryFrom<String> for TermSet {
+    type Error = String;
+    fn try_from(s: String) -> Result<Self, String> {
+        s.parse()
+    }
+}
+
+impl From<TermSet> for String {
+    fn from(t: TermSet) -> String {
+        t.to_string()
+    }
+}
 
 impl TermSet {
     pub const ALL: TermSet = TermSet(0b11111);

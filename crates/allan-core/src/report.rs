@@ -6,7 +6,7 @@ use std::borrow::Borrow;
 
 use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
 use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
-use crate::load::{LoadError, Progress, load};
+use crate::load::{LoadError, Progress, load, sample_interval};
 use crate::model::{Term, TermSet};
 use crate::unit::{ChannelSpec, UnitSpec};
 use crate::units::{report_unit, to_report};
@@ -38,8 +38,6 @@ impl Default for ReportOptions {
 pub enum ReportError {
     #[error(transparent)]
     Load(#[from] LoadError),
-    #[error("{run}: no sample interval: give dt in the unit file, or a time column")]
-    NoInterval { run: String },
     #[error("{run}: channel '{channel}': {source}")]
     Analysis {
         run: String,
@@ -64,6 +62,10 @@ pub struct Entry {
     pub unit: &'static str,
     /// The value of each run, in report units.
     pub per_run: Vec<f64>,
+    /// Whether the fit of each run resolved the term (a coefficient > 0). A coefficient the
+    /// fit set to zero is "not resolved": the data bound it from above only, so it is never
+    /// judged against a limit.
+    pub resolved: Vec<bool>,
     pub mean: f64,
     /// Standard uncertainty of the mean from the bootstrap of each run,
     /// `sqrt(sum u_run^2) / runs` (`None` without bootstrap).
@@ -71,8 +73,47 @@ pub struct Entry {
     /// Sample standard deviation between runs (0 for a single run).
     pub spread: f64,
     pub limit: Option<f64>,
-    /// `mean <= limit`, where there is a limit.
+    /// `mean <= limit`, where there is a limit and every run resolved the term.
     pub pass: Option<bool>,
+}
+
+/// What the table says of an entry against its limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    Pass,
+    Fail,
+    /// A run's fit set the term to zero: only an upper bound is known, nothing is judged.
+    NotResolved,
+    /// No datasheet limit for this characteristic.
+    NoLimit,
+}
+
+impl Verdict {
+    /// As the tables print it ("" for no limit).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Pass => "pass",
+            Self::Fail => "FAIL",
+            Self::NotResolved => "not resolved",
+            Self::NoLimit => "",
+        }
+    }
+}
+
+impl Entry {
+    /// Whether every run resolved the term.
+    pub fn all_resolved(&self) -> bool {
+        self.resolved.iter().all(|&r| r)
+    }
+
+    pub fn verdict(&self) -> Verdict {
+        match (self.pass, self.all_resolved()) {
+            (Some(true), _) => Verdict::Pass,
+            (Some(false), _) => Verdict::Fail,
+            (None, false) => Verdict::NotResolved,
+            (None, true) => Verdict::NoLimit,
+        }
+    }
 }
 
 /// One fit of one channel in one run, with the bootstrap uncertainty of its coefficients
@@ -142,7 +183,8 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
 }
 
 /// The channels of run `run` of `unit` (in the unit's channel order) and its sample
-/// interval (the unit's, else the file's time column).
+/// interval (by [`sample_interval`]: the unit's, else the file's time column, else the
+/// unit's fallback).
 pub fn load_run(
     unit: &UnitSpec,
     run: usize,
@@ -151,12 +193,7 @@ pub fn load_run(
     let columns: Vec<String> = unit.channels.iter().map(|c| c.column.clone()).collect();
     let path = &unit.runs[run];
     let table = load(path, &unit.format, &unit.text, &columns, progress)?;
-    let dt_s = unit
-        .dt_s
-        .or(table.dt_s)
-        .ok_or_else(|| ReportError::NoInterval {
-            run: path.display().to_string(),
-        })?;
+    let (dt_s, _) = sample_interval(unit.dt_s, &table, unit.fallback_dt_s)?;
     Ok((table.columns.into_iter().map(|c| c.values).collect(), dt_s))
 }
 
@@ -216,6 +253,7 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                         to_report(&spec.unit, term, c).value
                     })
                     .collect();
+                let resolved: Vec<bool> = per_run.iter().map(|&v| v > 0.0).collect();
                 let uncertainty = fits
                     .iter()
                     .map(|run| {
@@ -240,11 +278,14 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                     method,
                     unit: report_unit(spec.unit.sensor, term).0,
                     per_run,
+                    resolved: resolved.clone(),
                     mean,
                     uncertainty,
                     spread,
                     limit,
-                    pass: limit.map(|l| mean <= l),
+                    pass: limit
+                        .filter(|_| resolved.iter().all(|&r| r))
+                        .map(|l| mean <= l),
                 });
             }
         }

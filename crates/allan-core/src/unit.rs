@@ -16,8 +16,12 @@ use crate::units::{RateUnit, SensorKind};
 pub struct UnitSpec {
     pub path: PathBuf,
     pub name: String,
-    /// Sample interval; `None` takes it from the time column of each run.
+    /// Sample interval given for every run; `None` takes it from the time column of each
+    /// run (see [`crate::load::sample_interval`]).
     pub dt_s: Option<f64>,
+    /// The interval of a run that has no time column when `dt_s` is `None` (the window's
+    /// setting for data files; a unit file has none).
+    pub fallback_dt_s: Option<f64>,
     pub input: SampleKind,
     pub format: Format,
     pub text: TextOptions,
@@ -232,6 +236,7 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
                 .map_or("unit".into(), |s| s.to_string_lossy().into_owned())
         }),
         dt_s: raw.dt,
+        fallback_dt_s: None,
         input,
         format,
         text: TextOptions {

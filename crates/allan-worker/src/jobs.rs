@@ -6,66 +6,14 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
-use allan_core::load::{Format, Progress, TextOptions, load};
-use allan_core::report::{Report, ReportOptions, analyze_run, load_run, report_from_curves};
+use allan_core::load::{Format, Progress, TextOptions, load, sample_interval};
+use allan_core::report::{ReportOptions, analyze_run, load_run, report_from_curves};
 use allan_core::unit::{ChannelSpec, UnitSpec, read_unit};
-use allan_core::units::RateUnit;
-use allan_core::{AllanVariance, AnalysisOptions, SampleKind};
+use allan_core::{AllanVariance, AnalysisOptions};
 
 use crate::envelope::Envelope;
+use crate::output::{ChannelRun, FileDefaults, LoadedRun, LoadedUnit, Output};
 use crate::worker::{Context, WorkerError};
-
-/// A job's result.
-#[derive(Debug)]
-pub enum Output {
-    Unit(Box<LoadedUnit>),
-    /// The fits of one curve, one per method asked, in that order.
-    Fits(Vec<Fit>),
-    Report(Box<Report>),
-}
-
-/// One channel of one run: its variance curve and its samples for drawing.
-#[derive(Debug, Clone)]
-pub struct ChannelRun {
-    pub curve: Arc<AllanVariance>,
-    pub envelope: Arc<Envelope>,
-}
-
-/// One run: its sample interval and its channels, in the unit's channel order.
-#[derive(Debug, Clone)]
-pub struct LoadedRun {
-    pub dt_s: f64,
-    pub channels: Vec<ChannelRun>,
-}
-
-/// A unit (from a unit file, or made up for data files) with every run analysed.
-#[derive(Debug, Clone)]
-pub struct LoadedUnit {
-    pub spec: UnitSpec,
-    /// Made up from data files, not read from a unit file: the channels' units are
-    /// assumed (see [`FileDefaults`]).
-    pub assumed: bool,
-    pub runs: Vec<LoadedRun>,
-}
-
-impl LoadedUnit {
-    /// `curves[run][channel]`, for the report (shared, not copied).
-    pub fn curves(&self) -> Vec<Vec<Arc<AllanVariance>>> {
-        self.runs
-            .iter()
-            .map(|r| r.channels.iter().map(|c| c.curve.clone()).collect())
-            .collect()
-    }
-}
-
-/// How data files without a unit file are read: every column is a channel of this sensor
-/// kind and unit, sampled every `dt_s` unless the file has a time column.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FileDefaults {
-    pub dt_s: Option<f64>,
-    pub unit: RateUnit,
-    pub input: SampleKind,
-}
 
 fn job_error(e: impl std::fmt::Display) -> WorkerError {
     WorkerError::Job(e.to_string())
@@ -107,19 +55,16 @@ pub fn open_files(
             Some(&progress),
         )
         .map_err(job_error)?;
-        let dt_s = table.dt_s.or(defaults.dt_s).ok_or_else(|| {
-            WorkerError::Job(format!(
-                "{}: no time column: give the sample interval for data files in the settings, or open a unit file",
-                first.display()
-            ))
-        })?;
+        // Each run's interval by the one rule (its own time column, else the default).
+        let (dt_s, _) = sample_interval(None, &table, defaults.dt_s).map_err(job_error)?;
         let spec = UnitSpec {
             path: first.clone(),
             name: first
                 .file_stem()
                 .map(|s| s.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "data".into()),
-            dt_s: Some(dt_s),
+            dt_s: None,
+            fallback_dt_s: defaults.dt_s,
             input: defaults.input,
             format: Format::Text,
             text: TextOptions::default(),

@@ -12,8 +12,9 @@
 
 pub mod envelope;
 pub mod jobs;
+mod output;
 mod worker;
 
 pub use envelope::Envelope;
-pub use jobs::{ChannelRun, FileDefaults, LoadedRun, LoadedUnit, Output};
+pub use output::{ChannelRun, FileDefaults, LoadedRun, LoadedUnit, Output};
 pub use worker::{Context, Event, JobHandle, JobId, Slot, Worker, WorkerError};

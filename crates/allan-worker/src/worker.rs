@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::sync::{Arc, Mutex, PoisonError};
 
-use crate::jobs::Output;
+use crate::output::Output;
 
 /// Identifies a job; ids increase in submission order.
 pub type JobId = u64;

@@ -10,7 +10,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{ChiSquared, Distribution};
 
-use super::{FitError, FitOptions, fit_points, fit_selection};
+use super::curve::{fit_points, fit_selection};
+use super::types::{FitError, FitOptions};
 use crate::analysis::AllanVariance;
 use crate::model::Term;
 

@@ -4,7 +4,7 @@
 use argmin::core::{CostFunction, Error, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 
-use super::mpo::{Candidate, Problem};
+use super::problem::{Candidate, Problem};
 
 /// The cost on one support, in log coordinates.
 struct SupportCost<'a> {

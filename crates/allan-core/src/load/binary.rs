@@ -7,7 +7,7 @@ use std::path::Path;
 use std::str::FromStr;
 
 use super::stream::{io_error, open};
-use super::{Column, LoadError, Progress, Table, no_column, select};
+use super::types::{Column, LoadError, Progress, Table, no_column, select};
 use crate::series::F64_EXACT_INT;
 
 /// Type of one sample.

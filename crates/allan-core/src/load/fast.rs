@@ -4,7 +4,7 @@
 //! same numbers (tested) or the error.
 
 use super::rows::{RowParser, RowValues};
-use super::text::Delimiter;
+use super::types::Delimiter;
 
 /// Where a field goes.
 #[derive(Debug, Clone, Copy)]

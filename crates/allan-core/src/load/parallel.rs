@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use super::fast::FastRow;
 use super::rows::{RowParser, RowValues, Sink};
 use super::stream::io_error;
-use super::{LoadError, Progress};
+use super::types::{LoadError, Progress};
 
 /// Bytes per block (a block ends at a line end, so it may be a line longer).
 const BLOCK_BYTES: usize = 4 << 20;

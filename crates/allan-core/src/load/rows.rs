@@ -3,9 +3,9 @@
 use std::io::BufRead;
 use std::path::Path;
 
-use super::LoadError;
+use super::types::LoadError;
 use super::stream::io_error;
-use super::text::Delimiter;
+use super::types::Delimiter;
 
 /// The fields of a line, trimmed and unquoted.
 pub(super) fn split(line: &str, d: Delimiter) -> Fields<'_> {

@@ -5,7 +5,7 @@ use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 use std::sync::atomic::Ordering;
 
-use super::{LoadError, Progress};
+use super::types::{LoadError, Progress};
 
 /// Reports at most this often (bytes).
 const REPORT_EVERY: u64 = 1 << 20;

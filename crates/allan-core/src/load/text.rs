@@ -8,33 +8,12 @@ use super::parallel::parse_parallel;
 use super::rows::{RowParser, Sink, next_line, parse_number, split};
 use super::stream::open;
 use super::time::{TIME_NAMES, check};
-use super::{Column, LoadError, Progress, Table, no_column, select};
+use super::types::{
+    Column, Delimiter, LoadError, Progress, Table, TextOptions, no_column, select,
+};
 
 /// Plain files at least this large are parsed on all threads.
 const PARALLEL_BYTES: u64 = 4 << 20;
-
-/// The field separator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Delimiter {
-    Comma,
-    Semicolon,
-    Tab,
-    /// One or more spaces or tabs.
-    Whitespace,
-}
-
-/// How to read text; `None` means detect.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct TextOptions {
-    pub delimiter: Option<Delimiter>,
-    pub decimal_comma: Option<bool>,
-    pub header: Option<bool>,
-    /// The time column (name or 1-based number); `None` takes a column named like a time
-    /// (t, time, time_s, timestamp, sec, ...) if there is one.
-    pub time_column: Option<String>,
-    /// Read on over gaps in the time column instead of failing.
-    pub ignore_gaps: bool,
-}
 
 /// Lines looked at to detect the layout.
 const SNIFF_LINES: usize = 50;

@@ -1,0 +1,106 @@
+//! The fit's types: the method, the options, the result and its errors.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::model::{Coefficients, TermSet};
+
+/// Which fit.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum FitMethod {
+    #[default]
+    Mpo,
+    Ls,
+    Wls,
+}
+
+impl FitMethod {
+    pub const ALL: [FitMethod; 3] = [Self::Mpo, Self::Ls, Self::Wls];
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Mpo => "mpo",
+            Self::Ls => "ls",
+            Self::Wls => "wls",
+        }
+    }
+
+    /// The name as the tables and plots print it: MPO, LS, WLS.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Mpo => "MPO",
+            Self::Ls => "LS",
+            Self::Wls => "WLS",
+        }
+    }
+}
+
+impl fmt::Display for FitMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for FitMethod {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        crate::by_name(&Self::ALL, Self::as_str, s)
+            .ok_or_else(|| format!("unknown fit method '{s}' (expected mpo, ls or wls)"))
+    }
+}
+
+/// Which points to fit and how.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitOptions {
+    pub method: FitMethod,
+    pub terms: TermSet,
+    /// Points whose eq. (1) relative error exceeds this are left out (METHOD.md: 0.1).
+    pub max_error: f64,
+    /// Optional tau range (s), inclusive.
+    pub tau_range: Option<(f64, f64)>,
+}
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self {
+            method: FitMethod::Mpo,
+            terms: TermSet::ALL,
+            max_error: 0.1,
+            tau_range: None,
+        }
+    }
+}
+
+/// Why a fit could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    #[error("no noise term is switched on")]
+    NoTerms,
+    #[error(
+        "no point is left to fit: {total} points, none with relative error <= {max_error} inside the tau range and a positive variance"
+    )]
+    NoPoints { total: usize, max_error: f64 },
+    #[error("the bound max_error = {0} must be a number > 0")]
+    BadBound(f64),
+    #[error("the tau range {0} .. {1} s is empty or not finite")]
+    BadRange(f64, f64),
+}
+
+/// A fitted noise polynomial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fit {
+    pub method: FitMethod,
+    pub terms: TermSet,
+    /// Q N B K R for a rate in u/s (Q u, N u/sqrt(s), B u/s, K u/s^1.5, R u/s^2).
+    pub coefficients: Coefficients,
+    /// The method's objective at the optimum, over the used points: MPO sum |ln residual|,
+    /// LS sum of squared variance residuals ((u/s)^4), WLS sum of squared relative residuals.
+    pub objective: f64,
+    /// For every point of the curve: `ln sigma^2 - ln p^2` (None where either is not positive).
+    pub residuals: Vec<Option<f64>>,
+    /// For every point of the curve: whether the fit used it.
+    pub used: Vec<bool>,
+}
+

@@ -1,0 +1,228 @@
+//! The loaders' shared types: what a file held, how text is read, progress, the errors,
+//! and the one rule that decides a run's sample interval.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+/// The field separator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Delimiter {
+    Comma,
+    Semicolon,
+    Tab,
+    /// One or more spaces or tabs.
+    Whitespace,
+}
+
+/// How to read text; `None` means detect.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TextOptions {
+    pub delimiter: Option<Delimiter>,
+    pub decimal_comma: Option<bool>,
+    pub header: Option<bool>,
+    /// The time column (name or 1-based number); `None` takes a column named like a time
+    /// (t, time, time_s, timestamp, sec, ...) if there is one.
+    pub time_column: Option<String>,
+    /// Read on over gaps in the time column instead of failing.
+    pub ignore_gaps: bool,
+}
+
+/// One channel of a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+/// What a file held.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub path: PathBuf,
+    pub columns: Vec<Column>,
+    /// Sample interval from a time column, when the file has one.
+    pub dt_s: Option<f64>,
+    /// Name of that time column.
+    pub time_column: Option<String>,
+    /// Largest deviation of a time step from `dt_s`, relative to `dt_s`.
+    pub time_jitter: Option<f64>,
+}
+
+/// Progress of a load: called with (bytes read, total bytes of the file), and a flag that
+/// stops the load when set.
+pub struct Progress<'a> {
+    pub report: &'a (dyn Fn(u64, u64) + Sync),
+    pub cancel: &'a AtomicBool,
+}
+
+/// Why a file could not be read. Line numbers are 1-based and count every line of the file
+/// (header and comments included); columns are 1-based.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    #[error("{path}: {source}")]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: is a directory, not a file")]
+    Directory { path: PathBuf },
+    #[error("{path}: line {line}: {message}")]
+    Syntax {
+        path: PathBuf,
+        line: u64,
+        message: String,
+    },
+    #[error("{path}: line {line}, column {column} ('{name}'): '{value}' is not a number")]
+    NotANumber {
+        path: PathBuf,
+        line: u64,
+        column: usize,
+        name: String,
+        value: String,
+    },
+    #[error("{path}: line {line}, column {column} ('{name}'): {value} is not a finite number")]
+    NonFinite {
+        path: PathBuf,
+        line: u64,
+        column: usize,
+        name: String,
+        value: String,
+    },
+    #[error("{path}: line {line} has {found} fields, expected {expected}")]
+    Ragged {
+        path: PathBuf,
+        line: u64,
+        found: usize,
+        expected: usize,
+    },
+    #[error("{path}: the file is empty")]
+    Empty { path: PathBuf },
+    #[error("{path}: the file has a header but no data rows")]
+    NoRows { path: PathBuf },
+    #[error("{path}: no column '{wanted}' (the file has: {available})")]
+    NoColumn {
+        path: PathBuf,
+        wanted: String,
+        available: String,
+    },
+    #[error("{path}: line {line}: {message}")]
+    Time {
+        path: PathBuf,
+        line: u64,
+        message: String,
+    },
+    #[error("{path}: {message}")]
+    Binary { path: PathBuf, message: String },
+    #[error(
+        "{path}: no sample interval: the file has no time column; give dt (--dt, the unit file's dt, or the window's import settings)"
+    )]
+    NoInterval { path: PathBuf },
+    #[error("{path}: the sample interval {dt_s} s must be a number > 0")]
+    BadInterval { path: PathBuf, dt_s: f64 },
+    #[error("{path}: the load was cancelled")]
+    Cancelled { path: PathBuf },
+}
+
+/// Indices of the wanted columns (names first, then 1-based numbers), or the first one
+/// that is not there.
+pub(super) fn select(header: &[String], wanted: &[String]) -> Result<Vec<usize>, String> {
+    if wanted.is_empty() {
+        return Ok((0..header.len()).collect());
+    }
+    wanted
+        .iter()
+        .map(|w| {
+            header
+                .iter()
+                .position(|h| h == w)
+                .or_else(|| {
+                    w.parse::<usize>()
+                        .ok()
+                        .filter(|&i| (1..=header.len()).contains(&i))
+                        .map(|i| i - 1)
+                })
+                .ok_or_else(|| w.clone())
+        })
+        .collect()
+}
+
+pub(super) fn no_column<'a>(path: &'a Path, header: &'a [String]) -> impl Fn(String) -> LoadError + 'a {
+    move |wanted| LoadError::NoColumn {
+        path: path.to_path_buf(),
+        wanted,
+        available: header.join(", "),
+    }
+}
+
+/// Where a run's sample interval came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DtSource {
+    /// Given for the run: the CLI's `--dt`, the unit file's `dt`, a value typed in the window.
+    Given,
+    /// The file's time column.
+    TimeColumn,
+    /// The fallback for files without a time column (the window's setting).
+    Fallback,
+}
+
+/// The one rule for a run's sample interval (README, "The sample interval"): a value given
+/// for the run wins; else the file's own time column; else `fallback`; else an error naming
+/// the file. Every path (CLI, unit file, window) decides `dt` here, file by file.
+pub fn sample_interval(
+    given: Option<f64>,
+    table: &Table,
+    fallback: Option<f64>,
+) -> Result<(f64, DtSource), LoadError> {
+    let (dt_s, source) = match (given, table.dt_s, fallback) {
+        (Some(dt), _, _) => (dt, DtSource::Given),
+        (None, Some(dt), _) => (dt, DtSource::TimeColumn),
+        (None, None, Some(dt)) => (dt, DtSource::Fallback),
+        (None, None, None) => {
+            return Err(LoadError::NoInterval {
+                path: table.path.clone(),
+            });
+        }
+    };
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(LoadError::BadInterval {
+            path: table.path.clone(),
+            dt_s,
+        });
+    }
+    Ok((dt_s, source))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn table(dt_s: Option<f64>) -> Table {
+        Table {
+            path: "run.csv".into(),
+            columns: Vec::new(),
+            dt_s,
+            time_column: None,
+            time_jitter: None,
+        }
+    }
+
+    #[test]
+    fn given_beats_time_column_beats_fallback() {
+        let t = table(Some(0.01));
+        assert_eq!(
+            sample_interval(Some(0.004), &t, Some(1.0)).unwrap(),
+            (0.004, DtSource::Given)
+        );
+        assert_eq!(
+            sample_interval(None, &t, Some(1.0)).unwrap(),
+            (0.01, DtSource::TimeColumn)
+        );
+        assert_eq!(
+            sample_interval(None, &table(None), Some(0.5)).unwrap(),
+            (0.5, DtSource::Fallback)
+        );
+        let e = sample_interval(None, &table(None), None).unwrap_err();
+        assert!(e.to_string().starts_with("run.csv: no sample interval"), "{e}");
+        let e = sample_interval(Some(-1.0), &t, None).unwrap_err();
+        assert!(e.to_string().contains("-1 s must be a number > 0"), "{e}");
+    }
+}

@@ -1,0 +1,64 @@
+//! What the jobs give back: an analysed unit, the fits of a curve, a report.
+
+use std::sync::Arc;
+
+use allan_core::fit::Fit;
+use allan_core::report::Report;
+use allan_core::unit::UnitSpec;
+use allan_core::units::RateUnit;
+use allan_core::{AllanVariance, SampleKind};
+
+use crate::envelope::Envelope;
+
+/// A job's result.
+#[derive(Debug)]
+pub enum Output {
+    Unit(Box<LoadedUnit>),
+    /// The fits of one curve, one per method asked, in that order.
+    Fits(Vec<Fit>),
+    Report(Box<Report>),
+}
+
+/// One channel of one run: its variance curve and its samples for drawing.
+#[derive(Debug, Clone)]
+pub struct ChannelRun {
+    pub curve: Arc<AllanVariance>,
+    pub envelope: Arc<Envelope>,
+}
+
+/// One run: its sample interval and its channels, in the unit's channel order.
+#[derive(Debug, Clone)]
+pub struct LoadedRun {
+    pub dt_s: f64,
+    pub channels: Vec<ChannelRun>,
+}
+
+/// A unit (from a unit file, or made up for data files) with every run analysed.
+#[derive(Debug, Clone)]
+pub struct LoadedUnit {
+    pub spec: UnitSpec,
+    /// Made up from data files, not read from a unit file: the channels' units are
+    /// assumed (see [`FileDefaults`]).
+    pub assumed: bool,
+    pub runs: Vec<LoadedRun>,
+}
+
+impl LoadedUnit {
+    /// `curves[run][channel]`, for the report (shared, not copied).
+    pub fn curves(&self) -> Vec<Vec<Arc<AllanVariance>>> {
+        self.runs
+            .iter()
+            .map(|r| r.channels.iter().map(|c| c.curve.clone()).collect())
+            .collect()
+    }
+}
+
+/// How data files without a unit file are read: every column is a channel of this sensor
+/// kind and unit, sampled every `dt_s` unless the file has a time column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FileDefaults {
+    pub dt_s: Option<f64>,
+    pub unit: RateUnit,
+    pub input: SampleKind,
+}
+

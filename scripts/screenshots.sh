@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Screenshots of the window at 1400x900 under Xvfb, driven by xdotool, for README and
+# review: Curves (one channel, QNBKR), Curves with all 16 runs, sigma view, Compare,
+# Results. Needs xvfb, xdotool and imagemagick (apt-get install xvfb xdotool imagemagick).
+# Usage: scripts/screenshots.sh [OUT_DIR]   (default assets/)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-assets}
+mkdir -p "$out"
+bin=target/release/allan-studio
+[ -x "$bin" ] || cargo build --release
+home=$(mktemp -d)
+export HOME=$home XDG_DATA_HOME=$home/data XDG_CONFIG_HOME=$home/config XDG_RUNTIME_DIR=$home
+Xvfb :77 -screen 0 1400x900x24 > /dev/null 2>&1 &
+xvfb=$!
+trap 'kill $app $xvfb 2> /dev/null || true; rm -rf "$home"' EXIT
+export DISPLAY=:77
+sleep 1
+"$bin" sample_data/bins/unit.toml &
+app=$!
+win=""
+for _ in $(seq 100); do
+  win=$(xdotool search --name "Allan Studio" 2> /dev/null | head -1 || true)
+  [ -n "$win" ] && break
+  sleep 0.2
+done
+xdotool windowmove "$win" 0 0 windowsize "$win" 1400 900
+sleep 8 # the sample unit loads and is fitted
+shot() { sleep "${2:-1.5}"; import -window root -crop 1400x900+0+0 "$out/$1"; }
+click() { xdotool mousemove "$1" "$2" click 1; sleep 0.4; }
+key() { xdotool key "$1"; sleep 0.4; }
+# Locations in the 1400x900 layout (see the screenshots).
+click 700 45 # focus the window (the view bar)
+shot screenshot-curves.png
+click 57 378 # "show all"
+shot screenshot-curves-all.png 8
+click 87 198 # plot sigma
+shot screenshot-sigma.png
+click 53 198 # back to sigma^2
+click 415 43 # Compare
+shot screenshot-compare.png 3
+click 345 43 # Curves
+# The results panel drawn up to fill most of the window.
+xdotool mousemove 800 599 mousedown 1
+for y in 560 500 400 300 200; do xdotool mousemove 800 $y; sleep 0.1; done
+xdotool mouseup 1
+shot screenshot-results.png 2

@@ -1,0 +1,218 @@
+//! What the user can do. [`UICommand`] is the one table of user actions (label, tooltip,
+//! shortcut) behind the menus, buttons and keys; [`Command`] is what changes the model,
+//! applied by `Model::apply` after a frame is drawn.
+
+use std::path::PathBuf;
+
+use allan_core::fit::FitMethod;
+use egui::{Key, KeyboardShortcut, Modifiers};
+
+use super::settings::{AnalysisSettings, FitSettings, PlotSettings, View};
+
+/// One curve: a run of a channel of an open source.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct CurveId {
+    pub source: u64,
+    pub channel: usize,
+    pub run: usize,
+}
+
+/// A change of the model.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Open unit files, data files or a session file.
+    Open(Vec<PathBuf>),
+    Close(u64),
+    SetFit(FitSettings),
+    SetMethod(FitMethod),
+    SetAnalysis(AnalysisSettings),
+    SetPlot(PlotSettings),
+    SetBootstrap(usize),
+    SetFileDefaults {
+        dt_s: Option<f64>,
+        unit: super::settings::Rate,
+    },
+    SetDecimalComma(bool),
+    SetView(View),
+    ToggleTheme,
+    /// Show or hide curves.
+    SetVisible(Vec<(CurveId, bool)>),
+    /// The curve the term lines, tangents and raw view belong to.
+    Select(CurveId),
+    DismissError(usize),
+    /// Write the report table: Markdown (paper layout) or CSV (long layout).
+    ExportTable {
+        path: PathBuf,
+        markdown: bool,
+    },
+    /// Write the curves plot as PNG (from the next frame's screenshot).
+    ExportPlot(PathBuf),
+    SaveSession(PathBuf),
+    /// A file was written (or not): the status line or the error panel says so.
+    Written {
+        path: PathBuf,
+        result: Result<(), String>,
+    },
+}
+
+/// A user action as the menus, buttons and keys offer it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum UICommand {
+    Open,
+    ExportTable,
+    ExportPlot,
+    SaveSession,
+    Settings,
+    ToggleTheme,
+    MethodMpo,
+    MethodLs,
+    MethodWls,
+    ViewCurves,
+    ViewCompare,
+    ViewRaw,
+    ResetPlot,
+}
+
+impl UICommand {
+    pub const ALL: [UICommand; 13] = [
+        Self::Open,
+        Self::ExportTable,
+        Self::ExportPlot,
+        Self::SaveSession,
+        Self::Settings,
+        Self::ToggleTheme,
+        Self::MethodMpo,
+        Self::MethodLs,
+        Self::MethodWls,
+        Self::ViewCurves,
+        Self::ViewCompare,
+        Self::ViewRaw,
+        Self::ResetPlot,
+    ];
+
+    /// Label and tooltip.
+    pub fn text(self) -> (&'static str, &'static str) {
+        match self {
+            Self::Open => (
+                "Open…",
+                "Open unit files (.toml), data files (each a run of one unit) or a session (.json)",
+            ),
+            Self::ExportTable => (
+                "Export table…",
+                "Write the results table: .csv (one row per channel, run, method and characteristic) or .md (the paper's layout)",
+            ),
+            Self::ExportPlot => (
+                "Export plot as PNG…",
+                "Write the curves plot as it is on screen",
+            ),
+            Self::SaveSession => (
+                "Save session…",
+                "Write the list of open units and files, to reopen them later",
+            ),
+            Self::Settings => (
+                "Settings…",
+                "Data files without a unit file (sample interval, rate unit), bootstrap refits, CSV format",
+            ),
+            Self::ToggleTheme => ("Dark / light theme", "Switch between the dark and the light theme"),
+            Self::MethodMpo => (
+                "MPO",
+                "Multi-parameter optimisation (the method's own fit): minimises the sum of absolute ln residuals |ln σ² − ln p²| over the fitted points, coefficients ≥ 0",
+            ),
+            Self::MethodLs => (
+                "LS",
+                "IEEE 952 least squares on σ²: minimises Σ (σ² − p²)², coefficients ≥ 0 (NNLS)",
+            ),
+            Self::MethodWls => (
+                "WLS",
+                "Least squares of the relative residuals: minimises Σ (1 − p²/σ²)², coefficients ≥ 0 (NNLS)",
+            ),
+            Self::ViewCurves => (
+                "Curves",
+                "The visible curves overlaid, with fit, terms, tangents and residuals",
+            ),
+            Self::ViewCompare => (
+                "Compare",
+                "One plot per channel of the first unit, runs overlaid",
+            ),
+            Self::ViewRaw => ("Raw", "The selected channel's samples in time (min/max envelope)"),
+            Self::ResetPlot => (
+                "Reset view",
+                "Back to the whole curve (double-click on a plot does the same)",
+            ),
+        }
+    }
+
+    pub fn label(self) -> &'static str {
+        self.text().0
+    }
+
+    pub fn tooltip(self) -> &'static str {
+        self.text().1
+    }
+
+    pub fn shortcut(self) -> Option<KeyboardShortcut> {
+        let cmd = |key| Some(KeyboardShortcut::new(Modifiers::COMMAND, key));
+        match self {
+            Self::Open => cmd(Key::O),
+            Self::ExportTable => cmd(Key::E),
+            Self::ExportPlot => cmd(Key::P),
+            Self::SaveSession => cmd(Key::S),
+            Self::Settings => cmd(Key::Comma),
+            Self::ToggleTheme => cmd(Key::D),
+            Self::MethodMpo => cmd(Key::Num1),
+            Self::MethodLs => cmd(Key::Num2),
+            Self::MethodWls => cmd(Key::Num3),
+            Self::ViewCurves => cmd(Key::F1),
+            Self::ViewCompare => cmd(Key::F2),
+            Self::ViewRaw => cmd(Key::F3),
+            Self::ResetPlot => cmd(Key::R),
+        }
+    }
+
+    /// The tooltip with the shortcut, for buttons.
+    pub fn tooltip_with_shortcut(self, ctx: &egui::Context) -> String {
+        match self.shortcut() {
+            Some(s) => format!("{} ({})", self.tooltip(), ctx.format_shortcut(&s)),
+            None => self.tooltip().to_string(),
+        }
+    }
+
+    /// The method this command chooses, if it is one.
+    pub fn method(self) -> Option<FitMethod> {
+        match self {
+            Self::MethodMpo => Some(FitMethod::Mpo),
+            Self::MethodLs => Some(FitMethod::Ls),
+            Self::MethodWls => Some(FitMethod::Wls),
+            _ => None,
+        }
+    }
+
+    /// The command of a method.
+    pub fn of_method(m: FitMethod) -> Self {
+        match m {
+            FitMethod::Mpo => Self::MethodMpo,
+            FitMethod::Ls => Self::MethodLs,
+            FitMethod::Wls => Self::MethodWls,
+        }
+    }
+
+    /// A menu entry for this command, with its shortcut; true when clicked.
+    pub fn menu_button(self, ui: &mut egui::Ui) -> bool {
+        let mut button = egui::Button::new(self.label());
+        if let Some(s) = self.shortcut() {
+            button = button.shortcut_text(ui.ctx().format_shortcut(&s));
+        }
+        ui.add(button).on_hover_text(self.tooltip()).clicked()
+    }
+
+    /// The commands whose shortcut was pressed this frame (consumed).
+    pub fn pressed(ctx: &egui::Context) -> Vec<UICommand> {
+        Self::ALL
+            .into_iter()
+            .filter(|c| {
+                c.shortcut()
+                    .is_some_and(|s| ctx.input_mut(|i| i.consume_shortcut(&s)))
+            })
+            .collect()
+    }
+}

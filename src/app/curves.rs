@@ -1,0 +1,238 @@
+//! The curves view: the visible curves overlaid with their fits, the chosen curve's term
+//! lines and tangents, the residuals under them, and a legend beside the plot (never over
+//! the data): one entry per run, the symbols explained once, the tangents' read-offs.
+
+use allan_core::units::{SensorKind, to_report};
+
+use super::colors::{curve_color, term_color};
+use super::command::{Command, CurveId};
+use super::model::Model;
+use super::numfmt::number;
+use super::plot::{PlotCurve, PlotStyle, curves_plot};
+use super::residuals::residuals_plot;
+use super::settings::Quantity;
+use super::tangent::tangent;
+
+/// The curve `id` as drawn (colour from what it is, unit from the plot settings).
+pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
+    let si = model.sources.iter().position(|s| s.id == id.source)?;
+    let s = &model.sources[si];
+    let spec = s.unit.spec.channels.get(id.channel)?;
+    let shown = match spec.sensor {
+        SensorKind::Gyro => model.settings.plot.gyro_unit,
+        SensorKind::Accelerometer => model.settings.plot.accel_unit,
+    };
+    let k = spec.unit.to_base / shown.unit().to_base;
+    Some(PlotCurve {
+        id,
+        name: format!("{} {}", spec.name, s.run_name(id.run)),
+        color: curve_color(si, id.channel, id.run),
+        curve: s.unit.runs.get(id.run)?.channels.get(id.channel)?.curve.as_ref(),
+        fits: s.fits(id.run, id.channel),
+        unit: &spec.unit,
+        k2: k * k,
+        shown_unit: shown.label(),
+    })
+}
+
+/// The y-axis label for `curves`: the quantity and the unit they share.
+pub fn y_label(curves: &[PlotCurve<'_>], quantity: Quantity) -> String {
+    let first = curves.first().map(|c| c.shown_unit);
+    let same = first.filter(|u| curves.iter().all(|c| c.shown_unit == *u));
+    match (quantity, same) {
+        (Quantity::Variance, Some(u)) => format!("σ² (({u})²)"),
+        (Quantity::Deviation, Some(u)) => format!("σ ({u})"),
+        (q, None) => {
+            let mut units: Vec<&str> = curves.iter().map(|c| c.shown_unit).collect();
+            units.dedup();
+            units.sort_unstable();
+            units.dedup();
+            match q {
+                Quantity::Variance => format!("σ² ({})", units.iter().map(|u| format!("({u})²")).collect::<Vec<_>>().join(", ")),
+                Quantity::Deviation => format!("σ ({})", units.join(", ")),
+            }
+        }
+    }
+}
+
+pub fn plot_style<'a>(model: &Model, curves: &[PlotCurve<'_>], link: &'a str, reset: bool) -> PlotStyle<'a> {
+    let p = &model.settings.plot;
+    let f = &model.settings.fit;
+    PlotStyle {
+        quantity: p.quantity,
+        method: f.method,
+        max_error: f.max_error,
+        tau_range: f.tau_range,
+        intervals: p.show_intervals,
+        terms: p.show_terms,
+        tangents: p.show_tangents,
+        decorated: None,
+        y_label: y_label(curves, p.quantity),
+        link,
+        reset,
+    }
+}
+
+#[derive(Default)]
+pub struct CurvesView {
+    /// Reset the plots' bounds on the next frame.
+    pub reset: bool,
+    /// The curves plot's rectangle in the last frame (a plot PNG is cropped to it).
+    pub plot_rect: Option<egui::Rect>,
+}
+
+impl CurvesView {
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
+        let mut out = Vec::new();
+        let ids: Vec<CurveId> = model
+            .sources
+            .iter()
+            .flat_map(|s| {
+                (0..s.channels()).flat_map(move |channel| {
+                    (0..s.runs())
+                        .filter(move |&run| s.visible[channel][run])
+                        .map(move |run| CurveId { source: s.id, channel, run })
+                })
+            })
+            .collect();
+        let curves: Vec<PlotCurve<'_>> = ids.iter().filter_map(|&id| plot_curve(model, id)).collect();
+        if curves.is_empty() {
+            ui.label("No curve shown: tick a run of a channel in the data panel, or open files (Ctrl+O).");
+            return out;
+        }
+        // Terms and tangents belong to the chosen curve, else to the first shown.
+        let decorated = model
+            .selected
+            .filter(|s| ids.contains(s))
+            .or_else(|| ids.first().copied());
+        let reset = std::mem::take(&mut self.reset);
+        let mut style = plot_style(model, &curves, "curves", reset);
+        style.decorated = decorated;
+        egui::Panel::right("legend")
+            .resizable(true)
+            .default_size(210.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    legend_ui(ui, &curves, &style, &mut out);
+                });
+            });
+        let h = ui.available_height();
+        let plot = curves_plot(ui, "curves", &curves, &style, (h * 0.72).max(200.0));
+        let methods = [model.settings.fit.method, model.settings.fit.other_method()];
+        ui.label(
+            egui::RichText::new(format!(
+                "Residuals ln σ² − ln p² of the fitted points: {} filled circles, {} hollow squares",
+                methods[0].label(),
+                methods[1].label()
+            ))
+            .small(),
+        );
+        residuals_plot(ui, "curves", &curves, methods, ui.available_height().max(80.0), reset);
+        self.plot_rect = Some(plot.response.rect);
+        if let Some(r) = plot.tau_range {
+            out.push(Command::SetFit(super::settings::FitSettings { tau_range: Some(r), ..model.settings.fit }));
+        }
+        out
+    }
+}
+
+/// The legend: a swatch and name per run (click: terms and tangents for it; the box hides
+/// it), then the symbols, then the tangents' read-off of the chosen curve.
+fn legend_ui(ui: &mut egui::Ui, curves: &[PlotCurve<'_>], style: &PlotStyle<'_>, out: &mut Vec<Command>) {
+    ui.strong("Curves");
+    for c in curves {
+        ui.horizontal(|ui| {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(14.0, 10.0), egui::Sense::hover());
+            ui.painter().rect_filled(rect, 2.0, c.color);
+            if ui
+                .selectable_label(style.decorated == Some(c.id), &c.name)
+                .on_hover_text("Draw the term lines and tangents for this curve")
+                .clicked()
+            {
+                out.push(Command::Select(c.id));
+            }
+            if ui.small_button("×").on_hover_text("Hide this curve").clicked() {
+                out.push(Command::SetVisible(vec![(c.id, false)]));
+            }
+        });
+    }
+    ui.separator();
+    let method = style.method.label();
+    let neutral = term_color(ui.visuals());
+    for (key, text) in [
+        (Key::Filled, "point used by the fit".to_string()),
+        (Key::Hollow, "left out (eq. (1) bound, τ range)".to_string()),
+        (Key::Bar, "confidence interval (68 %)".to_string()),
+        (Key::Solid, format!("fitted polynomial ({method})")),
+        (Key::Dashed, "each term of the fit, its slope".to_string()),
+        (Key::Dotted, "tangent: slope read-off (≤)".to_string()),
+    ] {
+        ui.horizontal(|ui| {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 12.0), egui::Sense::hover());
+            key.paint(ui.painter(), rect, neutral);
+            ui.label(egui::RichText::new(text).small());
+        });
+    }
+    let Some(c) = curves.iter().find(|c| Some(c.id) == style.decorated) else {
+        return;
+    };
+    ui.separator();
+    ui.label(egui::RichText::new(format!("{} ({method})", c.name)).strong());
+    let fit = c.fits.and_then(|f| f.get(style.method));
+    for t in fit.map(|f| f.terms.iter().collect::<Vec<_>>()).unwrap_or_default() {
+        let fitted = fit
+            .and_then(|f| f.coefficients.get(t))
+            .map(|v| to_report(c.unit, t, v));
+        let read = tangent(&c.curve.points, t, style.max_error).map(|tg| to_report(c.unit, t, tg.coefficient));
+        let fitted = match fitted {
+            Some(q) if q.value > 0.0 => format!("{} {}", number(q.value), q.unit),
+            _ => "not resolved".into(),
+        };
+        let read = read.map_or(String::new(), |q| format!("\n   tangent ≤ {} {}", number(q.value), q.unit));
+        ui.label(egui::RichText::new(format!("{} = {fitted}{read}", t.letter())).small().color(neutral));
+    }
+}
+
+/// A symbol of the legend's key.
+#[derive(Clone, Copy)]
+enum Key {
+    Filled,
+    Hollow,
+    Bar,
+    Solid,
+    Dashed,
+    Dotted,
+}
+
+impl Key {
+    fn paint(self, p: &egui::Painter, r: egui::Rect, color: egui::Color32) {
+        let c = r.center();
+        let stroke = egui::Stroke::new(1.5, color);
+        let h = |x0: f32, x1: f32| [egui::pos2(x0, c.y), egui::pos2(x1, c.y)];
+        match self {
+            Key::Filled => {
+                p.circle_filled(c, 3.5, color);
+            }
+            Key::Hollow => {
+                p.circle_stroke(c, 3.5, stroke);
+            }
+            Key::Bar => {
+                p.line_segment([egui::pos2(c.x, r.top()), egui::pos2(c.x, r.bottom())], stroke);
+            }
+            Key::Solid => {
+                p.line_segment(h(r.left(), r.right()), egui::Stroke::new(2.0, color));
+            }
+            Key::Dashed => {
+                for k in 0..3 {
+                    let x = r.left() + 8.0 * k as f32;
+                    p.line_segment(h(x, x + 5.0), stroke);
+                }
+            }
+            Key::Dotted => {
+                for k in 0..5 {
+                    p.circle_filled(egui::pos2(r.left() + 2.0 + 4.5 * k as f32, c.y), 1.0, color);
+                }
+            }
+        }
+    }
+}

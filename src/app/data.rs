@@ -1,0 +1,100 @@
+//! The data panel: unit → channel → run with visibility checkboxes; a run's name chooses
+//! the curve the term lines, tangents and raw view belong to; loads with their progress.
+
+use allan_core::units::SensorKind;
+
+use super::colors::curve_color;
+use super::command::{Command, CurveId};
+use super::model::{JobKind, Model, names};
+
+#[derive(Default)]
+pub struct DataPanel;
+
+impl DataPanel {
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
+        let mut out = Vec::new();
+        if model.sources.is_empty() {
+            ui.label("Nothing open: File > Open (Ctrl+O), or drop files here.");
+        }
+        for (si, s) in model.sources.iter().enumerate() {
+            let header = if s.unit.assumed {
+                format!("{} (units assumed: {})", s.name(), s.unit.spec.channels[0].unit)
+            } else {
+                s.name().to_string()
+            };
+            egui::CollapsingHeader::new(header)
+                .id_salt(("source", s.id))
+                .default_open(true)
+                .show(ui, |ui| {
+                    let all = |on| {
+                        let mut v = Vec::new();
+                        for channel in 0..s.channels() {
+                            for run in 0..s.runs() {
+                                v.push((CurveId { source: s.id, channel, run }, on));
+                            }
+                        }
+                        Command::SetVisible(v)
+                    };
+                    ui.horizontal(|ui| {
+                        if ui.small_button("show all").on_hover_text("Show every run of every channel").clicked() {
+                            out.push(all(true));
+                        }
+                        if ui.small_button("hide all").on_hover_text("Hide every curve of this unit").clicked() {
+                            out.push(all(false));
+                        }
+                        if ui.small_button("close").on_hover_text("Close this unit").clicked() {
+                            out.push(Command::Close(s.id));
+                        }
+                    });
+                    for (c, spec) in s.unit.spec.channels.iter().enumerate() {
+                        let kind = match spec.sensor {
+                            SensorKind::Gyro => "gyro",
+                            SensorKind::Accelerometer => "accelerometer",
+                        };
+                        let shown = s.visible[c].iter().filter(|v| **v).count();
+                        let label = format!("{} ({kind}, {}) {shown}/{}", spec.name, spec.unit, s.runs());
+                        egui::CollapsingHeader::new(label)
+                            .id_salt(("channel", s.id, c))
+                            .default_open(si == 0 && c == 0)
+                            .show(ui, |ui| {
+                                for r in 0..s.runs() {
+                                    let id = CurveId { source: s.id, channel: c, run: r };
+                                    ui.horizontal(|ui| {
+                                        let mut on = s.visible[c][r];
+                                        let color = curve_color(si, c, r);
+                                        let (rect, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
+                                        ui.painter().rect_filled(rect, 2.0, color);
+                                        if ui.checkbox(&mut on, "").on_hover_text("Show this curve").changed() {
+                                            out.push(Command::SetVisible(vec![(id, on)]));
+                                        }
+                                        let selected = model.selected == Some(id);
+                                        let n = s.curve(r, c).points.len();
+                                        if ui
+                                            .selectable_label(selected, s.run_name(r))
+                                            .on_hover_text(format!("Term lines, tangents and the raw view for {} of this run ({n} taus)", spec.name))
+                                            .clicked()
+                                        {
+                                            out.push(Command::Select(id));
+                                            if !on {
+                                                out.push(Command::SetVisible(vec![(id, true)]));
+                                            }
+                                        }
+                                        if let Some(Err(e)) = s.fits.get(&(r, c)) {
+                                            ui.colored_label(ui.visuals().warn_fg_color, "fit failed").on_hover_text(e);
+                                        }
+                                    });
+                                }
+                            });
+                    }
+                });
+        }
+        for j in model.jobs.values() {
+            if let JobKind::Open { paths, .. } = &j.kind {
+                ui.separator();
+                ui.label(names(paths));
+                ui.add(egui::ProgressBar::new(j.fraction).show_percentage().text(j.stage.clone()));
+            }
+        }
+        out
+    }
+}

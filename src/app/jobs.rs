@@ -1,0 +1,64 @@
+//! The worker jobs the model submits: open, fit one curve, build a report table.
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use allan_core::fit::{FitMethod, FitOptions};
+use allan_core::report::ReportOptions;
+use allan_core::{AllanVariance, SampleKind};
+use allan_worker::{FileDefaults, JobHandle, LoadedUnit, Slot, Worker, jobs};
+
+use super::command::CurveId;
+use super::settings::Settings;
+
+/// Opens `paths`: a unit file alone, or data files as the runs of one unit (their
+/// channels in the rate unit of the settings; each file's interval by the one rule, with
+/// the settings' interval for files without a time column).
+pub fn open(worker: &mut Worker, paths: &[PathBuf], settings: &Settings) -> JobHandle {
+    static LOADS: AtomicU64 = AtomicU64::new(1);
+    let slot = Slot::Load(LOADS.fetch_add(1, Ordering::Relaxed));
+    let analysis = settings.analysis.options();
+    let unit_file = paths.len() == 1
+        && paths[0]
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
+    if unit_file {
+        worker.submit(slot, jobs::open_unit(paths[0].clone(), analysis))
+    } else {
+        let defaults = FileDefaults {
+            dt_s: settings.file_dt_s,
+            unit: settings.file_unit.unit(),
+            input: SampleKind::Increments,
+        };
+        worker.submit(slot, jobs::open_files(paths.to_vec(), defaults, analysis))
+    }
+}
+
+/// Fits one curve by every method (the drawn one can then change without a re-fit).
+pub fn fit(
+    worker: &mut Worker,
+    id: CurveId,
+    curve: Arc<AllanVariance>,
+    options: FitOptions,
+) -> JobHandle {
+    let job = jobs::fit(curve, options, FitMethod::ALL.to_vec());
+    worker.submit(Slot::Fit(id.source, id.run, id.channel), job)
+}
+
+/// The report table of a source for the settings: the chosen method and the one beside it.
+pub fn report(
+    worker: &mut Worker,
+    source: u64,
+    unit: Arc<LoadedUnit>,
+    settings: &Settings,
+) -> JobHandle {
+    let f = &settings.fit;
+    let options = ReportOptions {
+        fit: f.options(),
+        methods: vec![f.method, f.other_method()],
+        bootstrap: settings.bootstrap,
+        ..Default::default()
+    };
+    worker.submit(Slot::Report(source), jobs::report(unit, options))
+}

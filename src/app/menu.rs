@@ -1,0 +1,131 @@
+//! The menu bar and the settings window; both give out [`UICommand`]s or commands.
+
+use super::command::{Command, UICommand};
+use super::model::Model;
+use super::settings::Rate;
+use super::widgets::NumberField;
+
+#[derive(Default)]
+pub struct MenuBar;
+
+impl MenuBar {
+    /// The user actions chosen, and the commands (recent files, CSV option).
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> (Vec<UICommand>, Vec<Command>) {
+        let mut actions = Vec::new();
+        let mut out = Vec::new();
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                for c in [UICommand::Open] {
+                    if c.menu_button(ui) {
+                        actions.push(c);
+                    }
+                }
+                ui.menu_button("Open recent", |ui| {
+                    if model.settings.recent.is_empty() {
+                        ui.label("(none yet)");
+                    }
+                    for p in &model.settings.recent {
+                        if ui.button(p.display().to_string()).on_hover_text("Open this file again").clicked() {
+                            out.push(Command::Open(vec![p.clone()]));
+                        }
+                    }
+                });
+                for c in [UICommand::ExportTable, UICommand::ExportPlot, UICommand::SaveSession] {
+                    if c.menu_button(ui) {
+                        actions.push(c);
+                    }
+                }
+                let mut dc = model.settings.decimal_comma;
+                if ui
+                    .checkbox(&mut dc, "CSV with ; and decimal comma")
+                    .on_hover_text("For spreadsheets in locales that write 0,5")
+                    .changed()
+                {
+                    out.push(Command::SetDecimalComma(dc));
+                }
+                ui.separator();
+                if UICommand::Settings.menu_button(ui) {
+                    actions.push(UICommand::Settings);
+                }
+            });
+            ui.menu_button("View", |ui| {
+                for c in [UICommand::ViewCurves, UICommand::ViewCompare, UICommand::ViewRaw, UICommand::ResetPlot, UICommand::ToggleTheme] {
+                    if c.menu_button(ui) {
+                        actions.push(c);
+                    }
+                }
+            });
+            ui.menu_button("Fit", |ui| {
+                for c in [UICommand::MethodMpo, UICommand::MethodLs, UICommand::MethodWls] {
+                    if c.menu_button(ui) {
+                        actions.push(c);
+                    }
+                }
+            });
+        });
+        (actions, out)
+    }
+}
+
+/// The settings window (a window, not a menu: its fields take typed input).
+#[derive(Default)]
+pub struct SettingsWindow {
+    pub open: bool,
+}
+
+impl SettingsWindow {
+    pub fn ui(&mut self, ctx: &egui::Context, model: &Model) -> Vec<Command> {
+        let mut out = Vec::new();
+        let mut open = self.open;
+        egui::Window::new("Settings")
+            .open(&mut open)
+            .resizable(false)
+            .collapsible(false)
+            .show(ctx, |ui| {
+                ui.strong("Data files opened without a unit file");
+                let s = &model.settings;
+                let dt = NumberField {
+                    label: "sample interval",
+                    value: s.file_dt_s.unwrap_or(0.0),
+                    range: 0.0..=1e4,
+                    display_factor: 1.0,
+                    unit: "s",
+                    tooltip: "For files without a time column (0: such files are refused). A file's own time column always wins.",
+                    width: 70.0,
+                };
+                if let Some(v) = dt.show(ui) {
+                    out.push(Command::SetFileDefaults { dt_s: (v > 0.0).then_some(v), unit: s.file_unit });
+                }
+                ui.horizontal(|ui| {
+                    ui.label("rate unit");
+                    let mut unit = s.file_unit;
+                    egui::ComboBox::from_id_salt("file-unit")
+                        .selected_text(unit.label())
+                        .show_ui(ui, |ui| {
+                            for r in Rate::ALL {
+                                ui.selectable_value(&mut unit, r, r.label());
+                            }
+                        });
+                    if unit != s.file_unit {
+                        out.push(Command::SetFileDefaults { dt_s: s.file_dt_s, unit });
+                    }
+                });
+                ui.separator();
+                ui.strong("Results table");
+                let boot = NumberField {
+                    label: "bootstrap refits",
+                    value: s.bootstrap as f64,
+                    range: 0.0..=1000.0,
+                    display_factor: 1.0,
+                    unit: "per fit",
+                    tooltip: "Refits per fit for the table's 68 % uncertainties (0: none); the table is recomputed",
+                    width: 50.0,
+                };
+                if let Some(v) = boot.show(ui) {
+                    out.push(Command::SetBootstrap(v.round() as usize));
+                }
+            });
+        self.open = open;
+        out
+    }
+}

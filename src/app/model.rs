@@ -1,0 +1,401 @@
+//! The model: open sources, running jobs, errors, settings. It changes only in
+//! [`Model::apply`] (commands) and [`Model::poll`] (worker events); panels read it.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Worker, WorkerError};
+
+use super::command::{Command, CurveId};
+use super::settings::Settings;
+use super::source::{MethodFits, ReportKey, Source};
+use super::{export, jobs};
+
+/// Recent files kept.
+const RECENT: usize = 10;
+
+/// What a running job is for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JobKind {
+    /// Open files; `replace`: the source they re-analyse (its id is kept).
+    Open {
+        paths: Vec<PathBuf>,
+        replace: Option<u64>,
+    },
+    Fit(CurveId),
+    Report { source: u64, key: ReportKey },
+}
+
+/// A job in flight, with its last progress.
+pub struct Job {
+    pub handle: JobHandle,
+    pub kind: JobKind,
+    pub stage: String,
+    pub fraction: f32,
+}
+
+/// Everything the window shows.
+pub struct Model {
+    pub settings: Settings,
+    pub sources: Vec<Source>,
+    pub jobs: HashMap<JobId, Job>,
+    /// The error panel.
+    pub errors: Vec<String>,
+    /// A status line (exports written and the like).
+    pub status: String,
+    /// The curve the term lines, tangents and raw view belong to.
+    pub selected: Option<CurveId>,
+    worker: Worker,
+    next_source: u64,
+}
+
+impl Model {
+    pub fn new(settings: Settings) -> Self {
+        Self {
+            settings,
+            sources: Vec::new(),
+            jobs: HashMap::new(),
+            errors: Vec::new(),
+            status: String::new(),
+            selected: None,
+            worker: Worker::new(0, 4096),
+            next_source: 1,
+        }
+    }
+
+    /// Calls `wake` whenever the worker has news (the window repaints).
+    pub fn set_wake(&mut self, wake: impl Fn() + Send + Sync + 'static) {
+        self.worker.set_wake(wake);
+    }
+
+    pub fn busy(&self) -> bool {
+        !self.jobs.is_empty()
+    }
+
+    pub fn source(&self, id: u64) -> Option<&Source> {
+        self.sources.iter().find(|s| s.id == id)
+    }
+
+    fn source_mut(&mut self, id: u64) -> Option<&mut Source> {
+        self.sources.iter_mut().find(|s| s.id == id)
+    }
+
+    /// What the report tables must have been computed for to be current.
+    pub fn report_key(&self) -> ReportKey {
+        ReportKey {
+            fit: self.settings.fit,
+            bootstrap: self.settings.bootstrap,
+        }
+    }
+
+    /// Every file opened (exports never overwrite them).
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        self.sources
+            .iter()
+            .flat_map(|s| {
+                s.opened
+                    .iter()
+                    .chain(&s.unit.spec.runs)
+                    .chain(std::iter::once(&s.unit.spec.path))
+            })
+            .cloned()
+            .collect()
+    }
+
+    /// Drains the worker's events into the model.
+    pub fn poll(&mut self) {
+        for event in self.worker.poll() {
+            let id = event.job();
+            match event {
+                Event::Progress {
+                    stage, fraction, ..
+                } => {
+                    if let Some(j) = self.jobs.get_mut(&id) {
+                        j.stage = stage;
+                        j.fraction = fraction;
+                    }
+                }
+                Event::Done { output, .. } => {
+                    if let Some(job) = self.jobs.remove(&id) {
+                        self.on_result(job.kind, Ok(output));
+                    }
+                }
+                Event::Failed { error, .. } => {
+                    if let Some(job) = self.jobs.remove(&id) {
+                        self.on_result(job.kind, Err(error));
+                    }
+                }
+                Event::Cancelled { .. } => {
+                    self.jobs.remove(&id);
+                }
+            }
+        }
+    }
+
+    fn on_result(&mut self, kind: JobKind, result: Result<Output, WorkerError>) {
+        match (kind, result) {
+            (JobKind::Open { paths, replace }, Ok(Output::Unit(unit))) => {
+                self.add_source(paths, *unit, replace);
+            }
+            (JobKind::Open { paths, .. }, Err(e)) => {
+                // A bad file: the error panel says why; what was open stays as it was.
+                self.errors
+                    .push(format!("Could not open {}: {e}", names(&paths)));
+            }
+            (JobKind::Fit(c), result) => {
+                let fits = match result {
+                    Ok(Output::Fits(f)) => Ok(MethodFits::from_fits(f)),
+                    Ok(_) => Err("internal error: not a fit".into()),
+                    Err(e) => Err(e.to_string()),
+                };
+                if let Some(s) = self.source_mut(c.source) {
+                    s.fits.insert((c.run, c.channel), fits);
+                }
+            }
+            (JobKind::Report { source, key }, result) => {
+                let report = match result {
+                    Ok(Output::Report(r)) => Ok(*r),
+                    Ok(_) => Err("internal error: not a report".into()),
+                    Err(e) => Err(e.to_string()),
+                };
+                if let Some(s) = self.source_mut(source) {
+                    s.report = Some((report, key));
+                }
+            }
+            (kind, Ok(_)) => self
+                .errors
+                .push(format!("internal error: unexpected result for {kind:?}")),
+        }
+    }
+
+    /// Adds an analysed unit (as a finished open job would) and fits it; `replace` puts it
+    /// in the place of that source, keeping its id and what was shown.
+    pub fn add_source(&mut self, opened: Vec<PathBuf>, unit: LoadedUnit, replace: Option<u64>) {
+        let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
+        let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
+        let id = match old {
+            Some(i) => self.sources[i].id,
+            None => {
+                self.next_source += 1;
+                self.next_source - 1
+            }
+        };
+        // The first channel of the first unit is shown; others start hidden.
+        let first = self.sources.is_empty();
+        let visible = match old {
+            Some(i) if self.sources[i].visible.len() == channels => {
+                self.sources[i].visible.clone()
+            }
+            _ => (0..channels).map(|c| vec![first && c == 0; runs]).collect(),
+        };
+        for p in &opened {
+            self.settings.recent.retain(|r| r != p);
+            self.settings.recent.insert(0, p.clone());
+        }
+        self.settings.recent.truncate(RECENT);
+        if self.selected.is_none() && channels > 0 && runs > 0 {
+            self.selected = Some(CurveId {
+                source: id,
+                channel: 0,
+                run: 0,
+            });
+        }
+        let source = Source {
+            id,
+            opened,
+            unit: Arc::new(unit),
+            visible,
+            fits: HashMap::new(),
+            report: None,
+        };
+        match old {
+            Some(i) => self.sources[i] = source,
+            None => self.sources.push(source),
+        }
+        self.refit(Some(id));
+    }
+
+    pub fn apply(&mut self, command: Command) {
+        match command {
+            Command::Open(paths) => self.open(paths),
+            Command::Close(id) => {
+                self.sources.retain(|s| s.id != id);
+                self.jobs.retain(|_, j| match &j.kind {
+                    JobKind::Fit(c) => c.source != id,
+                    JobKind::Report { source, .. } => *source != id,
+                    JobKind::Open { replace, .. } => *replace != Some(id),
+                });
+                if self.selected.is_some_and(|c| c.source == id) {
+                    self.selected = None;
+                }
+            }
+            Command::SetFit(f) => {
+                if f != self.settings.fit {
+                    self.settings.fit = f;
+                    self.refit(None);
+                }
+            }
+            Command::SetMethod(m) => {
+                if m != self.settings.fit.method {
+                    self.settings.fit.method = m;
+                    // The drawn fits exist for every method; the table compares another pair.
+                    self.rebuild_reports(None);
+                }
+            }
+            Command::SetBootstrap(n) => {
+                if n != self.settings.bootstrap {
+                    self.settings.bootstrap = n;
+                    self.rebuild_reports(None);
+                }
+            }
+            Command::SetAnalysis(a) => {
+                if a != self.settings.analysis {
+                    self.settings.analysis = a;
+                    let all: Vec<(u64, Vec<PathBuf>)> =
+                        self.sources.iter().map(|s| (s.id, s.opened.clone())).collect();
+                    for (id, opened) in all {
+                        self.submit_open(opened, Some(id));
+                    }
+                }
+            }
+            Command::SetPlot(p) => self.settings.plot = p,
+            Command::SetFileDefaults { dt_s, unit } => {
+                self.settings.file_dt_s = dt_s;
+                self.settings.file_unit = unit;
+            }
+            Command::SetDecimalComma(on) => self.settings.decimal_comma = on,
+            Command::SetView(v) => self.settings.view = v,
+            Command::ToggleTheme => self.settings.dark = !self.settings.dark,
+            Command::SetVisible(changes) => {
+                for (c, on) in changes {
+                    if let Some(v) = self
+                        .source_mut(c.source)
+                        .and_then(|s| s.visible.get_mut(c.channel))
+                        .and_then(|r| r.get_mut(c.run))
+                    {
+                        *v = on;
+                    }
+                }
+            }
+            Command::Select(c) => self.selected = Some(c),
+            Command::DismissError(i) => {
+                if i < self.errors.len() {
+                    self.errors.remove(i);
+                }
+            }
+            Command::ExportTable { path, markdown } => {
+                let text = export::table_text(&self.sources, markdown, self.settings.decimal_comma);
+                let result = text.and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
+                self.written(&path, result);
+            }
+            Command::SaveSession(path) => {
+                let result = export::session_text(&self.sources)
+                    .and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
+                self.written(&path, result);
+            }
+            Command::Written { path, result } => self.written(&path, result),
+            // Taken by the window's screenshot before the model sees it.
+            Command::ExportPlot(_) => {}
+        }
+    }
+
+    fn written(&mut self, path: &Path, result: Result<(), String>) {
+        match result {
+            Ok(()) => self.status = format!("wrote {}", path.display()),
+            Err(e) => self
+                .errors
+                .push(format!("Export to {}: {e}", path.display())),
+        }
+    }
+
+    /// Opens files: each unit file (`.toml`) as a unit, a session file (`.json`) as the
+    /// files it lists, the data files together as the runs of one unit.
+    pub fn open(&mut self, paths: Vec<PathBuf>) {
+        let mut data = Vec::new();
+        for p in paths.into_iter().map(|p| std::path::absolute(&p).unwrap_or(p)) {
+            match p.extension().and_then(|e| e.to_str()) {
+                Some(e) if e.eq_ignore_ascii_case("toml") => self.submit_open(vec![p], None),
+                Some(e) if e.eq_ignore_ascii_case("json") => match export::read_session(&p) {
+                    Ok(groups) => groups.into_iter().for_each(|g| self.open(g)),
+                    Err(e) => self.errors.push(e),
+                },
+                _ => data.push(p),
+            }
+        }
+        if !data.is_empty() {
+            self.submit_open(data, None);
+        }
+    }
+
+    fn submit_open(&mut self, paths: Vec<PathBuf>, replace: Option<u64>) {
+        let handle = jobs::open(&mut self.worker, &paths, &self.settings);
+        self.track(handle, JobKind::Open { paths, replace }, "queued");
+    }
+
+    /// Tracks a job started elsewhere (its progress is drawn).
+    pub fn track_open(&mut self, handle: JobHandle, paths: Vec<PathBuf>) {
+        self.track(handle, JobKind::Open { paths, replace: None }, "queued");
+    }
+
+    /// Re-fits every curve of `only` (or of every source) and rebuilds their tables.
+    fn refit(&mut self, only: Option<u64>) {
+        let options = self.settings.fit.options();
+        let mut submitted = Vec::new();
+        for s in self.sources.iter().filter(|s| only.is_none_or(|o| o == s.id)) {
+            for run in 0..s.runs() {
+                for channel in 0..s.channels() {
+                    let id = CurveId {
+                        source: s.id,
+                        channel,
+                        run,
+                    };
+                    let curve = s.unit.runs[run].channels[channel].curve.clone();
+                    submitted.push((jobs::fit(&mut self.worker, id, curve, options), id));
+                }
+            }
+        }
+        for (handle, id) in submitted {
+            self.track(handle, JobKind::Fit(id), "fitting");
+        }
+        self.rebuild_reports(only);
+    }
+
+    fn rebuild_reports(&mut self, only: Option<u64>) {
+        let key = self.report_key();
+        let mut submitted = Vec::new();
+        for s in self.sources.iter().filter(|s| only.is_none_or(|o| o == s.id)) {
+            let handle = jobs::report(&mut self.worker, s.id, s.unit.clone(), &self.settings);
+            submitted.push((handle, s.id));
+        }
+        for (handle, source) in submitted {
+            self.track(handle, JobKind::Report { source, key }, "report");
+        }
+    }
+
+    /// Tracks a submitted job; an older job for the same thing is dropped, which cancels
+    /// it (the worker has superseded it already).
+    fn track(&mut self, handle: JobHandle, kind: JobKind, stage: &str) {
+        let same = |a: &JobKind, b: &JobKind| match (a, b) {
+            (JobKind::Report { source: x, .. }, JobKind::Report { source: y, .. }) => x == y,
+            _ => a == b,
+        };
+        self.jobs.retain(|_, j| !same(&j.kind, &kind));
+        let job = Job {
+            handle,
+            kind,
+            stage: stage.into(),
+            fraction: 0.0,
+        };
+        self.jobs.insert(job.handle.id, job);
+    }
+}
+
+/// The file names of `paths`, for messages.
+pub fn names(paths: &[PathBuf]) -> String {
+    paths
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}

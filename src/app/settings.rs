@@ -1,0 +1,255 @@
+//! What persists between launches (eframe storage, serde): typed settings only, no string
+//! round trips. Transient state (jobs, edit buffers, errors) lives elsewhere.
+
+use std::path::PathBuf;
+
+use allan_core::fit::{FitMethod, FitOptions};
+use allan_core::units::{RateUnit, SensorKind};
+use allan_core::{AnalysisOptions, Estimator, TauGrid, TermSet};
+use serde::{Deserialize, Serialize};
+
+/// How curves are fitted; every change re-fits live.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct FitSettings {
+    /// The method drawn and judged against the limits.
+    pub method: FitMethod,
+    pub terms: TermSet,
+    /// Eq. (1) bound: points with a larger relative error are not fitted.
+    pub max_error: f64,
+    /// Only points with tau in this range (s) are fitted.
+    pub tau_range: Option<(f64, f64)>,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        Self {
+            method: FitMethod::Mpo,
+            terms: TermSet::ALL,
+            max_error: 0.1,
+            tau_range: None,
+        }
+    }
+}
+
+impl FitSettings {
+    /// The method shown beside the chosen one (table, residuals): LS beside MPO, else MPO.
+    pub fn other_method(&self) -> FitMethod {
+        match self.method {
+            FitMethod::Mpo => FitMethod::Ls,
+            _ => FitMethod::Mpo,
+        }
+    }
+
+    pub fn options(&self) -> FitOptions {
+        FitOptions {
+            method: self.method,
+            terms: self.terms,
+            max_error: self.max_error,
+            tau_range: self.tau_range,
+        }
+    }
+}
+
+/// The tau grid densities offered in the window (the CLI's `--taus`, less the lists).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum GridDensity {
+    Octave,
+    Decade,
+    PerDecade(u32),
+}
+
+impl GridDensity {
+    pub fn grid(self) -> TauGrid {
+        match self {
+            Self::Octave => TauGrid::Octave,
+            Self::Decade => TauGrid::Decade,
+            Self::PerDecade(n) => TauGrid::PerDecade(n),
+        }
+    }
+
+    pub fn label(self) -> String {
+        match self {
+            Self::Octave => "octave (m = 2^k)".into(),
+            Self::Decade => "decade (1, 2, 4 × 10^k)".into(),
+            Self::PerDecade(n) => format!("{n} per decade"),
+        }
+    }
+}
+
+/// How the curves are computed; a change re-analyses every open unit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct AnalysisSettings {
+    pub estimator: Estimator,
+    pub grid: GridDensity,
+}
+
+impl Default for AnalysisSettings {
+    fn default() -> Self {
+        Self {
+            estimator: Estimator::Overlapping,
+            grid: GridDensity::Octave,
+        }
+    }
+}
+
+impl AnalysisSettings {
+    pub fn options(&self) -> AnalysisOptions {
+        AnalysisOptions {
+            estimator: self.estimator,
+            grid: self.grid.grid(),
+            ..Default::default()
+        }
+    }
+}
+
+/// The plotted quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Quantity {
+    /// Allan variance sigma^2, slopes -2 .. +2.
+    Variance,
+    /// Allan deviation sigma, slopes -1 .. +1.
+    Deviation,
+}
+
+/// The rate units the window offers (plots, data files), each of one sensor kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Rate {
+    DegPerS,
+    DegPerH,
+    RadPerS,
+    MradPerS,
+    MPerS2,
+    G,
+    MilliG,
+    MicroG,
+}
+
+impl Rate {
+    pub const ALL: [Rate; 8] = [
+        Self::DegPerS,
+        Self::DegPerH,
+        Self::RadPerS,
+        Self::MradPerS,
+        Self::MPerS2,
+        Self::G,
+        Self::MilliG,
+        Self::MicroG,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::DegPerS => "deg/s",
+            Self::DegPerH => "deg/h",
+            Self::RadPerS => "rad/s",
+            Self::MradPerS => "mrad/s",
+            Self::MPerS2 => "m/s^2",
+            Self::G => "g",
+            Self::MilliG => "mg",
+            Self::MicroG => "ug",
+        }
+    }
+
+    pub fn unit(self) -> RateUnit {
+        self.label().parse().expect("the engine knows every listed unit")
+    }
+
+    pub fn sensor(self) -> SensorKind {
+        self.unit().sensor
+    }
+
+    /// The units of one sensor kind.
+    pub fn of(sensor: SensorKind) -> impl Iterator<Item = Rate> {
+        Self::ALL.into_iter().filter(move |r| r.sensor() == sensor)
+    }
+}
+
+/// How the curves are drawn.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct PlotSettings {
+    pub quantity: Quantity,
+    /// Rate unit the gyro curves are drawn in.
+    pub gyro_unit: Rate,
+    /// Rate unit the accelerometer curves are drawn in.
+    pub accel_unit: Rate,
+    pub show_terms: bool,
+    pub show_tangents: bool,
+    pub show_intervals: bool,
+}
+
+impl Default for PlotSettings {
+    fn default() -> Self {
+        Self {
+            quantity: Quantity::Variance,
+            gyro_unit: Rate::DegPerH,
+            accel_unit: Rate::MPerS2,
+            show_terms: true,
+            show_tangents: true,
+            show_intervals: true,
+        }
+    }
+}
+
+impl PlotSettings {
+    /// The unit curves of `sensor` are drawn in.
+    pub fn unit(&self, sensor: SensorKind) -> RateUnit {
+        match sensor {
+            SensorKind::Gyro => self.gyro_unit.unit(),
+            SensorKind::Accelerometer => self.accel_unit.unit(),
+        }
+    }
+}
+
+/// The central view.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum View {
+    /// The visible curves overlaid, with fits, terms, tangents and residuals.
+    Curves,
+    /// One plot per channel of the first unit, runs overlaid.
+    Compare,
+    /// The samples of the selected channel in time.
+    Raw,
+}
+
+/// Settings kept between launches.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Settings {
+    pub dark: bool,
+    pub fit: FitSettings,
+    pub analysis: AnalysisSettings,
+    pub plot: PlotSettings,
+    pub view: View,
+    /// Most recent first (absolute paths).
+    pub recent: Vec<PathBuf>,
+    /// What was open at the last exit, reopened at launch when no file is given.
+    pub session: Vec<Vec<PathBuf>>,
+    /// Sample interval of data files without a time column (s); `None`: they need one.
+    pub file_dt_s: Option<f64>,
+    /// Rate unit assumed for data files.
+    pub file_unit: Rate,
+    /// Bootstrap refits per fit for the table's uncertainties (0: none).
+    pub bootstrap: usize,
+    /// CSV exports with `;` and decimal commas.
+    pub decimal_comma: bool,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self {
+            dark: true,
+            fit: FitSettings::default(),
+            analysis: AnalysisSettings::default(),
+            plot: PlotSettings::default(),
+            view: View::Curves,
+            recent: Vec::new(),
+            session: Vec::new(),
+            file_dt_s: Some(0.004),
+            file_unit: Rate::DegPerS,
+            bootstrap: 40,
+            decimal_comma: false,
+        }
+    }
+}

@@ -1,0 +1,115 @@
+//! One opened unit with its curves, its fits (kept by method) and its report table.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use allan_core::AllanVariance;
+use allan_core::fit::{Fit, FitMethod};
+use allan_core::report::Report;
+use allan_worker::LoadedUnit;
+
+use super::settings::FitSettings;
+
+/// The fits of one curve, one per method.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MethodFits {
+    pub mpo: Option<Fit>,
+    pub ls: Option<Fit>,
+    pub wls: Option<Fit>,
+}
+
+impl MethodFits {
+    /// Sorts fits into their methods.
+    pub fn from_fits(fits: Vec<Fit>) -> Self {
+        let mut out = Self::default();
+        for f in fits {
+            let m = f.method;
+            *out.slot(m) = Some(f);
+        }
+        out
+    }
+
+    fn slot(&mut self, m: FitMethod) -> &mut Option<Fit> {
+        match m {
+            FitMethod::Mpo => &mut self.mpo,
+            FitMethod::Ls => &mut self.ls,
+            FitMethod::Wls => &mut self.wls,
+        }
+    }
+
+    pub fn get(&self, m: FitMethod) -> Option<&Fit> {
+        match m {
+            FitMethod::Mpo => self.mpo.as_ref(),
+            FitMethod::Ls => self.ls.as_ref(),
+            FitMethod::Wls => self.wls.as_ref(),
+        }
+    }
+}
+
+/// What a report table was computed for: it is current while these equal the settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReportKey {
+    pub fit: FitSettings,
+    pub bootstrap: usize,
+}
+
+/// One opened unit (a unit file, or data files taken as the runs of one unit).
+pub struct Source {
+    pub id: u64,
+    /// What was opened, to reopen it (a unit file, or the data files; absolute paths).
+    pub opened: Vec<PathBuf>,
+    pub unit: Arc<LoadedUnit>,
+    /// `visible[channel][run]`.
+    pub visible: Vec<Vec<bool>>,
+    /// `fits[(run, channel)]`, or why they failed.
+    pub fits: HashMap<(usize, usize), Result<MethodFits, String>>,
+    /// The report table and what it was computed for.
+    pub report: Option<(Result<Report, String>, ReportKey)>,
+}
+
+impl Source {
+    pub fn name(&self) -> &str {
+        &self.unit.spec.name
+    }
+
+    pub fn channels(&self) -> usize {
+        self.unit.spec.channels.len()
+    }
+
+    pub fn runs(&self) -> usize {
+        self.unit.runs.len()
+    }
+
+    pub fn curve(&self, run: usize, channel: usize) -> &AllanVariance {
+        &self.unit.runs[run].channels[channel].curve
+    }
+
+    /// The fits of `(run, channel)`, when there are.
+    pub fn fits(&self, run: usize, channel: usize) -> Option<&MethodFits> {
+        self.fits.get(&(run, channel))?.as_ref().ok()
+    }
+
+    pub fn fit(&self, run: usize, channel: usize, method: FitMethod) -> Option<&Fit> {
+        self.fits(run, channel)?.get(method)
+    }
+
+    /// A short name of a run: its file name without `.gz`, `.csv`, `.txt` or `.dat`.
+    pub fn run_name(&self, run: usize) -> String {
+        let mut name = self.unit.spec.runs[run]
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| format!("run {}", run + 1));
+        for ext in [".gz", ".csv", ".txt", ".dat"] {
+            if name.len() > ext.len() && name.to_ascii_lowercase().ends_with(ext) {
+                name.truncate(name.len() - ext.len());
+            }
+        }
+        name
+    }
+
+    /// The report, when one is computed and did not fail.
+    pub fn report_ok(&self) -> Option<&Report> {
+        self.report.as_ref()?.0.as_ref().ok()
+    }
+}

@@ -1,0 +1,56 @@
+//! The foot of the window: the error panel (every error listed, each dismissable) and the
+//! status line, whose job indicator always takes the same space.
+
+use super::command::Command;
+use super::model::{JobKind, Model};
+
+#[derive(Default)]
+pub struct StatusBar {
+    /// How long the last frame's layout took (ms).
+    pub frame_ms: f32,
+}
+
+impl StatusBar {
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
+        let mut out = Vec::new();
+        for (i, e) in model.errors.iter().enumerate() {
+            ui.horizontal(|ui| {
+                if ui.small_button("dismiss").on_hover_text("Remove this message").clicked() {
+                    out.push(Command::DismissError(i));
+                }
+                ui.colored_label(ui.visuals().error_fg_color, format!("Error: {e}"));
+            });
+        }
+        ui.horizontal(|ui| {
+            ui.set_min_height(20.0);
+            let fits = model.jobs.values().filter(|j| !matches!(j.kind, JobKind::Open { .. })).count();
+            let loads = model.jobs.len() - fits;
+            // Fixed width, so nothing beside it moves when jobs come and go.
+            ui.allocate_ui(egui::vec2(190.0, 18.0), |ui| {
+                ui.horizontal(|ui| {
+                    if model.busy() {
+                        ui.spinner();
+                        let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+                        let mut parts = Vec::new();
+                        if loads > 0 {
+                            parts.push(plural(loads, "load", "loads"));
+                        }
+                        if fits > 0 {
+                            parts.push(plural(fits, "fit", "fits"));
+                        }
+                        ui.label(parts.join(", "));
+                    } else {
+                        ui.label("ready");
+                    }
+                });
+            });
+            ui.separator();
+            ui.label(&model.status);
+            ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+                ui.label(format!("frame {:.1} ms", self.frame_ms))
+                    .on_hover_text("Time to lay out the last frame");
+            });
+        });
+        out
+    }
+}

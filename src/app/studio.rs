@@ -1,0 +1,194 @@
+//! The window's contents without the eframe shell: the model, one value per panel, the
+//! screenshot plumbing. Each frame drains the worker, draws every panel (each gives back
+//! commands), turns user actions into commands, then applies them to the model.
+
+use std::path::PathBuf;
+
+use egui::Panel;
+
+use super::command::{Command, UICommand};
+use super::compare::CompareView;
+use super::curves::CurvesView;
+use super::data::DataPanel;
+use super::fit_panel::FitPanel;
+use super::menu::{MenuBar, SettingsWindow};
+use super::model::Model;
+use super::raw::RawView;
+use super::results::ResultsPanel;
+use super::screenshot::Screenshot;
+use super::settings::View;
+use super::status::StatusBar;
+
+pub struct Studio {
+    pub model: Model,
+    menu: MenuBar,
+    settings_window: SettingsWindow,
+    data: DataPanel,
+    fit: FitPanel,
+    curves: CurvesView,
+    compare: CompareView,
+    raw: RawView,
+    results: ResultsPanel,
+    status: StatusBar,
+    pub screenshot: Screenshot,
+    /// Commands queued from outside (tests, drag and drop), applied with the frame's own.
+    pub pending: Vec<Command>,
+}
+
+impl Studio {
+    pub fn new(model: Model) -> Self {
+        Self {
+            model,
+            menu: MenuBar,
+            settings_window: SettingsWindow::default(),
+            data: DataPanel,
+            fit: FitPanel,
+            curves: CurvesView::default(),
+            compare: CompareView::default(),
+            raw: RawView,
+            results: ResultsPanel,
+            status: StatusBar::default(),
+            screenshot: Screenshot::default(),
+            pending: Vec::new(),
+        }
+    }
+
+    /// Whether nothing is running and nothing is left to apply.
+    pub fn settled(&self) -> bool {
+        !self.model.busy() && self.pending.is_empty()
+    }
+
+    /// One frame: events in, panels drawn, commands applied.
+    pub fn frame(&mut self, ui: &mut egui::Ui) {
+        let start = std::time::Instant::now();
+        self.model.poll();
+        let ctx = ui.ctx().clone();
+        let mut actions = UICommand::pressed(&ctx);
+        let mut commands = std::mem::take(&mut self.pending);
+        let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).collect());
+        if !dropped.is_empty() {
+            commands.push(Command::Open(dropped));
+        }
+        let model = &self.model;
+        Panel::top("menu").show(ui, |ui| {
+            let (a, c) = self.menu.ui(ui, model);
+            actions.extend(a);
+            commands.extend(c);
+        });
+        Panel::bottom("status").show(ui, |ui| commands.extend(self.status.ui(ui, model)));
+        Panel::left("side").resizable(true).default_size(310.0).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                // The fit controls first: their place never moves under the pointer.
+                ui.heading("Fit");
+                commands.extend(self.fit.ui(ui, model));
+                ui.separator();
+                ui.heading("Data");
+                commands.extend(self.data.ui(ui, model));
+            });
+        });
+        Panel::bottom("results")
+            .resizable(true)
+            .default_size(250.0)
+            .min_size(140.0)
+            .show(ui, |ui| {
+                ui.heading("Results");
+                commands.extend(self.results.ui(ui, model));
+            });
+        egui::CentralPanel::default().show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for (c, v) in [(UICommand::ViewCurves, View::Curves), (UICommand::ViewCompare, View::Compare), (UICommand::ViewRaw, View::Raw)] {
+                    if ui
+                        .selectable_label(model.settings.view == v, c.label())
+                        .on_hover_text(c.tooltip_with_shortcut(ui.ctx()))
+                        .clicked()
+                    {
+                        commands.push(Command::SetView(v));
+                    }
+                }
+                ui.separator();
+                if ui.button(UICommand::ResetPlot.label()).on_hover_text(UICommand::ResetPlot.tooltip_with_shortcut(ui.ctx())).clicked() {
+                    actions.push(UICommand::ResetPlot);
+                }
+                ui.label(egui::RichText::new("scroll: zoom · drag: pan · right-drag: fit τ range").weak());
+            });
+            commands.extend(match model.settings.view {
+                View::Curves => self.curves.ui(ui, model),
+                View::Compare => self.compare.ui(ui, model),
+                View::Raw => self.raw.ui(ui, model),
+            });
+        });
+        commands.extend(self.settings_window.ui(&ctx, model));
+        for a in actions {
+            self.action(a, &mut commands);
+        }
+        commands.extend(self.screenshot.logic(&ctx, &self.model, self.curves.plot_rect));
+        let title = match self.model.sources.first() {
+            Some(s) if self.model.sources.len() > 1 => format!("Allan Studio — {} (+{} more)", s.name(), self.model.sources.len() - 1),
+            Some(s) => format!("Allan Studio — {}", s.name()),
+            None => "Allan Studio".into(),
+        };
+        ctx.send_viewport_cmd(egui::ViewportCommand::Title(title));
+        ctx.set_theme(if self.model.settings.dark { egui::Theme::Dark } else { egui::Theme::Light });
+        for c in commands {
+            match c {
+                Command::ExportPlot(path) => self.screenshot.plot_png = Some(path),
+                c => self.model.apply(c),
+            }
+        }
+        self.status.frame_ms = start.elapsed().as_secs_f32() * 1e3;
+    }
+
+    /// A user action: a dialog, or a command.
+    fn action(&mut self, a: UICommand, out: &mut Vec<Command>) {
+        match a {
+            UICommand::Open => {
+                if let Some(paths) = rfd::FileDialog::new()
+                    .set_title("Open unit files, data files or a session")
+                    .add_filter("unit, data or session", &["toml", "csv", "txt", "dat", "gz", "json"])
+                    .add_filter("all files", &["*"])
+                    .pick_files()
+                {
+                    out.push(Command::Open(paths));
+                }
+            }
+            UICommand::ExportTable => {
+                let filters = [("CSV (long layout)", "csv"), ("Markdown (paper layout)", "md")];
+                if let Some(path) = save_dialog("Export the results table", &filters, "report.csv") {
+                    let markdown = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("md"));
+                    out.push(Command::ExportTable { path, markdown });
+                }
+            }
+            UICommand::ExportPlot => {
+                if let Some(path) = save_dialog("Export the curves plot", &[("PNG", "png")], "curves.png") {
+                    out.push(Command::ExportPlot(path));
+                }
+            }
+            UICommand::SaveSession => {
+                if let Some(path) = save_dialog("Save the session", &[("Allan Studio session", "json")], "session.json") {
+                    out.push(Command::SaveSession(path));
+                }
+            }
+            UICommand::Settings => self.settings_window.open = true,
+            UICommand::ToggleTheme => out.push(Command::ToggleTheme),
+            UICommand::MethodMpo | UICommand::MethodLs | UICommand::MethodWls => {
+                out.extend(a.method().map(Command::SetMethod));
+            }
+            UICommand::ViewCurves => out.push(Command::SetView(View::Curves)),
+            UICommand::ViewCompare => out.push(Command::SetView(View::Compare)),
+            UICommand::ViewRaw => out.push(Command::SetView(View::Raw)),
+            UICommand::ResetPlot => {
+                self.curves.reset = true;
+                self.compare.reset = true;
+            }
+        }
+    }
+}
+
+/// The save dialog with `filters` (name, extension); `None` when the user cancels.
+fn save_dialog(title: &str, filters: &[(&str, &str)], name: &str) -> Option<PathBuf> {
+    filters
+        .iter()
+        .fold(rfd::FileDialog::new().set_title(title), |d, (n, e)| d.add_filter(*n, &[*e]))
+        .set_file_name(name)
+        .save_file()
+}

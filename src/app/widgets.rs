@@ -1,0 +1,124 @@
+//! A number field that takes typed input: the text is kept while the field has focus and
+//! committed on Enter or when focus leaves; a value out of range or not a number is
+//! refused with a visible hint, and the last good value stays in force.
+
+use std::ops::RangeInclusive;
+
+/// The edit state of one field (egui's memory, keyed by the field's id).
+#[derive(Clone, Default)]
+struct Edit {
+    text: String,
+    error: Option<String>,
+}
+
+/// A labelled number field. The value shown is `value * display_factor` (100 for a
+/// percentage), with `unit` after it.
+pub struct NumberField<'a> {
+    pub label: &'a str,
+    pub value: f64,
+    pub range: RangeInclusive<f64>,
+    pub display_factor: f64,
+    pub unit: &'a str,
+    pub tooltip: &'a str,
+    pub width: f32,
+}
+
+impl NumberField<'_> {
+    /// Draws the field; `Some(value)` when a new valid value was committed.
+    pub fn show(self, ui: &mut egui::Ui) -> Option<f64> {
+        let id = ui.make_persistent_id(("number-field", self.label));
+        let shown = |v: f64| format_value(v * self.display_factor);
+        let mut edit: Edit = ui.data_mut(|d| d.get_temp(id)).unwrap_or_default();
+        let mut committed = None;
+        ui.horizontal(|ui| {
+            let label = ui.label(self.label);
+            let focused_before = ui.memory(|m| m.has_focus(id.with("edit")));
+            if !focused_before && edit.error.is_none() {
+                edit.text = shown(self.value);
+            }
+            let r = ui
+                .add(
+                    egui::TextEdit::singleline(&mut edit.text)
+                        .id(id.with("edit"))
+                        .desired_width(self.width),
+                )
+                .labelled_by(label.id)
+                .on_hover_text(self.tooltip);
+            if !self.unit.is_empty() {
+                ui.label(self.unit);
+            }
+            let enter = r.has_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            if r.lost_focus() || enter {
+                match parse(&edit.text) {
+                    Some(v) if self.range.contains(&(v / self.display_factor)) => {
+                        edit.error = None;
+                        edit.text = shown(v / self.display_factor);
+                        if v / self.display_factor != self.value {
+                            committed = Some(v / self.display_factor);
+                        }
+                    }
+                    Some(_) => {
+                        edit.error = Some(format!(
+                            "must be {} .. {}{}",
+                            shown(*self.range.start()),
+                            shown(*self.range.end()),
+                            if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) }
+                        ));
+                    }
+                    None => edit.error = Some(format!("'{}' is not a number", edit.text.trim())),
+                }
+            }
+            if let Some(e) = &edit.error {
+                ui.painter().rect_stroke(
+                    r.rect.expand(1.0),
+                    2.0,
+                    egui::Stroke::new(1.5, ui.visuals().error_fg_color),
+                    egui::StrokeKind::Outside,
+                );
+                ui.colored_label(ui.visuals().error_fg_color, e);
+            }
+        });
+        ui.data_mut(|d| d.insert_temp(id, edit));
+        committed
+    }
+}
+
+/// A number as typed: a decimal point or comma, an exponent.
+fn parse(text: &str) -> Option<f64> {
+    text.trim().replace(',', ".").parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// Up to 6 significant digits, no trailing zeros.
+fn format_value(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e6).contains(&a) {
+        let d = (5 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.d$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn typed_numbers() {
+        assert_eq!(parse(" 20 "), Some(20.0));
+        assert_eq!(parse("0,5"), Some(0.5));
+        assert_eq!(parse("1e-3"), Some(1e-3));
+        assert_eq!(parse("x"), None);
+        assert_eq!(format_value(10.0), "10");
+        assert_eq!(format_value(0.004), "0.004");
+        assert_eq!(format_value(2.5e-7), "2.5e-7");
+    }
+}

@@ -1,0 +1,211 @@
+//! The report tables as files: the paper's layout (rows = characteristics, columns =
+//! channels x methods, one table per sensor kind) and the long layout (one row per channel
+//! x run x method x characteristic, then the mean and the spread), in Markdown or CSV
+//! (written with the `csv` crate; `;` and decimal commas for spreadsheets in locales that
+//! write 0,5). The CLI's `report` and the window's export both write through here.
+
+use allan_core::report::{Entry, Report, Verdict};
+use allan_core::units::{SensorKind, to_report};
+
+/// How a report table is written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    Markdown,
+    Csv { decimal_comma: bool },
+}
+
+impl Style {
+    /// A value in the files: 5 significant digits in exponent form (a decimal comma when
+    /// asked), so that no digit of the report is lost to a spreadsheet.
+    fn number(self, v: f64) -> String {
+        let s = format!("{v:.4e}");
+        match self {
+            Style::Csv {
+                decimal_comma: true,
+            } => s.replace('.', ","),
+            _ => s,
+        }
+    }
+}
+
+/// Rows of cells, written as a Markdown table (header rule after the first row) or CSV.
+fn write_rows(style: Style, rows: &[Vec<String>]) -> String {
+    match style {
+        Style::Markdown => {
+            let mut s = String::new();
+            for (i, row) in rows.iter().enumerate() {
+                s.push_str(&format!("| {} |\n", row.join(" | ")));
+                if i == 0 {
+                    s.push_str(&format!("|{}\n", "---|".repeat(row.len())));
+                }
+            }
+            s
+        }
+        Style::Csv { decimal_comma } => {
+            let mut w = csv::WriterBuilder::new()
+                .delimiter(if decimal_comma { b';' } else { b',' })
+                .from_writer(Vec::new());
+            for row in rows {
+                // Writing into memory cannot fail.
+                w.write_record(row).expect("CSV into memory");
+            }
+            String::from_utf8(w.into_inner().expect("CSV into memory")).expect("UTF-8 cells")
+        }
+    }
+}
+
+fn sensor_name(s: SensorKind) -> &'static str {
+    match s {
+        SensorKind::Gyro => "gyro",
+        SensorKind::Accelerometer => "accelerometer",
+    }
+}
+
+/// The entry of `channel`, `term` and `method`.
+pub fn find(
+    r: &Report,
+    channel: usize,
+    term: allan_core::Term,
+    method: allan_core::FitMethod,
+) -> Option<&Entry> {
+    r.entries
+        .iter()
+        .find(|e| e.channel == channel && e.term == term && e.method == method)
+}
+
+/// Rows = characteristics, columns = channels x methods, one table per sensor kind.
+pub fn paper(r: &Report, style: Style) -> String {
+    let mut s = String::new();
+    if style == Style::Markdown {
+        s.push_str(&format!(
+            "# {}\n\nRuns: {}; each cell: mean over the runs ± its standard uncertainty (parametric bootstrap), then the spread (standard deviation) between the runs; FAIL = mean over the datasheet limit; not resolved = a run's fit set the term to zero (an upper bound only, not judged).\n\n",
+            r.unit.name,
+            r.unit.runs.len()
+        ));
+    }
+    for (sensor, title) in [
+        (SensorKind::Accelerometer, "Accelerometers"),
+        (SensorKind::Gyro, "Gyros"),
+    ] {
+        let chans: Vec<usize> = (0..r.unit.channels.len())
+            .filter(|&c| r.unit.channels[c].sensor == sensor)
+            .collect();
+        if chans.is_empty() {
+            continue;
+        }
+        if style == Style::Markdown {
+            s.push_str(&format!("## {title}\n\n"));
+        }
+        let mut head = vec!["characteristic".to_string(), "unit".to_string()];
+        for &c in &chans {
+            for m in &r.methods {
+                head.push(format!("{} {}", r.unit.channels[c].name, m.label()));
+            }
+        }
+        let mut rows = vec![head];
+        for term in r.terms.iter() {
+            let Some(any) = chans.iter().find_map(|&c| find(r, c, term, r.methods[0])) else {
+                continue;
+            };
+            let mut row = vec![term.name().to_string(), any.unit.to_string()];
+            for &c in &chans {
+                for &m in &r.methods {
+                    row.push(find(r, c, term, m).map_or(String::new(), |e| cell(e, style)));
+                }
+            }
+            rows.push(row);
+        }
+        s.push_str(&write_rows(style, &rows));
+        s.push('\n');
+    }
+    s
+}
+
+/// A cell of the paper's layout: mean ± u; spread (limit, verdict).
+fn cell(e: &Entry, style: Style) -> String {
+    let unresolved = e.resolved.iter().filter(|&&r| !r).count();
+    if unresolved == e.resolved.len() {
+        return "not resolved".into();
+    }
+    let mut cell = match e.uncertainty {
+        Some(u) => format!("{} ± {}", style.number(e.mean), style.number(u)),
+        None => style.number(e.mean),
+    };
+    cell.push_str(&format!("; spread {}", style.number(e.spread)));
+    if unresolved > 0 {
+        cell.push_str(&format!(
+            "; not resolved in {unresolved} of {} runs",
+            e.resolved.len()
+        ));
+    }
+    if let Some(l) = e.limit {
+        let v = e.verdict();
+        let v = if v == Verdict::NotResolved {
+            "not judged"
+        } else {
+            v.as_str()
+        };
+        cell.push_str(&format!(" (limit {}, {v})", style.number(l)));
+    }
+    cell
+}
+
+/// One row per channel x run x method x characteristic, then the mean of the runs and the
+/// spread between them. A run whose fit set the term to zero says "not resolved".
+pub fn long(r: &Report, style: Style) -> String {
+    let head: Vec<String> = [
+        "unit",
+        "channel",
+        "kind",
+        "run",
+        "method",
+        "term",
+        "value",
+        "uncertainty",
+        "report_unit",
+        "limit",
+        "verdict",
+    ]
+    .map(String::from)
+    .to_vec();
+    let mut rows = vec![head];
+    for e in &r.entries {
+        let ch = &r.unit.channels[e.channel];
+        let limit = e.limit.map_or(String::new(), |l| style.number(l));
+        let mi = r.methods.iter().position(|&m| m == e.method).unwrap_or(0);
+        let fit_u = |run: usize| {
+            r.fits[run][e.channel][mi]
+                .uncertainty
+                .and_then(|u| u[e.term.index()])
+                .map(|u| to_report(&ch.unit, e.term, u).value)
+        };
+        let runs = e.per_run.iter().enumerate().map(|(i, v)| {
+            let note = if e.resolved[i] {
+                ""
+            } else {
+                Verdict::NotResolved.as_str()
+            };
+            (r.unit.runs[i].display().to_string(), *v, fit_u(i), note)
+        });
+        let summary = [
+            ("mean".to_string(), e.mean, e.uncertainty, e.verdict().as_str()),
+            ("spread".to_string(), e.spread, None, ""),
+        ];
+        for (run, value, u, verdict) in runs.chain(summary) {
+            rows.push(vec![
+                r.unit.name.clone(),
+                ch.name.clone(),
+                sensor_name(ch.sensor).to_string(),
+                run,
+                e.method.as_str().to_string(),
+                e.term.to_string(),
+                style.number(value),
+                u.map_or(String::new(), |u| style.number(u)),
+                e.unit.to_string(),
+                limit.clone(),
+                verdict.to_string(),
+            ]);
+        }
+    }
+    write_rows(style, &rows)
+}
