@@ -10,7 +10,7 @@ use std::sync::Arc;
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::unit::{ChannelSpec, UnitSpec};
 use allan_core::{AnalysisOptions, SampleKind, Series, TauGrid, analyze};
-use allan_studio::app::{AppState, Settings};
+use allan_studio::app::{Command, CurveId, Model, Settings, Studio};
 use allan_worker::{ChannelRun, Envelope, LoadedRun, LoadedUnit, Output, Slot};
 use criterion::{Criterion, criterion_group, criterion_main};
 use egui_kittest::Harness;
@@ -88,39 +88,52 @@ fn unit() -> LoadedUnit {
 }
 
 fn bench(c: &mut Criterion) {
-    let mut state = AppState::new(Settings::default());
-    state.add_loaded(vec!["bench.toml".into()], unit());
-    state.sources[0]
-        .visible
-        .iter_mut()
-        .flatten()
-        .for_each(|v| *v = true);
+    let mut model = Model::new(Settings::default());
+    model.add_source(vec!["bench.toml".into()], unit(), None);
+    let all = (0..CHANNELS)
+        .flat_map(|channel| {
+            (0..RUNS).map(move |run| {
+                (
+                    CurveId {
+                        source: 1,
+                        channel,
+                        run,
+                    },
+                    true,
+                )
+            })
+        })
+        .collect();
+    model.apply(Command::SetVisible(all));
     let mut h = Harness::builder()
         .with_size([1400.0, 900.0])
-        .build_ui_state(
-            |ui, app: &mut AppState| {
-                app.logic();
-                app.ui(ui);
-            },
-            state,
-        );
+        .build_ui_state(|ui, app: &mut Studio| app.frame(ui), Studio::new(model));
     // Fits and the table in, then a job that runs until the bench ends.
-    while h.state().busy() {
+    while !h.state().settled() {
         h.step();
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let job = h.state_mut().worker.submit(Slot::Load(999), |ctx| {
+    let job = h.state_mut().model.submit(Slot::Load(999), |ctx| {
         while !ctx.cancelled() {
             ctx.progress("reading (bench)", 0.5);
             std::thread::sleep(std::time::Duration::from_millis(2));
         }
         Ok(Output::Fits(Vec::new()))
     });
-    h.state_mut().track_open(job, vec!["running.csv".into()]);
+    h.state_mut()
+        .model
+        .track_open(job, vec!["running.csv".into()]);
     h.step();
-    assert!(h.state().busy());
-    let shown: usize = h.state().sources[0].fits.len();
-    assert_eq!(shown, CHANNELS * RUNS, "every curve fitted");
+    assert!(h.state().model.busy());
+    assert_eq!(
+        h.state().model.sources[0].fits.len(),
+        CHANNELS * RUNS,
+        "every curve fitted"
+    );
+    assert_eq!(
+        allan_studio::app::curves_shown(&h.state().model).len(),
+        CHANNELS * RUNS
+    );
     c.bench_function(
         "frame: 16 curves x 200 points, fits, table, a job running",
         |b| {
@@ -129,7 +142,7 @@ fn bench(c: &mut Criterion) {
                 let shapes = h.output().shapes.clone();
                 let ppp = h.output().pixels_per_point;
                 black_box(h.ctx.tessellate(shapes, ppp).len())
-            })
+            });
         },
     );
 }

@@ -1,40 +1,43 @@
-//! The window's state driven through its accessibility tree (egui_kittest, no display):
-//! the method switch, a term unchecked, a bad file, an export. The harness also fails on
-//! any glyph the fonts lack.
+//! The window driven through its accessibility tree (egui_kittest, no display): typed
+//! numbers, the method switch, terms switched off, "not resolved", the B tangent, stable
+//! colours, the bootstrap setting, a bad file, exports, every view and a session. The
+//! harness also fails on any glyph the fonts lack.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use allan_core::Term;
 use allan_core::fit::FitMethod;
-use allan_studio::app::{AppState, Command, Settings, number, sample_unit};
+use allan_core::report::Verdict;
+use allan_studio::app::{Command, CurveId, Model, Settings, Studio, sample_unit};
+use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
-fn harness() -> Harness<'static, AppState> {
-    let mut state = AppState::new(Settings::default());
-    state.open(vec![sample_unit().expect("the bundled sample unit")]);
+fn harness_with(model: Model) -> Harness<'static, Studio> {
     let mut h = Harness::builder()
-        .with_size([1400.0, 1000.0])
-        .build_ui_state(
-            |ui, app: &mut AppState| {
-                app.logic();
-                app.ui(ui);
-            },
-            state,
-        );
+        .with_size([1400.0, 900.0])
+        .build_ui_state(|ui, app: &mut Studio| app.frame(ui), Studio::new(model));
     settle(&mut h);
     h
 }
 
+fn harness() -> Harness<'static, Studio> {
+    let mut model = Model::new(Settings::default());
+    model.apply(Command::Open(vec![
+        sample_unit().expect("the bundled sample unit"),
+    ]));
+    harness_with(model)
+}
+
 /// Steps until every job is done and every command applied.
-fn settle(h: &mut Harness<'static, AppState>) {
+fn settle(h: &mut Harness<'static, Studio>) {
     let start = Instant::now();
     loop {
         h.step();
-        if !h.state().busy() && h.state().commands.is_empty() {
+        if h.state().settled() {
             h.step();
-            if !h.state().busy() {
+            if h.state().settled() {
                 h.step();
                 return;
             }
@@ -47,62 +50,257 @@ fn settle(h: &mut Harness<'static, AppState>) {
     }
 }
 
-/// The run-mean of `term` of the first channel by `method`, from the state's report.
-fn mean(h: &Harness<'static, AppState>, term: Term, method: FitMethod) -> f64 {
-    let s = &h.state().sources[0];
-    let r = s.report.as_ref().unwrap().as_ref().unwrap();
+fn command(h: &mut Harness<'static, Studio>, c: Command) {
+    h.state_mut().pending.push(c);
+    settle(h);
+}
+
+/// The report entry of channel 0 for `term` and `method`.
+fn entry(
+    h: &Harness<'static, Studio>,
+    channel: usize,
+    term: Term,
+    method: FitMethod,
+) -> allan_core::report::Entry {
+    let r = h.state().model.sources[0].report_ok().expect("a report");
     r.entries
         .iter()
-        .find(|e| e.channel == 0 && e.term == term && e.method == method)
-        .unwrap()
-        .mean
+        .find(|e| e.channel == channel && e.term == term && e.method == method)
+        .expect("an entry")
+        .clone()
+}
+
+/// Replaces the text of the number field labelled `label` and presses Enter.
+fn type_into(h: &mut Harness<'static, Studio>, label: &str, text: &str) {
+    h.get_by_role_and_label(Role::TextInput, label).focus();
+    h.step();
+    for _ in 0..12 {
+        h.key_press(egui::Key::Backspace);
+    }
+    h.get_by_role_and_label(Role::TextInput, label)
+        .type_text(text);
+    h.step();
+}
+
+#[test]
+fn typing_20_into_the_bound_gives_20_percent() {
+    let mut h = harness();
+    type_into(&mut h, "eq. (1) bound", "2");
+    // Nothing is committed while typing.
+    assert_eq!(h.state().model.settings.fit.max_error, 0.1);
+    h.get_by_role_and_label(Role::TextInput, "eq. (1) bound")
+        .type_text("0");
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    assert_eq!(h.state().model.settings.fit.max_error, 0.2);
+    assert_eq!(
+        h.get_by_role_and_label(Role::TextInput, "eq. (1) bound")
+            .value()
+            .as_deref(),
+        Some("20")
+    );
+    // The fits now use exactly the points within 20 % (counted here from the curve).
+    let s = &h.state().model.sources[0];
+    let fit = s.fit(0, 4, FitMethod::Mpo).unwrap();
+    let within: Vec<bool> = s
+        .curve(0, 4)
+        .points
+        .iter()
+        .map(|p| p.rel_error <= 0.2)
+        .collect();
+    assert_eq!(fit.used, within);
+    assert!(
+        within.iter().filter(|u| **u).count()
+            > s.curve(0, 4)
+                .points
+                .iter()
+                .filter(|p| p.rel_error <= 0.1)
+                .count()
+    );
+    // A value out of range or not a number is refused with a hint; the bound stays.
+    type_into(&mut h, "eq. (1) bound", "5000");
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    h.get_by_label_contains("must be 0.1 .. 1000 %");
+    assert_eq!(h.state().model.settings.fit.max_error, 0.2);
+    type_into(&mut h, "eq. (1) bound", "abc");
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    h.get_by_label("'abc' is not a number");
+    assert_eq!(h.state().model.settings.fit.max_error, 0.2);
 }
 
 #[test]
 fn switching_mpo_to_ls_changes_the_table() {
     let mut h = harness();
-    assert_eq!(h.state().sources.len(), 1);
     h.get_by_label("MPO mean ± u");
     assert!(h.query_by_label("LS mean ± u").is_none());
-    let mpo_b = mean(&h, Term::B, FitMethod::Mpo);
+    let mpo_b = entry(&h, 4, Term::B, FitMethod::Mpo).mean;
     h.get_by_label("LS").click();
     settle(&mut h);
     h.get_by_label("LS mean ± u");
     h.get_by_label("MPO mean");
-    let ls_b = mean(&h, Term::B, FitMethod::Ls);
+    let ls = entry(&h, 4, Term::B, FitMethod::Ls);
     assert!(
-        (ls_b - mpo_b).abs() > 1e-6 * mpo_b.abs(),
-        "the two methods differ on B ({ls_b} vs {mpo_b})"
+        (ls.mean - mpo_b).abs() > 1e-6 * mpo_b.abs(),
+        "the two methods differ on B"
     );
-    // The first channel's B row now leads with the LS mean (± its uncertainty).
-    let shown = format!("{} ±", number(ls_b));
+    // FOG1's B row leads with the LS mean in its row's scale (10^-3 deg/h).
+    let u = ls.uncertainty.unwrap();
+    let shown = allan_studio::app::RowScale::new(
+        ls.mean.max(ls.per_run[0]).max(ls.per_run[1]),
+        ls.mean,
+        Some(u),
+    );
+    h.get_by_label(&format!("{} ± {}", shown.format(ls.mean), shown.format(u)));
+    // Every curve has fits by every method: the residual plot can show WLS at once.
     assert!(
-        h.query_by_label_contains(&shown).is_some(),
-        "the table shows the LS mean {shown}"
+        h.state().model.sources[0]
+            .fit(0, 0, FitMethod::Wls)
+            .is_some()
     );
 }
 
 #[test]
-fn unchecking_a_term_removes_its_coefficient() {
+fn a_switched_off_term_keeps_its_row() {
     let mut h = harness();
-    assert_eq!(h.query_all_by_label("Q (quantization noise)").count(), 8);
-    assert_eq!(
+    let rows = |h: &Harness<'static, Studio>| {
         h.query_all_by_label("N (random walk (white noise))")
-            .count(),
-        8
-    );
-    h.get_by_label("Q").click();
+            .count()
+    };
+    assert_eq!(rows(&h), 8);
+    h.get_by_label("N").click();
     settle(&mut h);
-    assert_eq!(h.query_all_by_label("Q (quantization noise)").count(), 0);
-    assert_eq!(
-        h.query_all_by_label("N (random walk (white noise))")
-            .count(),
-        8
+    // The gyros have an N limit: their rows stay, marked, with no verdict.
+    assert_eq!(rows(&h), 4);
+    assert_eq!(h.query_all_by_label("term off: not fitted").count(), 4);
+    assert_eq!(h.query_all_by_label("not checked").count(), 4);
+    let fit = h.state().model.sources[0]
+        .fit(0, 4, FitMethod::Mpo)
+        .unwrap();
+    assert_eq!(fit.coefficients.get(Term::N), None);
+}
+
+#[test]
+fn a_zero_coefficient_reads_not_resolved() {
+    let h = harness();
+    // MA1's R: every run's MPO fit sets it to zero (the engine's own fits say so).
+    let e = entry(&h, 0, Term::R, FitMethod::Mpo);
+    let s = &h.state().model.sources[0];
+    let zero = |run| {
+        s.fit(run, 0, FitMethod::Mpo)
+            .unwrap()
+            .coefficients
+            .get(Term::R)
+            == Some(0.0)
+    };
+    assert!(
+        zero(0) && zero(1),
+        "the fixture: MA1's R is fitted to zero in both runs"
     );
-    let s = &h.state().sources[0];
-    let fit = s.fit(0, 0, FitMethod::Mpo).unwrap();
-    assert_eq!(fit.coefficients.get(Term::Q), None);
-    assert!(fit.coefficients.get(Term::N).is_some());
+    assert_eq!(e.resolved, vec![false, false]);
+    assert_ne!(e.verdict(), Verdict::Pass);
+    // Its row: "not resolved" for the mean and both runs, no "0".
+    let row = h.get_all_by_label("R (rate ramp)").next().unwrap().rect();
+    let in_row = h
+        .query_all_by_label("not resolved")
+        .filter(|n| (n.rect().center().y - row.center().y).abs() < 3.0)
+        .count();
+    assert!(in_row >= 3, "{in_row} 'not resolved' cells in MA1's R row");
+    // Nothing unresolved ever passes.
+    let r = h.state().model.sources[0].report_ok().unwrap();
+    assert!(
+        r.entries
+            .iter()
+            .all(|e| e.all_resolved() || e.verdict() != Verdict::Pass)
+    );
+}
+
+#[test]
+fn the_b_tangent_ignores_points_beyond_the_bound() {
+    let mut h = harness();
+    // FOG1 run1 chosen: its legend reads the B tangent off.
+    command(
+        &mut h,
+        Command::Select(CurveId {
+            source: 1,
+            channel: 4,
+            run: 0,
+        }),
+    );
+    command(
+        &mut h,
+        Command::SetVisible(vec![(
+            CurveId {
+                source: 1,
+                channel: 4,
+                run: 0,
+            },
+            true,
+        )]),
+    );
+    let s = &h.state().model.sources[0];
+    let pts = &s.curve(0, 4).points;
+    // Naively: the lowest sigma^2 among points within the 10 % bound, as B in deg/h.
+    let floor = pts
+        .iter()
+        .filter(|p| p.rel_error <= 0.1)
+        .map(|p| p.avar)
+        .fold(f64::INFINITY, f64::min);
+    let b = (floor / Term::B.weight()).sqrt() * 3600.0;
+    let all = pts.iter().map(|p| p.avar).fold(f64::INFINITY, f64::min);
+    assert!(
+        all < floor,
+        "the fixture has a lower point beyond the bound"
+    );
+    h.get_by_label_contains(&format!("tangent ≤ {} deg/h", allan_studio::app::number(b)));
+}
+
+#[test]
+fn colours_stay_when_others_are_shown() {
+    let mut h = harness();
+    let first = CurveId {
+        source: 1,
+        channel: 0,
+        run: 0,
+    };
+    let colour = |h: &Harness<'static, Studio>| {
+        let c = allan_studio::app::curves_shown(&h.state().model);
+        (c.iter().find(|c| c.0 == first).map(|c| c.1), c)
+    };
+    let (before, shown) = colour(&h);
+    assert_eq!(shown.len(), 2);
+    h.get_by_label("show all").click();
+    settle(&mut h);
+    let (after, shown) = colour(&h);
+    assert_eq!(shown.len(), 16);
+    assert_eq!(before, after);
+    let distinct: std::collections::HashSet<_> = shown.iter().map(|c| c.1.to_array()).collect();
+    assert_eq!(distinct.len(), 16, "16 curves, 16 colours");
+    // Hiding the first keeps the others' colours.
+    command(&mut h, Command::SetVisible(vec![(first, false)]));
+    let (_, fewer) = colour(&h);
+    for (id, c) in &fewer {
+        assert_eq!(shown.iter().find(|s| s.0 == *id).unwrap().1, *c);
+    }
+}
+
+#[test]
+fn the_bootstrap_setting_reruns_the_table() {
+    let mut h = harness();
+    assert!(entry(&h, 4, Term::N, FitMethod::Mpo).uncertainty.is_some());
+    // The shortcut of the settings window (the UICommand table's), then its field.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Comma);
+    h.run_steps(3);
+    type_into(&mut h, "bootstrap refits", "0");
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    assert_eq!(h.state().model.settings.bootstrap, 0);
+    assert_eq!(entry(&h, 4, Term::N, FitMethod::Mpo).uncertainty, None);
+    assert!(
+        h.query_by_label_contains(" ± ").is_none(),
+        "no uncertainty shown"
+    );
 }
 
 #[test]
@@ -111,18 +309,20 @@ fn a_bad_file_shows_an_error_and_the_data_stay() {
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bench.csv");
     std::fs::write(&bad, "gx;gy\n1;2\n3;x\n").unwrap();
-    h.state_mut().commands.push(Command::Open(vec![bad]));
-    settle(&mut h);
+    command(&mut h, Command::Open(vec![bad]));
     h.get_by_label_contains("line 3, column 2 ('gy'): 'x' is not a number");
-    assert_eq!(h.state().sources.len(), 1, "the sample unit is still open");
+    assert_eq!(
+        h.state().model.sources.len(),
+        1,
+        "the sample unit is still open"
+    );
     assert_eq!(
         h.query_all_by_label("B (bias instability (flicker))")
             .count(),
         8
     );
     h.get_by_label("dismiss").click();
-    h.step();
-    h.step();
+    h.run_steps(2);
     assert!(h.query_by_label_contains("is not a number").is_none());
 }
 
@@ -132,39 +332,68 @@ fn export_writes_the_table() {
     let dir = tempfile::tempdir().unwrap();
     let csv: PathBuf = dir.path().join("report.csv");
     let md: PathBuf = dir.path().join("report.md");
-    h.state_mut().commands.push(Command::ExportTable {
-        path: csv.clone(),
-        markdown: false,
-    });
-    h.state_mut().commands.push(Command::ExportTable {
-        path: md.clone(),
-        markdown: true,
-    });
-    settle(&mut h);
-    let text = std::fs::read_to_string(&csv).unwrap();
-    let mut lines = text.lines();
+    command(
+        &mut h,
+        Command::ExportTable {
+            path: csv.clone(),
+            markdown: false,
+        },
+    );
+    command(
+        &mut h,
+        Command::ExportTable {
+            path: md.clone(),
+            markdown: true,
+        },
+    );
+    // The CSV read back by the csv crate: header, then 8 channels x 5 terms x 2 methods x
+    // (2 runs, mean, spread) rows.
+    let mut reader = csv::Reader::from_path(&csv).unwrap();
     assert_eq!(
-        lines.next().unwrap(),
-        "unit,channel,kind,run,method,term,value,uncertainty,report_unit,limit,verdict"
+        reader.headers().unwrap().iter().collect::<Vec<_>>(),
+        [
+            "unit",
+            "channel",
+            "kind",
+            "run",
+            "method",
+            "term",
+            "value",
+            "uncertainty",
+            "report_unit",
+            "limit",
+            "verdict"
+        ]
     );
-    // 8 channels x 3 terms x 2 methods x (2 runs, mean, spread).
-    assert_eq!(lines.count(), 8 * 3 * 2 * 4);
-    let q = mean(&h, Term::Q, FitMethod::Mpo);
-    assert!(
-        text.contains(&format!("{q:.4e}")),
-        "the MPO mean of Q {q:.4e} is in the CSV"
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    assert_eq!(rows.len(), 8 * 5 * 2 * 4);
+    let q = entry(&h, 0, Term::Q, FitMethod::Mpo);
+    let mean_row = rows
+        .iter()
+        .find(|r| &r[1] == "MA1" && &r[3] == "mean" && &r[4] == "mpo" && &r[5] == "Q")
+        .unwrap();
+    assert_eq!(
+        mean_row[6].parse::<f64>().unwrap(),
+        format!("{:.4e}", q.mean).parse::<f64>().unwrap()
     );
+    assert_eq!(&mean_row[10], "FAIL");
+    let r_rows = rows
+        .iter()
+        .filter(|r| &r[1] == "MA1" && &r[5] == "R" && &r[4] == "mpo");
+    assert!(r_rows.filter(|r| &r[10] == "not resolved").count() >= 3);
     let m = std::fs::read_to_string(&md).unwrap();
     assert!(m.contains("| characteristic | unit |"), "{m}");
     h.get_by_label_contains("wrote");
     // Never over an input file.
-    let input = h.state().sources[0].unit.spec.runs[0].clone();
+    let input = h.state().model.sources[0].unit.spec.runs[0].clone();
     let before = std::fs::metadata(&input).unwrap().len();
-    h.state_mut().commands.push(Command::ExportTable {
-        path: input.clone(),
-        markdown: false,
-    });
-    settle(&mut h);
+    command(
+        &mut h,
+        Command::ExportTable {
+            path: input.clone(),
+            markdown: false,
+        },
+    );
     h.get_by_label_contains("refusing to overwrite an input file");
     assert_eq!(std::fs::metadata(&input).unwrap().len(), before);
 }
@@ -172,8 +401,7 @@ fn export_writes_the_table() {
 #[test]
 fn every_view_draws_and_a_session_reopens() {
     let mut h = harness();
-    // The other views and the sigma plot lay out (the harness fails on a missing glyph).
-    let titles = |h: &Harness<'static, AppState>| h.query_all_by_label("FOG4").count();
+    let titles = |h: &Harness<'static, Studio>| h.query_all_by_label("FOG4").count();
     let before = titles(&h);
     h.get_by_label("Compare").click();
     h.run_steps(3);
@@ -182,21 +410,37 @@ fn every_view_draws_and_a_session_reopens() {
     h.run_steps(3);
     h.get_by_label_contains("1350000 samples every 0.004 s");
     h.get_by_label("Curves").click();
-    h.get_by_label("plot σ instead of σ²").click();
+    h.get_by_label("σ").click();
     h.run_steps(3);
-    assert!(h.state().settings.sigma);
-    // Save the session, then open it: the same unit again, as a second source.
+    assert_eq!(
+        h.state().model.settings.plot.quantity,
+        allan_studio::app::settings::Quantity::Deviation
+    );
     let dir = tempfile::tempdir().unwrap();
     let session = dir.path().join("session.json");
-    h.state_mut()
-        .commands
-        .push(Command::SaveSession(session.clone()));
-    h.step();
-    h.state_mut().commands.push(Command::Open(vec![session]));
-    settle(&mut h);
-    assert_eq!(h.state().sources.len(), 2);
+    command(&mut h, Command::SaveSession(session.clone()));
+    command(&mut h, Command::Open(vec![session]));
+    assert_eq!(h.state().model.sources.len(), 2);
+    let names: Vec<&str> = h.state().model.sources.iter().map(|s| s.name()).collect();
+    assert_eq!(names[0], names[1]);
+}
+
+#[test]
+fn analysis_settings_reanalyse_in_place() {
+    let mut h = harness();
+    let octave = h.state().model.sources[0].curve(0, 0).points.len();
+    let mut a = h.state().model.settings.analysis;
+    a.grid = allan_studio::app::settings::GridDensity::PerDecade(10);
+    a.estimator = allan_core::Estimator::Modified;
+    command(&mut h, Command::SetAnalysis(a));
+    let s = &h.state().model.sources[0];
     assert_eq!(
-        h.state().sources[1].unit.spec.name,
-        h.state().sources[0].unit.spec.name
+        h.state().model.sources.len(),
+        1,
+        "re-analysed, not opened twice"
     );
+    assert_eq!(s.id, 1);
+    assert_eq!(s.curve(0, 0).estimator, allan_core::Estimator::Modified);
+    assert!(s.curve(0, 0).points.len() > 2 * octave);
+    assert!(s.report_ok().is_some());
 }

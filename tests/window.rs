@@ -28,14 +28,14 @@ fn window_opens_on_the_sample_unit_and_draws_it() {
     let img = image::open(&png).expect("a PNG").to_rgb8();
     let (w, h) = img.dimensions();
     assert!(w >= 800 && h >= 600, "{w}x{h}");
-    // Not blank: many colours, and the colours of the two runs' curves (#1f77b4,
-    // #ff7f0e) drawn (points and fitted lines).
+    // Not blank: many colours, and the colours of the two runs' curves of the first
+    // channel (#1f77b4, #aec7e8) drawn (points and fitted lines).
     let mut colours = std::collections::HashSet::new();
     let mut curve = 0usize;
     for p in img.pixels() {
         colours.insert(p.0);
         let d = |a: u8, b: u8| (a as i32 - b as i32).abs();
-        for c in [[0x1f, 0x77, 0xb4], [0xff, 0x7f, 0x0e]] {
+        for c in [[0x1f, 0x77, 0xb4], [0xae, 0xc7, 0xe8]] {
             if (0..3).all(|i| d(p.0[i], c[i]) < 24) {
                 curve += 1;
             }

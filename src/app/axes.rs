@@ -134,8 +134,15 @@ mod tests {
             bounds: (-16.0, -7.0),
             base_step_size: 9.0 * 8.0 / 130.0,
         });
-        let steps: Vec<f64> = marks.iter().filter(|m| m.step_size >= 1.0).map(|m| m.step_size).collect();
-        assert!(!steps.is_empty() && steps.iter().all(|&s| s == 2.0), "{steps:?}");
+        let steps: Vec<f64> = marks
+            .iter()
+            .filter(|m| m.step_size >= 1.0)
+            .map(|m| m.step_size)
+            .collect();
+        assert!(
+            !steps.is_empty() && steps.iter().all(|&s| s == 2.0),
+            "{steps:?}"
+        );
         let lin = linear_marks(GridInput {
             bounds: (-1.0, 1.0),
             base_step_size: 0.1,

@@ -7,23 +7,52 @@ use egui::Color32;
 
 /// Pairs of (dark, light) shades of nine hues (the grey pair left out for the terms).
 const HUES: [(Color32, Color32); 9] = [
-    (Color32::from_rgb(0x1f, 0x77, 0xb4), Color32::from_rgb(0xae, 0xc7, 0xe8)),
-    (Color32::from_rgb(0xff, 0x7f, 0x0e), Color32::from_rgb(0xff, 0xbb, 0x78)),
-    (Color32::from_rgb(0x2c, 0xa0, 0x2c), Color32::from_rgb(0x98, 0xdf, 0x8a)),
-    (Color32::from_rgb(0xd6, 0x27, 0x28), Color32::from_rgb(0xff, 0x98, 0x96)),
-    (Color32::from_rgb(0x94, 0x67, 0xbd), Color32::from_rgb(0xc5, 0xb0, 0xd5)),
-    (Color32::from_rgb(0x8c, 0x56, 0x4b), Color32::from_rgb(0xc4, 0x9c, 0x94)),
-    (Color32::from_rgb(0xe3, 0x77, 0xc2), Color32::from_rgb(0xf7, 0xb6, 0xd2)),
-    (Color32::from_rgb(0xbc, 0xbd, 0x22), Color32::from_rgb(0xdb, 0xdb, 0x8d)),
-    (Color32::from_rgb(0x17, 0xbe, 0xcf), Color32::from_rgb(0x9e, 0xda, 0xe5)),
+    (
+        Color32::from_rgb(0x1f, 0x77, 0xb4),
+        Color32::from_rgb(0xae, 0xc7, 0xe8),
+    ),
+    (
+        Color32::from_rgb(0xff, 0x7f, 0x0e),
+        Color32::from_rgb(0xff, 0xbb, 0x78),
+    ),
+    (
+        Color32::from_rgb(0x2c, 0xa0, 0x2c),
+        Color32::from_rgb(0x98, 0xdf, 0x8a),
+    ),
+    (
+        Color32::from_rgb(0xd6, 0x27, 0x28),
+        Color32::from_rgb(0xff, 0x98, 0x96),
+    ),
+    (
+        Color32::from_rgb(0x94, 0x67, 0xbd),
+        Color32::from_rgb(0xc5, 0xb0, 0xd5),
+    ),
+    (
+        Color32::from_rgb(0x8c, 0x56, 0x4b),
+        Color32::from_rgb(0xc4, 0x9c, 0x94),
+    ),
+    (
+        Color32::from_rgb(0xe3, 0x77, 0xc2),
+        Color32::from_rgb(0xf7, 0xb6, 0xd2),
+    ),
+    (
+        Color32::from_rgb(0xbc, 0xbd, 0x22),
+        Color32::from_rgb(0xdb, 0xdb, 0x8d),
+    ),
+    (
+        Color32::from_rgb(0x17, 0xbe, 0xcf),
+        Color32::from_rgb(0x9e, 0xda, 0xe5),
+    ),
 ];
 
 /// The colour of run `run` of channel `channel` of the `source_index`-th opened unit.
 pub fn curve_color(source_index: usize, channel: usize, run: usize) -> Color32 {
     let (dark, light) = HUES[(channel + 3 * source_index) % HUES.len()];
-    let shade = if run % 2 == 0 { dark } else { light };
+    let shade = if run.is_multiple_of(2) { dark } else { light };
     // Third and later runs: the shades again, a little darker each pair.
-    shade.gamma_multiply(1.0 - 0.18 * (run / 2 % 3) as f32).to_opaque()
+    shade
+        .gamma_multiply(1.0 - 0.18 * (run / 2 % 3) as f32)
+        .to_opaque()
 }
 
 /// The colour of the term lines and tangents: the text colour, toned down.

@@ -113,7 +113,10 @@ impl UICommand {
                 "Settings…",
                 "Data files without a unit file (sample interval, rate unit), bootstrap refits, CSV format",
             ),
-            Self::ToggleTheme => ("Dark / light theme", "Switch between the dark and the light theme"),
+            Self::ToggleTheme => (
+                "Dark / light theme",
+                "Switch between the dark and the light theme",
+            ),
             Self::MethodMpo => (
                 "MPO",
                 "Multi-parameter optimisation (the method's own fit): minimises the sum of absolute ln residuals |ln σ² − ln p²| over the fitted points, coefficients ≥ 0",
@@ -134,7 +137,10 @@ impl UICommand {
                 "Compare",
                 "One plot per channel of the first unit, runs overlaid",
             ),
-            Self::ViewRaw => ("Raw", "The selected channel's samples in time (min/max envelope)"),
+            Self::ViewRaw => (
+                "Raw",
+                "The selected channel's samples in time (min/max envelope)",
+            ),
             Self::ResetPlot => (
                 "Reset view",
                 "Back to the whole curve (double-click on a plot does the same)",

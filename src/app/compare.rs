@@ -51,7 +51,16 @@ impl CompareView {
                     ui.spacing_mut().item_spacing.x = gap;
                     for c in (row * cols..(row + 1) * cols).take_while(|&c| c < n) {
                         let curves: Vec<_> = (0..s.runs())
-                            .filter_map(|run| plot_curve(model, CurveId { source: s.id, channel: c, run }))
+                            .filter_map(|run| {
+                                plot_curve(
+                                    model,
+                                    CurveId {
+                                        source: s.id,
+                                        channel: c,
+                                        run,
+                                    },
+                                )
+                            })
                             .collect();
                         let mut style = plot_style(model, &curves, "compare", reset);
                         style.terms = false;

@@ -6,9 +6,10 @@ use allan_core::units::{SensorKind, to_report};
 
 use super::colors::{curve_color, term_color};
 use super::command::{Command, CurveId};
+use super::drawn::{PlotCurve, PlotStyle};
 use super::model::Model;
 use super::numfmt::number;
-use super::plot::{PlotCurve, PlotStyle, curves_plot};
+use super::plot::curves_plot;
 use super::residuals::residuals_plot;
 use super::settings::Quantity;
 use super::tangent::tangent;
@@ -27,7 +28,14 @@ pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
         id,
         name: format!("{} {}", spec.name, s.run_name(id.run)),
         color: curve_color(si, id.channel, id.run),
-        curve: s.unit.runs.get(id.run)?.channels.get(id.channel)?.curve.as_ref(),
+        curve: s
+            .unit
+            .runs
+            .get(id.run)?
+            .channels
+            .get(id.channel)?
+            .curve
+            .as_ref(),
         fits: s.fits(id.run, id.channel),
         unit: &spec.unit,
         k2: k * k,
@@ -48,14 +56,26 @@ pub fn y_label(curves: &[PlotCurve<'_>], quantity: Quantity) -> String {
             units.sort_unstable();
             units.dedup();
             match q {
-                Quantity::Variance => format!("σ² ({})", units.iter().map(|u| format!("({u})²")).collect::<Vec<_>>().join(", ")),
+                Quantity::Variance => format!(
+                    "σ² ({})",
+                    units
+                        .iter()
+                        .map(|u| format!("({u})²"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
                 Quantity::Deviation => format!("σ ({})", units.join(", ")),
             }
         }
     }
 }
 
-pub fn plot_style<'a>(model: &Model, curves: &[PlotCurve<'_>], link: &'a str, reset: bool) -> PlotStyle<'a> {
+pub fn plot_style<'a>(
+    model: &Model,
+    curves: &[PlotCurve<'_>],
+    link: &'a str,
+    reset: bool,
+) -> PlotStyle<'a> {
     let p = &model.settings.plot;
     let f = &model.settings.fit;
     PlotStyle {
@@ -73,6 +93,33 @@ pub fn plot_style<'a>(model: &Model, curves: &[PlotCurve<'_>], link: &'a str, re
     }
 }
 
+/// The curves shown (ticked in the data panel), in the data panel's order.
+fn shown_ids(model: &Model) -> Vec<CurveId> {
+    model
+        .sources
+        .iter()
+        .flat_map(|s| {
+            (0..s.channels()).flat_map(move |channel| {
+                (0..s.runs())
+                    .filter(move |&run| s.visible[channel][run])
+                    .map(move |run| CurveId {
+                        source: s.id,
+                        channel,
+                        run,
+                    })
+            })
+        })
+        .collect()
+}
+
+/// The curves shown with the colours they are drawn in.
+pub fn curves_shown(model: &Model) -> Vec<(CurveId, egui::Color32)> {
+    shown_ids(model)
+        .into_iter()
+        .filter_map(|id| plot_curve(model, id).map(|c| (id, c.color)))
+        .collect()
+}
+
 #[derive(Default)]
 pub struct CurvesView {
     /// Reset the plots' bounds on the next frame.
@@ -84,18 +131,9 @@ pub struct CurvesView {
 impl CurvesView {
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
         let mut out = Vec::new();
-        let ids: Vec<CurveId> = model
-            .sources
-            .iter()
-            .flat_map(|s| {
-                (0..s.channels()).flat_map(move |channel| {
-                    (0..s.runs())
-                        .filter(move |&run| s.visible[channel][run])
-                        .map(move |run| CurveId { source: s.id, channel, run })
-                })
-            })
-            .collect();
-        let curves: Vec<PlotCurve<'_>> = ids.iter().filter_map(|&id| plot_curve(model, id)).collect();
+        let ids = shown_ids(model);
+        let curves: Vec<PlotCurve<'_>> =
+            ids.iter().filter_map(|&id| plot_curve(model, id)).collect();
         if curves.is_empty() {
             ui.label("No curve shown: tick a run of a channel in the data panel, or open files (Ctrl+O).");
             return out;
@@ -127,10 +165,20 @@ impl CurvesView {
             ))
             .small(),
         );
-        residuals_plot(ui, "curves", &curves, methods, ui.available_height().max(80.0), reset);
+        residuals_plot(
+            ui,
+            "curves",
+            &curves,
+            methods,
+            ui.available_height().max(80.0),
+            reset,
+        );
         self.plot_rect = Some(plot.response.rect);
         if let Some(r) = plot.tau_range {
-            out.push(Command::SetFit(super::settings::FitSettings { tau_range: Some(r), ..model.settings.fit }));
+            out.push(Command::SetFit(super::settings::FitSettings {
+                tau_range: Some(r),
+                ..model.settings.fit
+            }));
         }
         out
     }
@@ -138,7 +186,12 @@ impl CurvesView {
 
 /// The legend: a swatch and name per run (click: terms and tangents for it; the box hides
 /// it), then the symbols, then the tangents' read-off of the chosen curve.
-fn legend_ui(ui: &mut egui::Ui, curves: &[PlotCurve<'_>], style: &PlotStyle<'_>, out: &mut Vec<Command>) {
+fn legend_ui(
+    ui: &mut egui::Ui,
+    curves: &[PlotCurve<'_>],
+    style: &PlotStyle<'_>,
+    out: &mut Vec<Command>,
+) {
     ui.strong("Curves");
     for c in curves {
         ui.horizontal(|ui| {
@@ -151,7 +204,11 @@ fn legend_ui(ui: &mut egui::Ui, curves: &[PlotCurve<'_>], style: &PlotStyle<'_>,
             {
                 out.push(Command::Select(c.id));
             }
-            if ui.small_button("×").on_hover_text("Hide this curve").clicked() {
+            if ui
+                .small_button("×")
+                .on_hover_text("Hide this curve")
+                .clicked()
+            {
                 out.push(Command::SetVisible(vec![(c.id, false)]));
             }
         });
@@ -179,17 +236,27 @@ fn legend_ui(ui: &mut egui::Ui, curves: &[PlotCurve<'_>], style: &PlotStyle<'_>,
     ui.separator();
     ui.label(egui::RichText::new(format!("{} ({method})", c.name)).strong());
     let fit = c.fits.and_then(|f| f.get(style.method));
-    for t in fit.map(|f| f.terms.iter().collect::<Vec<_>>()).unwrap_or_default() {
+    for t in fit
+        .map(|f| f.terms.iter().collect::<Vec<_>>())
+        .unwrap_or_default()
+    {
         let fitted = fit
             .and_then(|f| f.coefficients.get(t))
             .map(|v| to_report(c.unit, t, v));
-        let read = tangent(&c.curve.points, t, style.max_error).map(|tg| to_report(c.unit, t, tg.coefficient));
+        let read = tangent(&c.curve.points, t, style.max_error)
+            .map(|tg| to_report(c.unit, t, tg.coefficient));
         let fitted = match fitted {
             Some(q) if q.value > 0.0 => format!("{} {}", number(q.value), q.unit),
             _ => "not resolved".into(),
         };
-        let read = read.map_or(String::new(), |q| format!("\n   tangent ≤ {} {}", number(q.value), q.unit));
-        ui.label(egui::RichText::new(format!("{} = {fitted}{read}", t.letter())).small().color(neutral));
+        let read = read.map_or(String::new(), |q| {
+            format!("\n   tangent ≤ {} {}", number(q.value), q.unit)
+        });
+        ui.label(
+            egui::RichText::new(format!("{} = {fitted}{read}", t.letter()))
+                .small()
+                .color(neutral),
+        );
     }
 }
 
@@ -217,7 +284,10 @@ impl Key {
                 p.circle_stroke(c, 3.5, stroke);
             }
             Key::Bar => {
-                p.line_segment([egui::pos2(c.x, r.top()), egui::pos2(c.x, r.bottom())], stroke);
+                p.line_segment(
+                    [egui::pos2(c.x, r.top()), egui::pos2(c.x, r.bottom())],
+                    stroke,
+                );
             }
             Key::Solid => {
                 p.line_segment(h(r.left(), r.right()), egui::Stroke::new(2.0, color));

@@ -5,20 +5,40 @@ use allan_core::units::SensorKind;
 
 use super::colors::curve_color;
 use super::command::{Command, CurveId};
-use super::model::{JobKind, Model, names};
+use super::jobs::{JobKind, names};
+use super::model::Model;
 
 #[derive(Default)]
-pub struct DataPanel;
+pub struct DataPanel {
+    /// Only channels whose name contains this (any case) are listed.
+    filter: String,
+}
 
 impl DataPanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
         let mut out = Vec::new();
         if model.sources.is_empty() {
             ui.label("Nothing open: File > Open (Ctrl+O), or drop files here.");
+        } else {
+            ui.horizontal(|ui| {
+                let l = ui.label("filter");
+                ui.add(
+                    egui::TextEdit::singleline(&mut self.filter)
+                        .hint_text("channel name")
+                        .desired_width(140.0),
+                )
+                .labelled_by(l.id)
+                .on_hover_text("List only the channels whose name contains this");
+            });
         }
+        let wanted = self.filter.trim().to_lowercase();
         for (si, s) in model.sources.iter().enumerate() {
             let header = if s.unit.assumed {
-                format!("{} (units assumed: {})", s.name(), s.unit.spec.channels[0].unit)
+                format!(
+                    "{} (units assumed: {})",
+                    s.name(),
+                    s.unit.spec.channels[0].unit
+                )
             } else {
                 s.name().to_string()
             };
@@ -47,6 +67,9 @@ impl DataPanel {
                         }
                     });
                     for (c, spec) in s.unit.spec.channels.iter().enumerate() {
+                        if !spec.name.to_lowercase().contains(&wanted) {
+                            continue;
+                        }
                         let kind = match spec.sensor {
                             SensorKind::Gyro => "gyro",
                             SensorKind::Accelerometer => "accelerometer",
@@ -92,7 +115,11 @@ impl DataPanel {
             if let JobKind::Open { paths, .. } = &j.kind {
                 ui.separator();
                 ui.label(names(paths));
-                ui.add(egui::ProgressBar::new(j.fraction).show_percentage().text(j.stage.clone()));
+                ui.add(
+                    egui::ProgressBar::new(j.fraction)
+                        .show_percentage()
+                        .text(j.stage.clone()),
+                );
             }
         }
         out

@@ -23,7 +23,11 @@ pub fn write(path: &Path, bytes: &[u8], inputs: &[PathBuf]) -> Result<(), String
 
 /// The report tables of every source: the paper's layout in Markdown, or the long layout
 /// in CSV (one header for all). An error while a table is still being computed.
-pub fn table_text(sources: &[Source], markdown: bool, decimal_comma: bool) -> Result<String, String> {
+pub fn table_text(
+    sources: &[Source],
+    markdown: bool,
+    decimal_comma: bool,
+) -> Result<String, String> {
     let style = if markdown {
         Style::Markdown
     } else {
@@ -77,9 +81,8 @@ pub fn png_bytes(
     let [w, h] = image.size;
     let (x0, y0, x1, y1) = match rect {
         Some(r) => {
-            let clamp = |v: f32, max: usize| {
-                (v * pixels_per_point).round().clamp(0.0, max as f32) as usize
-            };
+            let clamp =
+                |v: f32, max: usize| (v * pixels_per_point).round().clamp(0.0, max as f32) as usize;
             (
                 clamp(r.min.x, w),
                 clamp(r.min.y, h),

@@ -19,7 +19,11 @@ impl FitPanel {
         let f = model.settings.fit;
         ui.label("Method (drawn, and judged against the limits)");
         ui.horizontal(|ui| {
-            for c in [UICommand::MethodMpo, UICommand::MethodLs, UICommand::MethodWls] {
+            for c in [
+                UICommand::MethodMpo,
+                UICommand::MethodLs,
+                UICommand::MethodWls,
+            ] {
                 let m = c.method().expect("a method command");
                 if ui
                     .selectable_label(f.method == m, c.label())
@@ -56,7 +60,10 @@ impl FitPanel {
             width: 50.0,
         };
         if let Some(v) = bound.show(ui) {
-            out.push(Command::SetFit(super::settings::FitSettings { max_error: v, ..f }));
+            out.push(Command::SetFit(super::settings::FitSettings {
+                max_error: v,
+                ..f
+            }));
         }
         let mut limited = f.tau_range.is_some();
         if ui
@@ -78,7 +85,10 @@ impl FitPanel {
                 width: 60.0,
             };
             if let Some(v) = from.show(ui) {
-                out.push(Command::SetFit(super::settings::FitSettings { tau_range: Some((v, hi)), ..f }));
+                out.push(Command::SetFit(super::settings::FitSettings {
+                    tau_range: Some((v, hi)),
+                    ..f
+                }));
             }
             let to = NumberField {
                 label: "τ to",
@@ -90,20 +100,37 @@ impl FitPanel {
                 width: 60.0,
             };
             if let Some(v) = to.show(ui) {
-                out.push(Command::SetFit(super::settings::FitSettings { tau_range: Some((lo, v)), ..f }));
+                out.push(Command::SetFit(super::settings::FitSettings {
+                    tau_range: Some((lo, v)),
+                    ..f
+                }));
             }
         }
         ui.separator();
         let mut p = model.settings.plot.clone();
         ui.horizontal(|ui| {
             ui.label("plot");
-            ui.selectable_value(&mut p.quantity, Quantity::Variance, "σ²").on_hover_text("Allan variance; slopes −2 .. +2");
-            ui.selectable_value(&mut p.quantity, Quantity::Deviation, "σ").on_hover_text("Allan deviation; slopes −1 .. +1");
+            ui.selectable_value(&mut p.quantity, Quantity::Variance, "σ²")
+                .on_hover_text("Allan variance; slopes −2 .. +2");
+            ui.selectable_value(&mut p.quantity, Quantity::Deviation, "σ")
+                .on_hover_text("Allan deviation; slopes −1 .. +1");
         });
         ui.horizontal(|ui| {
             ui.label("in");
-            unit_combo(ui, "gyro-unit", &mut p.gyro_unit, SensorKind::Gyro, "Rate unit of the gyro curves");
-            unit_combo(ui, "accel-unit", &mut p.accel_unit, SensorKind::Accelerometer, "Rate unit of the accelerometer curves");
+            unit_combo(
+                ui,
+                "gyro-unit",
+                &mut p.gyro_unit,
+                SensorKind::Gyro,
+                "Rate unit of the gyro curves",
+            );
+            unit_combo(
+                ui,
+                "accel-unit",
+                &mut p.accel_unit,
+                SensorKind::Accelerometer,
+                "Rate unit of the accelerometer curves",
+            );
         });
         ui.horizontal(|ui| {
             ui.checkbox(&mut p.show_intervals, "intervals").on_hover_text("Confidence interval of each point (68 %)");
@@ -132,7 +159,13 @@ impl FitPanel {
             egui::ComboBox::from_id_salt("grid")
                 .selected_text(a.grid.label())
                 .show_ui(ui, |ui| {
-                    for g in [GridDensity::Octave, GridDensity::Decade, GridDensity::PerDecade(5), GridDensity::PerDecade(10), GridDensity::PerDecade(20)] {
+                    for g in [
+                        GridDensity::Octave,
+                        GridDensity::Decade,
+                        GridDensity::PerDecade(5),
+                        GridDensity::PerDecade(10),
+                        GridDensity::PerDecade(20),
+                    ] {
                         ui.selectable_value(&mut a.grid, g, g.label());
                     }
                 })

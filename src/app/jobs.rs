@@ -1,4 +1,5 @@
-//! The worker jobs the model submits: open, fit one curve, build a report table.
+//! The worker jobs the model submits (open, fit one curve, build a report table) and how
+//! the model keeps track of them.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -11,6 +12,7 @@ use allan_worker::{FileDefaults, JobHandle, LoadedUnit, Slot, Worker, jobs};
 
 use super::command::CurveId;
 use super::settings::Settings;
+use super::source::ReportKey;
 
 /// Opens `paths`: a unit file alone, or data files as the runs of one unit (their
 /// channels in the rate unit of the settings; each file's interval by the one rule, with
@@ -61,4 +63,36 @@ pub fn report(
         ..Default::default()
     };
     worker.submit(Slot::Report(source), jobs::report(unit, options))
+}
+
+/// What a running job is for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JobKind {
+    /// Open files; `replace`: the source they re-analyse (its id is kept).
+    Open {
+        paths: Vec<PathBuf>,
+        replace: Option<u64>,
+    },
+    Fit(CurveId),
+    Report {
+        source: u64,
+        key: ReportKey,
+    },
+}
+
+/// A job in flight, with its last progress.
+pub struct Job {
+    pub handle: JobHandle,
+    pub kind: JobKind,
+    pub stage: String,
+    pub fraction: f32,
+}
+
+/// The file names of `paths`, for messages.
+pub fn names(paths: &[PathBuf]) -> String {
+    paths
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }

@@ -62,9 +62,17 @@ mod tests {
     #[test]
     fn labels_never_overlap_and_avoid_points() {
         let area = Rect::from_min_size(Pos2::ZERO, Vec2::new(400.0, 300.0));
-        let mut p = Placer::new(area, vec![Pos2::new(100.0, 100.0)], vec![Pos2::new(300.0, 140.0)]);
+        let mut p = Placer::new(
+            area,
+            vec![Pos2::new(100.0, 100.0)],
+            vec![Pos2::new(300.0, 140.0)],
+        );
         let size = text_size("K (+1)");
-        let same = [Pos2::new(300.0, 50.0), Pos2::new(300.0, 80.0), Pos2::new(300.0, 110.0)];
+        let same = [
+            Pos2::new(300.0, 50.0),
+            Pos2::new(300.0, 80.0),
+            Pos2::new(300.0, 110.0),
+        ];
         let a = p.place(size, &same).unwrap();
         let b = p.place(size, &same).unwrap();
         assert!(!a.intersects(b), "{a:?} {b:?}");
@@ -76,7 +84,9 @@ mod tests {
         // A point is never covered, even when no other place is offered.
         assert!(p.place(size, &[Pos2::new(100.0, 100.0)]).is_none());
         // A line is avoided when it can be, covered when it cannot.
-        let d = p.place(size, &[Pos2::new(300.0, 140.0), Pos2::new(300.0, 250.0)]).unwrap();
+        let d = p
+            .place(size, &[Pos2::new(300.0, 140.0), Pos2::new(300.0, 250.0)])
+            .unwrap();
         assert_eq!(d.center(), Pos2::new(300.0, 250.0));
         assert!(p.place(size, &[Pos2::new(200.0, 140.0 - 3.0)]).is_some());
         // Nothing fits outside the plot.

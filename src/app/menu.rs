@@ -25,12 +25,20 @@ impl MenuBar {
                         ui.label("(none yet)");
                     }
                     for p in &model.settings.recent {
-                        if ui.button(p.display().to_string()).on_hover_text("Open this file again").clicked() {
+                        if ui
+                            .button(p.display().to_string())
+                            .on_hover_text("Open this file again")
+                            .clicked()
+                        {
                             out.push(Command::Open(vec![p.clone()]));
                         }
                     }
                 });
-                for c in [UICommand::ExportTable, UICommand::ExportPlot, UICommand::SaveSession] {
+                for c in [
+                    UICommand::ExportTable,
+                    UICommand::ExportPlot,
+                    UICommand::SaveSession,
+                ] {
                     if c.menu_button(ui) {
                         actions.push(c);
                     }
@@ -49,14 +57,24 @@ impl MenuBar {
                 }
             });
             ui.menu_button("View", |ui| {
-                for c in [UICommand::ViewCurves, UICommand::ViewCompare, UICommand::ViewRaw, UICommand::ResetPlot, UICommand::ToggleTheme] {
+                for c in [
+                    UICommand::ViewCurves,
+                    UICommand::ViewCompare,
+                    UICommand::ViewRaw,
+                    UICommand::ResetPlot,
+                    UICommand::ToggleTheme,
+                ] {
                     if c.menu_button(ui) {
                         actions.push(c);
                     }
                 }
             });
             ui.menu_button("Fit", |ui| {
-                for c in [UICommand::MethodMpo, UICommand::MethodLs, UICommand::MethodWls] {
+                for c in [
+                    UICommand::MethodMpo,
+                    UICommand::MethodLs,
+                    UICommand::MethodWls,
+                ] {
                     if c.menu_button(ui) {
                         actions.push(c);
                     }

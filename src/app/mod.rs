@@ -9,6 +9,8 @@ pub mod command;
 mod compare;
 mod curves;
 mod data;
+mod decorate;
+mod drawn;
 mod export;
 mod fit_panel;
 mod jobs;
@@ -18,6 +20,7 @@ pub mod model;
 mod numfmt;
 mod plot;
 mod raw;
+mod readout;
 mod residuals;
 mod results;
 mod screenshot;
@@ -31,6 +34,7 @@ mod widgets;
 use std::path::PathBuf;
 
 pub use command::{Command, CurveId, UICommand};
+pub use curves::curves_shown;
 pub use model::Model;
 pub use numfmt::{RowScale, number};
 pub use settings::Settings;
@@ -60,12 +64,18 @@ impl AllanApp {
             .storage
             .and_then(|s| eframe::get_value(s, SETTINGS_KEY))
             .unwrap_or_default();
-        let session = if restore { std::mem::take(&mut settings.session) } else { Vec::new() };
+        let session = if restore {
+            std::mem::take(&mut settings.session)
+        } else {
+            Vec::new()
+        };
         let mut model = Model::new(settings);
         let ctx = cc.egui_ctx.clone();
         model.set_wake(move || ctx.request_repaint());
         open_initial(&mut model, files, session);
-        Self { studio: Studio::new(model) }
+        Self {
+            studio: Studio::new(model),
+        }
     }
 }
 
@@ -75,9 +85,14 @@ pub fn open_initial(model: &mut Model, files: Vec<PathBuf>, session: Vec<Vec<Pat
         model.apply(Command::Open(files));
         return;
     }
-    let session: Vec<Vec<PathBuf>> = session.into_iter().filter(|g| g.iter().all(|p| p.is_file())).collect();
+    let session: Vec<Vec<PathBuf>> = session
+        .into_iter()
+        .filter(|g| g.iter().all(|p| p.is_file()))
+        .collect();
     if !session.is_empty() {
-        session.into_iter().for_each(|g| model.apply(Command::Open(g)));
+        session
+            .into_iter()
+            .for_each(|g| model.apply(Command::Open(g)));
     } else if let Some(p) = sample_unit() {
         model.apply(Command::Open(vec![p]));
     }
@@ -90,7 +105,13 @@ impl eframe::App for AllanApp {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         let mut settings = self.studio.model.settings.clone();
-        settings.session = self.studio.model.sources.iter().map(|s| s.opened.clone()).collect();
+        settings.session = self
+            .studio
+            .model
+            .sources
+            .iter()
+            .map(|s| s.opened.clone())
+            .collect();
         eframe::set_value(storage, SETTINGS_KEY, &settings);
     }
 }
@@ -103,7 +124,11 @@ pub fn run_window(files: Vec<PathBuf>, screenshot: Option<PathBuf>) -> anyhow::R
         .with_title("Allan Studio")
         .with_inner_size([1400.0, 900.0])
         .with_drag_and_drop(true)
-        .with_icon(egui::IconData { rgba: icon.into_raw(), width: w, height: h });
+        .with_icon(egui::IconData {
+            rgba: icon.into_raw(),
+            width: w,
+            height: h,
+        });
     let options = eframe::NativeOptions {
         viewport,
         // A screenshot run starts clean: no saved session.

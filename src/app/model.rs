@@ -8,32 +8,13 @@ use std::sync::Arc;
 use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Worker, WorkerError};
 
 use super::command::{Command, CurveId};
+use super::export;
+use super::jobs::{self, Job, JobKind, names};
 use super::settings::Settings;
 use super::source::{MethodFits, ReportKey, Source};
-use super::{export, jobs};
 
 /// Recent files kept.
 const RECENT: usize = 10;
-
-/// What a running job is for.
-#[derive(Debug, Clone, PartialEq)]
-pub enum JobKind {
-    /// Open files; `replace`: the source they re-analyse (its id is kept).
-    Open {
-        paths: Vec<PathBuf>,
-        replace: Option<u64>,
-    },
-    Fit(CurveId),
-    Report { source: u64, key: ReportKey },
-}
-
-/// A job in flight, with its last progress.
-pub struct Job {
-    pub handle: JobHandle,
-    pub kind: JobKind,
-    pub stage: String,
-    pub fraction: f32,
-}
 
 /// Everything the window shows.
 pub struct Model {
@@ -184,9 +165,7 @@ impl Model {
         // The first channel of the first unit is shown; others start hidden.
         let first = self.sources.is_empty();
         let visible = match old {
-            Some(i) if self.sources[i].visible.len() == channels => {
-                self.sources[i].visible.clone()
-            }
+            Some(i) if self.sources[i].visible.len() == channels => self.sources[i].visible.clone(),
             _ => (0..channels).map(|c| vec![first && c == 0; runs]).collect(),
         };
         for p in &opened {
@@ -252,8 +231,11 @@ impl Model {
             Command::SetAnalysis(a) => {
                 if a != self.settings.analysis {
                     self.settings.analysis = a;
-                    let all: Vec<(u64, Vec<PathBuf>)> =
-                        self.sources.iter().map(|s| (s.id, s.opened.clone())).collect();
+                    let all: Vec<(u64, Vec<PathBuf>)> = self
+                        .sources
+                        .iter()
+                        .map(|s| (s.id, s.opened.clone()))
+                        .collect();
                     for (id, opened) in all {
                         self.submit_open(opened, Some(id));
                     }
@@ -313,7 +295,10 @@ impl Model {
     /// files it lists, the data files together as the runs of one unit.
     pub fn open(&mut self, paths: Vec<PathBuf>) {
         let mut data = Vec::new();
-        for p in paths.into_iter().map(|p| std::path::absolute(&p).unwrap_or(p)) {
+        for p in paths
+            .into_iter()
+            .map(|p| std::path::absolute(&p).unwrap_or(p))
+        {
             match p.extension().and_then(|e| e.to_str()) {
                 Some(e) if e.eq_ignore_ascii_case("toml") => self.submit_open(vec![p], None),
                 Some(e) if e.eq_ignore_ascii_case("json") => match export::read_session(&p) {
@@ -333,16 +318,36 @@ impl Model {
         self.track(handle, JobKind::Open { paths, replace }, "queued");
     }
 
+    /// Submits a job of one's own to the model's worker (benchmarks, tests).
+    pub fn submit(
+        &mut self,
+        slot: allan_worker::Slot,
+        job: impl FnOnce(&allan_worker::Context) -> Result<Output, WorkerError> + Send + 'static,
+    ) -> JobHandle {
+        self.worker.submit(slot, job)
+    }
+
     /// Tracks a job started elsewhere (its progress is drawn).
     pub fn track_open(&mut self, handle: JobHandle, paths: Vec<PathBuf>) {
-        self.track(handle, JobKind::Open { paths, replace: None }, "queued");
+        self.track(
+            handle,
+            JobKind::Open {
+                paths,
+                replace: None,
+            },
+            "queued",
+        );
     }
 
     /// Re-fits every curve of `only` (or of every source) and rebuilds their tables.
     fn refit(&mut self, only: Option<u64>) {
         let options = self.settings.fit.options();
         let mut submitted = Vec::new();
-        for s in self.sources.iter().filter(|s| only.is_none_or(|o| o == s.id)) {
+        for s in self
+            .sources
+            .iter()
+            .filter(|s| only.is_none_or(|o| o == s.id))
+        {
             for run in 0..s.runs() {
                 for channel in 0..s.channels() {
                     let id = CurveId {
@@ -364,7 +369,11 @@ impl Model {
     fn rebuild_reports(&mut self, only: Option<u64>) {
         let key = self.report_key();
         let mut submitted = Vec::new();
-        for s in self.sources.iter().filter(|s| only.is_none_or(|o| o == s.id)) {
+        for s in self
+            .sources
+            .iter()
+            .filter(|s| only.is_none_or(|o| o == s.id))
+        {
             let handle = jobs::report(&mut self.worker, s.id, s.unit.clone(), &self.settings);
             submitted.push((handle, s.id));
         }
@@ -389,13 +398,4 @@ impl Model {
         };
         self.jobs.insert(job.handle.id, job);
     }
-}
-
-/// The file names of `paths`, for messages.
-pub fn names(paths: &[PathBuf]) -> String {
-    paths
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect::<Vec<_>>()
-        .join(", ")
 }

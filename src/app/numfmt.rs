@@ -91,7 +91,10 @@ mod tests {
         assert_eq!(s.unit("m/s"), "10^-9 m/s");
         // 0.0123 ± 0.00042 deg/h: in 10^-3 deg/h, u = 0.42, so two decimals.
         let s = RowScale::new(0.03, 0.0123, Some(0.00042));
-        assert_eq!((s.exponent, s.format(0.0123), s.format(0.00042)), (-3, "12.30".into(), "0.42".into()));
+        assert_eq!(
+            (s.exponent, s.format(0.0123), s.format(0.00042)),
+            (-3, "12.30".into(), "0.42".into())
+        );
         // No uncertainty: three significant digits of the value.
         let s = RowScale::new(5.0, 0.8765, None);
         assert_eq!((s.exponent, s.format(0.8765)), (0, "0.877".into()));

@@ -20,7 +20,12 @@ impl RawView {
             ui.label("The channel's unit was closed.");
             return Vec::new();
         };
-        let Some(ch) = s.unit.runs.get(id.run).and_then(|r| r.channels.get(id.channel)) else {
+        let Some(ch) = s
+            .unit
+            .runs
+            .get(id.run)
+            .and_then(|r| r.channels.get(id.channel))
+        else {
             return Vec::new();
         };
         let spec = &s.unit.spec.channels[id.channel];
@@ -43,7 +48,11 @@ impl RawView {
             .show(ui, |pui| {
                 let b = pui.plot_bounds();
                 let (t0, t1) = (b.min()[0], b.max()[0]);
-                let (t0, t1) = if t1 > t0 { (t0, t1) } else { (0.0, env.duration_s()) };
+                let (t0, t1) = if t1 > t0 {
+                    (t0, t1)
+                } else {
+                    (0.0, env.duration_s())
+                };
                 pui.line(Line::new("", env.points(t0, t1, width)).width(1.0));
             });
         Vec::new()

@@ -6,7 +6,7 @@ use egui::Color32;
 use egui_plot::{HLine, MarkerShape, Plot, Points};
 
 use super::axes::{decade_label, decade_marks_x, linear_marks};
-use super::plot::{PlotCurve, Y_AXIS_WIDTH, x_bounds};
+use super::drawn::{PlotCurve, Y_AXIS_WIDTH, x_bounds};
 
 pub fn residuals_plot(
     ui: &mut egui::Ui,
@@ -52,7 +52,11 @@ pub fn residuals_plot(
                     .filter(|(_, used)| **used)
                     .filter_map(|((p, r), _)| r.map(|r| [p.tau_s.log10(), r]))
                     .collect();
-                let shape = if k == 0 { MarkerShape::Circle } else { MarkerShape::Square };
+                let shape = if k == 0 {
+                    MarkerShape::Circle
+                } else {
+                    MarkerShape::Square
+                };
                 pui.points(
                     Points::new("", pts)
                         .shape(shape)

@@ -29,11 +29,22 @@ enum Row<'a> {
 }
 
 #[derive(Default)]
-pub struct ResultsPanel;
+pub struct ResultsPanel {
+    /// Only the characteristics that have a datasheet limit.
+    limits_only: bool,
+}
 
 impl ResultsPanel {
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
         let key = model.report_key();
+        ui.horizontal(|ui| {
+            ui.heading("Results");
+            ui.add_space(12.0);
+            ui.checkbox(&mut self.limits_only, "only characteristics with a limit")
+                .on_hover_text(
+                    "Hide the rows without a datasheet limit (what the verdict is about)",
+                );
+        });
         let n = model.sources.len().max(1);
         for s in &model.sources {
             // One line of fixed height: the table's state (no jump when it changes).
@@ -42,7 +53,12 @@ impl ResultsPanel {
                 ui.strong(s.name());
                 match &s.report {
                     Some((_, k)) if *k == key => {
-                        ui.label(RichText::new("up to date · * not resolved in some runs (hover the value)").weak());
+                        ui.label(
+                            RichText::new(
+                                "up to date · * not resolved in some runs (hover the value)",
+                            )
+                            .weak(),
+                        );
                     }
                     _ => {
                         ui.spinner();
@@ -57,7 +73,7 @@ impl ResultsPanel {
                     ui.colored_label(ui.visuals().error_fg_color, e);
                 }
                 Some((Ok(r), _)) => {
-                    ui.push_id(s.id, |ui| table_ui(ui, s, r, height));
+                    ui.push_id(s.id, |ui| table_ui(ui, s, r, height, self.limits_only));
                 }
             }
         }
@@ -84,11 +100,18 @@ fn rows(r: &Report, channel: usize) -> Vec<(Term, Row<'_>)> {
         .collect()
 }
 
-fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32) {
+fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only: bool) {
     let runs = s.runs();
     let m = |i: usize| r.methods.get(i).map_or("", |m| m.label());
     let body: Vec<(usize, Term, Row<'_>)> = (0..r.unit.channels.len())
         .flat_map(|c| rows(r, c).into_iter().map(move |(t, row)| (c, t, row)))
+        .filter(|(_, _, row)| {
+            !limits_only
+                || match row {
+                    Row::Fitted { entry, .. } => entry.limit.is_some(),
+                    Row::Off { .. } => true,
+                }
+        })
         .collect();
     ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
     TableBuilder::new(ui)
@@ -113,7 +136,12 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32) {
             head(&mut h, "channel".into(), "Channel of the unit");
             head(&mut h, "characteristic".into(), "Noise term");
             head(&mut h, "unit".into(), "Report unit of the row, with the scale every number of the row is given in");
-            head(&mut h, format!("{} mean ± u", m(0)), "Mean over the runs ± its standard uncertainty from the parametric bootstrap of each run's fit (68 %)");
+            let with_u = r.entries.iter().any(|e| e.uncertainty.is_some());
+            if with_u {
+                head(&mut h, format!("{} mean ± u", m(0)), "Mean over the runs ± its standard uncertainty from the parametric bootstrap of each run's fit (68 %)");
+            } else {
+                head(&mut h, format!("{} mean", m(0)), "Mean over the runs (no bootstrap: Settings, bootstrap refits)");
+            }
             for run in 0..runs {
                 head(&mut h, format!("{} {}", m(0), s.run_name(run)), "This run's fitted value");
             }

@@ -27,17 +27,29 @@ pub struct Screenshot {
 impl Screenshot {
     /// Asks for a screenshot when one is wanted and the analysis is shown, and writes it
     /// when it arrives; gives the commands that report the writes.
-    pub fn logic(&mut self, ctx: &egui::Context, model: &Model, plot_rect: Option<egui::Rect>) -> Vec<Command> {
+    pub fn logic(
+        &mut self,
+        ctx: &egui::Context,
+        model: &Model,
+        plot_rect: Option<egui::Rect>,
+    ) -> Vec<Command> {
         let mut out = Vec::new();
-        let image = self.shot.lock().unwrap_or_else(PoisonError::into_inner).take();
+        let image = self
+            .shot
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .take();
         let ppp = ctx.pixels_per_point();
         if let Some(image) = image {
             self.pending = false;
             if let Some(path) = self.plot_png.take() {
-                let result = png_bytes(&image, plot_rect, ppp).and_then(|b| write(&path, &b, &model.inputs()));
+                let result = png_bytes(&image, plot_rect, ppp)
+                    .and_then(|b| write(&path, &b, &model.inputs()));
                 out.push(Command::Written { path, result });
             } else if let Some(path) = self.window_png.take() {
-                if let Err(e) = png_bytes(&image, None, ppp).and_then(|b| write(&path, &b, &model.inputs())) {
+                if let Err(e) =
+                    png_bytes(&image, None, ppp).and_then(|b| write(&path, &b, &model.inputs()))
+                {
                     eprintln!("allan-studio: {e}");
                     self.showed_errors = true;
                 }
@@ -50,7 +62,8 @@ impl Screenshot {
             }
         }
         let ready = (!model.busy() && !model.sources.is_empty()) || !model.errors.is_empty();
-        let wanted = self.plot_png.is_some() || (self.window_png.is_some() && ready && self.frames_ready > 2);
+        let wanted = self.plot_png.is_some()
+            || (self.window_png.is_some() && ready && self.frames_ready > 2);
         self.frames_ready = if ready { self.frames_ready + 1 } else { 0 };
         if wanted && !self.pending {
             self.pending = true;

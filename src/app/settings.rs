@@ -152,7 +152,9 @@ impl Rate {
     }
 
     pub fn unit(self) -> RateUnit {
-        self.label().parse().expect("the engine knows every listed unit")
+        self.label()
+            .parse()
+            .expect("the engine knows every listed unit")
     }
 
     pub fn sensor(self) -> SensorKind {

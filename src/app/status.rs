@@ -2,7 +2,8 @@
 //! status line, whose job indicator always takes the same space.
 
 use super::command::Command;
-use super::model::{JobKind, Model};
+use super::jobs::JobKind;
+use super::model::Model;
 
 #[derive(Default)]
 pub struct StatusBar {
@@ -15,7 +16,11 @@ impl StatusBar {
         let mut out = Vec::new();
         for (i, e) in model.errors.iter().enumerate() {
             ui.horizontal(|ui| {
-                if ui.small_button("dismiss").on_hover_text("Remove this message").clicked() {
+                if ui
+                    .small_button("dismiss")
+                    .on_hover_text("Remove this message")
+                    .clicked()
+                {
                     out.push(Command::DismissError(i));
                 }
                 ui.colored_label(ui.visuals().error_fg_color, format!("Error: {e}"));
@@ -23,14 +28,20 @@ impl StatusBar {
         }
         ui.horizontal(|ui| {
             ui.set_min_height(20.0);
-            let fits = model.jobs.values().filter(|j| !matches!(j.kind, JobKind::Open { .. })).count();
+            let fits = model
+                .jobs
+                .values()
+                .filter(|j| !matches!(j.kind, JobKind::Open { .. }))
+                .count();
             let loads = model.jobs.len() - fits;
             // Fixed width, so nothing beside it moves when jobs come and go.
             ui.allocate_ui(egui::vec2(190.0, 18.0), |ui| {
                 ui.horizontal(|ui| {
                     if model.busy() {
                         ui.spinner();
-                        let plural = |n: usize, one: &str, many: &str| format!("{n} {}", if n == 1 { one } else { many });
+                        let plural = |n: usize, one: &str, many: &str| {
+                            format!("{n} {}", if n == 1 { one } else { many })
+                        };
                         let mut parts = Vec::new();
                         if loads > 0 {
                             parts.push(plural(loads, "load", "loads"));

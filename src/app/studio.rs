@@ -41,12 +41,12 @@ impl Studio {
             model,
             menu: MenuBar,
             settings_window: SettingsWindow::default(),
-            data: DataPanel,
+            data: DataPanel::default(),
             fit: FitPanel,
             curves: CurvesView::default(),
             compare: CompareView::default(),
             raw: RawView,
-            results: ResultsPanel,
+            results: ResultsPanel::default(),
             status: StatusBar::default(),
             screenshot: Screenshot::default(),
             pending: Vec::new(),
@@ -65,7 +65,13 @@ impl Studio {
         let ctx = ui.ctx().clone();
         let mut actions = UICommand::pressed(&ctx);
         let mut commands = std::mem::take(&mut self.pending);
-        let dropped: Vec<PathBuf> = ctx.input(|i| i.raw.dropped_files.iter().map(|f| f.path().to_path_buf()).collect());
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
         if !dropped.is_empty() {
             commands.push(Command::Open(dropped));
         }
@@ -76,27 +82,33 @@ impl Studio {
             commands.extend(c);
         });
         Panel::bottom("status").show(ui, |ui| commands.extend(self.status.ui(ui, model)));
-        Panel::left("side").resizable(true).default_size(310.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                // The fit controls first: their place never moves under the pointer.
-                ui.heading("Fit");
-                commands.extend(self.fit.ui(ui, model));
-                ui.separator();
-                ui.heading("Data");
-                commands.extend(self.data.ui(ui, model));
+        Panel::left("side")
+            .resizable(true)
+            .default_size(310.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    // The fit controls first: their place never moves under the pointer.
+                    ui.heading("Fit");
+                    commands.extend(self.fit.ui(ui, model));
+                    ui.separator();
+                    ui.heading("Data");
+                    commands.extend(self.data.ui(ui, model));
+                });
             });
-        });
         Panel::bottom("results")
             .resizable(true)
             .default_size(250.0)
             .min_size(140.0)
             .show(ui, |ui| {
-                ui.heading("Results");
                 commands.extend(self.results.ui(ui, model));
             });
         egui::CentralPanel::default().show(ui, |ui| {
             ui.horizontal(|ui| {
-                for (c, v) in [(UICommand::ViewCurves, View::Curves), (UICommand::ViewCompare, View::Compare), (UICommand::ViewRaw, View::Raw)] {
+                for (c, v) in [
+                    (UICommand::ViewCurves, View::Curves),
+                    (UICommand::ViewCompare, View::Compare),
+                    (UICommand::ViewRaw, View::Raw),
+                ] {
                     if ui
                         .selectable_label(model.settings.view == v, c.label())
                         .on_hover_text(c.tooltip_with_shortcut(ui.ctx()))
@@ -106,10 +118,17 @@ impl Studio {
                     }
                 }
                 ui.separator();
-                if ui.button(UICommand::ResetPlot.label()).on_hover_text(UICommand::ResetPlot.tooltip_with_shortcut(ui.ctx())).clicked() {
+                if ui
+                    .button(UICommand::ResetPlot.label())
+                    .on_hover_text(UICommand::ResetPlot.tooltip_with_shortcut(ui.ctx()))
+                    .clicked()
+                {
                     actions.push(UICommand::ResetPlot);
                 }
-                ui.label(egui::RichText::new("scroll: zoom · drag: pan · right-drag: fit τ range").weak());
+                ui.label(
+                    egui::RichText::new("scroll: zoom · drag: pan · right-drag: fit τ range")
+                        .weak(),
+                );
             });
             commands.extend(match model.settings.view {
                 View::Curves => self.curves.ui(ui, model),
@@ -121,14 +140,25 @@ impl Studio {
         for a in actions {
             self.action(a, &mut commands);
         }
-        commands.extend(self.screenshot.logic(&ctx, &self.model, self.curves.plot_rect));
+        commands.extend(
+            self.screenshot
+                .logic(&ctx, &self.model, self.curves.plot_rect),
+        );
         let title = match self.model.sources.first() {
-            Some(s) if self.model.sources.len() > 1 => format!("Allan Studio — {} (+{} more)", s.name(), self.model.sources.len() - 1),
+            Some(s) if self.model.sources.len() > 1 => format!(
+                "Allan Studio — {} (+{} more)",
+                s.name(),
+                self.model.sources.len() - 1
+            ),
             Some(s) => format!("Allan Studio — {}", s.name()),
             None => "Allan Studio".into(),
         };
         ctx.send_viewport_cmd(egui::ViewportCommand::Title(title));
-        ctx.set_theme(if self.model.settings.dark { egui::Theme::Dark } else { egui::Theme::Light });
+        ctx.set_theme(if self.model.settings.dark {
+            egui::Theme::Dark
+        } else {
+            egui::Theme::Light
+        });
         for c in commands {
             match c {
                 Command::ExportPlot(path) => self.screenshot.plot_png = Some(path),
@@ -144,7 +174,10 @@ impl Studio {
             UICommand::Open => {
                 if let Some(paths) = rfd::FileDialog::new()
                     .set_title("Open unit files, data files or a session")
-                    .add_filter("unit, data or session", &["toml", "csv", "txt", "dat", "gz", "json"])
+                    .add_filter(
+                        "unit, data or session",
+                        &["toml", "csv", "txt", "dat", "gz", "json"],
+                    )
                     .add_filter("all files", &["*"])
                     .pick_files()
                 {
@@ -152,19 +185,31 @@ impl Studio {
                 }
             }
             UICommand::ExportTable => {
-                let filters = [("CSV (long layout)", "csv"), ("Markdown (paper layout)", "md")];
-                if let Some(path) = save_dialog("Export the results table", &filters, "report.csv") {
-                    let markdown = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("md"));
+                let filters = [
+                    ("CSV (long layout)", "csv"),
+                    ("Markdown (paper layout)", "md"),
+                ];
+                if let Some(path) = save_dialog("Export the results table", &filters, "report.csv")
+                {
+                    let markdown = path
+                        .extension()
+                        .is_some_and(|e| e.eq_ignore_ascii_case("md"));
                     out.push(Command::ExportTable { path, markdown });
                 }
             }
             UICommand::ExportPlot => {
-                if let Some(path) = save_dialog("Export the curves plot", &[("PNG", "png")], "curves.png") {
+                if let Some(path) =
+                    save_dialog("Export the curves plot", &[("PNG", "png")], "curves.png")
+                {
                     out.push(Command::ExportPlot(path));
                 }
             }
             UICommand::SaveSession => {
-                if let Some(path) = save_dialog("Save the session", &[("Allan Studio session", "json")], "session.json") {
+                if let Some(path) = save_dialog(
+                    "Save the session",
+                    &[("Allan Studio session", "json")],
+                    "session.json",
+                ) {
                     out.push(Command::SaveSession(path));
                 }
             }
@@ -188,7 +233,9 @@ impl Studio {
 fn save_dialog(title: &str, filters: &[(&str, &str)], name: &str) -> Option<PathBuf> {
     filters
         .iter()
-        .fold(rfd::FileDialog::new().set_title(title), |d, (n, e)| d.add_filter(*n, &[*e]))
+        .fold(rfd::FileDialog::new().set_title(title), |d, (n, e)| {
+            d.add_filter(*n, &[*e])
+        })
         .set_file_name(name)
         .save_file()
 }

@@ -77,7 +77,12 @@ mod tests {
         let loose = tangent(&pts, Term::B, 1.0).unwrap();
         assert!((loose.coefficient - 1e-3 * 0.1f64.sqrt()).abs() < 1e-12);
         // White noise: sigma^2 = N^2 / tau touches at the lowest N.
-        let n = tangent(&[point(1.0, 4.0, 0.01), point(4.0, 0.5, 0.02)], Term::N, 0.1).unwrap();
+        let n = tangent(
+            &[point(1.0, 4.0, 0.01), point(4.0, 0.5, 0.02)],
+            Term::N,
+            0.1,
+        )
+        .unwrap();
         assert!((n.coefficient - 2f64.sqrt()).abs() < 1e-12);
         assert!((n.at(0.0) - 2f64.log10()).abs() < 1e-12);
     }

@@ -62,7 +62,11 @@ impl NumberField<'_> {
                             "must be {} .. {}{}",
                             shown(*self.range.start()),
                             shown(*self.range.end()),
-                            if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) }
+                            if self.unit.is_empty() {
+                                String::new()
+                            } else {
+                                format!(" {}", self.unit)
+                            }
                         ));
                     }
                     None => edit.error = Some(format!("'{}' is not a number", edit.text.trim())),
@@ -85,7 +89,11 @@ impl NumberField<'_> {
 
 /// A number as typed: a decimal point or comma, an exponent.
 fn parse(text: &str) -> Option<f64> {
-    text.trim().replace(',', ".").parse::<f64>().ok().filter(|v| v.is_finite())
+    text.trim()
+        .replace(',', ".")
+        .parse::<f64>()
+        .ok()
+        .filter(|v| v.is_finite())
 }
 
 /// Up to 6 significant digits, no trailing zeros.

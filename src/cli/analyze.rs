@@ -9,8 +9,8 @@ use allan_core::load::{
 };
 use allan_core::units::RateUnit;
 use allan_core::{
-    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid,
-    TermSet, analyze_samples, fit_curve,
+    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, TermSet,
+    analyze_samples, fit_curve,
 };
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -187,5 +187,5 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         Format::Md => output::markdown(&results, a.unit.as_ref()),
         Format::Table => output::table(&results, a.unit.as_ref()),
     };
-    super::emit(&text, a.output.as_deref(), &a.files)
+    super::args::emit(&text, a.output.as_deref(), &a.files)
 }

@@ -1,4 +1,4 @@
-//! Argument parsing shared by the subcommands.
+//! What the subcommands share: argument parsing and writing their output.
 
 /// A clap value parser from a type's `FromStr`.
 pub(super) fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
@@ -6,4 +6,22 @@ where
     T::Err: std::fmt::Display,
 {
     s.parse::<T>().map_err(|e| e.to_string())
+}
+
+/// Writes `text` to `path` (atomically, never over one of `inputs`) or to stdout.
+pub fn emit(
+    text: &str,
+    path: Option<&std::path::Path>,
+    inputs: &[std::path::PathBuf],
+) -> anyhow::Result<()> {
+    match path {
+        Some(p) => Ok(crate::export::write_atomic(p, text.as_bytes(), inputs)?),
+        None => {
+            use std::io::Write;
+            let mut out = std::io::stdout().lock();
+            out.write_all(text.as_bytes())?;
+            out.flush()?;
+            Ok(())
+        }
+    }
 }

@@ -50,21 +50,3 @@ pub fn run(command: Command) -> anyhow::Result<()> {
         Command::Simulate(args) => simulate::run(&args),
     }
 }
-
-/// Writes `text` to `path` (atomically, never over one of `inputs`) or to stdout.
-pub fn emit(
-    text: &str,
-    path: Option<&std::path::Path>,
-    inputs: &[std::path::PathBuf],
-) -> anyhow::Result<()> {
-    match path {
-        Some(p) => Ok(crate::export::write_atomic(p, text.as_bytes(), inputs)?),
-        None => {
-            use std::io::Write;
-            let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
-            out.flush()?;
-            Ok(())
-        }
-    }
-}

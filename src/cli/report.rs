@@ -90,7 +90,7 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
     };
     let mut inputs = unit.runs.clone();
     inputs.push(a.unit.clone());
-    super::emit(&text, a.output.as_deref(), &inputs)
+    super::args::emit(&text, a.output.as_deref(), &inputs)
 }
 
 fn to_json(r: &Report) -> serde_json::Value {

@@ -87,5 +87,5 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
             }
         }
     }
-    super::emit(&out, a.output.as_deref(), &[])
+    super::args::emit(&out, a.output.as_deref(), &[])
 }

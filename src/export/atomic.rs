@@ -57,7 +57,10 @@ mod tests {
         write_atomic(&out, b"c,d\n", &[]).unwrap();
         assert_eq!(std::fs::read(&out).unwrap(), b"c,d\n");
         let e = write_atomic(&out, b"x", std::slice::from_ref(&out)).unwrap_err();
-        assert!(e.to_string().ends_with("refusing to overwrite an input file"));
+        assert!(
+            e.to_string()
+                .ends_with("refusing to overwrite an input file")
+        );
         assert_eq!(std::fs::read(&out).unwrap(), b"c,d\n");
         // Only the file itself is left in the folder (no temporary file).
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);

@@ -188,7 +188,12 @@ pub fn long(r: &Report, style: Style) -> String {
             (r.unit.runs[i].display().to_string(), *v, fit_u(i), note)
         });
         let summary = [
-            ("mean".to_string(), e.mean, e.uncertainty, e.verdict().as_str()),
+            (
+                "mean".to_string(),
+                e.mean,
+                e.uncertainty,
+                e.verdict().as_str(),
+            ),
             ("spread".to_string(), e.spread, None, ""),
         ];
         for (run, value, u, verdict) in runs.chain(summary) {

@@ -50,16 +50,16 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("oavar_2.7M");
     g.sample_size(20);
     g.bench_function("octave", |b| {
-        b.iter(|| analyze(black_box(&series), &plain(TauGrid::Octave)).unwrap())
+        b.iter(|| analyze(black_box(&series), &plain(TauGrid::Octave)).unwrap());
     });
     g.bench_function("100_log_spaced", |b| {
-        b.iter(|| analyze(black_box(&series), &plain(hundred.clone())).unwrap())
+        b.iter(|| analyze(black_box(&series), &plain(hundred.clone())).unwrap());
     });
     g.bench_function("octave_with_ci", |b| {
-        b.iter(|| analyze(black_box(&series), &with_ci(TauGrid::Octave)).unwrap())
+        b.iter(|| analyze(black_box(&series), &with_ci(TauGrid::Octave)).unwrap());
     });
     g.bench_function("100_log_spaced_with_ci", |b| {
-        b.iter(|| analyze(black_box(&series), &with_ci(hundred.clone())).unwrap())
+        b.iter(|| analyze(black_box(&series), &with_ci(hundred.clone())).unwrap());
     });
     g.finish();
 
@@ -69,7 +69,7 @@ fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("fit_100_points");
     for method in FitMethod::ALL {
         g.bench_function(method.as_str(), |b| {
-            b.iter(|| fit_points(black_box(&tau), black_box(&avar), method, TermSet::ALL).unwrap())
+            b.iter(|| fit_points(black_box(&tau), black_box(&avar), method, TermSet::ALL).unwrap());
         });
     }
     g.finish();

@@ -31,7 +31,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let t = load(&path, &Format::Text, &TextOptions::default(), &[], None).unwrap();
             black_box(t.columns.len())
-        })
+        });
     });
     g.finish();
 }

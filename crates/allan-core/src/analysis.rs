@@ -109,7 +109,7 @@ pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVarian
     let is_phase = series.kind() == SampleKind::Angle;
     let dt_s = series.dt_s();
 
-    let mut points: Vec<AllanPoint> = crate::par_map(&factors, |&m| {
+    let mut points: Vec<AllanPoint> = crate::util::par_map(&factors, |&m| {
         let (avar, terms) = est.variance(&ph, m);
         let id = options
             .confidence

@@ -163,7 +163,7 @@ impl FromStr for Estimator {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         // The deviations' names (oadev, mdev, ...) are accepted too.
-        crate::by_name(
+        crate::util::by_name(
             &Self::ALL,
             Self::as_str,
             &s.to_ascii_lowercase().replace("dev", "var"),

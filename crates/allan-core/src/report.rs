@@ -168,7 +168,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
     let mut next = (runs > 0).then(|| load_run(unit, 0, None)).transpose()?;
     for run in 0..runs {
         let (columns, dt_s) = next.take().expect("loaded above");
-        let (analysed, loaded) = crate::par_join(
+        let (analysed, loaded) = crate::util::par_join(
             || analyze_run(unit, run, columns, dt_s, &options.analysis),
             || {
                 (run + 1 < runs)
@@ -208,7 +208,7 @@ pub fn analyze_run(
 ) -> Result<Vec<AllanVariance>, ReportError> {
     let name = unit.runs[run].display().to_string();
     let jobs: Vec<(Vec<f64>, &ChannelSpec)> = columns.into_iter().zip(&unit.channels).collect();
-    crate::par_map_into(jobs, |(values, spec)| {
+    crate::util::par_map_into(jobs, |(values, spec)| {
         analyze_samples(values, dt_s, unit.input, spec.scale, analysis).map_err(|source| {
             ReportError::Analysis {
                 run: name.clone(),
@@ -231,7 +231,7 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
     let jobs: Vec<(usize, usize)> = (0..curves.len())
         .flat_map(|r| (0..curves[r].len()).map(move |c| (r, c)))
         .collect();
-    let results: Vec<Result<Vec<RunFit>, ReportError>> = crate::par_map(&jobs, |&(r, c)| {
+    let results: Vec<Result<Vec<RunFit>, ReportError>> = crate::util::par_map(&jobs, |&(r, c)| {
         fit_methods(curves[r][c].borrow(), options).map_err(|source| ReportError::Fit {
             run: unit.runs[r].display().to_string(),
             channel: unit.channels[c].name.clone(),

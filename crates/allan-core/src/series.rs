@@ -37,7 +37,7 @@ impl fmt::Display for SampleKind {
 impl FromStr for SampleKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        crate::by_name(&Self::ALL, Self::as_str, s)
+        crate::util::by_name(&Self::ALL, Self::as_str, s)
             .ok_or_else(|| format!("unknown input kind '{s}' (expected increments, rate or angle)"))
     }
 }

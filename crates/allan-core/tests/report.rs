@@ -96,3 +96,83 @@ fn simulated_unit_report() {
     assert!((n.mean - m).abs() < 1e-15);
     assert!((n.spread - (n.per_run[0] - n.per_run[1]).abs() / 2f64.sqrt()).abs() < 1e-12);
 }
+
+/// A curve that is exactly white noise, `sigma^2 = N^2 / tau`, at 2^k taus.
+fn white_curve(n: f64) -> allan_core::AllanVariance {
+    let points = (0..12)
+        .map(|k| {
+            let tau_s = 0.01 * f64::from(1u32 << k);
+            allan_core::AllanPoint {
+                m: 1 << k,
+                tau_s,
+                avar: n * n / tau_s,
+                terms: 1000,
+                rel_error: 0.01,
+                alpha: None,
+                alpha_identified: false,
+                edf: None,
+                ci: None,
+            }
+        })
+        .collect();
+    allan_core::AllanVariance {
+        estimator: allan_core::Estimator::Overlapping,
+        dt_s: 0.01,
+        intervals: 1 << 20,
+        kind: allan_core::SampleKind::Rate,
+        confidence: None,
+        points,
+    }
+}
+
+#[test]
+fn a_term_fitted_to_zero_is_not_resolved_and_never_passes() {
+    use allan_core::report::{Verdict, report_from_curves};
+    use allan_core::unit::{ChannelSpec, UnitSpec};
+    // White noise only: every fit puts all of it in N and sets B to zero exactly (any B > 0
+    // would raise each objective above its zero minimum). B has a limit it would "pass".
+    let unit = UnitSpec {
+        path: "unit.toml".into(),
+        name: "white".into(),
+        dt_s: Some(0.01),
+        fallback_dt_s: None,
+        input: allan_core::SampleKind::Rate,
+        format: Default::default(),
+        text: Default::default(),
+        runs: vec!["a.csv".into(), "b.csv".into()],
+        channels: vec![ChannelSpec {
+            name: "gx".into(),
+            sensor: allan_core::units::SensorKind::Gyro,
+            column: "gx".into(),
+            scale: 1.0,
+            unit: "deg/s".parse().unwrap(),
+            limits: [None, Some(1.0), Some(1.0), None, None],
+        }],
+    };
+    let curves = vec![vec![white_curve(1e-3)], vec![white_curve(1.1e-3)]];
+    let options = ReportOptions {
+        fit: allan_core::FitOptions {
+            terms: "NB".parse().unwrap(),
+            ..Default::default()
+        },
+        bootstrap: 0,
+        ..Default::default()
+    };
+    let r = report_from_curves(&unit, &curves, &options).unwrap();
+    for method in [FitMethod::Mpo, FitMethod::Ls] {
+        let e = |t| {
+            r.entries
+                .iter()
+                .find(|e| e.term == t && e.method == method)
+                .unwrap()
+        };
+        let b = e(Term::B);
+        assert_eq!(b.per_run, vec![0.0, 0.0], "{method}");
+        assert_eq!(b.resolved, vec![false, false]);
+        assert_eq!((b.pass, b.verdict()), (None, Verdict::NotResolved));
+        // N is resolved: 1e-3 deg/sqrt(s) = 0.06 deg/sqrt(h), within its limit of 1.
+        let n = e(Term::N);
+        assert!((n.per_run[0] - 0.06).abs() < 1e-6 && (n.per_run[1] - 0.066).abs() < 1e-6);
+        assert_eq!(n.verdict(), Verdict::Pass);
+    }
+}

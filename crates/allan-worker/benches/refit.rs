@@ -42,7 +42,7 @@ fn bench(c: &mut Criterion) {
                     fit(curve.clone(), options, FitMethod::ALL.to_vec()),
                 );
                 wait_done(&w)
-            })
+            });
         },
     );
 }

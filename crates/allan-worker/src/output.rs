@@ -61,4 +61,3 @@ pub struct FileDefaults {
     pub unit: RateUnit,
     pub input: SampleKind,
 }
-

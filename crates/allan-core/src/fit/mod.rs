@@ -14,8 +14,8 @@ mod bootstrap;
 mod curve;
 mod local;
 mod mpo;
-mod normalized;
 pub(crate) mod nnls;
+mod normalized;
 mod problem;
 mod types;
 

@@ -20,9 +20,9 @@
 //! variables make the search independent of the data's units. The tests compare the result
 //! with an exhaustive vertex enumeration plus a multi-start search on 28 problems.
 
+use super::local::{COARSE, FINE, QUICK, THOROUGH, descend, polish};
 use super::normalized::Normalized;
 use super::problem::{Candidate, Problem};
-use super::local::{COARSE, FINE, QUICK, THOROUGH, descend, polish};
 
 /// Normalised MPO coefficients, one per entry of `prob.terms`.
 pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {

@@ -133,4 +133,3 @@ impl Problem<'_> {
         self.candidate(d)
     }
 }
-

@@ -46,7 +46,7 @@ impl fmt::Display for FitMethod {
 impl FromStr for FitMethod {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        crate::by_name(&Self::ALL, Self::as_str, s)
+        crate::util::by_name(&Self::ALL, Self::as_str, s)
             .ok_or_else(|| format!("unknown fit method '{s}' (expected mpo, ls or wls)"))
     }
 }
@@ -103,4 +103,3 @@ pub struct Fit {
     /// For every point of the curve: whether the fit used it.
     pub used: Vec<bool>,
 }
-

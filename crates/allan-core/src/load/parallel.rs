@@ -61,7 +61,7 @@ pub(super) fn parse_parallel(
 ) -> Result<(), LoadError> {
     let blocks = read_blocks(reader, parser)?;
     // Lines per block (a last line without its newline counts too).
-    let lines: Vec<usize> = crate::par_map(&blocks, |b| {
+    let lines: Vec<usize> = crate::util::par_map(&blocks, |b| {
         count_newlines(b) + usize::from(b.last() != Some(&b'\n'))
     });
     let total_lines: usize = lines.iter().sum();
@@ -89,7 +89,7 @@ pub(super) fn parse_parallel(
         let mut line = first_line;
         for (bytes, &n) in blocks.into_iter().zip(&lines) {
             let mut columns = Vec::with_capacity(column_rest.len());
-            for c in column_rest.iter_mut() {
+            for c in &mut column_rest {
                 let (head, tail) = std::mem::take(c).split_at_mut(n);
                 columns.push(head);
                 *c = tail;
@@ -110,7 +110,7 @@ pub(super) fn parse_parallel(
         }
         let total = jobs.iter().map(|j| j.bytes.len() as u64).sum::<u64>();
         let done = AtomicU64::new(0);
-        crate::par_map_into(jobs, |job| {
+        crate::util::par_map_into(jobs, |job| {
             let size = job.bytes.len() as u64;
             let r = parse_block(parser, job, progress);
             if let Some(p) = progress {
@@ -125,7 +125,7 @@ pub(super) fn parse_parallel(
     for (r, &n) in written.into_iter().zip(&lines) {
         let count = r?;
         if to != from {
-            for c in sink.columns.iter_mut() {
+            for c in &mut sink.columns {
                 c.copy_within(from..from + count, to);
             }
             if timed {

@@ -8,9 +8,7 @@ use super::parallel::parse_parallel;
 use super::rows::{RowParser, Sink, next_line, parse_number, split};
 use super::stream::open;
 use super::time::{TIME_NAMES, check};
-use super::types::{
-    Column, Delimiter, LoadError, Progress, Table, TextOptions, no_column, select,
-};
+use super::types::{Column, Delimiter, LoadError, Progress, Table, TextOptions, no_column, select};
 
 /// Plain files at least this large are parsed on all threads.
 const PARALLEL_BYTES: u64 = 4 << 20;

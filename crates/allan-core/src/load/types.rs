@@ -145,7 +145,10 @@ pub(super) fn select(header: &[String], wanted: &[String]) -> Result<Vec<usize>,
         .collect()
 }
 
-pub(super) fn no_column<'a>(path: &'a Path, header: &'a [String]) -> impl Fn(String) -> LoadError + 'a {
+pub(super) fn no_column<'a>(
+    path: &'a Path,
+    header: &'a [String],
+) -> impl Fn(String) -> LoadError + 'a {
     move |wanted| LoadError::NoColumn {
         path: path.to_path_buf(),
         wanted,
@@ -221,7 +224,10 @@ mod tests {
             (0.5, DtSource::Fallback)
         );
         let e = sample_interval(None, &table(None), None).unwrap_err();
-        assert!(e.to_string().starts_with("run.csv: no sample interval"), "{e}");
+        assert!(
+            e.to_string().starts_with("run.csv: no sample interval"),
+            "{e}"
+        );
         let e = sample_interval(Some(-1.0), &t, None).unwrap_err();
         assert!(e.to_string().contains("-1 s must be a number > 0"), "{e}");
     }

@@ -60,7 +60,7 @@ pub fn simulate(spec: &NoiseSpec, dt_s: f64, len: usize, seed: u64) -> Vec<f64> 
     if spec.q > 0.0 {
         let half_width = 3f64.sqrt() * spec.q;
         let mut prev: f64 = rng.random_range(-half_width..half_width);
-        for x in out.iter_mut() {
+        for x in &mut out {
             let e: f64 = rng.random_range(-half_width..half_width);
             *x += e - prev;
             prev = e;
@@ -68,7 +68,7 @@ pub fn simulate(spec: &NoiseSpec, dt_s: f64, len: usize, seed: u64) -> Vec<f64> 
     }
     if spec.n > 0.0 {
         let sd = spec.n * dt_s.sqrt();
-        for x in out.iter_mut() {
+        for x in &mut out {
             let g: f64 = StandardNormal.sample(&mut rng);
             *x += sd * g;
         }
@@ -85,7 +85,7 @@ pub fn simulate(spec: &NoiseSpec, dt_s: f64, len: usize, seed: u64) -> Vec<f64> 
         // Var J = K^2 dt^3 / 3, Cov = K^2 dt^2 / 2.
         let mut rate = 0.0;
         let (sq, s3) = (dt_s.sqrt(), dt_s.powf(1.5));
-        for x in out.iter_mut() {
+        for x in &mut out {
             let g1: f64 = StandardNormal.sample(&mut rng);
             let g2: f64 = StandardNormal.sample(&mut rng);
             let db = spec.k * sq * g1;
