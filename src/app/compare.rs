@@ -88,8 +88,11 @@ mod tests {
 
     #[test]
     fn grid_fits_the_panel() {
-        // 8 channels in the central area of a 1400 x 900 window: 4 x 2.
-        assert_eq!(grid_columns(8, 1060.0, 600.0), 4);
+        // 8 channels in the central area of a 1400 x 900 window (1060 x 530): 3 columns
+        // give cells of 353 x 177 (aspect 2.0), 4 give 265 x 265 (1.0): 3 is nearer 1.5.
+        assert_eq!(grid_columns(8, 1060.0, 530.0), 3);
+        // A wider panel takes 4 columns (cells 375 x 265, aspect 1.4).
+        assert_eq!(grid_columns(8, 1500.0, 530.0), 4);
         // A narrow panel stacks them in two columns.
         assert_eq!(grid_columns(8, 600.0, 1000.0), 2);
         assert_eq!(grid_columns(1, 800.0, 600.0), 1);

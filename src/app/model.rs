@@ -121,8 +121,16 @@ impl Model {
             }
             (JobKind::Open { paths, .. }, Err(e)) => {
                 // A bad file: the error panel says why; what was open stays as it was.
-                self.errors
-                    .push(format!("Could not open {}: {e}", names(&paths)));
+                // Load errors name their file; others get the files named here.
+                let text = e.to_string();
+                let named = paths
+                    .iter()
+                    .any(|p| text.contains(&p.display().to_string()));
+                self.errors.push(if named {
+                    format!("Could not open: {text}")
+                } else {
+                    format!("Could not open {}: {text}", names(&paths))
+                });
             }
             (JobKind::Fit(c), result) => {
                 let fits = match result {

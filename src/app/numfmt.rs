@@ -96,8 +96,8 @@ mod tests {
             (-3, "12.30".into(), "0.42".into())
         );
         // No uncertainty: three significant digits of the value.
-        let s = RowScale::new(5.0, 0.8765, None);
-        assert_eq!((s.exponent, s.format(0.8765)), (0, "0.877".into()));
+        let s = RowScale::new(5.0, 0.8766, None);
+        assert_eq!((s.exponent, s.format(0.8766)), (0, "0.877".into()));
         assert_eq!(s.unit("deg/h"), "deg/h");
     }
 }

@@ -2,6 +2,7 @@
 //! the plot's width, so millions of samples draw fast; jumps and drift show before the
 //! variance is trusted.
 
+use allan_core::SampleKind;
 use egui_plot::{Line, Plot};
 
 use super::command::Command;
@@ -30,19 +31,32 @@ impl RawView {
         };
         let spec = &s.unit.spec.channels[id.channel];
         let env = ch.envelope.clone();
+        let (what, axis) = match s.unit.spec.input {
+            SampleKind::Increments => (
+                "increments shown as rate (code × scale / dt)".to_string(),
+                format!("rate ({})", spec.unit),
+            ),
+            SampleKind::Rate => (
+                "rate samples × scale".to_string(),
+                format!("rate ({})", spec.unit),
+            ),
+            SampleKind::Angle => (
+                "cumulative samples × scale".to_string(),
+                format!("cumulative ({} × s)", spec.unit),
+            ),
+        };
         ui.label(format!(
-            "{} {} — {} samples every {} s ({:.1} min), times the scale factor, in {}",
+            "{} {} — {} samples every {} s ({:.1} min), {what}",
             spec.name,
             s.run_name(id.run),
             env.len(),
             env.dt_s,
             env.duration_s() / 60.0,
-            spec.unit
         ));
         let width = ui.available_width().max(100.0) as usize;
         Plot::new("raw")
             .x_axis_label("t (s)")
-            .y_axis_label(format!("sample × scale ({})", spec.unit))
+            .y_axis_label(axis)
             .include_x(0.0)
             .include_x(env.duration_s())
             .show(ui, |pui| {

@@ -1,5 +1,6 @@
-//! The foot of the window: the error panel (every error listed, each dismissable) and the
-//! status line, whose job indicator always takes the same space.
+//! The foot of the window: the status line, whose job indicator always takes the same
+//! space, and the error panel: a window over the foot that lists every error (each
+//! dismissable), so that an error never moves the layout under the pointer.
 
 use super::command::Command;
 use super::jobs::JobKind;
@@ -14,17 +15,30 @@ pub struct StatusBar {
 impl StatusBar {
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
         let mut out = Vec::new();
-        for (i, e) in model.errors.iter().enumerate() {
-            ui.horizontal(|ui| {
-                if ui
-                    .small_button("dismiss")
-                    .on_hover_text("Remove this message")
-                    .clicked()
-                {
-                    out.push(Command::DismissError(i));
-                }
-                ui.colored_label(ui.visuals().error_fg_color, format!("Error: {e}"));
-            });
+        if !model.errors.is_empty() {
+            egui::Window::new(format!("Errors ({})", model.errors.len()))
+                .id(egui::Id::unique("errors"))
+                .anchor(egui::Align2::LEFT_BOTTOM, [8.0, -36.0])
+                .resizable(false)
+                .default_width(900.0)
+                .show(ui.ctx(), |ui| {
+                    egui::ScrollArea::vertical()
+                        .max_height(200.0)
+                        .show(ui, |ui| {
+                            for (i, e) in model.errors.iter().enumerate() {
+                                ui.horizontal(|ui| {
+                                    if ui
+                                        .small_button("dismiss")
+                                        .on_hover_text("Remove this message")
+                                        .clicked()
+                                    {
+                                        out.push(Command::DismissError(i));
+                                    }
+                                    ui.colored_label(ui.visuals().error_fg_color, e);
+                                });
+                            }
+                        });
+                });
         }
         ui.horizontal(|ui| {
             ui.set_min_height(20.0);

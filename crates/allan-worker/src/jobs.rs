@@ -9,7 +9,7 @@ use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
 use allan_core::load::{Format, Progress, TextOptions, load, sample_interval};
 use allan_core::report::{ReportOptions, analyze_run, load_run, report_from_curves};
 use allan_core::unit::{ChannelSpec, UnitSpec, read_unit};
-use allan_core::{AllanVariance, AnalysisOptions};
+use allan_core::{AllanVariance, AnalysisOptions, SampleKind};
 
 use crate::envelope::Envelope;
 use crate::output::{ChannelRun, FileDefaults, LoadedRun, LoadedUnit, Output};
@@ -139,7 +139,14 @@ fn analyse(
         let envelopes: Vec<Arc<Envelope>> = columns
             .iter()
             .zip(&spec.channels)
-            .map(|(v, c)| Arc::new(Envelope::new(v, c.scale, dt_s)))
+            .map(|(v, c)| {
+                // Increments are drawn as the rate they stand for (code x scale / dt).
+                let factor = match spec.input {
+                    SampleKind::Increments => c.scale / dt_s,
+                    SampleKind::Rate | SampleKind::Angle => c.scale,
+                };
+                Arc::new(Envelope::new(v, factor, dt_s))
+            })
             .collect();
         if ctx.cancelled() {
             return Err(WorkerError::Job("cancelled".into()));
