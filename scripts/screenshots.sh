@@ -26,7 +26,8 @@ for _ in $(seq 100); do
 done
 xdotool windowmove "$win" 0 0 windowsize "$win" 1400 900
 sleep 8 # the sample unit loads and is fitted
-shot() { sleep "${2:-1.5}"; import -window root -crop 1400x900+0+0 "$out/$1"; }
+# The pointer is parked on the status bar for each picture (no hover readout).
+shot() { xdotool mousemove 700 890; sleep "${2:-1.5}"; import -window root -crop 1400x900+0+0 "$out/$1"; }
 click() { xdotool mousemove "$1" "$2" click 1; sleep 0.4; }
 key() { xdotool key "$1"; sleep 0.4; }
 # Locations in the 1400x900 layout (see the screenshots).

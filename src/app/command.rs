@@ -7,7 +7,9 @@ use std::path::PathBuf;
 use allan_core::fit::FitMethod;
 use egui::{Key, KeyboardShortcut, Modifiers};
 
-use super::settings::{AnalysisSettings, FitSettings, PlotSettings, View};
+use allan_core::fit::FitOptions;
+
+use super::settings::{AnalysisSettings, PlotSettings, View};
 
 /// One curve: a run of a channel of an open source.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -23,7 +25,7 @@ pub enum Command {
     /// Open unit files, data files or a session file.
     Open(Vec<PathBuf>),
     Close(u64),
-    SetFit(FitSettings),
+    SetFit(FitOptions),
     SetMethod(FitMethod),
     SetAnalysis(AnalysisSettings),
     SetPlot(PlotSettings),

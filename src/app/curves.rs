@@ -11,8 +11,9 @@ use super::model::Model;
 use super::numfmt::number;
 use super::plot::curves_plot;
 use super::residuals::residuals_plot;
-use super::settings::Quantity;
+use super::settings::{Quantity, other_method};
 use super::tangent::tangent;
+use allan_core::fit::FitOptions;
 
 /// The curve `id` as drawn (colour from what it is, unit from the plot settings).
 pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
@@ -156,7 +157,10 @@ impl CurvesView {
             });
         let h = ui.available_height();
         let plot = curves_plot(ui, "curves", &curves, &style, (h * 0.72).max(200.0));
-        let methods = [model.settings.fit.method, model.settings.fit.other_method()];
+        let methods = [
+            model.settings.fit.method,
+            other_method(model.settings.fit.method),
+        ];
         ui.label(
             egui::RichText::new(format!(
                 "Residuals ln σ² − ln p² of the fitted points: {} filled circles, {} hollow squares",
@@ -175,7 +179,7 @@ impl CurvesView {
         );
         self.plot_rect = Some(plot.response.rect);
         if let Some(r) = plot.tau_range {
-            out.push(Command::SetFit(super::settings::FitSettings {
+            out.push(Command::SetFit(FitOptions {
                 tau_range: Some(r),
                 ..model.settings.fit
             }));

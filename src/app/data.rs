@@ -7,6 +7,7 @@ use super::colors::curve_color;
 use super::command::{Command, CurveId};
 use super::jobs::{JobKind, names};
 use super::model::Model;
+use super::source::Source;
 
 #[derive(Default)]
 pub struct DataPanel {
@@ -50,19 +51,38 @@ impl DataPanel {
                         let mut v = Vec::new();
                         for channel in 0..s.channels() {
                             for run in 0..s.runs() {
-                                v.push((CurveId { source: s.id, channel, run }, on));
+                                v.push((
+                                    CurveId {
+                                        source: s.id,
+                                        channel,
+                                        run,
+                                    },
+                                    on,
+                                ));
                             }
                         }
                         Command::SetVisible(v)
                     };
                     ui.horizontal(|ui| {
-                        if ui.small_button("show all").on_hover_text("Show every run of every channel").clicked() {
+                        if ui
+                            .small_button("show all")
+                            .on_hover_text("Show every run of every channel")
+                            .clicked()
+                        {
                             out.push(all(true));
                         }
-                        if ui.small_button("hide all").on_hover_text("Hide every curve of this unit").clicked() {
+                        if ui
+                            .small_button("hide all")
+                            .on_hover_text("Hide every curve of this unit")
+                            .clicked()
+                        {
                             out.push(all(false));
                         }
-                        if ui.small_button("close").on_hover_text("Close this unit").clicked() {
+                        if ui
+                            .small_button("close")
+                            .on_hover_text("Close this unit")
+                            .clicked()
+                        {
                             out.push(Command::Close(s.id));
                         }
                     });
@@ -75,37 +95,19 @@ impl DataPanel {
                             SensorKind::Accelerometer => "accelerometer",
                         };
                         let shown = s.visible[c].iter().filter(|v| **v).count();
-                        let label = format!("{} ({kind}, {}) {shown}/{}", spec.name, spec.unit, s.runs());
+                        let label =
+                            format!("{} ({kind}, {}) {shown}/{}", spec.name, spec.unit, s.runs());
                         egui::CollapsingHeader::new(label)
                             .id_salt(("channel", s.id, c))
                             .default_open(si == 0 && c == 0)
                             .show(ui, |ui| {
                                 for r in 0..s.runs() {
-                                    let id = CurveId { source: s.id, channel: c, run: r };
-                                    ui.horizontal(|ui| {
-                                        let mut on = s.visible[c][r];
-                                        let color = curve_color(si, c, r);
-                                        let (rect, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
-                                        ui.painter().rect_filled(rect, 2.0, color);
-                                        if ui.checkbox(&mut on, "").on_hover_text("Show this curve").changed() {
-                                            out.push(Command::SetVisible(vec![(id, on)]));
-                                        }
-                                        let selected = model.selected == Some(id);
-                                        let n = s.curve(r, c).points.len();
-                                        if ui
-                                            .selectable_label(selected, s.run_name(r))
-                                            .on_hover_text(format!("Term lines, tangents and the raw view for {} of this run ({n} taus)", spec.name))
-                                            .clicked()
-                                        {
-                                            out.push(Command::Select(id));
-                                            if !on {
-                                                out.push(Command::SetVisible(vec![(id, true)]));
-                                            }
-                                        }
-                                        if let Some(Err(e)) = s.fits.get(&(r, c)) {
-                                            ui.colored_label(ui.visuals().warn_fg_color, "fit failed").on_hover_text(e);
-                                        }
-                                    });
+                                    let id = CurveId {
+                                        source: s.id,
+                                        channel: c,
+                                        run: r,
+                                    };
+                                    run_row(ui, model, s, (si, id), &mut out);
                                 }
                             });
                     }
@@ -124,4 +126,47 @@ impl DataPanel {
         }
         out
     }
+}
+
+/// One run of a channel: its colour, visibility box, name (chooses it) and fit state.
+fn run_row(
+    ui: &mut egui::Ui,
+    model: &Model,
+    s: &Source,
+    (index, id): (usize, CurveId),
+    out: &mut Vec<Command>,
+) {
+    let (c, r) = (id.channel, id.run);
+    ui.horizontal(|ui| {
+        let mut on = s.visible[c][r];
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(10.0, 10.0), egui::Sense::hover());
+        ui.painter()
+            .rect_filled(rect, 2.0, curve_color(index, c, r));
+        if ui
+            .checkbox(&mut on, "")
+            .on_hover_text("Show this curve")
+            .changed()
+        {
+            out.push(Command::SetVisible(vec![(id, on)]));
+        }
+        let n = s.curve(r, c).points.len();
+        let tip = format!(
+            "Term lines, tangents and the raw view for {} of this run ({n} taus)",
+            s.unit.spec.channels[c].name
+        );
+        if ui
+            .selectable_label(model.selected == Some(id), s.run_name(r))
+            .on_hover_text(tip)
+            .clicked()
+        {
+            out.push(Command::Select(id));
+            if !on {
+                out.push(Command::SetVisible(vec![(id, true)]));
+            }
+        }
+        if let Some(Err(e)) = s.fits.get(&(r, c)) {
+            ui.colored_label(ui.visuals().warn_fg_color, "fit failed")
+                .on_hover_text(e);
+        }
+    });
 }

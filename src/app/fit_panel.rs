@@ -8,6 +8,7 @@ use super::command::{Command, UICommand};
 use super::model::Model;
 use super::settings::{GridDensity, Quantity, Rate};
 use super::widgets::NumberField;
+use allan_core::fit::FitOptions;
 use allan_core::units::SensorKind;
 
 #[derive(Default)]
@@ -46,7 +47,7 @@ impl FitPanel {
                 );
                 if ui.checkbox(&mut on, t.letter().to_string()).on_hover_text(tip).changed() {
                     let terms = if on { f.terms.with(t) } else { f.terms.without(t) };
-                    out.push(Command::SetFit(super::settings::FitSettings { terms, ..f }));
+                    out.push(Command::SetFit(FitOptions { terms, ..f }));
                 }
             }
         });
@@ -56,14 +57,11 @@ impl FitPanel {
             range: 0.001..=10.0,
             display_factor: 100.0,
             unit: "%",
-            tooltip: "Points whose relative error 1/sqrt(2(N/m − 1)) (eq. 1) exceeds this bound are left out of the fit (drawn hollow) and of the tangents. Enter or leaving the field applies it.",
+            tooltip: "Points whose relative error 1/sqrt(2(L/m − 1)) (eq. (1), L samples, m per average) exceeds this bound are left out of the fit (drawn hollow) and of the tangents. Enter or leaving the field applies it.",
             width: 50.0,
         };
         if let Some(v) = bound.show(ui) {
-            out.push(Command::SetFit(super::settings::FitSettings {
-                max_error: v,
-                ..f
-            }));
+            out.push(Command::SetFit(FitOptions { max_error: v, ..f }));
         }
         let mut limited = f.tau_range.is_some();
         if ui
@@ -72,7 +70,7 @@ impl FitPanel {
             .changed()
         {
             let tau_range = limited.then_some((1e-2, 1e4));
-            out.push(Command::SetFit(super::settings::FitSettings { tau_range, ..f }));
+            out.push(Command::SetFit(FitOptions { tau_range, ..f }));
         }
         if let Some((lo, hi)) = f.tau_range {
             let from = NumberField {
@@ -85,7 +83,7 @@ impl FitPanel {
                 width: 60.0,
             };
             if let Some(v) = from.show(ui) {
-                out.push(Command::SetFit(super::settings::FitSettings {
+                out.push(Command::SetFit(FitOptions {
                     tau_range: Some((v, hi)),
                     ..f
                 }));
@@ -100,7 +98,7 @@ impl FitPanel {
                 width: 60.0,
             };
             if let Some(v) = to.show(ui) {
-                out.push(Command::SetFit(super::settings::FitSettings {
+                out.push(Command::SetFit(FitOptions {
                     tau_range: Some((lo, v)),
                     ..f
                 }));

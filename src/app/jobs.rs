@@ -11,7 +11,7 @@ use allan_core::{AllanVariance, SampleKind};
 use allan_worker::{FileDefaults, JobHandle, LoadedUnit, Slot, Worker, jobs};
 
 use super::command::CurveId;
-use super::settings::Settings;
+use super::settings::{Settings, other_method};
 use super::source::ReportKey;
 
 /// Opens `paths`: a unit file alone, or data files as the runs of one unit (their
@@ -57,8 +57,8 @@ pub fn report(
 ) -> JobHandle {
     let f = &settings.fit;
     let options = ReportOptions {
-        fit: f.options(),
-        methods: vec![f.method, f.other_method()],
+        fit: *f,
+        methods: vec![f.method, other_method(f.method)],
         bootstrap: settings.bootstrap,
         ..Default::default()
     };
@@ -95,4 +95,18 @@ pub fn names(paths: &[PathBuf]) -> String {
         .map(|p| p.display().to_string())
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// The error panel's line for files that could not be opened: load errors name their file
+/// already; others get the files named here.
+pub fn open_error(paths: &[PathBuf], e: &allan_worker::WorkerError) -> String {
+    let text = e.to_string();
+    if paths
+        .iter()
+        .any(|p| text.contains(&p.display().to_string()))
+    {
+        format!("Could not open: {text}")
+    } else {
+        format!("Could not open {}: {text}", names(paths))
+    }
 }

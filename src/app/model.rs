@@ -9,7 +9,7 @@ use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Worker, WorkerEr
 
 use super::command::{Command, CurveId};
 use super::export;
-use super::jobs::{self, Job, JobKind, names};
+use super::jobs::{self, Job, JobKind, open_error};
 use super::settings::Settings;
 use super::source::{MethodFits, ReportKey, Source};
 
@@ -121,16 +121,7 @@ impl Model {
             }
             (JobKind::Open { paths, .. }, Err(e)) => {
                 // A bad file: the error panel says why; what was open stays as it was.
-                // Load errors name their file; others get the files named here.
-                let text = e.to_string();
-                let named = paths
-                    .iter()
-                    .any(|p| text.contains(&p.display().to_string()));
-                self.errors.push(if named {
-                    format!("Could not open: {text}")
-                } else {
-                    format!("Could not open {}: {text}", names(&paths))
-                });
+                self.errors.push(open_error(&paths, &e));
             }
             (JobKind::Fit(c), result) => {
                 let fits = match result {
@@ -349,7 +340,7 @@ impl Model {
 
     /// Re-fits every curve of `only` (or of every source) and rebuilds their tables.
     fn refit(&mut self, only: Option<u64>) {
-        let options = self.settings.fit.options();
+        let options = self.settings.fit;
         let mut submitted = Vec::new();
         for s in self
             .sources

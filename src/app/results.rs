@@ -151,75 +151,114 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
             head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
         })
         .body(|mut tb| {
-            for (c, t, row) in &body_rows(&body) {
+            for (c, t, row) in &body {
                 tb.row(18.0, |mut ui_row| {
-                    let name = &r.unit.channels[*c].name;
-                    let mut cell = |text: RichText, tip: Option<String>| {
+                    let name = RichText::new(&r.unit.channels[*c].name);
+                    let term = RichText::new(format!("{} ({})", t.letter(), t.name()));
+                    let cells = match row {
+                        Row::Fitted { entry, other } => fitted_cells(entry, *other),
+                        Row::Off { limit, unit } => off_cells(*limit, unit, runs),
+                    };
+                    for (text, tip) in [(name, None), (term, None)].into_iter().chain(cells) {
                         ui_row.col(|ui| {
                             let l = ui.label(text);
                             if let Some(tip) = tip {
                                 l.on_hover_text(tip);
                             }
                         });
-                    };
-                    cell(RichText::new(name), None);
-                    cell(RichText::new(format!("{} ({})", t.letter(), t.name())), None);
-                    match row {
-                        Row::Fitted { entry: e, other } => {
-                            // The scale of the measured values; the limit is given in it too.
-                            let reference = e.per_run.iter().fold(e.mean.abs(), |a, v| a.max(v.abs()));
-                            let sc = RowScale::new(reference, e.mean, e.uncertainty);
-                            cell(RichText::new(sc.unit(e.unit)), None);
-                            let all_off = !e.resolved.iter().any(|&x| x);
-                            let mean = if all_off {
-                                RichText::new("not resolved").weak()
-                            } else {
-                                let mut m = match e.uncertainty {
-                                    Some(u) => format!("{} ± {}", sc.format(e.mean), sc.format(u)),
-                                    None => sc.format(e.mean),
-                                };
-                                if !e.all_resolved() {
-                                    m.push_str(" *");
-                                }
-                                RichText::new(m)
-                            };
-                            let k = e.resolved.iter().filter(|x| !**x).count();
-                            let tip = (k > 0).then(|| format!("not resolved in {k} of {} runs: the fit set the term to zero (an upper bound only)", e.resolved.len()));
-                            cell(mean, tip);
-                            for (v, ok) in e.per_run.iter().zip(&e.resolved) {
-                                cell(if *ok { RichText::new(sc.format(*v)) } else { RichText::new("not resolved").weak() }, None);
-                            }
-                            cell(RichText::new(if all_off { String::new() } else { sc.format(e.spread) }), None);
-                            let o = other.map_or(String::new(), |o| if o.all_resolved() { sc.format(o.mean) } else if o.resolved.iter().any(|x| *x) { format!("{} *", sc.format(o.mean)) } else { "not resolved".into() });
-                            cell(RichText::new(o), None);
-                            cell(RichText::new(e.limit.map_or(String::new(), |l| sc.format_short(l))), None);
-                            let v = e.verdict();
-                            let text = match v {
-                                Verdict::Pass => RichText::new("pass").color(PASS),
-                                Verdict::Fail => RichText::new("FAIL").color(FAIL).strong(),
-                                Verdict::NotResolved if e.limit.is_some() => RichText::new("not resolved").color(Color32::GRAY),
-                                _ => RichText::new(""),
-                            };
-                            cell(text, None);
-                        }
-                        Row::Off { limit, unit } => {
-                            let sc = RowScale::new(*limit, *limit, None);
-                            cell(RichText::new(sc.unit(unit)), None);
-                            cell(RichText::new("term off: not fitted").weak(), Some("Switch the term on in the fit panel to judge it".into()));
-                            for _ in 0..runs {
-                                cell(RichText::new(""), None);
-                            }
-                            cell(RichText::new(""), None);
-                            cell(RichText::new(""), None);
-                            cell(RichText::new(sc.format_short(*limit)), None);
-                            cell(RichText::new("not checked").color(Color32::GRAY), None);
-                        }
                     }
                 });
             }
         });
 }
 
-fn body_rows<'a>(b: &'a [(usize, Term, Row<'a>)]) -> Vec<(usize, Term, &'a Row<'a>)> {
-    b.iter().map(|(c, t, r)| (*c, *t, r)).collect()
+/// A table cell: its text and tooltip.
+type Cell = (RichText, Option<String>);
+
+fn plain(text: impl Into<String>) -> Cell {
+    (RichText::new(text.into()), None)
+}
+
+fn weak(text: &str) -> Cell {
+    (RichText::new(text).weak(), None)
+}
+
+/// The cells after the characteristic of a fitted term: unit with the row's scale, mean ±
+/// u, each run, spread, the other method's mean, limit, verdict.
+fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
+    // One scale for the measured values and the limit: between the two (their geometric
+    // mean), so that both read without long runs of zeros.
+    let measured = e.per_run.iter().fold(e.mean.abs(), |a, v| a.max(v.abs()));
+    let reference = match e.limit {
+        Some(l) if measured > 0.0 => (measured * l).sqrt(),
+        _ => measured,
+    };
+    let sc = RowScale::new(reference, e.mean, e.uncertainty);
+    let unresolved = e.resolved.iter().filter(|r| !**r).count();
+    let none = unresolved == e.resolved.len();
+    let mut cells = vec![plain(sc.unit(e.unit))];
+    cells.push(if none {
+        weak("not resolved")
+    } else {
+        let mut m = match e.uncertainty {
+            Some(u) => format!("{} ± {}", sc.format(e.mean), sc.format(u)),
+            None => sc.format(e.mean),
+        };
+        let tip = (unresolved > 0).then(|| {
+            m.push_str(" *");
+            format!(
+                "not resolved in {unresolved} of {} runs: the fit set the term to zero (an upper bound only)",
+                e.resolved.len()
+            )
+        });
+        (RichText::new(m), tip)
+    });
+    for (v, ok) in e.per_run.iter().zip(&e.resolved) {
+        cells.push(if *ok {
+            plain(sc.format(*v))
+        } else {
+            weak("not resolved")
+        });
+    }
+    cells.push(plain(if none {
+        String::new()
+    } else {
+        sc.format(e.spread)
+    }));
+    cells.push(match other {
+        Some(o) if o.all_resolved() => plain(sc.format(o.mean)),
+        Some(o) if o.resolved.iter().any(|r| *r) => plain(format!("{} *", sc.format(o.mean))),
+        Some(_) => weak("not resolved"),
+        None => plain(""),
+    });
+    cells.push(plain(e.limit.map_or(String::new(), |l| sc.format_short(l))));
+    cells.push(match e.verdict() {
+        Verdict::Pass => (RichText::new("pass").color(PASS), None),
+        Verdict::Fail => (RichText::new("FAIL").color(FAIL).strong(), None),
+        Verdict::NotResolved if e.limit.is_some() => (
+            RichText::new("not resolved").color(Color32::GRAY),
+            Some(
+                "a run's fit set the term to zero: only an upper bound is known, nothing is judged"
+                    .into(),
+            ),
+        ),
+        _ => plain(""),
+    });
+    cells
+}
+
+/// The cells of a switched-off term that has a limit: marked, the limit, not checked.
+fn off_cells(limit: f64, unit: &str, runs: usize) -> Vec<Cell> {
+    let sc = RowScale::new(limit, limit, None);
+    let mut cells = vec![
+        plain(sc.unit(unit)),
+        (
+            RichText::new("term off: not fitted").weak(),
+            Some("Switch the term on in the fit panel to judge it".into()),
+        ),
+    ];
+    cells.extend((0..runs + 2).map(|_| plain("")));
+    cells.push(plain(sc.format_short(limit)));
+    cells.push((RichText::new("not checked").color(Color32::GRAY), None));
+    cells
 }

@@ -5,49 +5,14 @@ use std::path::PathBuf;
 
 use allan_core::fit::{FitMethod, FitOptions};
 use allan_core::units::{RateUnit, SensorKind};
-use allan_core::{AnalysisOptions, Estimator, TauGrid, TermSet};
+use allan_core::{AnalysisOptions, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
 
-/// How curves are fitted; every change re-fits live.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct FitSettings {
-    /// The method drawn and judged against the limits.
-    pub method: FitMethod,
-    pub terms: TermSet,
-    /// Eq. (1) bound: points with a larger relative error are not fitted.
-    pub max_error: f64,
-    /// Only points with tau in this range (s) are fitted.
-    pub tau_range: Option<(f64, f64)>,
-}
-
-impl Default for FitSettings {
-    fn default() -> Self {
-        Self {
-            method: FitMethod::Mpo,
-            terms: TermSet::ALL,
-            max_error: 0.1,
-            tau_range: None,
-        }
-    }
-}
-
-impl FitSettings {
-    /// The method shown beside the chosen one (table, residuals): LS beside MPO, else MPO.
-    pub fn other_method(&self) -> FitMethod {
-        match self.method {
-            FitMethod::Mpo => FitMethod::Ls,
-            _ => FitMethod::Mpo,
-        }
-    }
-
-    pub fn options(&self) -> FitOptions {
-        FitOptions {
-            method: self.method,
-            terms: self.terms,
-            max_error: self.max_error,
-            tau_range: self.tau_range,
-        }
+/// The method shown beside `method` (table, residuals): LS beside MPO, else MPO.
+pub fn other_method(method: FitMethod) -> FitMethod {
+    match method {
+        FitMethod::Mpo => FitMethod::Ls,
+        _ => FitMethod::Mpo,
     }
 }
 
@@ -220,7 +185,8 @@ pub enum View {
 #[serde(default)]
 pub struct Settings {
     pub dark: bool,
-    pub fit: FitSettings,
+    /// How curves are fitted (the method drawn and judged); every change re-fits live.
+    pub fit: FitOptions,
     pub analysis: AnalysisSettings,
     pub plot: PlotSettings,
     pub view: View,
@@ -242,7 +208,7 @@ impl Default for Settings {
     fn default() -> Self {
         Self {
             dark: true,
-            fit: FitSettings::default(),
+            fit: FitOptions::default(),
             analysis: AnalysisSettings::default(),
             plot: PlotSettings::default(),
             view: View::Curves,

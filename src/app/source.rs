@@ -5,11 +5,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use allan_core::AllanVariance;
-use allan_core::fit::{Fit, FitMethod};
+use allan_core::fit::{Fit, FitMethod, FitOptions};
 use allan_core::report::Report;
 use allan_worker::LoadedUnit;
-
-use super::settings::FitSettings;
 
 /// The fits of one curve, one per method.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -50,7 +48,7 @@ impl MethodFits {
 /// What a report table was computed for: it is current while these equal the settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReportKey {
-    pub fit: FitSettings,
+    pub fit: FitOptions,
     pub bootstrap: usize,
 }
 

@@ -52,7 +52,8 @@ impl FromStr for FitMethod {
 }
 
 /// Which points to fit and how.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct FitOptions {
     pub method: FitMethod,
     pub terms: TermSet,
