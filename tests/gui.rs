@@ -145,13 +145,12 @@ fn switching_mpo_to_ls_changes_the_table() {
         (ls.mean - mpo_b).abs() > 1e-6 * mpo_b.abs(),
         "the two methods differ on B"
     );
-    // FOG1's B row leads with the LS mean in its row's scale (10^-3 deg/h).
+    // FOG1's B row leads with the LS mean, rounded to its uncertainty, in the row's scale.
     let u = ls.uncertainty.unwrap();
-    let shown = allan_studio::app::RowScale::new(
-        ls.mean.max(ls.per_run[0]).max(ls.per_run[1]),
-        ls.mean,
-        Some(u),
-    );
+    // The row's scale lies between the measured values and the 30 deg/h limit.
+    let measured = ls.mean.max(ls.per_run[0]).max(ls.per_run[1]);
+    let shown =
+        allan_studio::app::RowScale::new((measured * ls.limit.unwrap()).sqrt(), ls.mean, Some(u));
     h.get_by_label(&format!("{} ± {}", shown.format(ls.mean), shown.format(u)));
     // Every curve has fits by every method: the residual plot can show WLS at once.
     assert!(
