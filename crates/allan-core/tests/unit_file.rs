@@ -129,3 +129,29 @@ fn wrong_units_are_refused_with_the_reason() {
         .to_string();
     assert!(e.starts_with("/nonexistent/unit.toml"), "{e}");
 }
+
+#[test]
+fn a_written_unit_reads_back_the_same() {
+    let d = dir_with_runs();
+    let original = parse_unit(EXAMPLE, &d.path().join("unit.toml")).unwrap();
+    // Written into another folder of the same tree: the runs are found again.
+    let sub = d.path().join("reports");
+    std::fs::create_dir(&sub).unwrap();
+    let text = allan_core::unit::to_toml(&original, &sub).unwrap();
+    let again = parse_unit(&text, &sub.join("copy.toml")).unwrap();
+    assert_eq!(again.runs, original.runs);
+    assert_eq!(again.channels, original.channels);
+    assert_eq!(
+        (again.dt_s, again.input, &again.text),
+        (original.dt_s, original.input, &original.text)
+    );
+    assert_eq!(again.name, original.name);
+    // Beside its runs, the file names them relatively.
+    let text = allan_core::unit::to_toml(&original, d.path()).unwrap();
+    assert!(
+        text.contains(r#"runs = ["run1.csv", "run2.csv"]"#),
+        "{text}"
+    );
+    let same = parse_unit(&text, &d.path().join("unit2.toml")).unwrap();
+    assert_eq!(same.channels, original.channels);
+}

@@ -39,6 +39,21 @@ pub struct BinaryFormat {
     pub header_bytes: u64,
 }
 
+impl std::fmt::Display for BinaryFormat {
+    /// As [`FromStr`] reads it: `i32le:8:0`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let t = match self.sample {
+            SampleType::I16 => "i16",
+            SampleType::I32 => "i32",
+            SampleType::I64 => "i64",
+            SampleType::F32 => "f32",
+            SampleType::F64 => "f64",
+        };
+        let e = if self.little_endian { "le" } else { "be" };
+        write!(f, "{t}{e}:{}:{}", self.channels, self.header_bytes)
+    }
+}
+
 impl FromStr for BinaryFormat {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, Self::Err> {

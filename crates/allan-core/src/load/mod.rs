@@ -6,6 +6,7 @@
 mod binary;
 mod fast;
 mod parallel;
+mod preview;
 mod rows;
 mod stream;
 mod text;
@@ -16,6 +17,8 @@ mod types;
 use std::path::Path;
 
 pub use binary::{BinaryFormat, SampleType};
+pub use preview::{ColumnSurvey, PREVIEW_ROWS, Preview, preview};
+pub use time::{TimeSurvey, survey_times};
 pub use types::{
     Column, Delimiter, DtSource, LoadError, Progress, Table, TextOptions, sample_interval,
 };

@@ -17,7 +17,7 @@ const PARALLEL_BYTES: u64 = 4 << 20;
 const SNIFF_LINES: usize = 50;
 
 /// Delimiter, decimal comma and header from the first lines (with their numbers).
-fn sniff(lines: &[(u64, String)], opts: &TextOptions) -> (Delimiter, bool, bool) {
+pub(super) fn sniff(lines: &[(u64, String)], opts: &TextOptions) -> (Delimiter, bool, bool) {
     let delimiter = opts.delimiter.unwrap_or_else(|| {
         let data: Vec<&str> = lines.iter().map(|(_, l)| l.as_str()).collect();
         // A separator that the first line has, as often as most lines have it (a ragged
@@ -56,12 +56,64 @@ fn sniff(lines: &[(u64, String)], opts: &TextOptions) -> (Delimiter, bool, bool)
     (delimiter, decimal_comma, header)
 }
 
+/// The rows of a text file, before its time column is checked.
+pub(super) struct Rows {
+    pub table: Table,
+    /// The time column's values and their line numbers (empty without one).
+    pub times: Vec<f64>,
+    pub time_lines: Vec<u64>,
+    /// Delimiter, decimal comma and header as read.
+    pub layout: (Delimiter, bool, bool),
+    /// Every column of the file (header names, or `column N`).
+    pub header: Vec<String>,
+}
+
 pub(super) fn read(
     path: &Path,
     opts: &TextOptions,
     columns: &[String],
     progress: Option<&Progress>,
 ) -> Result<Table, LoadError> {
+    let Rows {
+        mut table,
+        times,
+        time_lines,
+        ..
+    } = read_rows(path, opts, columns, progress)?;
+    if table.time_column.is_some() {
+        let timing = check(&times, &time_lines, opts.ignore_gaps).map_err(|(line, message)| {
+            LoadError::Time {
+                path: path.to_path_buf(),
+                line,
+                message,
+            }
+        })?;
+        table.dt_s = timing.map(|t| t.0);
+        table.time_jitter = timing.map(|t| t.1);
+    }
+    Ok(table)
+}
+
+/// The first lines of a file (comments left out), with their numbers.
+pub(super) fn first_lines(path: &Path, n: usize) -> Result<Vec<(u64, String)>, LoadError> {
+    let mut reader = open(path, None)?;
+    let (mut buf, mut line_no, mut out) = (Vec::new(), 0u64, Vec::new());
+    while out.len() < n {
+        match next_line(&mut *reader, &mut buf, &mut line_no, path)? {
+            Some((k, l)) => out.push((k, l.to_string())),
+            None => break,
+        }
+    }
+    Ok(out)
+}
+
+/// Reads the rows of a text file (the channels `columns`, and the time column if any).
+pub(super) fn read_rows(
+    path: &Path,
+    opts: &TextOptions,
+    columns: &[String],
+    progress: Option<&Progress>,
+) -> Result<Rows, LoadError> {
     let pb = || path.to_path_buf();
     // Large plain files are read in blocks, then parsed on all threads (`parallel.rs`);
     // their progress is that of the parse (the read only watches the cancel flag).
@@ -169,21 +221,17 @@ pub(super) fn read(
     if out.first().is_none_or(|c| c.values.is_empty()) && times.is_empty() {
         return Err(LoadError::NoRows { path: pb() });
     }
-    let timing = match time_index {
-        Some(_) => check(&times, &time_lines, opts.ignore_gaps).map_err(|(line, message)| {
-            LoadError::Time {
-                path: pb(),
-                line,
-                message,
-            }
-        })?,
-        None => None,
-    };
-    Ok(Table {
-        path: pb(),
-        columns: out,
-        dt_s: timing.map(|t| t.0),
-        time_column: time_index.map(|i| header[i].clone()),
-        time_jitter: timing.map(|t| t.1),
+    Ok(Rows {
+        table: Table {
+            path: pb(),
+            columns: out,
+            dt_s: None,
+            time_column: time_index.map(|i| header[i].clone()),
+            time_jitter: None,
+        },
+        times,
+        time_lines,
+        layout: (delimiter, decimal_comma, has_header),
+        header,
     })
 }

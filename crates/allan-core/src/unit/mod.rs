@@ -6,6 +6,10 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+mod write;
+
+pub use write::{WriteUnitError, to_toml};
+
 use crate::load::{BinaryFormat, Delimiter, Format, TextOptions};
 use crate::model::Term;
 use crate::series::SampleKind;
