@@ -62,8 +62,6 @@ pub(super) struct Rows {
     /// The time column's values and their line numbers (empty without one).
     pub times: Vec<f64>,
     pub time_lines: Vec<u64>,
-    /// Delimiter, decimal comma and header as read.
-    pub layout: (Delimiter, bool, bool),
     /// Every column of the file (header names, or `column N`).
     pub header: Vec<String>,
 }
@@ -231,7 +229,6 @@ pub(super) fn read_rows(
         },
         times,
         time_lines,
-        layout: (delimiter, decimal_comma, has_header),
         header,
     })
 }
