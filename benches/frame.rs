@@ -89,7 +89,7 @@ fn unit() -> LoadedUnit {
 
 fn bench(c: &mut Criterion) {
     let mut model = Model::new(Settings::default());
-    model.add_source(vec!["bench.toml".into()], unit(), None);
+    model.add_source(vec!["bench.toml".into()], unit(), None, None);
     let all = (0..CHANNELS)
         .flat_map(|channel| {
             (0..RUNS).map(move |run| {

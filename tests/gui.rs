@@ -419,9 +419,9 @@ fn every_view_draws_and_a_session_reopens() {
     let session = dir.path().join("session.json");
     command(&mut h, Command::SaveSession(session.clone()));
     command(&mut h, Command::Open(vec![session]));
-    assert_eq!(h.state().model.sources.len(), 2);
-    let names: Vec<&str> = h.state().model.sources.iter().map(|s| s.name()).collect();
-    assert_eq!(names[0], names[1]);
+    // The same unit again: re-analysed in its place, not opened twice.
+    assert_eq!(h.state().model.sources.len(), 1);
+    assert!(h.state().model.sources[0].report_ok().is_some());
 }
 
 #[test]

@@ -25,6 +25,20 @@ pub enum Command {
     /// Open unit files, data files or a session file.
     Open(Vec<PathBuf>),
     Close(u64),
+    /// Open data files as the import dialog set them up; `replace`: the source re-analysed.
+    Import {
+        spec: super::import_spec::ImportSpec,
+        replace: Option<u64>,
+    },
+    /// Write the import as a unit TOML.
+    SaveUnitFile {
+        spec: super::import_spec::ImportSpec,
+        path: PathBuf,
+    },
+    /// Close the import dialog, opening nothing.
+    CancelImport,
+    /// Open the import dialog on a source's files and choices ("edit import").
+    EditImport(u64),
     SetFit(FitOptions),
     SetMethod(FitMethod),
     SetAnalysis(AnalysisSettings),

@@ -78,6 +78,14 @@ impl DataPanel {
                         {
                             out.push(all(false));
                         }
+                        if s.import.is_some()
+                            && ui
+                                .small_button("edit import")
+                                .on_hover_text("Change how the files are read (interval, kinds, units, scales, limits) and analyse them again")
+                                .clicked()
+                        {
+                            out.push(Command::EditImport(s.id));
+                        }
                         if ui
                             .small_button("close")
                             .on_hover_text("Close this unit")

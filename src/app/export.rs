@@ -1,20 +1,11 @@
 //! The window's exports: the report tables of every source (through the shared table
-//! writers), the plot as PNG (cropped from a screenshot of the window) and session files.
-//! Every file is written atomically and never over an opened file.
+//! writers) and the plot as PNG (cropped from a screenshot of the window). Every file is
+//! written atomically and never over an opened file.
 
 use std::path::{Path, PathBuf};
 
-use serde::{Deserialize, Serialize};
-
 use super::source::Source;
 use crate::export::{Style, long, paper, write_atomic};
-
-/// What a session file holds: the groups of files opened together, in order.
-#[derive(Debug, Serialize, Deserialize)]
-struct SessionFile {
-    allan_studio_session: u32,
-    sources: Vec<Vec<PathBuf>>,
-}
 
 /// Writes `bytes` to `path` atomically, never over one of `inputs`.
 pub fn write(path: &Path, bytes: &[u8], inputs: &[PathBuf]) -> Result<(), String> {
@@ -53,23 +44,6 @@ pub fn table_text(
         return Err("nothing to export: open a unit or data files first".into());
     }
     Ok(out)
-}
-
-/// The session file of the open sources.
-pub fn session_text(sources: &[Source]) -> Result<String, String> {
-    let file = SessionFile {
-        allan_studio_session: 1,
-        sources: sources.iter().map(|s| s.opened.clone()).collect(),
-    };
-    serde_json::to_string_pretty(&file).map_err(|e| e.to_string())
-}
-
-/// The groups of files of a session file.
-pub fn read_session(path: &Path) -> Result<Vec<Vec<PathBuf>>, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let s: SessionFile = serde_json::from_str(&text)
-        .map_err(|e| format!("{}: not an Allan Studio session file: {e}", path.display()))?;
-    Ok(s.sources)
 }
 
 /// PNG bytes of `image`, cropped to `rect` (in points) when given.

@@ -51,15 +51,11 @@ impl FitPanel {
                 }
             }
         });
-        let bound = NumberField {
-            label: "eq. (1) bound",
-            value: f.max_error,
-            range: 0.001..=10.0,
-            display_factor: 100.0,
-            unit: "%",
-            tooltip: "Points whose relative error 1/sqrt(2(L/m − 1)) (eq. (1), L samples, m per average) exceeds this bound are left out of the fit (drawn hollow) and of the tangents. Enter or leaving the field applies it.",
-            width: 50.0,
-        };
+        let bound = NumberField::new("eq. (1) bound", f.max_error, 0.001..=10.0)
+            .display_factor(100.0)
+            .unit("%")
+            .tooltip("Points whose relative error 1/sqrt(2(L/m − 1)) (eq. (1), L samples, m per average) exceeds this bound are left out of the fit (drawn hollow) and of the tangents. Enter or leaving the field applies it.")
+            .width(50.0);
         if let Some(v) = bound.show(ui) {
             out.push(Command::SetFit(FitOptions { max_error: v, ..f }));
         }
@@ -73,30 +69,20 @@ impl FitPanel {
             out.push(Command::SetFit(FitOptions { tau_range, ..f }));
         }
         if let Some((lo, hi)) = f.tau_range {
-            let from = NumberField {
-                label: "τ from",
-                value: lo,
-                range: 1e-9..=hi,
-                display_factor: 1.0,
-                unit: "s",
-                tooltip: "Smallest tau of the points fitted (Enter applies)",
-                width: 60.0,
-            };
+            let from = NumberField::new("τ from", lo, 1e-9..=hi)
+                .unit("s")
+                .tooltip("Smallest tau of the points fitted (Enter applies)")
+                .width(60.0);
             if let Some(v) = from.show(ui) {
                 out.push(Command::SetFit(FitOptions {
                     tau_range: Some((v, hi)),
                     ..f
                 }));
             }
-            let to = NumberField {
-                label: "τ to",
-                value: hi,
-                range: lo..=1e12,
-                display_factor: 1.0,
-                unit: "s",
-                tooltip: "Largest tau of the points fitted (Enter applies)",
-                width: 60.0,
-            };
+            let to = NumberField::new("τ to", hi, lo..=1e12)
+                .unit("s")
+                .tooltip("Largest tau of the points fitted (Enter applies)")
+                .width(60.0);
             if let Some(v) = to.show(ui) {
                 out.push(Command::SetFit(FitOptions {
                     tau_range: Some((lo, v)),

@@ -5,35 +5,33 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use allan_core::AllanVariance;
 use allan_core::fit::{FitMethod, FitOptions};
 use allan_core::report::ReportOptions;
-use allan_core::{AllanVariance, SampleKind};
-use allan_worker::{FileDefaults, JobHandle, LoadedUnit, Slot, Worker, jobs};
+use allan_core::unit::UnitSpec;
+use allan_worker::{JobHandle, LoadedUnit, Slot, Worker, jobs};
 
 use super::command::CurveId;
+use super::import_spec::ImportSpec;
 use super::settings::{Settings, other_method};
 use super::source::ReportKey;
 
-/// Opens `paths`: a unit file alone, or data files as the runs of one unit (their
-/// channels in the rate unit of the settings; each file's interval by the one rule, with
-/// the settings' interval for files without a time column).
-pub fn open(worker: &mut Worker, paths: &[PathBuf], settings: &Settings) -> JobHandle {
+/// What an open job opens.
+pub enum Opening {
+    UnitFile(PathBuf),
+    /// Data files as the import dialog set them up.
+    Import(UnitSpec),
+}
+
+/// Opens a unit file, or imported data files, and analyses every run with the settings'
+/// estimator and grid.
+pub fn open(worker: &mut Worker, what: Opening, settings: &Settings) -> JobHandle {
     static LOADS: AtomicU64 = AtomicU64::new(1);
     let slot = Slot::Load(LOADS.fetch_add(1, Ordering::Relaxed));
     let analysis = settings.analysis.options();
-    let unit_file = paths.len() == 1
-        && paths[0]
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("toml"));
-    if unit_file {
-        worker.submit(slot, jobs::open_unit(paths[0].clone(), analysis))
-    } else {
-        let defaults = FileDefaults {
-            dt_s: settings.file_dt_s,
-            unit: settings.file_unit.unit(),
-            input: SampleKind::Increments,
-        };
-        worker.submit(slot, jobs::open_files(paths.to_vec(), defaults, analysis))
+    match what {
+        Opening::UnitFile(path) => worker.submit(slot, jobs::open_unit(path, analysis)),
+        Opening::Import(spec) => worker.submit(slot, jobs::open_spec(spec, analysis)),
     }
 }
 
@@ -72,6 +70,8 @@ pub enum JobKind {
     Open {
         paths: Vec<PathBuf>,
         replace: Option<u64>,
+        /// The import dialog's choices the files were opened with.
+        import: Option<ImportSpec>,
     },
     Fit(CurveId),
     Report {

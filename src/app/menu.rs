@@ -102,15 +102,10 @@ impl SettingsWindow {
             .show(ctx, |ui| {
                 ui.strong("Data files opened without a unit file");
                 let s = &model.settings;
-                let dt = NumberField {
-                    label: "sample interval",
-                    value: s.file_dt_s.unwrap_or(0.0),
-                    range: 0.0..=1e4,
-                    display_factor: 1.0,
-                    unit: "s",
-                    tooltip: "For files without a time column (0: such files are refused). A file's own time column always wins.",
-                    width: 70.0,
-                };
+                let dt = NumberField::new("sample interval", s.file_dt_s.unwrap_or(0.0), 0.0..=1e4)
+            .unit("s")
+            .tooltip("For files without a time column (0: such files are refused). A file's own time column always wins.")
+            .width(70.0);
                 if let Some(v) = dt.show(ui) {
                     out.push(Command::SetFileDefaults { dt_s: (v > 0.0).then_some(v), unit: s.file_unit });
                 }
@@ -130,15 +125,10 @@ impl SettingsWindow {
                 });
                 ui.separator();
                 ui.strong("Results table");
-                let boot = NumberField {
-                    label: "bootstrap refits",
-                    value: s.bootstrap as f64,
-                    range: 0.0..=1000.0,
-                    display_factor: 1.0,
-                    unit: "per fit",
-                    tooltip: "Refits per fit for the table's 68 % uncertainties (0: none); the table is recomputed",
-                    width: 50.0,
-                };
+                let boot = NumberField::new("bootstrap refits", s.bootstrap as f64, 0.0..=1000.0)
+            .unit("per fit")
+            .tooltip("Refits per fit for the table's 68 % uncertainties (0: none); the table is recomputed")
+            .width(50.0);
                 if let Some(v) = boot.show(ui) {
                     out.push(Command::SetBootstrap(v.round() as usize));
                 }

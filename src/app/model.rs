@@ -8,10 +8,13 @@ use std::sync::Arc;
 use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Worker, WorkerError};
 
 use super::command::{Command, CurveId};
-use super::export;
-use super::jobs::{self, Job, JobKind, open_error};
+use super::import::{self, ImportRequest};
+use super::import_spec::ImportSpec;
+use super::jobs::{self, Job, JobKind, Opening, names, open_error};
 use super::settings::Settings;
 use super::source::{MethodFits, ReportKey, Source};
+use super::{export, session};
+use allan_core::unit::to_toml;
 
 /// Recent files kept.
 const RECENT: usize = 10;
@@ -27,6 +30,8 @@ pub struct Model {
     pub status: String,
     /// The curve the term lines, tangents and raw view belong to.
     pub selected: Option<CurveId>,
+    /// Data files waiting for the import dialog.
+    pub import: Option<ImportRequest>,
     worker: Worker,
     next_source: u64,
 }
@@ -40,6 +45,7 @@ impl Model {
             errors: Vec::new(),
             status: String::new(),
             selected: None,
+            import: None,
             worker: Worker::new(0, 4096),
             next_source: 1,
         }
@@ -116,8 +122,15 @@ impl Model {
 
     fn on_result(&mut self, kind: JobKind, result: Result<Output, WorkerError>) {
         match (kind, result) {
-            (JobKind::Open { paths, replace }, Ok(Output::Unit(unit))) => {
-                self.add_source(paths, *unit, replace);
+            (
+                JobKind::Open {
+                    paths,
+                    replace,
+                    import,
+                },
+                Ok(Output::Unit(unit)),
+            ) => {
+                self.add_source(paths, *unit, replace, import);
             }
             (JobKind::Open { paths, .. }, Err(e)) => {
                 // A bad file: the error panel says why; what was open stays as it was.
@@ -151,7 +164,13 @@ impl Model {
 
     /// Adds an analysed unit (as a finished open job would) and fits it; `replace` puts it
     /// in the place of that source, keeping its id and what was shown.
-    pub fn add_source(&mut self, opened: Vec<PathBuf>, unit: LoadedUnit, replace: Option<u64>) {
+    pub fn add_source(
+        &mut self,
+        opened: Vec<PathBuf>,
+        unit: LoadedUnit,
+        replace: Option<u64>,
+        import: Option<ImportSpec>,
+    ) {
         let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
         let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
         let id = match old {
@@ -186,6 +205,7 @@ impl Model {
             visible,
             fits: HashMap::new(),
             report: None,
+            import,
         };
         match old {
             Some(i) => self.sources[i] = source,
@@ -230,13 +250,13 @@ impl Model {
             Command::SetAnalysis(a) => {
                 if a != self.settings.analysis {
                     self.settings.analysis = a;
-                    let all: Vec<(u64, Vec<PathBuf>)> = self
+                    let all: Vec<(u64, Vec<PathBuf>, Option<ImportSpec>)> = self
                         .sources
                         .iter()
-                        .map(|s| (s.id, s.opened.clone()))
+                        .map(|s| (s.id, s.opened.clone(), s.import.clone()))
                         .collect();
-                    for (id, opened) in all {
-                        self.submit_open(opened, Some(id));
+                    for (id, opened, import) in all {
+                        self.submit_open(opened, Some(id), import);
                     }
                 }
             }
@@ -271,11 +291,35 @@ impl Model {
                 self.written(&path, result);
             }
             Command::SaveSession(path) => {
-                let result = export::session_text(&self.sources)
+                let result = session::session_text(&self.sources, &self.settings, &path)
                     .and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
                 self.written(&path, result);
             }
             Command::Written { path, result } => self.written(&path, result),
+            Command::Import { spec, replace } => {
+                if let Some(first) = self
+                    .import
+                    .take()
+                    .and_then(|r| r.previews.into_iter().next())
+                {
+                    import::remember(&mut self.settings.imports, &first, &spec);
+                }
+                self.submit_open(spec.files.clone(), replace, Some(spec));
+            }
+            Command::SaveUnitFile { spec, path } => {
+                let dir = path.parent().unwrap_or(Path::new("."));
+                let text = spec
+                    .unit()
+                    .and_then(|u| to_toml(&u, dir).map_err(|e| e.to_string()));
+                let result = text.and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
+                self.written(&path, result);
+            }
+            Command::CancelImport => self.import = None,
+            Command::EditImport(id) => {
+                if let Some(spec) = self.source(id).and_then(|s| s.import.clone()) {
+                    self.request_import(&spec.files.clone(), Some(id), Some(spec));
+                }
+            }
             // Taken by the window's screenshot before the model sees it.
             Command::ExportPlot(_) => {}
         }
@@ -290,8 +334,9 @@ impl Model {
         }
     }
 
-    /// Opens files: each unit file (`.toml`) as a unit, a session file (`.json`) as the
-    /// files it lists, the data files together as the runs of one unit.
+    /// Opens files: each unit file (`.toml`) as a unit, a session file (`.json`) with its
+    /// settings and sources, the data files through the import dialog (as the runs of one
+    /// unit; a file that cannot be read is listed, the others stay).
     pub fn open(&mut self, paths: Vec<PathBuf>) {
         let mut data = Vec::new();
         for p in paths
@@ -299,22 +344,78 @@ impl Model {
             .map(|p| std::path::absolute(&p).unwrap_or(p))
         {
             match p.extension().and_then(|e| e.to_str()) {
-                Some(e) if e.eq_ignore_ascii_case("toml") => self.submit_open(vec![p], None),
-                Some(e) if e.eq_ignore_ascii_case("json") => match export::read_session(&p) {
-                    Ok(groups) => groups.into_iter().for_each(|g| self.open(g)),
+                Some(e) if e.eq_ignore_ascii_case("toml") => self.submit_open(vec![p], None, None),
+                Some(e) if e.eq_ignore_ascii_case("json") => match session::read_session(&p) {
+                    Ok(session) => {
+                        session.settings.apply_to(&mut self.settings);
+                        for s in session.sources {
+                            self.submit_open(s.files, None, s.import);
+                        }
+                    }
                     Err(e) => self.errors.push(e),
                 },
                 _ => data.push(p),
             }
         }
         if !data.is_empty() {
-            self.submit_open(data, None);
+            self.request_import(&data, None, None);
         }
     }
 
-    fn submit_open(&mut self, paths: Vec<PathBuf>, replace: Option<u64>) {
-        let handle = jobs::open(&mut self.worker, &paths, &self.settings);
-        self.track(handle, JobKind::Open { paths, replace }, "queued");
+    /// Previews data files for the import dialog; unreadable ones go to the error panel.
+    fn request_import(
+        &mut self,
+        files: &[PathBuf],
+        replace: Option<u64>,
+        prefill: Option<ImportSpec>,
+    ) {
+        self.next_source += 1;
+        let (request, errors) = import::request(
+            self.next_source,
+            files,
+            replace,
+            prefill,
+            &self.settings.imports,
+        );
+        self.errors.extend(errors);
+        self.import = request.or(self.import.take());
+    }
+
+    /// Opens a unit file (no import) or imported files; files already open are
+    /// re-analysed in their place.
+    fn submit_open(
+        &mut self,
+        paths: Vec<PathBuf>,
+        replace: Option<u64>,
+        import: Option<ImportSpec>,
+    ) {
+        let replace = replace.or_else(|| {
+            self.sources
+                .iter()
+                .find(|s| s.opened == paths)
+                .map(|s| s.id)
+        });
+        let opening = match &import {
+            Some(spec) => match spec.unit() {
+                Ok(u) => Opening::Import(u),
+                Err(e) => {
+                    return self
+                        .errors
+                        .push(format!("Could not open {}: {e}", names(&paths)));
+                }
+            },
+            None => Opening::UnitFile(paths[0].clone()),
+        };
+        let handle = jobs::open(&mut self.worker, opening, &self.settings);
+        self.track(
+            handle,
+            JobKind::Open {
+                paths,
+                replace,
+                import,
+            },
+            "queued",
+        );
     }
 
     /// Submits a job of one's own to the model's worker (benchmarks, tests).
@@ -333,6 +434,7 @@ impl Model {
             JobKind::Open {
                 paths,
                 replace: None,
+                import: None,
             },
             "queued",
         );

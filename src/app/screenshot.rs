@@ -61,7 +61,10 @@ impl Screenshot {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
         }
-        let ready = (!model.busy() && !model.sources.is_empty()) || !model.errors.is_empty();
+        // Ready: the analysis shown, an error, or the import dialog waiting for the user.
+        let ready = (!model.busy() && !model.sources.is_empty())
+            || !model.errors.is_empty()
+            || (model.import.is_some() && !model.busy());
         let wanted = self.plot_png.is_some()
             || (self.window_png.is_some() && ready && self.frames_ready > 2);
         self.frames_ready = if ready { self.frames_ready + 1 } else { 0 };

@@ -202,6 +202,8 @@ pub struct Settings {
     pub bootstrap: usize,
     /// CSV exports with `;` and decimal commas.
     pub decimal_comma: bool,
+    /// The import dialog's choices, by the files' columns (most recent first).
+    pub imports: Vec<(String, super::import_spec::ImportSpec)>,
 }
 
 impl Default for Settings {
@@ -218,6 +220,7 @@ impl Default for Settings {
             file_unit: Rate::DegPerS,
             bootstrap: 40,
             decimal_comma: false,
+            imports: Vec::new(),
         }
     }
 }

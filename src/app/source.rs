@@ -64,6 +64,8 @@ pub struct Source {
     pub fits: HashMap<(usize, usize), Result<MethodFits, String>>,
     /// The report table and what it was computed for.
     pub report: Option<(Result<Report, String>, ReportKey)>,
+    /// How the data files were imported (none for a unit file).
+    pub import: Option<super::import_spec::ImportSpec>,
 }
 
 impl Source {

@@ -11,6 +11,7 @@ use super::compare::CompareView;
 use super::curves::CurvesView;
 use super::data::DataPanel;
 use super::fit_panel::FitPanel;
+use super::import_dialog::ImportDialog;
 use super::menu::{MenuBar, SettingsWindow};
 use super::model::Model;
 use super::raw::RawView;
@@ -30,6 +31,7 @@ pub struct Studio {
     raw: RawView,
     results: ResultsPanel,
     status: StatusBar,
+    import: ImportDialog,
     pub screenshot: Screenshot,
     /// Commands queued from outside (tests, drag and drop), applied with the frame's own.
     pub pending: Vec<Command>,
@@ -48,6 +50,7 @@ impl Studio {
             raw: RawView,
             results: ResultsPanel::default(),
             status: StatusBar::default(),
+            import: ImportDialog::default(),
             screenshot: Screenshot::default(),
             pending: Vec::new(),
         }
@@ -137,6 +140,7 @@ impl Studio {
             });
         });
         commands.extend(self.settings_window.ui(&ctx, model));
+        commands.extend(self.import.ui(&ctx, model));
         for a in actions {
             self.action(a, &mut commands);
         }

@@ -21,12 +21,52 @@ pub struct NumberField<'a> {
     pub unit: &'a str,
     pub tooltip: &'a str,
     pub width: f32,
+    /// Tells fields of the same label apart (rows of a table).
+    pub id_salt: &'a str,
+}
+
+impl<'a> NumberField<'a> {
+    pub fn new(label: &'a str, value: f64, range: RangeInclusive<f64>) -> Self {
+        Self {
+            label,
+            value,
+            range,
+            display_factor: 1.0,
+            unit: "",
+            tooltip: "",
+            width: 60.0,
+            id_salt: "",
+        }
+    }
+
+    pub fn unit(self, unit: &'a str) -> Self {
+        Self { unit, ..self }
+    }
+
+    pub fn tooltip(self, tooltip: &'a str) -> Self {
+        Self { tooltip, ..self }
+    }
+
+    pub fn display_factor(self, display_factor: f64) -> Self {
+        Self {
+            display_factor,
+            ..self
+        }
+    }
+
+    pub fn width(self, width: f32) -> Self {
+        Self { width, ..self }
+    }
+
+    pub fn id_salt(self, id_salt: &'a str) -> Self {
+        Self { id_salt, ..self }
+    }
 }
 
 impl NumberField<'_> {
     /// Draws the field; `Some(value)` when a new valid value was committed.
     pub fn show(self, ui: &mut egui::Ui) -> Option<f64> {
-        let id = ui.make_persistent_id(("number-field", self.label));
+        let id = ui.make_persistent_id(("number-field", self.label, self.id_salt));
         let shown = |v: f64| format_value(v * self.display_factor);
         let mut edit: Edit = ui.data_mut(|d| d.get_temp(id)).unwrap_or_default();
         let mut committed = None;
@@ -97,7 +137,7 @@ fn parse(text: &str) -> Option<f64> {
 }
 
 /// Up to 6 significant digits, no trailing zeros.
-fn format_value(v: f64) -> String {
+pub fn format_value(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }

@@ -4,7 +4,10 @@ use std::fmt;
 use std::str::FromStr;
 
 /// What one sample of a channel is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
 pub enum SampleKind {
     /// Increment of the output over one step, `N(t_i)` (code or unit per sample): the
     /// method's input (METHOD.md §1). Rate = increment / dt.

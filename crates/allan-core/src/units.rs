@@ -18,7 +18,8 @@ use std::str::FromStr;
 use crate::model::Term;
 
 /// What the channel measures.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum SensorKind {
     Gyro,
     Accelerometer,

@@ -19,6 +19,14 @@ fn job_error(e: impl std::fmt::Display) -> WorkerError {
     WorkerError::Job(e.to_string())
 }
 
+/// Analyses every run of a unit described elsewhere (the window's import dialog).
+pub fn open_spec(
+    spec: UnitSpec,
+    analysis: AnalysisOptions,
+) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+    move |ctx| analyse(ctx, spec, None, &analysis)
+}
+
 /// Opens the unit file `path` and analyses every run.
 pub fn open_unit(
     path: PathBuf,

@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 /// The field separator.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Delimiter {
     Comma,
     Semicolon,
@@ -15,7 +16,8 @@ pub enum Delimiter {
 }
 
 /// How to read text; `None` means detect.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(default)]
 pub struct TextOptions {
     pub delimiter: Option<Delimiter>,
     pub decimal_comma: Option<bool>,

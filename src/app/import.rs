@@ -1,0 +1,88 @@
+//! The model's side of an import: the files waiting for the import dialog (previewed; a
+//! bad file is listed with its reason and the good ones stay), and the choices remembered
+//! per file header.
+
+use std::path::PathBuf;
+
+use allan_core::load::{Preview, TextOptions, preview};
+
+use super::import_spec::ImportSpec;
+
+/// Choices remembered (most recent first).
+const REMEMBERED: usize = 20;
+
+/// Data files waiting for the import dialog.
+#[derive(Debug, Clone)]
+pub struct ImportRequest {
+    /// Tells one request from the next.
+    pub id: u64,
+    /// One per file, in order.
+    pub previews: Vec<Preview>,
+    /// The source the import re-analyses ("edit import").
+    pub replace: Option<u64>,
+    /// The choices to start from ("edit import", or remembered for this header).
+    pub prefill: Option<ImportSpec>,
+}
+
+/// A request for `paths`, and the reason of every file that cannot be read.
+pub fn request(
+    id: u64,
+    paths: &[PathBuf],
+    replace: Option<u64>,
+    prefill: Option<ImportSpec>,
+    remembered: &[(String, ImportSpec)],
+) -> (Option<ImportRequest>, Vec<String>) {
+    let text = prefill.as_ref().map(|p| p.text.clone()).unwrap_or_default();
+    let mut previews = Vec::new();
+    let mut errors = Vec::new();
+    for p in paths {
+        match preview(p, &text) {
+            Ok(v) => previews.push(v),
+            Err(e) => errors.push(format!("Could not open: {e}")),
+        }
+    }
+    let prefill = prefill.or_else(|| {
+        let key = ImportSpec::signature(previews.first()?);
+        remembered
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, s)| s.clone())
+    });
+    let request = (!previews.is_empty()).then(|| ImportRequest {
+        id,
+        previews,
+        replace,
+        prefill,
+    });
+    (request, errors)
+}
+
+/// Previews of `files` read with `text`, or the first file's error.
+pub fn previews(files: &[PathBuf], text: &TextOptions) -> Result<Vec<Preview>, String> {
+    files
+        .iter()
+        .map(|f| preview(f, text).map_err(|e| e.to_string()))
+        .collect()
+}
+
+/// Why `previews` cannot be runs of one unit (their columns differ), if they cannot.
+pub fn mismatch(previews: &[Preview]) -> Option<String> {
+    let first = previews.first()?;
+    previews.iter().skip(1).find(|p| p.names != first.names).map(|p| {
+        format!(
+            "{} has the columns {}, {} has {}: files are runs of one unit only when their columns match (remove one with ×)",
+            p.path.display(),
+            p.names.join(", "),
+            first.path.display(),
+            first.names.join(", ")
+        )
+    })
+}
+
+/// Remembers `spec` for files with the columns of `preview`.
+pub fn remember(remembered: &mut Vec<(String, ImportSpec)>, preview: &Preview, spec: &ImportSpec) {
+    let key = ImportSpec::signature(preview);
+    remembered.retain(|(k, _)| *k != key);
+    remembered.insert(0, (key, spec.clone()));
+    remembered.truncate(REMEMBERED);
+}
