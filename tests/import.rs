@@ -217,7 +217,7 @@ fn a_session_brings_everything_back() {
         &mut h,
         Command::SetFileDefaults {
             dt_s: Some(1.0),
-            unit: Rate::G,
+            unit: Some(Rate::RadPerS),
         },
     );
     let id = h.state().model.sources[0].id;

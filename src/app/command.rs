@@ -35,6 +35,8 @@ pub enum Command {
         spec: super::import_spec::ImportSpec,
         path: PathBuf,
     },
+    /// Ask where to save the import as a unit TOML (the window's file dialog).
+    ChooseUnitFile(Box<super::import_spec::ImportSpec>),
     /// Close the import dialog, opening nothing.
     CancelImport,
     /// Open the import dialog on a source's files and choices ("edit import").
@@ -46,7 +48,7 @@ pub enum Command {
     SetBootstrap(usize),
     SetFileDefaults {
         dt_s: Option<f64>,
-        unit: super::settings::Rate,
+        unit: Option<super::settings::Rate>,
     },
     SetDecimalComma(bool),
     SetView(View),
@@ -64,6 +66,8 @@ pub enum Command {
     /// Write the curves plot as PNG (from the next frame's screenshot).
     ExportPlot(PathBuf),
     SaveSession(PathBuf),
+    /// A message for the status line.
+    Status(String),
     /// A file was written (or not): the status line or the error panel says so.
     Written {
         path: PathBuf,

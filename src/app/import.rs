@@ -48,7 +48,7 @@ pub fn request(
             .find(|(k, _)| *k == key)
             .map(|(_, s)| s.clone())
     });
-    let request = (!previews.is_empty()).then(|| ImportRequest {
+    let request = (!previews.is_empty()).then_some(ImportRequest {
         id,
         previews,
         replace,

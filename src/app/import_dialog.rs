@@ -46,7 +46,7 @@ impl ImportDialog {
             let spec = match &req.prefill {
                 Some(p) => ImportSpec { files, ..p.clone() },
                 None => {
-                    let mut g = guess(files, &req.previews[0]);
+                    let mut g = guess(files, &req.previews[0], model.settings.file_unit);
                     if let (Interval::Dt(_), Some(dt)) = (g.interval, model.settings.file_dt_s) {
                         g.interval = Interval::Dt(dt);
                     }
@@ -116,16 +116,8 @@ impl Edit {
                 .add_enabled(ok, egui::Button::new("Save as unit file…"))
                 .on_hover_text("Write the unit TOML that `allan-studio report` reads; opening it gives the same results")
                 .clicked()
-                && let Some(path) = rfd::FileDialog::new()
-                    .set_title("Save the unit file")
-                    .add_filter("unit file", &["toml"])
-                    .set_file_name(format!("{}.toml", self.spec.name))
-                    .save_file()
             {
-                out.push(Command::SaveUnitFile {
-                    spec: self.spec.clone(),
-                    path,
-                });
+                out.push(Command::ChooseUnitFile(Box::new(self.spec.clone())));
             }
             if ui.button("Cancel").on_hover_text("Open nothing").clicked() {
                 out.push(Command::CancelImport);
@@ -217,7 +209,7 @@ impl Edit {
                 Ok(v) => {
                     let files = self.spec.files.clone();
                     let keep = (self.spec.name.clone(), self.spec.text.clone());
-                    self.spec = guess(files, &v[0]);
+                    self.spec = guess(files, &v[0], None);
                     (self.spec.name, self.spec.text) = keep;
                     self.limits = vec![String::new(); self.spec.columns.len()];
                     self.problem = mismatch(&v);

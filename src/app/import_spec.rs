@@ -170,9 +170,9 @@ fn unit_from_name(name: &str, sensor: SensorKind) -> Option<Rate> {
 /// gyros and accelerometers from their names (else from their values: one near 1 g or
 /// 9.8 m/s^2 is an accelerometer), units from the names or the values (an accelerometer
 /// group whose largest mean is near 1 reads g, near 9.8 m/s^2, near 1000 mg; a static gyro
-/// whose noise is below 0.01 reads rad/s, else deg/s), rate input (increments when every
+/// whose noise is below 0.01 reads rad/s, else deg/s, unless `gyro_unit` is given), rate input (increments when every
 /// value is a whole number), and the time column's interval when there is one.
-pub fn guess(files: Vec<PathBuf>, preview: &Preview) -> ImportSpec {
+pub fn guess(files: Vec<PathBuf>, preview: &Preview, gyro_unit: Option<Rate>) -> ImportSpec {
     let kinds: Vec<SensorKind> = preview
         .columns
         .iter()
@@ -208,6 +208,7 @@ pub fn guess(files: Vec<PathBuf>, preview: &Preview) -> ImportSpec {
         .map(|(c, sensor)| {
             let by_value = match sensor {
                 SensorKind::Accelerometer => accel_unit,
+                SensorKind::Gyro if let Some(u) = gyro_unit => u,
                 SensorKind::Gyro if c.std < 0.01 => Rate::RadPerS,
                 SensorKind::Gyro => Rate::DegPerS,
             };

@@ -100,25 +100,28 @@ impl SettingsWindow {
             .resizable(false)
             .collapsible(false)
             .show(ctx, |ui| {
-                ui.strong("Data files opened without a unit file");
+                ui.strong("The import dialog's first guesses");
                 let s = &model.settings;
                 let dt = NumberField::new("sample interval", s.file_dt_s.unwrap_or(0.0), 0.0..=1e4)
             .unit("s")
-            .tooltip("For files without a time column (0: such files are refused). A file's own time column always wins.")
+            .tooltip("Proposed for files without a time column (0: none). A file's own time column is proposed first.")
             .width(70.0);
                 if let Some(v) = dt.show(ui) {
                     out.push(Command::SetFileDefaults { dt_s: (v > 0.0).then_some(v), unit: s.file_unit });
                 }
                 ui.horizontal(|ui| {
-                    ui.label("rate unit");
+                    ui.label("gyro unit");
                     let mut unit = s.file_unit;
                     egui::ComboBox::from_id_salt("file-unit")
-                        .selected_text(unit.label())
+                        .selected_text(unit.map_or("from the values", Rate::label))
                         .show_ui(ui, |ui| {
-                            for r in Rate::ALL {
-                                ui.selectable_value(&mut unit, r, r.label());
+                            ui.selectable_value(&mut unit, None, "from the values");
+                            for r in Rate::of(allan_core::units::SensorKind::Gyro) {
+                                ui.selectable_value(&mut unit, Some(r), r.label());
                             }
-                        });
+                        })
+                        .response
+                        .on_hover_text("Of gyro columns whose header does not name a unit (from the values: a noise below 0.01 reads rad/s, else deg/s)");
                     if unit != s.file_unit {
                         out.push(Command::SetFileDefaults { dt_s: s.file_dt_s, unit });
                     }

@@ -4,6 +4,7 @@
 //! `allan-worker`, so the window never waits for it.
 
 mod axes;
+mod browser;
 mod colors;
 pub mod command;
 mod compare;

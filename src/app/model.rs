@@ -296,6 +296,7 @@ impl Model {
                 self.written(&path, result);
             }
             Command::Written { path, result } => self.written(&path, result),
+            Command::Status(s) => self.status = s,
             Command::Import { spec, replace } => {
                 if let Some(first) = self
                     .import
@@ -320,8 +321,8 @@ impl Model {
                     self.request_import(&spec.files.clone(), Some(id), Some(spec));
                 }
             }
-            // Taken by the window's screenshot before the model sees it.
-            Command::ExportPlot(_) => {}
+            // Taken by the window (screenshot, file dialog) before the model sees them.
+            Command::ExportPlot(_) | Command::ChooseUnitFile(_) => {}
         }
     }
 

@@ -20,7 +20,7 @@ pub struct SessionSettings {
     pub plot: PlotSettings,
     pub bootstrap: usize,
     pub file_dt_s: Option<f64>,
-    pub file_unit: Rate,
+    pub file_unit: Option<Rate>,
     pub decimal_comma: bool,
 }
 

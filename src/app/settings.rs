@@ -196,8 +196,9 @@ pub struct Settings {
     pub session: Vec<Vec<PathBuf>>,
     /// Sample interval of data files without a time column (s); `None`: they need one.
     pub file_dt_s: Option<f64>,
-    /// Rate unit assumed for data files.
-    pub file_unit: Rate,
+    /// The import dialog's first guess of the gyro columns' unit when the header does not
+    /// name it (`None`: from the values).
+    pub file_unit: Option<Rate>,
     /// Bootstrap refits per fit for the table's uncertainties (0: none).
     pub bootstrap: usize,
     /// CSV exports with `;` and decimal commas.
@@ -217,7 +218,7 @@ impl Default for Settings {
             recent: Vec::new(),
             session: Vec::new(),
             file_dt_s: Some(0.004),
-            file_unit: Rate::DegPerS,
+            file_unit: None,
             bootstrap: 40,
             decimal_comma: false,
             imports: Vec::new(),

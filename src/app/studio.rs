@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use egui::Panel;
 
+use super::browser::{FileBrowser, SaveFor};
 use super::command::{Command, UICommand};
 use super::compare::CompareView;
 use super::curves::CurvesView;
@@ -32,6 +33,7 @@ pub struct Studio {
     results: ResultsPanel,
     status: StatusBar,
     import: ImportDialog,
+    browser: FileBrowser,
     pub screenshot: Screenshot,
     /// Commands queued from outside (tests, drag and drop), applied with the frame's own.
     pub pending: Vec<Command>,
@@ -51,6 +53,7 @@ impl Studio {
             results: ResultsPanel::default(),
             status: StatusBar::default(),
             import: ImportDialog::default(),
+            browser: FileBrowser::default(),
             screenshot: Screenshot::default(),
             pending: Vec::new(),
         }
@@ -163,9 +166,25 @@ impl Studio {
         } else {
             egui::Theme::Light
         });
+        commands.extend(self.browser.ui(&ctx));
+        if let Some(n) = self.browser.notice.take() {
+            commands.push(Command::Status(n));
+        }
         for c in commands {
             match c {
                 Command::ExportPlot(path) => self.screenshot.plot_png = Some(path),
+                Command::ChooseUnitFile(spec) => {
+                    let name = format!("{}.toml", spec.name);
+                    let mut more = Vec::new();
+                    self.browser.save(
+                        "Save the unit file",
+                        &[("unit file", "toml")],
+                        &name,
+                        SaveFor::UnitFile(spec),
+                        &mut more,
+                    );
+                    more.into_iter().for_each(|c| self.model.apply(c));
+                }
                 c => self.model.apply(c),
             }
         }
@@ -175,47 +194,38 @@ impl Studio {
     /// A user action: a dialog, or a command.
     fn action(&mut self, a: UICommand, out: &mut Vec<Command>) {
         match a {
-            UICommand::Open => {
-                if let Some(paths) = rfd::FileDialog::new()
-                    .set_title("Open unit files, data files or a session")
-                    .add_filter(
-                        "unit, data or session",
-                        &["toml", "csv", "txt", "dat", "gz", "json"],
-                    )
-                    .add_filter("all files", &["*"])
-                    .pick_files()
-                {
-                    out.push(Command::Open(paths));
-                }
-            }
+            UICommand::Open => self.browser.open(out),
             UICommand::ExportTable => {
                 let filters = [
                     ("CSV (long layout)", "csv"),
                     ("Markdown (paper layout)", "md"),
                 ];
-                if let Some(path) = save_dialog("Export the results table", &filters, "report.csv")
-                {
-                    let markdown = path
-                        .extension()
-                        .is_some_and(|e| e.eq_ignore_ascii_case("md"));
-                    out.push(Command::ExportTable { path, markdown });
-                }
+                self.browser.save(
+                    "Export the results table",
+                    &filters,
+                    "report.csv",
+                    SaveFor::Table,
+                    out,
+                );
             }
             UICommand::ExportPlot => {
-                if let Some(path) =
-                    save_dialog("Export the curves plot", &[("PNG", "png")], "curves.png")
-                {
-                    out.push(Command::ExportPlot(path));
-                }
+                self.browser.save(
+                    "Export the curves plot",
+                    &[("PNG", "png")],
+                    "curves.png",
+                    SaveFor::Plot,
+                    out,
+                );
             }
             UICommand::SaveSession => {
-                if let Some(path) = save_dialog(
+                let filters = [("Allan Studio session", "json")];
+                self.browser.save(
                     "Save the session",
-                    &[("Allan Studio session", "json")],
+                    &filters,
                     "session.json",
-                ) {
-                    out.push(Command::SaveSession(path));
-                }
+                    SaveFor::Session,
+                    out,
+                );
             }
             UICommand::Settings => self.settings_window.open = true,
             UICommand::ToggleTheme => out.push(Command::ToggleTheme),
@@ -231,15 +241,4 @@ impl Studio {
             }
         }
     }
-}
-
-/// The save dialog with `filters` (name, extension); `None` when the user cancels.
-fn save_dialog(title: &str, filters: &[(&str, &str)], name: &str) -> Option<PathBuf> {
-    filters
-        .iter()
-        .fold(rfd::FileDialog::new().set_title(title), |d, (n, e)| {
-            d.add_filter(*n, &[*e])
-        })
-        .set_file_name(name)
-        .save_file()
 }
