@@ -46,3 +46,15 @@ xdotool mousemove 800 599 mousedown 1
 for y in 560 500 400 300 200; do xdotool mousemove 800 $y; sleep 0.1; done
 xdotool mouseup 1
 shot screenshot-results.png 2
+kill $app 2> /dev/null || true
+sleep 1
+# A recording from outside: the import dialog, then the analysis it opens.
+"$bin" sample_data/imu_rate.csv.gz &
+app=$!
+sleep 4
+win=$(xdotool search --name "Allan Studio" 2> /dev/null | head -1)
+xdotool windowmove "$win" 0 0 windowsize "$win" 1400 900
+sleep 1
+shot screenshot-import.png
+click 247 736 # Analyse
+shot screenshot-imported.png 6

@@ -220,7 +220,8 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
             weak("not resolved")
         });
     }
-    cells.push(plain(if none {
+    // No spread of a single run, nor of a term no run resolved.
+    cells.push(plain(if none || e.per_run.len() < 2 {
         String::new()
     } else {
         sc.format(e.spread)
