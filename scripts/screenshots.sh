@@ -33,7 +33,7 @@ key() { xdotool key "$1"; sleep 0.4; }
 # Locations in the 1400x900 layout (see the screenshots).
 click 700 45 # focus the window (the view bar)
 shot screenshot-curves.png
-click 57 378 # "show all"
+click 57 401 # "show all"
 shot screenshot-curves-all.png 8
 click 87 198 # plot sigma
 shot screenshot-sigma.png
@@ -41,10 +41,8 @@ click 53 198 # back to sigma^2
 click 415 43 # Compare
 shot screenshot-compare.png 3
 click 345 43 # Curves
-# The results panel drawn up to fill most of the window.
-xdotool mousemove 800 599 mousedown 1
-for y in 560 500 400 300 200; do xdotool mousemove 800 $y; sleep 0.1; done
-xdotool mouseup 1
+# The results with only the characteristics that have a limit (the verdicts).
+click 403 612
 shot screenshot-results.png 2
 kill $app 2> /dev/null || true
 sleep 1
