@@ -113,7 +113,7 @@ fn bench(c: &mut Criterion) {
         h.step();
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let job = h.state_mut().model.submit(Slot::Load(999), |ctx| {
+    let job = h.state_mut().model.jobs.submit(Slot::Load(999), |ctx| {
         while !ctx.cancelled() {
             ctx.progress("reading (bench)", 0.5);
             std::thread::sleep(std::time::Duration::from_millis(2));

@@ -3,24 +3,18 @@
 //! colours, the bootstrap setting, a bad file, exports, every view and a session. The
 //! harness also fails on any glyph the fonts lack.
 
+mod common;
+
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
 
 use allan_core::Term;
 use allan_core::fit::FitMethod;
 use allan_core::report::Verdict;
 use allan_studio::app::{Command, CurveId, Model, Settings, Studio, sample_unit};
+use common::{command, harness_with, settle};
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-
-fn harness_with(model: Model) -> Harness<'static, Studio> {
-    let mut h = Harness::builder()
-        .with_size([1400.0, 900.0])
-        .build_ui_state(|ui, app: &mut Studio| app.frame(ui), Studio::new(model));
-    settle(&mut h);
-    h
-}
 
 fn harness() -> Harness<'static, Studio> {
     let mut model = Model::new(Settings::default());
@@ -28,31 +22,6 @@ fn harness() -> Harness<'static, Studio> {
         sample_unit().expect("the bundled sample unit"),
     ]));
     harness_with(model)
-}
-
-/// Steps until every job is done and every command applied.
-fn settle(h: &mut Harness<'static, Studio>) {
-    let start = Instant::now();
-    loop {
-        h.step();
-        if h.state().settled() {
-            h.step();
-            if h.state().settled() {
-                h.step();
-                return;
-            }
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "jobs did not finish"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-fn command(h: &mut Harness<'static, Studio>, c: Command) {
-    h.state_mut().pending.push(c);
-    settle(h);
 }
 
 /// The report entry of channel 0 for `term` and `method`.

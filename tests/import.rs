@@ -2,8 +2,9 @@
 //! import dialog's guesses on a 100 Hz rate recording against the CLI's `analyze` of the
 //! same columns, the unit file it saves, bad files among good ones, and a session.
 
+mod common;
+
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 use allan_core::Term;
 use allan_core::fit::FitMethod;
@@ -11,6 +12,7 @@ use allan_core::units::SensorKind;
 use allan_studio::app::import_spec::Interval;
 use allan_studio::app::settings::{GridDensity, Quantity, Rate};
 use allan_studio::app::{Command, Model, Settings, Studio};
+use common::{command, harness_with, settle};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 
@@ -19,35 +21,7 @@ fn recording() -> PathBuf {
 }
 
 fn harness() -> Harness<'static, Studio> {
-    Harness::builder()
-        .with_size([1400.0, 900.0])
-        .build_ui_state(
-            |ui, app: &mut Studio| app.frame(ui),
-            Studio::new(Model::new(Settings::default())),
-        )
-}
-
-fn settle(h: &mut Harness<'static, Studio>) {
-    let start = Instant::now();
-    loop {
-        h.step();
-        if h.state().settled() {
-            h.run_steps(2);
-            if h.state().settled() {
-                return;
-            }
-        }
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "jobs did not finish"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-fn command(h: &mut Harness<'static, Studio>, c: Command) {
-    h.state_mut().pending.push(c);
-    settle(h);
+    harness_with(Model::new(Settings::default()))
 }
 
 /// The `fit.report` values of `term` for each channel of the CLI's JSON.

@@ -1,6 +1,7 @@
-//! The worker jobs the model submits (open, fit one curve, build a report table) and how
-//! the model keeps track of them.
+//! The worker jobs the model submits (open, fit one curve, build a report table) and the
+//! jobs in flight with their progress.
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -9,7 +10,7 @@ use allan_core::AllanVariance;
 use allan_core::fit::{FitMethod, FitOptions};
 use allan_core::report::ReportOptions;
 use allan_core::unit::UnitSpec;
-use allan_worker::{JobHandle, LoadedUnit, Slot, Worker, jobs};
+use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Slot, Worker, WorkerError, jobs};
 
 use super::command::CurveId;
 use super::import_spec::ImportSpec;
@@ -21,46 +22,6 @@ pub enum Opening {
     UnitFile(PathBuf),
     /// Data files as the import dialog set them up.
     Import(UnitSpec),
-}
-
-/// Opens a unit file, or imported data files, and analyses every run with the settings'
-/// estimator and grid.
-pub fn open(worker: &mut Worker, what: Opening, settings: &Settings) -> JobHandle {
-    static LOADS: AtomicU64 = AtomicU64::new(1);
-    let slot = Slot::Load(LOADS.fetch_add(1, Ordering::Relaxed));
-    let analysis = settings.analysis.options();
-    match what {
-        Opening::UnitFile(path) => worker.submit(slot, jobs::open_unit(path, analysis)),
-        Opening::Import(spec) => worker.submit(slot, jobs::open_spec(spec, analysis)),
-    }
-}
-
-/// Fits one curve by every method (the drawn one can then change without a re-fit).
-pub fn fit(
-    worker: &mut Worker,
-    id: CurveId,
-    curve: Arc<AllanVariance>,
-    options: FitOptions,
-) -> JobHandle {
-    let job = jobs::fit(curve, options, FitMethod::ALL.to_vec());
-    worker.submit(Slot::Fit(id.source, id.run, id.channel), job)
-}
-
-/// The report table of a source for the settings: the chosen method and the one beside it.
-pub fn report(
-    worker: &mut Worker,
-    source: u64,
-    unit: Arc<LoadedUnit>,
-    settings: &Settings,
-) -> JobHandle {
-    let f = &settings.fit;
-    let options = ReportOptions {
-        fit: *f,
-        methods: vec![f.method, other_method(f.method)],
-        bootstrap: settings.bootstrap,
-        ..Default::default()
-    };
-    worker.submit(Slot::Report(source), jobs::report(unit, options))
 }
 
 /// What a running job is for.
@@ -86,6 +47,143 @@ pub struct Job {
     pub kind: JobKind,
     pub stage: String,
     pub fraction: f32,
+}
+
+/// The worker and the jobs in flight, each with its last progress.
+pub struct Jobs {
+    worker: Worker,
+    running: HashMap<JobId, Job>,
+}
+
+impl Default for Jobs {
+    fn default() -> Self {
+        Self {
+            worker: Worker::new(0, 4096),
+            running: HashMap::new(),
+        }
+    }
+}
+
+impl Jobs {
+    /// Calls `wake` whenever the worker has news (the window repaints).
+    pub fn set_wake(&mut self, wake: impl Fn() + Send + Sync + 'static) {
+        self.worker.set_wake(wake);
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.running.is_empty()
+    }
+
+    pub fn len(&self) -> usize {
+        self.running.len()
+    }
+
+    pub fn values(&self) -> impl Iterator<Item = &Job> {
+        self.running.values()
+    }
+
+    /// Drops (and so cancels) the jobs `keep` says no to.
+    pub fn retain(&mut self, keep: impl Fn(&JobKind) -> bool) {
+        self.running.retain(|_, j| keep(&j.kind));
+    }
+
+    /// Drains the worker: progress is noted, finished jobs come back with their results.
+    pub fn poll(&mut self) -> Vec<(JobKind, Result<Output, WorkerError>)> {
+        let mut done = Vec::new();
+        for event in self.worker.poll() {
+            let id = event.job();
+            match event {
+                Event::Progress {
+                    stage, fraction, ..
+                } => {
+                    if let Some(j) = self.running.get_mut(&id) {
+                        j.stage = stage;
+                        j.fraction = fraction;
+                    }
+                }
+                Event::Done { output, .. } => {
+                    done.extend(self.running.remove(&id).map(|j| (j.kind, Ok(output))));
+                }
+                Event::Failed { error, .. } => {
+                    done.extend(self.running.remove(&id).map(|j| (j.kind, Err(error))));
+                }
+                Event::Cancelled { .. } => {
+                    self.running.remove(&id);
+                }
+            }
+        }
+        done
+    }
+
+    /// Submits a job of one's own (benchmarks, tests).
+    pub fn submit(
+        &mut self,
+        slot: Slot,
+        job: impl FnOnce(&allan_worker::Context) -> Result<Output, WorkerError> + Send + 'static,
+    ) -> JobHandle {
+        self.worker.submit(slot, job)
+    }
+
+    /// Tracks a submitted job; an older job for the same thing is dropped, which cancels
+    /// it (the worker has superseded it already).
+    pub fn track(&mut self, handle: JobHandle, kind: JobKind, stage: &str) {
+        let same = |a: &JobKind, b: &JobKind| match (a, b) {
+            (JobKind::Report { source: x, .. }, JobKind::Report { source: y, .. }) => x == y,
+            _ => a == b,
+        };
+        self.running.retain(|_, j| !same(&j.kind, &kind));
+        let job = Job {
+            handle,
+            kind,
+            stage: stage.into(),
+            fraction: 0.0,
+        };
+        self.running.insert(job.handle.id, job);
+    }
+
+    /// Opens a unit file, or imported data files, and analyses every run with the
+    /// settings' estimator and grid.
+    pub fn open(&mut self, what: Opening, kind: JobKind, settings: &Settings) {
+        static LOADS: AtomicU64 = AtomicU64::new(1);
+        let slot = Slot::Load(LOADS.fetch_add(1, Ordering::Relaxed));
+        let analysis = settings.analysis.options();
+        let handle = match what {
+            Opening::UnitFile(path) => self.worker.submit(slot, jobs::open_unit(path, analysis)),
+            Opening::Import(spec) => self.worker.submit(slot, jobs::open_spec(spec, analysis)),
+        };
+        self.track(handle, kind, "queued");
+    }
+
+    /// Fits one curve by every method (the drawn one can then change without a re-fit).
+    pub fn fit(&mut self, id: CurveId, curve: Arc<AllanVariance>, options: FitOptions) {
+        let job = jobs::fit(curve, options, FitMethod::ALL.to_vec());
+        let handle = self
+            .worker
+            .submit(Slot::Fit(id.source, id.run, id.channel), job);
+        self.track(handle, JobKind::Fit(id), "fitting");
+    }
+
+    /// The report table of a source for the settings: the chosen method and the one
+    /// beside it.
+    pub fn report(
+        &mut self,
+        source: u64,
+        unit: Arc<LoadedUnit>,
+        settings: &Settings,
+        key: ReportKey,
+    ) {
+        let f = &settings.fit;
+        let options = ReportOptions {
+            fit: *f,
+            methods: vec![f.method, other_method(f.method)],
+            bootstrap: settings.bootstrap,
+            ..Default::default()
+        };
+        let handle = self
+            .worker
+            .submit(Slot::Report(source), jobs::report(unit, options));
+        self.track(handle, JobKind::Report { source, key }, "report");
+    }
 }
 
 /// The file names of `paths`, for messages.

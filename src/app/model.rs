@@ -1,20 +1,18 @@
 //! The model: open sources, running jobs, errors, settings. It changes only in
 //! [`Model::apply`] (commands) and [`Model::poll`] (worker events); panels read it.
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
-use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Worker, WorkerError};
+use allan_core::unit::to_toml;
+use allan_worker::{JobHandle, LoadedUnit, Output, WorkerError};
 
 use super::command::{Command, CurveId};
 use super::import::{self, ImportRequest};
 use super::import_spec::ImportSpec;
-use super::jobs::{self, Job, JobKind, Opening, names, open_error};
+use super::jobs::{JobKind, Jobs, Opening, names, open_error};
 use super::settings::Settings;
-use super::source::{MethodFits, ReportKey, Source};
+use super::source::{MethodFits, ReportKey, Source, report_of};
 use super::{export, session};
-use allan_core::unit::to_toml;
 
 /// Recent files kept.
 const RECENT: usize = 10;
@@ -23,7 +21,7 @@ const RECENT: usize = 10;
 pub struct Model {
     pub settings: Settings,
     pub sources: Vec<Source>,
-    pub jobs: HashMap<JobId, Job>,
+    pub jobs: Jobs,
     /// The error panel.
     pub errors: Vec<String>,
     /// A status line (exports written and the like).
@@ -32,7 +30,6 @@ pub struct Model {
     pub selected: Option<CurveId>,
     /// Data files waiting for the import dialog.
     pub import: Option<ImportRequest>,
-    worker: Worker,
     next_source: u64,
 }
 
@@ -41,19 +38,18 @@ impl Model {
         Self {
             settings,
             sources: Vec::new(),
-            jobs: HashMap::new(),
+            jobs: Jobs::default(),
             errors: Vec::new(),
             status: String::new(),
             selected: None,
             import: None,
-            worker: Worker::new(0, 4096),
             next_source: 1,
         }
     }
 
     /// Calls `wake` whenever the worker has news (the window repaints).
     pub fn set_wake(&mut self, wake: impl Fn() + Send + Sync + 'static) {
-        self.worker.set_wake(wake);
+        self.jobs.set_wake(wake);
     }
 
     pub fn busy(&self) -> bool {
@@ -78,45 +74,13 @@ impl Model {
 
     /// Every file opened (exports never overwrite them).
     pub fn inputs(&self) -> Vec<PathBuf> {
-        self.sources
-            .iter()
-            .flat_map(|s| {
-                s.opened
-                    .iter()
-                    .chain(&s.unit.spec.runs)
-                    .chain(std::iter::once(&s.unit.spec.path))
-            })
-            .cloned()
-            .collect()
+        self.sources.iter().flat_map(Source::files).collect()
     }
 
     /// Drains the worker's events into the model.
     pub fn poll(&mut self) {
-        for event in self.worker.poll() {
-            let id = event.job();
-            match event {
-                Event::Progress {
-                    stage, fraction, ..
-                } => {
-                    if let Some(j) = self.jobs.get_mut(&id) {
-                        j.stage = stage;
-                        j.fraction = fraction;
-                    }
-                }
-                Event::Done { output, .. } => {
-                    if let Some(job) = self.jobs.remove(&id) {
-                        self.on_result(job.kind, Ok(output));
-                    }
-                }
-                Event::Failed { error, .. } => {
-                    if let Some(job) = self.jobs.remove(&id) {
-                        self.on_result(job.kind, Err(error));
-                    }
-                }
-                Event::Cancelled { .. } => {
-                    self.jobs.remove(&id);
-                }
-            }
+        for (kind, result) in self.jobs.poll() {
+            self.on_result(kind, result);
         }
     }
 
@@ -137,23 +101,14 @@ impl Model {
                 self.errors.push(open_error(&paths, &e));
             }
             (JobKind::Fit(c), result) => {
-                let fits = match result {
-                    Ok(Output::Fits(f)) => Ok(MethodFits::from_fits(f)),
-                    Ok(_) => Err("internal error: not a fit".into()),
-                    Err(e) => Err(e.to_string()),
-                };
                 if let Some(s) = self.source_mut(c.source) {
-                    s.fits.insert((c.run, c.channel), fits);
+                    s.fits
+                        .insert((c.run, c.channel), MethodFits::from_output(result));
                 }
             }
             (JobKind::Report { source, key }, result) => {
-                let report = match result {
-                    Ok(Output::Report(r)) => Ok(*r),
-                    Ok(_) => Err("internal error: not a report".into()),
-                    Err(e) => Err(e.to_string()),
-                };
                 if let Some(s) = self.source_mut(source) {
-                    s.report = Some((report, key));
+                    s.report = Some((report_of(result), key));
                 }
             }
             (kind, Ok(_)) => self
@@ -173,18 +128,17 @@ impl Model {
     ) {
         let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
         let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
-        let id = match old {
-            Some(i) => self.sources[i].id,
-            None => {
+        let id = old.map_or_else(
+            || {
                 self.next_source += 1;
                 self.next_source - 1
-            }
-        };
-        // The first channel of the first unit is shown; others start hidden.
-        let first = self.sources.is_empty();
+            },
+            |i| self.sources[i].id,
+        );
+        // What was shown stays; else the first channel of the first unit is shown.
         let visible = match old {
             Some(i) if self.sources[i].visible.len() == channels => self.sources[i].visible.clone(),
-            _ => (0..channels).map(|c| vec![first && c == 0; runs]).collect(),
+            _ => Source::first_shown(channels, runs, self.sources.is_empty()),
         };
         for p in &opened {
             self.settings.recent.retain(|r| r != p);
@@ -198,15 +152,7 @@ impl Model {
                 run: 0,
             });
         }
-        let source = Source {
-            id,
-            opened,
-            unit: Arc::new(unit),
-            visible,
-            fits: HashMap::new(),
-            report: None,
-            import,
-        };
+        let source = Source::new(id, opened, unit, visible, import);
         match old {
             Some(i) => self.sources[i] = source,
             None => self.sources.push(source),
@@ -219,7 +165,7 @@ impl Model {
             Command::Open(paths) => self.open(paths),
             Command::Close(id) => {
                 self.sources.retain(|s| s.id != id);
-                self.jobs.retain(|_, j| match &j.kind {
+                self.jobs.retain(|kind| match kind {
                     JobKind::Fit(c) => c.source != id,
                     JobKind::Report { source, .. } => *source != id,
                     JobKind::Open { replace, .. } => *replace != Some(id),
@@ -407,44 +353,27 @@ impl Model {
             },
             None => Opening::UnitFile(paths[0].clone()),
         };
-        let handle = jobs::open(&mut self.worker, opening, &self.settings);
-        self.track(
-            handle,
-            JobKind::Open {
-                paths,
-                replace,
-                import,
-            },
-            "queued",
-        );
-    }
-
-    /// Submits a job of one's own to the model's worker (benchmarks, tests).
-    pub fn submit(
-        &mut self,
-        slot: allan_worker::Slot,
-        job: impl FnOnce(&allan_worker::Context) -> Result<Output, WorkerError> + Send + 'static,
-    ) -> JobHandle {
-        self.worker.submit(slot, job)
+        let kind = JobKind::Open {
+            paths,
+            replace,
+            import,
+        };
+        self.jobs.open(opening, kind, &self.settings);
     }
 
     /// Tracks a job started elsewhere (its progress is drawn).
     pub fn track_open(&mut self, handle: JobHandle, paths: Vec<PathBuf>) {
-        self.track(
-            handle,
-            JobKind::Open {
-                paths,
-                replace: None,
-                import: None,
-            },
-            "queued",
-        );
+        let kind = JobKind::Open {
+            paths,
+            replace: None,
+            import: None,
+        };
+        self.jobs.track(handle, kind, "queued");
     }
 
     /// Re-fits every curve of `only` (or of every source) and rebuilds their tables.
     fn refit(&mut self, only: Option<u64>) {
         let options = self.settings.fit;
-        let mut submitted = Vec::new();
         for s in self
             .sources
             .iter()
@@ -458,46 +387,21 @@ impl Model {
                         run,
                     };
                     let curve = s.unit.runs[run].channels[channel].curve.clone();
-                    submitted.push((jobs::fit(&mut self.worker, id, curve, options), id));
+                    self.jobs.fit(id, curve, options);
                 }
             }
-        }
-        for (handle, id) in submitted {
-            self.track(handle, JobKind::Fit(id), "fitting");
         }
         self.rebuild_reports(only);
     }
 
     fn rebuild_reports(&mut self, only: Option<u64>) {
         let key = self.report_key();
-        let mut submitted = Vec::new();
         for s in self
             .sources
             .iter()
             .filter(|s| only.is_none_or(|o| o == s.id))
         {
-            let handle = jobs::report(&mut self.worker, s.id, s.unit.clone(), &self.settings);
-            submitted.push((handle, s.id));
+            self.jobs.report(s.id, s.unit.clone(), &self.settings, key);
         }
-        for (handle, source) in submitted {
-            self.track(handle, JobKind::Report { source, key }, "report");
-        }
-    }
-
-    /// Tracks a submitted job; an older job for the same thing is dropped, which cancels
-    /// it (the worker has superseded it already).
-    fn track(&mut self, handle: JobHandle, kind: JobKind, stage: &str) {
-        let same = |a: &JobKind, b: &JobKind| match (a, b) {
-            (JobKind::Report { source: x, .. }, JobKind::Report { source: y, .. }) => x == y,
-            _ => a == b,
-        };
-        self.jobs.retain(|_, j| !same(&j.kind, &kind));
-        let job = Job {
-            handle,
-            kind,
-            stage: stage.into(),
-            fraction: 0.0,
-        };
-        self.jobs.insert(job.handle.id, job);
     }
 }

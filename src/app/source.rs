@@ -7,7 +7,7 @@ use std::sync::Arc;
 use allan_core::AllanVariance;
 use allan_core::fit::{Fit, FitMethod, FitOptions};
 use allan_core::report::Report;
-use allan_worker::LoadedUnit;
+use allan_worker::{LoadedUnit, Output, WorkerError};
 
 /// The fits of one curve, one per method.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -18,6 +18,15 @@ pub struct MethodFits {
 }
 
 impl MethodFits {
+    /// The fits of a fit job, or why there are none.
+    pub fn from_output(result: Result<Output, WorkerError>) -> Result<Self, String> {
+        match result {
+            Ok(Output::Fits(f)) => Ok(Self::from_fits(f)),
+            Ok(_) => Err("internal error: not a fit".into()),
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
     /// Sorts fits into their methods.
     pub fn from_fits(fits: Vec<Fit>) -> Self {
         let mut out = Self::default();
@@ -68,7 +77,48 @@ pub struct Source {
     pub import: Option<super::import_spec::ImportSpec>,
 }
 
+/// The report of a report job, or why there is none.
+pub fn report_of(result: Result<Output, WorkerError>) -> Result<Report, String> {
+    match result {
+        Ok(Output::Report(r)) => Ok(*r),
+        Ok(_) => Err("internal error: not a report".into()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 impl Source {
+    pub fn new(
+        id: u64,
+        opened: Vec<PathBuf>,
+        unit: LoadedUnit,
+        visible: Vec<Vec<bool>>,
+        import: Option<super::import_spec::ImportSpec>,
+    ) -> Self {
+        Self {
+            id,
+            opened,
+            unit: Arc::new(unit),
+            visible,
+            fits: HashMap::new(),
+            report: None,
+            import,
+        }
+    }
+
+    /// What a new source shows: the first channel's runs if it is the first source.
+    pub fn first_shown(channels: usize, runs: usize, first: bool) -> Vec<Vec<bool>> {
+        (0..channels).map(|c| vec![first && c == 0; runs]).collect()
+    }
+
+    /// Every file it was read from (exports never overwrite them).
+    pub fn files(&self) -> impl Iterator<Item = PathBuf> + '_ {
+        self.opened
+            .iter()
+            .chain(&self.unit.spec.runs)
+            .chain(std::iter::once(&self.unit.spec.path))
+            .cloned()
+    }
+
     pub fn name(&self) -> &str {
         &self.unit.spec.name
     }
