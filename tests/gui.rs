@@ -104,22 +104,22 @@ fn switching_mpo_to_ls_changes_the_table() {
     let mut h = harness();
     h.get_by_label("MPO mean ± u");
     assert!(h.query_by_label("LS mean ± u").is_none());
-    let mpo_b = entry(&h, 4, Term::B, FitMethod::Mpo).mean;
+    let mpo_q = entry(&h, 0, Term::Q, FitMethod::Mpo).mean;
     h.get_by_label("LS").click();
     settle(&mut h);
     h.get_by_label("LS mean ± u");
     h.get_by_label("MPO mean");
-    let ls = entry(&h, 4, Term::B, FitMethod::Ls);
+    let ls = entry(&h, 0, Term::Q, FitMethod::Ls);
     assert!(
-        (ls.mean - mpo_b).abs() > 1e-6 * mpo_b.abs(),
-        "the two methods differ on B"
+        (ls.mean - mpo_q).abs() > 1e-6 * mpo_q.abs(),
+        "the two methods differ on Q"
     );
-    // FOG1's B row leads with the LS mean, rounded to its uncertainty, in the row's scale.
+    // MA1's Q row (on screen: the table draws only the rows in view) leads with the LS
+    // mean, rounded to its uncertainty, in the row's scale.
     let u = ls.uncertainty.unwrap();
-    // The row's scale lies between the measured values and the 30 deg/h limit.
+    // The row's scale is that of the measured values.
     let measured = ls.mean.max(ls.per_run[0]).max(ls.per_run[1]);
-    let shown =
-        allan_studio::app::RowScale::new((measured * ls.limit.unwrap()).sqrt(), ls.mean, Some(u));
+    let shown = allan_studio::export::RowScale::new(measured, ls.mean, Some(u));
     h.get_by_label(&format!("{} ± {}", shown.format(ls.mean), shown.format(u)));
     // Every curve has fits by every method: the residual plot can show WLS at once.
     assert!(

@@ -220,3 +220,34 @@ fn a_session_brings_everything_back() {
         allan_core::Estimator::Overlapping
     );
 }
+
+#[test]
+fn edit_import_reanalyses_in_place_and_choices_are_remembered() {
+    let mut h = harness();
+    open_and_accept(&mut h, vec![recording()]);
+    let id = h.state().model.sources[0].id;
+    // "edit import": the dialog on the source's own choices; a typed interval and a new
+    // name for gx, analysed again in the same place.
+    command(&mut h, Command::EditImport(id));
+    let request = h.state().model.import.clone().expect("the dialog is open");
+    let mut spec = request.prefill.expect("the source's choices");
+    spec.interval = Interval::Dt(0.02);
+    spec.columns[0].name = "GX".into();
+    command(
+        &mut h,
+        Command::Import {
+            spec,
+            replace: request.replace,
+        },
+    );
+    let m = &h.state().model;
+    assert_eq!(m.sources.len(), 1);
+    assert_eq!(m.sources[0].id, id);
+    assert_eq!(m.sources[0].unit.runs[0].dt_s, 0.02);
+    assert_eq!(m.sources[0].unit.spec.channels[0].name, "GX");
+    // The next file with these columns starts from these choices.
+    command(&mut h, Command::Open(vec![recording()]));
+    let offered = h.state().model.import.clone().unwrap().prefill.unwrap();
+    assert_eq!(offered.columns[0].name, "GX");
+    assert_eq!(offered.interval, Interval::Dt(0.02));
+}

@@ -41,7 +41,7 @@ use std::path::PathBuf;
 pub use command::{Command, CurveId, UICommand};
 pub use curves::curves_shown;
 pub use model::Model;
-pub use numfmt::{RowScale, number};
+pub use numfmt::number;
 pub use settings::Settings;
 pub use studio::Studio;
 pub use tangent::{Tangent, tangent};

@@ -11,8 +11,8 @@ use egui_extras::{Column, TableBuilder};
 
 use super::command::Command;
 use super::model::Model;
-use super::numfmt::RowScale;
 use super::source::Source;
+use crate::export::RowScale;
 use crate::export::tables::find;
 
 const PASS: Color32 = Color32::from_rgb(0x3c, 0xa0, 0x50);

@@ -7,6 +7,8 @@
 use allan_core::report::{Entry, Report, Verdict};
 use allan_core::units::{SensorKind, to_report};
 
+use super::rounding::RowScale;
+
 /// How a report table is written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
@@ -78,7 +80,7 @@ pub fn paper(r: &Report, style: Style) -> String {
     let mut s = String::new();
     if style == Style::Markdown {
         s.push_str(&format!(
-            "# {}\n\nRuns: {}; each cell: mean over the runs ± its standard uncertainty (parametric bootstrap), then the spread (standard deviation) between the runs; FAIL = mean over the datasheet limit; not resolved = a run's fit set the term to zero (an upper bound only, not judged).\n\n",
+            "# {}\n\nRuns: {}; each cell: mean over the runs ± its standard uncertainty (parametric bootstrap, rounded to two digits of it), in the row's unit and scale, then the spread (standard deviation) between the runs; FAIL = mean over the datasheet limit; not resolved = a run's fit set the term to zero (an upper bound only, not judged).\n\n",
             r.unit.name,
             r.unit.runs.len()
         ));
@@ -107,10 +109,23 @@ pub fn paper(r: &Report, style: Style) -> String {
             let Some(any) = chans.iter().find_map(|&c| find(r, c, term, r.methods[0])) else {
                 continue;
             };
-            let mut row = vec![term.name().to_string(), any.unit.to_string()];
+            // One scale for the row (Markdown): that of its largest measured value.
+            let measured = chans
+                .iter()
+                .flat_map(|&c| r.methods.iter().filter_map(move |&m| find(r, c, term, m)))
+                .flat_map(|e| e.per_run.iter().chain([&e.mean]))
+                .fold(0.0f64, |a, v| a.max(v.abs()));
+            let exponent = RowScale::new(measured, measured, None).exponent;
+            let unit = match style {
+                Style::Markdown => RowScale::with_exponent(exponent, 0.0, None).unit(any.unit),
+                Style::Csv { .. } => any.unit.to_string(),
+            };
+            let mut row = vec![term.name().to_string(), unit];
             for &c in &chans {
                 for &m in &r.methods {
-                    row.push(find(r, c, term, m).map_or(String::new(), |e| cell(e, style)));
+                    row.push(
+                        find(r, c, term, m).map_or(String::new(), |e| cell(e, style, exponent)),
+                    );
                 }
             }
             rows.push(row);
@@ -121,17 +136,26 @@ pub fn paper(r: &Report, style: Style) -> String {
     s
 }
 
-/// A cell of the paper's layout: mean ± u; spread (limit, verdict).
-fn cell(e: &Entry, style: Style) -> String {
+/// A cell of the paper's layout: mean ± u; spread (limit, verdict). Markdown rounds to the
+/// uncertainty in the row's scale `10^exponent`; CSV keeps five digits (for machines).
+fn cell(e: &Entry, style: Style, exponent: i32) -> String {
     let unresolved = e.resolved.iter().filter(|&&r| !r).count();
     if unresolved == e.resolved.len() {
         return "not resolved".into();
     }
-    let mut cell = match e.uncertainty {
-        Some(u) => format!("{} ± {}", style.number(e.mean), style.number(u)),
-        None => style.number(e.mean),
+    let sc = RowScale::with_exponent(exponent, e.mean, e.uncertainty);
+    let number = |v: f64| match style {
+        Style::Markdown => sc.format(v),
+        Style::Csv { .. } => style.number(v),
     };
-    cell.push_str(&format!("; spread {}", style.number(e.spread)));
+    let mut cell = match e.uncertainty {
+        Some(u) => format!("{} ± {}", number(e.mean), number(u)),
+        None => number(e.mean),
+    };
+    // A single run has no spread.
+    if e.per_run.len() > 1 {
+        cell.push_str(&format!("; spread {}", number(e.spread)));
+    }
     if unresolved > 0 {
         cell.push_str(&format!(
             "; not resolved in {unresolved} of {} runs",
@@ -145,7 +169,11 @@ fn cell(e: &Entry, style: Style) -> String {
         } else {
             v.as_str()
         };
-        cell.push_str(&format!(" (limit {}, {v})", style.number(l)));
+        let limit = match style {
+            Style::Markdown => sc.format_short(l),
+            Style::Csv { .. } => style.number(l),
+        };
+        cell.push_str(&format!(" (limit {limit}, {v})"));
     }
     cell
 }
