@@ -1,9 +1,10 @@
 //! Numbers as a metrologist writes them: a row's values in one power-of-ten scale of the
 //! unit, each rounded to its uncertainty.
 
-/// The notation of one table row: every number divided by `10^exponent` (a multiple of 3,
-/// so that the largest measured value lies in 0.001 .. 1, as the paper's tables print
-/// "0.81" under "10^-6 m/s") and printed with the decimals of its uncertainty.
+/// The notation of one table row: every number divided by `10^exponent` (the multiple of 3
+/// nearest the largest measured value's, so that it reads between about 0.03 and 30, as the
+/// paper's tables print "0.81" under "10^-6 m/s") and printed with the decimals of its
+/// uncertainty.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RowScale {
     pub exponent: i32,
@@ -15,7 +16,7 @@ impl RowScale {
     /// row), rounded as [`RowScale::with_exponent`] says.
     pub fn new(reference: f64, value: f64, u: Option<f64>) -> Self {
         let exponent = if reference > 0.0 && reference.is_finite() {
-            3 * (reference.log10() / 3.0).ceil() as i32
+            3 * (reference.log10() / 3.0).round() as i32
         } else {
             0
         };
@@ -34,7 +35,7 @@ impl RowScale {
         };
         Self {
             exponent,
-            decimals: decimals.clamp(0, 6) as usize,
+            decimals: decimals.clamp(0, 9) as usize,
         }
     }
 
@@ -74,7 +75,8 @@ mod tests {
             (8.1206e-7, Some(3.0332e-10), -6, "0.81206", "0.00030"),
             (1.6413e-7, Some(7.122e-9), -6, "0.1641", "0.0071"),
             (2.3456e-7, Some(1.23e-8), -6, "0.235", "0.012"),
-            (0.0123, Some(0.00042), 0, "0.01230", "0.00042"),
+            (0.0123, Some(0.00042), -3, "12.30", "0.42"),
+            (2.4061e-6, Some(1.8e-9), -6, "2.4061", "0.0018"),
         ];
         for (v, u, exponent, value, unc) in cases {
             let s = RowScale::new(v, v, u);
