@@ -316,7 +316,16 @@ fn export_writes_the_table() {
     );
     // The CSV read back by the csv crate: header, then 8 channels x 5 terms x 2 methods x
     // (2 runs, mean, spread) rows.
-    let mut reader = csv::Reader::from_path(&csv).unwrap();
+    // The settings head the file as comment lines.
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("# Allan Studio "), "{text}");
+    assert!(text.contains("# estimator oavar, tau grid octave, intervals at 68.27 %\n"));
+    assert!(text.contains("# fits MPO and LS, terms QNBKR, eq. (1) bound 0.1, all taus\n"));
+    assert!(text.contains("# bootstrap 40 refits per fit\n"));
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(&csv)
+        .unwrap();
     assert_eq!(
         reader.headers().unwrap().iter().collect::<Vec<_>>(),
         [
@@ -411,4 +420,33 @@ fn analysis_settings_reanalyse_in_place() {
     assert_eq!(s.curve(0, 0).estimator, allan_core::Estimator::Modified);
     assert!(s.curve(0, 0).points.len() > 2 * octave);
     assert!(s.report_ok().is_some());
+}
+
+#[test]
+fn curve_data_export_holds_every_shown_point() {
+    let mut h = harness();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("curves.csv");
+    command(&mut h, Command::ExportCurves(path.clone()));
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(&path)
+        .unwrap();
+    let head: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
+    let col = |name: &str| head.iter().position(|h| h == name).unwrap();
+    let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
+    // MA1's two runs are shown: every point of both, in order, read back exactly.
+    let s = &h.state().model.sources[0];
+    let (a, b) = (s.curve(0, 0), s.curve(1, 0));
+    assert_eq!(rows.len(), a.points.len() + b.points.len());
+    let fit = s.fit(0, 0, FitMethod::Ls).unwrap();
+    for (i, (row, p)) in rows.iter().zip(&a.points).enumerate() {
+        assert_eq!(&row[col("channel")], "MA1");
+        assert_eq!(row[col("tau_s")].parse::<f64>().unwrap(), p.tau_s);
+        assert_eq!(row[col("sigma2")].parse::<f64>().unwrap(), p.avar);
+        assert_eq!(row[col("rel_error")].parse::<f64>().unwrap(), p.rel_error);
+        assert_eq!(row[col("used")].parse::<bool>().unwrap(), fit.used[i]);
+        let r = &row[col("residual_ls")];
+        assert_eq!(r.parse::<f64>().ok(), fit.residuals[i]);
+    }
 }

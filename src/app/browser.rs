@@ -11,6 +11,7 @@ use super::command::Command;
 #[derive(Debug, Clone, PartialEq)]
 pub enum SaveFor {
     Table,
+    Curves,
     Plot,
     Session,
     UnitFile(Box<super::import_spec::ImportSpec>),
@@ -25,6 +26,7 @@ impl SaveFor {
                     .is_some_and(|e| e.eq_ignore_ascii_case("md"));
                 Command::ExportTable { path, markdown }
             }
+            Self::Curves => Command::ExportCurves(path),
             Self::Plot => Command::ExportPlot(path),
             Self::Session => Command::SaveSession(path),
             Self::UnitFile(spec) => Command::SaveUnitFile { spec: *spec, path },

@@ -63,6 +63,8 @@ pub enum Command {
         path: PathBuf,
         markdown: bool,
     },
+    /// Write the shown curves' points (CSV).
+    ExportCurves(PathBuf),
     /// Write the curves plot as PNG (from the next frame's screenshot).
     ExportPlot(PathBuf),
     SaveSession(PathBuf),
@@ -80,6 +82,7 @@ pub enum Command {
 pub enum UICommand {
     Open,
     ExportTable,
+    ExportCurves,
     ExportPlot,
     SaveSession,
     Settings,
@@ -94,9 +97,10 @@ pub enum UICommand {
 }
 
 impl UICommand {
-    pub const ALL: [UICommand; 13] = [
+    pub const ALL: [UICommand; 14] = [
         Self::Open,
         Self::ExportTable,
+        Self::ExportCurves,
         Self::ExportPlot,
         Self::SaveSession,
         Self::Settings,
@@ -120,6 +124,10 @@ impl UICommand {
             Self::ExportTable => (
                 "Export table…",
                 "Write the results table: .csv (one row per channel, run, method and characteristic) or .md (the paper's layout)",
+            ),
+            Self::ExportCurves => (
+                "Export curve data…",
+                "Write the shown curves' points as CSV: tau, m, sigma^2, sigma, interval, eq. (1) error, used by the fit, residual of each method",
             ),
             Self::ExportPlot => (
                 "Export plot as PNG…",
@@ -181,6 +189,10 @@ impl UICommand {
         match self {
             Self::Open => cmd(Key::O),
             Self::ExportTable => cmd(Key::E),
+            Self::ExportCurves => Some(KeyboardShortcut::new(
+                Modifiers::COMMAND.plus(Modifiers::SHIFT),
+                Key::E,
+            )),
             Self::ExportPlot => cmd(Key::P),
             Self::SaveSession => cmd(Key::S),
             Self::Settings => cmd(Key::Comma),

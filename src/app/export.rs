@@ -5,6 +5,9 @@
 use std::path::{Path, PathBuf};
 
 use super::source::Source;
+use allan_core::fit::FitMethod;
+
+use crate::export::curves::{CurveRows, curves_csv};
 use crate::export::{Style, long, paper, write_atomic};
 
 /// Writes `bytes` to `path` atomically, never over one of `inputs`.
@@ -18,6 +21,7 @@ pub fn table_text(
     sources: &[Source],
     markdown: bool,
     decimal_comma: bool,
+    settings: &[String],
 ) -> Result<String, String> {
     let style = if markdown {
         Style::Markdown
@@ -27,11 +31,11 @@ pub fn table_text(
     let mut out = String::new();
     for s in sources {
         match &s.report {
-            Some((Ok(r), _)) if markdown => out.push_str(&paper(r, style)),
+            Some((Ok(r), _)) if markdown => out.push_str(&paper(r, style, settings)),
+            // One head (settings, column names) for all sources.
+            Some((Ok(r), _)) if out.is_empty() => out.push_str(&long(r, style, settings)),
             Some((Ok(r), _)) => {
-                let t = long(r, style);
-                let skip = usize::from(!out.is_empty());
-                for line in t.lines().skip(skip) {
+                for line in long(r, style, &[]).lines().skip(1) {
                     out.push_str(line);
                     out.push('\n');
                 }
@@ -44,6 +48,43 @@ pub fn table_text(
         return Err("nothing to export: open a unit or data files first".into());
     }
     Ok(out)
+}
+
+/// The points of the shown curves as CSV.
+pub fn curves_text(sources: &[Source], settings: &[String]) -> Result<String, String> {
+    let names: Vec<(usize, usize, usize, String)> = sources
+        .iter()
+        .enumerate()
+        .flat_map(|(i, s)| {
+            (0..s.channels()).flat_map(move |c| {
+                (0..s.runs())
+                    .filter(move |&r| s.visible[c][r])
+                    .map(move |r| (i, c, r, s.run_name(r)))
+            })
+        })
+        .collect();
+    let rows: Vec<CurveRows<'_>> = names
+        .iter()
+        .map(|(i, c, r, run)| {
+            let s = &sources[*i];
+            let spec = &s.unit.spec.channels[*c];
+            CurveRows {
+                unit: s.name(),
+                channel: &spec.name,
+                run,
+                rate_unit: &spec.unit.label,
+                curve: s.curve(*r, *c),
+                fits: FitMethod::ALL
+                    .iter()
+                    .filter_map(|&m| s.fit(*r, *c, m))
+                    .collect(),
+            }
+        })
+        .collect();
+    if rows.is_empty() {
+        return Err("no curve is shown".into());
+    }
+    Ok(curves_csv(&rows, settings))
 }
 
 /// PNG bytes of `image`, cropped to `rect` (in points) when given.

@@ -8,13 +8,12 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use allan_core::AllanVariance;
 use allan_core::fit::{FitMethod, FitOptions};
-use allan_core::report::ReportOptions;
 use allan_core::unit::UnitSpec;
 use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Slot, Worker, WorkerError, jobs};
 
 use super::command::CurveId;
 use super::import_spec::ImportSpec;
-use super::settings::{Settings, other_method};
+use super::settings::Settings;
 use super::source::ReportKey;
 
 /// What an open job opens.
@@ -172,16 +171,8 @@ impl Jobs {
         settings: &Settings,
         key: ReportKey,
     ) {
-        let f = &settings.fit;
-        let options = ReportOptions {
-            fit: *f,
-            methods: vec![f.method, other_method(f.method)],
-            bootstrap: settings.bootstrap,
-            ..Default::default()
-        };
-        let handle = self
-            .worker
-            .submit(Slot::Report(source), jobs::report(unit, options));
+        let job = jobs::report(unit, settings.report_options());
+        let handle = self.worker.submit(Slot::Report(source), job);
         self.track(handle, JobKind::Report { source, key }, "report");
     }
 }

@@ -36,6 +36,7 @@ impl MenuBar {
                 });
                 for c in [
                     UICommand::ExportTable,
+                    UICommand::ExportCurves,
                     UICommand::ExportPlot,
                     UICommand::SaveSession,
                 ] {

@@ -13,6 +13,7 @@ use super::jobs::{JobKind, Jobs, Opening, names, open_error};
 use super::settings::Settings;
 use super::source::{MethodFits, ReportKey, Source, report_of};
 use super::{export, session};
+use crate::export::tables::settings_lines;
 
 /// Recent files kept.
 const RECENT: usize = 10;
@@ -232,7 +233,15 @@ impl Model {
                 }
             }
             Command::ExportTable { path, markdown } => {
-                let text = export::table_text(&self.sources, markdown, self.settings.decimal_comma);
+                let settings = settings_lines(&self.settings.report_options());
+                let comma = self.settings.decimal_comma;
+                let text = export::table_text(&self.sources, markdown, comma, &settings);
+                let result = text.and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
+                self.written(&path, result);
+            }
+            Command::ExportCurves(path) => {
+                let settings = settings_lines(&self.settings.report_options());
+                let text = export::curves_text(&self.sources, &settings);
                 let result = text.and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
                 self.written(&path, result);
             }

@@ -4,9 +4,23 @@
 use std::path::PathBuf;
 
 use allan_core::fit::{FitMethod, FitOptions};
+use allan_core::report::ReportOptions;
 use allan_core::units::{RateUnit, SensorKind};
 use allan_core::{AnalysisOptions, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
+
+impl Settings {
+    /// What the report tables are computed with: the fit, the chosen method and the one
+    /// beside it, the bootstrap (and the analysis the curves were made with).
+    pub fn report_options(&self) -> ReportOptions {
+        ReportOptions {
+            analysis: self.analysis.options(),
+            fit: self.fit,
+            methods: vec![self.fit.method, other_method(self.fit.method)],
+            bootstrap: self.bootstrap,
+        }
+    }
+}
 
 /// The method shown beside `method` (table, residuals): LS beside MPO, else MPO.
 pub fn other_method(method: FitMethod) -> FitMethod {

@@ -208,6 +208,16 @@ impl Studio {
                     out,
                 );
             }
+            UICommand::ExportCurves => {
+                let filters = [("CSV", "csv")];
+                self.browser.save(
+                    "Export the curve data",
+                    &filters,
+                    "curves.csv",
+                    SaveFor::Curves,
+                    out,
+                );
+            }
             UICommand::ExportPlot => {
                 self.browser.save(
                     "Export the curves plot",

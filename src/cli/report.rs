@@ -10,6 +10,7 @@ use allan_core::{AnalysisOptions, FitOptions, TauGrid, TermSet};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
+use crate::export::tables::settings_lines;
 use crate::export::{Style, long, paper};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -71,21 +72,24 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
         ..Default::default()
     };
     let report = build_report(&unit, &options)?;
+    let settings = settings_lines(&options);
     let text = match (a.format, a.layout) {
         (ReportFormat::Json, _) => serde_json::to_string_pretty(&to_json(&report))? + "\n",
-        (ReportFormat::Md, Layout::Paper) => paper(&report, Style::Markdown),
+        (ReportFormat::Md, Layout::Paper) => paper(&report, Style::Markdown, &settings),
         (ReportFormat::Csv, Layout::Paper) => paper(
             &report,
             Style::Csv {
                 decimal_comma: a.decimal_comma,
             },
+            &settings,
         ),
-        (ReportFormat::Md, Layout::Long) => long(&report, Style::Markdown),
+        (ReportFormat::Md, Layout::Long) => long(&report, Style::Markdown, &settings),
         (ReportFormat::Csv, Layout::Long) => long(
             &report,
             Style::Csv {
                 decimal_comma: a.decimal_comma,
             },
+            &settings,
         ),
     };
     let mut inputs = unit.runs.clone();

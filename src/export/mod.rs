@@ -1,7 +1,9 @@
-//! What leaves the program: the report tables (Markdown, CSV) and atomic file writing,
-//! shared by the command line and the window.
+//! What leaves the program: the report tables (Markdown, CSV), the curve data (CSV), the
+//! rounding of reported numbers and atomic file writing, shared by the command line and
+//! the window.
 
 mod atomic;
+pub mod curves;
 pub mod rounding;
 pub mod tables;
 

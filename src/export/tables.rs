@@ -4,7 +4,7 @@
 //! (written with the `csv` crate; `;` and decimal commas for spreadsheets in locales that
 //! write 0,5). The CLI's `report` and the window's export both write through here.
 
-use allan_core::report::{Entry, Report, Verdict};
+use allan_core::report::{Entry, Report, ReportOptions, Verdict};
 use allan_core::units::{SensorKind, to_report};
 
 use super::rounding::RowScale;
@@ -27,6 +27,43 @@ impl Style {
             } => s.replace('.', ","),
             _ => s,
         }
+    }
+}
+
+/// How a report was made, as lines for the head of its files: the program, the analysis
+/// (estimator, grid, confidence), the fit (methods, terms, bound, tau range), the bootstrap.
+pub fn settings_lines(options: &ReportOptions) -> Vec<String> {
+    let a = &options.analysis;
+    let f = &options.fit;
+    let methods: Vec<&str> = options.methods.iter().map(|m| m.label()).collect();
+    let range = f.tau_range.map_or("all taus".to_string(), |(lo, hi)| {
+        format!("tau {lo} .. {hi} s")
+    });
+    vec![
+        format!("Allan Studio {}", env!("CARGO_PKG_VERSION")),
+        format!(
+            "estimator {}, tau grid {}, intervals at {}",
+            a.estimator,
+            a.grid,
+            a.confidence
+                .map_or("none".to_string(), |c| format!("{:.2} %", 100.0 * c))
+        ),
+        format!(
+            "fits {}, terms {}, eq. (1) bound {}, {range}",
+            methods.join(" and "),
+            f.terms,
+            f.max_error
+        ),
+        format!("bootstrap {} refits per fit", options.bootstrap),
+    ]
+}
+
+/// The settings at the head of a file: `# ` comment lines in CSV, a paragraph in Markdown.
+fn settings_head(style: Style, settings: &[String]) -> String {
+    match style {
+        Style::Csv { .. } => settings.iter().map(|l| format!("# {l}\n")).collect(),
+        Style::Markdown if settings.is_empty() => String::new(),
+        Style::Markdown => format!("Settings: {}.\n\n", settings.join("; ")),
     }
 }
 
@@ -76,14 +113,18 @@ pub fn find(
 }
 
 /// Rows = characteristics, columns = channels x methods, one table per sensor kind.
-pub fn paper(r: &Report, style: Style) -> String {
+pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
     let mut s = String::new();
+    if let Style::Csv { .. } = style {
+        s.push_str(&settings_head(style, settings));
+    }
     if style == Style::Markdown {
         s.push_str(&format!(
             "# {}\n\nRuns: {}; each cell: mean over the runs ± its standard uncertainty (parametric bootstrap, rounded to two digits of it), in the row's unit and scale, then the spread (standard deviation) between the runs; FAIL = mean over the datasheet limit; not resolved = a run's fit set the term to zero (an upper bound only, not judged).\n\n",
             r.unit.name,
             r.unit.runs.len()
         ));
+        s.push_str(&settings_head(style, settings));
     }
     for (sensor, title) in [
         (SensorKind::Accelerometer, "Accelerometers"),
@@ -180,7 +221,7 @@ fn cell(e: &Entry, style: Style, exponent: i32) -> String {
 
 /// One row per channel x run x method x characteristic, then the mean of the runs and the
 /// spread between them. A run whose fit set the term to zero says "not resolved".
-pub fn long(r: &Report, style: Style) -> String {
+pub fn long(r: &Report, style: Style, settings: &[String]) -> String {
     let head: Vec<String> = [
         "unit",
         "channel",
@@ -240,5 +281,5 @@ pub fn long(r: &Report, style: Style) -> String {
             ]);
         }
     }
-    write_rows(style, &rows)
+    settings_head(style, settings) + &write_rows(style, &rows)
 }
