@@ -82,7 +82,6 @@ fn unit() -> LoadedUnit {
                 })
                 .collect(),
         },
-        assumed: false,
         runs,
     }
 }

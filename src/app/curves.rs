@@ -100,14 +100,10 @@ fn shown_ids(model: &Model) -> Vec<CurveId> {
         .sources
         .iter()
         .flat_map(|s| {
-            (0..s.channels()).flat_map(move |channel| {
-                (0..s.runs())
-                    .filter(move |&run| s.visible[channel][run])
-                    .map(move |run| CurveId {
-                        source: s.id,
-                        channel,
-                        run,
-                    })
+            s.shown().map(|(channel, run)| CurveId {
+                source: s.id,
+                channel,
+                run,
             })
         })
         .collect()

@@ -34,15 +34,7 @@ impl DataPanel {
         }
         let wanted = self.filter.trim().to_lowercase();
         for (si, s) in model.sources.iter().enumerate() {
-            let header = if s.unit.assumed {
-                format!(
-                    "{} (units assumed: {})",
-                    s.name(),
-                    s.unit.spec.channels[0].unit
-                )
-            } else {
-                s.name().to_string()
-            };
+            let header = s.name().to_string();
             egui::CollapsingHeader::new(header)
                 .id_salt(("source", s.id))
                 .default_open(true)

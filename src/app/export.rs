@@ -55,13 +55,7 @@ pub fn curves_text(sources: &[Source], settings: &[String]) -> Result<String, St
     let names: Vec<(usize, usize, usize, String)> = sources
         .iter()
         .enumerate()
-        .flat_map(|(i, s)| {
-            (0..s.channels()).flat_map(move |c| {
-                (0..s.runs())
-                    .filter(move |&r| s.visible[c][r])
-                    .map(move |r| (i, c, r, s.run_name(r)))
-            })
-        })
+        .flat_map(|(i, s)| s.shown().map(move |(c, r)| (i, c, r, s.run_name(r))))
         .collect();
     let rows: Vec<CurveRows<'_>> = names
         .iter()

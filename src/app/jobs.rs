@@ -82,8 +82,17 @@ impl Jobs {
     }
 
     /// Drops (and so cancels) the jobs `keep` says no to.
-    pub fn retain(&mut self, keep: impl Fn(&JobKind) -> bool) {
+    fn retain(&mut self, keep: impl Fn(&JobKind) -> bool) {
         self.running.retain(|_, j| keep(&j.kind));
+    }
+
+    /// Drops (and so cancels) every job of source `id`.
+    pub fn drop_source(&mut self, id: u64) {
+        self.retain(|kind| match kind {
+            JobKind::Fit(c) => c.source != id,
+            JobKind::Report { source, .. } => *source != id,
+            JobKind::Open { replace, .. } => *replace != Some(id),
+        });
     }
 
     /// Drains the worker: progress is noted, finished jobs come back with their results.

@@ -15,9 +15,6 @@ use super::source::{MethodFits, ReportKey, Source, report_of};
 use super::{export, session};
 use crate::export::tables::settings_lines;
 
-/// Recent files kept.
-const RECENT: usize = 10;
-
 /// Everything the window shows.
 pub struct Model {
     pub settings: Settings,
@@ -141,11 +138,7 @@ impl Model {
             Some(i) if self.sources[i].visible.len() == channels => self.sources[i].visible.clone(),
             _ => Source::first_shown(channels, runs, self.sources.is_empty()),
         };
-        for p in &opened {
-            self.settings.recent.retain(|r| r != p);
-            self.settings.recent.insert(0, p.clone());
-        }
-        self.settings.recent.truncate(RECENT);
+        self.settings.note_recent(&opened);
         if self.selected.is_none() && channels > 0 && runs > 0 {
             self.selected = Some(CurveId {
                 source: id,
@@ -166,11 +159,7 @@ impl Model {
             Command::Open(paths) => self.open(paths),
             Command::Close(id) => {
                 self.sources.retain(|s| s.id != id);
-                self.jobs.retain(|kind| match kind {
-                    JobKind::Fit(c) => c.source != id,
-                    JobKind::Report { source, .. } => *source != id,
-                    JobKind::Open { replace, .. } => *replace != Some(id),
-                });
+                self.jobs.drop_source(id);
                 if self.selected.is_some_and(|c| c.source == id) {
                     self.selected = None;
                 }
@@ -217,12 +206,8 @@ impl Model {
             Command::ToggleTheme => self.settings.dark = !self.settings.dark,
             Command::SetVisible(changes) => {
                 for (c, on) in changes {
-                    if let Some(v) = self
-                        .source_mut(c.source)
-                        .and_then(|s| s.visible.get_mut(c.channel))
-                        .and_then(|r| r.get_mut(c.run))
-                    {
-                        *v = on;
+                    if let Some(s) = self.source_mut(c.source) {
+                        s.show(c.channel, c.run, on);
                     }
                 }
             }
@@ -236,19 +221,15 @@ impl Model {
                 let settings = settings_lines(&self.settings.report_options());
                 let comma = self.settings.decimal_comma;
                 let text = export::table_text(&self.sources, markdown, comma, &settings);
-                let result = text.and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
-                self.written(&path, result);
+                self.save(&path, text);
             }
             Command::ExportCurves(path) => {
                 let settings = settings_lines(&self.settings.report_options());
-                let text = export::curves_text(&self.sources, &settings);
-                let result = text.and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
-                self.written(&path, result);
+                self.save(&path, export::curves_text(&self.sources, &settings));
             }
             Command::SaveSession(path) => {
-                let result = session::session_text(&self.sources, &self.settings, &path)
-                    .and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
-                self.written(&path, result);
+                let text = session::session_text(&self.sources, &self.settings, &path);
+                self.save(&path, text);
             }
             Command::Written { path, result } => self.written(&path, result),
             Command::Status(s) => self.status = s,
@@ -267,8 +248,7 @@ impl Model {
                 let text = spec
                     .unit()
                     .and_then(|u| to_toml(&u, dir).map_err(|e| e.to_string()));
-                let result = text.and_then(|t| export::write(&path, t.as_bytes(), &self.inputs()));
-                self.written(&path, result);
+                self.save(&path, text);
             }
             Command::CancelImport => self.import = None,
             Command::EditImport(id) => {
@@ -279,6 +259,13 @@ impl Model {
             // Taken by the window (screenshot, file dialog) before the model sees them.
             Command::ExportPlot(_) | Command::ChooseUnitFile(_) => {}
         }
+    }
+
+    /// Writes `text` to `path` (atomically, never over an opened file) and says so.
+    fn save(&mut self, path: &Path, text: Result<String, String>) {
+        let inputs = self.inputs();
+        let result = text.and_then(|t| export::write(path, t.as_bytes(), &inputs));
+        self.written(path, result);
     }
 
     fn written(&mut self, path: &Path, result: Result<(), String>) {

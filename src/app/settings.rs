@@ -9,7 +9,19 @@ use allan_core::units::{RateUnit, SensorKind};
 use allan_core::{AnalysisOptions, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
 
+/// Recent files kept.
+const RECENT: usize = 10;
+
 impl Settings {
+    /// Puts `paths` first in the recent files.
+    pub fn note_recent(&mut self, paths: &[PathBuf]) {
+        for p in paths {
+            self.recent.retain(|r| r != p);
+            self.recent.insert(0, p.clone());
+        }
+        self.recent.truncate(RECENT);
+    }
+
     /// What the report tables are computed with: the fit, the chosen method and the one
     /// beside it, the bootstrap (and the analysis the curves were made with).
     pub fn report_options(&self) -> ReportOptions {

@@ -110,6 +110,22 @@ impl Source {
         (0..channels).map(|c| vec![first && c == 0; runs]).collect()
     }
 
+    /// Shows or hides a curve (nothing for one it does not have).
+    pub fn show(&mut self, channel: usize, run: usize, on: bool) {
+        if let Some(v) = self.visible.get_mut(channel).and_then(|r| r.get_mut(run)) {
+            *v = on;
+        }
+    }
+
+    /// The curves shown, as (channel, run), channel by channel.
+    pub fn shown(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.channels()).flat_map(move |c| {
+            (0..self.runs())
+                .filter(move |&r| self.visible[c][r])
+                .map(move |r| (c, r))
+        })
+    }
+
     /// Every file it was read from (exports never overwrite them).
     pub fn files(&self) -> impl Iterator<Item = PathBuf> + '_ {
         self.opened

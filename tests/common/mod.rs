@@ -1,12 +1,17 @@
-//! What the window tests share: a harness around a `Studio` at 1400x900, and stepping it
-//! until every job is done.
+//! What the window tests share: a harness around a `Studio` at 1400x900 (on the sample
+//! unit, or a model of one's own), stepping it until every job is done, typing into a
+//! field, and the report's entries.
 
 #![allow(dead_code)] // each test binary uses its part
 
 use std::time::{Duration, Instant};
 
-use allan_studio::app::{Command, Model, Studio};
+use allan_core::Term;
+use allan_core::fit::FitMethod;
+use allan_studio::app::{Command, Model, Settings, Studio, sample_unit};
+use egui::accesskit::Role;
 use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
 
 /// A harness on `model`, settled.
 pub fn harness_with(model: Model) -> Harness<'static, Studio> {
@@ -40,4 +45,40 @@ pub fn settle(h: &mut Harness<'static, Studio>) {
 pub fn command(h: &mut Harness<'static, Studio>, c: Command) {
     h.state_mut().pending.push(c);
     settle(h);
+}
+
+/// A harness on the bundled sample unit, settled.
+pub fn harness() -> Harness<'static, Studio> {
+    let mut model = Model::new(Settings::default());
+    model.apply(Command::Open(vec![
+        sample_unit().expect("the bundled sample unit"),
+    ]));
+    harness_with(model)
+}
+
+/// The report entry of channel 0 for `term` and `method`.
+pub fn entry(
+    h: &Harness<'static, Studio>,
+    channel: usize,
+    term: Term,
+    method: FitMethod,
+) -> allan_core::report::Entry {
+    let r = h.state().model.sources[0].report_ok().expect("a report");
+    r.entries
+        .iter()
+        .find(|e| e.channel == channel && e.term == term && e.method == method)
+        .expect("an entry")
+        .clone()
+}
+
+/// Replaces the text of the number field labelled `label` and presses Enter.
+pub fn type_into(h: &mut Harness<'static, Studio>, label: &str, text: &str) {
+    h.get_by_role_and_label(Role::TextInput, label).focus();
+    h.step();
+    for _ in 0..12 {
+        h.key_press(egui::Key::Backspace);
+    }
+    h.get_by_role_and_label(Role::TextInput, label)
+        .type_text(text);
+    h.step();
 }

@@ -1,18 +1,18 @@
-//! The jobs the GUI runs: open a unit file or data files (load, analyse every channel of
-//! every run, keep an envelope of the samples for drawing), re-fit one curve, and build the
-//! report table from curves already computed.
+//! The jobs the GUI runs: open a unit file or imported data files (load, analyse every
+//! channel of every run, keep an envelope of the samples for drawing), re-fit one curve,
+//! and build the report table from curves already computed.
 
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
-use allan_core::load::{Format, Progress, TextOptions, load, sample_interval};
+use allan_core::load::Progress;
 use allan_core::report::{ReportOptions, analyze_run, load_run, report_from_curves};
-use allan_core::unit::{ChannelSpec, UnitSpec, read_unit};
+use allan_core::unit::{UnitSpec, read_unit};
 use allan_core::{AllanVariance, AnalysisOptions, SampleKind};
 
 use crate::envelope::Envelope;
-use crate::output::{ChannelRun, FileDefaults, LoadedRun, LoadedUnit, Output};
+use crate::output::{ChannelRun, LoadedRun, LoadedUnit, Output};
 use crate::worker::{Context, WorkerError};
 
 fn job_error(e: impl std::fmt::Display) -> WorkerError {
@@ -24,7 +24,7 @@ pub fn open_spec(
     spec: UnitSpec,
     analysis: AnalysisOptions,
 ) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
-    move |ctx| analyse(ctx, spec, None, &analysis)
+    move |ctx| analyse(ctx, spec, &analysis)
 }
 
 /// Opens the unit file `path` and analyses every run.
@@ -35,63 +35,7 @@ pub fn open_unit(
     move |ctx| {
         ctx.progress("reading the unit file", 0.0);
         let spec = read_unit(&path).map_err(job_error)?;
-        analyse(ctx, spec, None, &analysis)
-    }
-}
-
-/// Opens data files as one unit (each file a run, each column a channel; the columns of
-/// the first file name the channels, and the first file is read once).
-pub fn open_files(
-    paths: Vec<PathBuf>,
-    defaults: FileDefaults,
-    analysis: AnalysisOptions,
-) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
-    move |ctx| {
-        let first = paths
-            .first()
-            .ok_or_else(|| WorkerError::Job("no file to open".into()))?;
-        let report = read_progress(ctx, "reading".into(), 0, paths.len());
-        let progress = Progress {
-            report: &report,
-            cancel: ctx.cancel_flag(),
-        };
-        let table = load(
-            first,
-            &Format::Text,
-            &TextOptions::default(),
-            &[],
-            Some(&progress),
-        )
-        .map_err(job_error)?;
-        // Each run's interval by the one rule (its own time column, else the default).
-        let (dt_s, _) = sample_interval(None, &table, defaults.dt_s).map_err(job_error)?;
-        let spec = UnitSpec {
-            path: first.clone(),
-            name: first
-                .file_stem()
-                .map(|s| s.to_string_lossy().into_owned())
-                .unwrap_or_else(|| "data".into()),
-            dt_s: None,
-            fallback_dt_s: defaults.dt_s,
-            input: defaults.input,
-            format: Format::Text,
-            text: TextOptions::default(),
-            runs: paths.clone(),
-            channels: table
-                .columns
-                .iter()
-                .map(|c| ChannelSpec {
-                    name: c.name.clone(),
-                    sensor: defaults.unit.sensor,
-                    column: c.name.clone(),
-                    scale: 1.0,
-                    unit: defaults.unit.clone(),
-                    limits: [None; 5],
-                })
-                .collect(),
-        };
-        let columns = table.columns.into_iter().map(|c| c.values).collect();
-        analyse(ctx, spec, Some((columns, dt_s)), &analysis)
+        analyse(ctx, spec, &analysis)
     }
 }
 
@@ -113,16 +57,12 @@ fn read_progress(
     }
 }
 
-/// Loads and analyses every run of `spec`, with progress per run; `first`, when given, is
-/// the first run already read (data files: the channels of a made-up unit, whose units are
-/// then assumed).
+/// Loads and analyses every run of `spec`, with progress per run.
 fn analyse(
     ctx: &Context,
     spec: UnitSpec,
-    mut first: Option<(Vec<Vec<f64>>, f64)>,
     analysis: &AnalysisOptions,
 ) -> Result<Output, WorkerError> {
-    let assumed = first.is_some();
     let runs = spec.runs.len();
     let name = |run: usize| {
         spec.runs[run]
@@ -174,10 +114,7 @@ fn analyse(
     };
     let mut out = Vec::with_capacity(runs);
     // Each run is analysed while the next one loads (as the report does).
-    let mut next = match first.take() {
-        Some(read) => Some(read),
-        None => (runs > 0).then(|| load(0)).transpose()?,
-    };
+    let mut next = (runs > 0).then(|| load(0)).transpose()?;
     for run in 0..runs {
         let (columns, dt_s) = next.take().expect("loaded above");
         let (analysed, loaded) = rayon::join(
@@ -188,11 +125,7 @@ fn analyse(
         next = loaded?;
     }
     ctx.progress("done", 1.0);
-    Ok(Output::Unit(Box::new(LoadedUnit {
-        spec,
-        assumed,
-        runs: out,
-    })))
+    Ok(Output::Unit(Box::new(LoadedUnit { spec, runs: out })))
 }
 
 /// Fits `curve` by each of `methods` with `options` (the method field is replaced).

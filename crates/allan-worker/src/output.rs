@@ -2,11 +2,10 @@
 
 use std::sync::Arc;
 
+use allan_core::AllanVariance;
 use allan_core::fit::Fit;
 use allan_core::report::Report;
 use allan_core::unit::UnitSpec;
-use allan_core::units::RateUnit;
-use allan_core::{AllanVariance, SampleKind};
 
 use crate::envelope::Envelope;
 
@@ -33,13 +32,10 @@ pub struct LoadedRun {
     pub channels: Vec<ChannelRun>,
 }
 
-/// A unit (from a unit file, or made up for data files) with every run analysed.
+/// A unit (from a unit file, or set up by the import dialog) with every run analysed.
 #[derive(Debug, Clone)]
 pub struct LoadedUnit {
     pub spec: UnitSpec,
-    /// Made up from data files, not read from a unit file: the channels' units are
-    /// assumed (see [`FileDefaults`]).
-    pub assumed: bool,
     pub runs: Vec<LoadedRun>,
 }
 
@@ -51,13 +47,4 @@ impl LoadedUnit {
             .map(|r| r.channels.iter().map(|c| c.curve.clone()).collect())
             .collect()
     }
-}
-
-/// How data files without a unit file are read: every column is a channel of this sensor
-/// kind and unit, sampled every `dt_s` unless the file has a time column.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FileDefaults {
-    pub dt_s: Option<f64>,
-    pub unit: RateUnit,
-    pub input: SampleKind,
 }

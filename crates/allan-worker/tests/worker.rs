@@ -9,8 +9,8 @@ use allan_core::fit::{FitMethod, FitOptions, fit_curve};
 use allan_core::report::{analyze_run, load_run};
 use allan_core::unit::read_unit;
 use allan_core::{AnalysisOptions, TermSet};
-use allan_worker::jobs::{fit, open_files, open_unit};
-use allan_worker::{Event, FileDefaults, Output, Slot, Worker, WorkerError};
+use allan_worker::jobs::{fit, open_spec, open_unit};
+use allan_worker::{Event, Output, Slot, Worker, WorkerError};
 
 const WAIT: Duration = Duration::from_secs(60);
 
@@ -91,15 +91,27 @@ fn errors_and_panics_come_back_as_events() {
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, "gx,gy\n1,2\n3,x\n").unwrap();
     let mut w = Worker::new(2, 64);
-    let defaults = FileDefaults {
+    let spec = allan_core::unit::UnitSpec {
+        path: bad.clone(),
+        name: "bad".into(),
         dt_s: Some(0.01),
-        unit: "deg/s".parse().unwrap(),
+        fallback_dt_s: None,
         input: allan_core::SampleKind::Increments,
+        format: Default::default(),
+        text: Default::default(),
+        runs: vec![bad.clone()],
+        channels: ["gx", "gy"]
+            .map(|c| allan_core::unit::ChannelSpec {
+                name: c.into(),
+                sensor: allan_core::units::SensorKind::Gyro,
+                column: c.into(),
+                scale: 1.0,
+                unit: "deg/s".parse().unwrap(),
+                limits: [None; 5],
+            })
+            .to_vec(),
     };
-    let _h = w.submit(
-        Slot::Load(1),
-        open_files(vec![bad.clone()], defaults, AnalysisOptions::default()),
-    );
+    let _h = w.submit(Slot::Load(1), open_spec(spec, AnalysisOptions::default()));
     match next(&w) {
         Event::Failed {
             error: WorkerError::Job(m),
