@@ -24,19 +24,19 @@ pub struct ImportRequest {
     pub prefill: Option<ImportSpec>,
 }
 
-/// A request for `paths`, and the reason of every file that cannot be read.
+/// A request from the previews of the files (one per file, or why it cannot be read), and
+/// the reason of every file that cannot be read.
 pub fn request(
     id: u64,
-    paths: &[PathBuf],
+    results: Vec<Result<Preview, String>>,
     replace: Option<u64>,
     prefill: Option<ImportSpec>,
     remembered: &[(String, ImportSpec)],
 ) -> (Option<ImportRequest>, Vec<String>) {
-    let text = prefill.as_ref().map(|p| p.text.clone()).unwrap_or_default();
     let mut previews = Vec::new();
     let mut errors = Vec::new();
-    for p in paths {
-        match preview(p, &text) {
+    for r in results {
+        match r {
             Ok(v) => previews.push(v),
             Err(e) => errors.push(format!("Could not open: {e}")),
         }

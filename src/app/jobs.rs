@@ -33,6 +33,12 @@ pub enum JobKind {
         /// The import dialog's choices the files were opened with.
         import: Option<ImportSpec>,
     },
+    /// Previews of data files for the import dialog.
+    Preview {
+        paths: Vec<PathBuf>,
+        replace: Option<u64>,
+        prefill: Option<Box<ImportSpec>>,
+    },
     Fit(CurveId),
     Report {
         source: u64,
@@ -91,7 +97,9 @@ impl Jobs {
         self.retain(|kind| match kind {
             JobKind::Fit(c) => c.source != id,
             JobKind::Report { source, .. } => *source != id,
-            JobKind::Open { replace, .. } => *replace != Some(id),
+            JobKind::Open { replace, .. } | JobKind::Preview { replace, .. } => {
+                *replace != Some(id)
+            }
         });
     }
 
@@ -160,6 +168,27 @@ impl Jobs {
             Opening::Import(spec) => self.worker.submit(slot, jobs::open_spec(spec, analysis)),
         };
         self.track(handle, kind, "queued");
+    }
+
+    /// Previews data files for the import dialog, read as `prefill` says (else detected).
+    pub fn preview(
+        &mut self,
+        paths: Vec<PathBuf>,
+        replace: Option<u64>,
+        prefill: Option<ImportSpec>,
+    ) {
+        static PREVIEWS: AtomicU64 = AtomicU64::new(1);
+        let slot = Slot::Load(u64::MAX - PREVIEWS.fetch_add(1, Ordering::Relaxed));
+        let text = prefill.as_ref().map(|p| p.text.clone()).unwrap_or_default();
+        let handle = self
+            .worker
+            .submit(slot, jobs::preview_files(paths.clone(), text));
+        let kind = JobKind::Preview {
+            paths,
+            replace,
+            prefill: prefill.map(Box::new),
+        };
+        self.track(handle, kind, "previewing");
     }
 
     /// Fits one curve by every method (the drawn one can then change without a re-fit).

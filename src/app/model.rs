@@ -94,7 +94,21 @@ impl Model {
             ) => {
                 self.add_source(paths, *unit, replace, import);
             }
-            (JobKind::Open { paths, .. }, Err(e)) => {
+            (
+                JobKind::Preview {
+                    replace, prefill, ..
+                },
+                Ok(Output::Previews(results)),
+            ) => {
+                self.next_source += 1;
+                let remembered = &self.settings.imports;
+                let prefill = prefill.map(|p| *p);
+                let (request, errors) =
+                    import::request(self.next_source, results, replace, prefill, remembered);
+                self.errors.extend(errors);
+                self.import = request.or(self.import.take());
+            }
+            (JobKind::Open { paths, .. } | JobKind::Preview { paths, .. }, Err(e)) => {
                 // A bad file: the error panel says why; what was open stays as it was.
                 self.errors.push(open_error(&paths, &e));
             }
@@ -305,23 +319,15 @@ impl Model {
         }
     }
 
-    /// Previews data files for the import dialog; unreadable ones go to the error panel.
+    /// Previews data files for the import dialog (on the worker); unreadable ones go to
+    /// the error panel when the previews come back.
     fn request_import(
         &mut self,
         files: &[PathBuf],
         replace: Option<u64>,
         prefill: Option<ImportSpec>,
     ) {
-        self.next_source += 1;
-        let (request, errors) = import::request(
-            self.next_source,
-            files,
-            replace,
-            prefill,
-            &self.settings.imports,
-        );
-        self.errors.extend(errors);
-        self.import = request.or(self.import.take());
+        self.jobs.preview(files.to_vec(), replace, prefill);
     }
 
     /// Opens a unit file (no import) or imported files; files already open are

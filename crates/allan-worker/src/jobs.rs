@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
-use allan_core::load::Progress;
+use allan_core::load::{Progress, TextOptions, preview};
 use allan_core::report::{ReportOptions, analyze_run, load_run, report_from_curves};
 use allan_core::unit::{UnitSpec, read_unit};
 use allan_core::{AllanVariance, AnalysisOptions, SampleKind};
@@ -25,6 +25,25 @@ pub fn open_spec(
     analysis: AnalysisOptions,
 ) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
     move |ctx| analyse(ctx, spec, &analysis)
+}
+
+/// Previews data files for the import dialog (each read through once).
+pub fn preview_files(
+    paths: Vec<PathBuf>,
+    text: TextOptions,
+) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+    move |ctx| {
+        let n = paths.len().max(1) as f32;
+        let previews = paths
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                ctx.progress("previewing", i as f32 / n);
+                preview(p, &text).map_err(|e| e.to_string())
+            })
+            .collect();
+        Ok(Output::Previews(previews))
+    }
 }
 
 /// Opens the unit file `path` and analyses every run.

@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use allan_core::AllanVariance;
 use allan_core::fit::Fit;
+use allan_core::load::Preview;
 use allan_core::report::Report;
 use allan_core::unit::UnitSpec;
 
@@ -16,6 +17,8 @@ pub enum Output {
     /// The fits of one curve, one per method asked, in that order.
     Fits(Vec<Fit>),
     Report(Box<Report>),
+    /// One preview per file (the import dialog's), or why the file cannot be read.
+    Previews(Vec<Result<Preview, String>>),
 }
 
 /// One channel of one run: its variance curve and its samples for drawing.
