@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Screenshots of the window at 1400x900 under Xvfb, driven by xdotool, for README and
-# review: Curves (one channel, QNBKR), Curves with all 16 runs, sigma view, Compare,
-# Results. Needs xvfb, xdotool and imagemagick (apt-get install xvfb xdotool imagemagick).
+# review: Curves (one channel, QNBKR), Curves with all 16 runs, sigma view, Compare, Raw,
+# Results, the import dialog and an imported recording. Needs xvfb, xdotool and
+# imagemagick (apt-get install xvfb xdotool imagemagick).
 # Usage: scripts/screenshots.sh [OUT_DIR]   (default assets/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,6 +41,8 @@ shot screenshot-sigma.png
 click 53 198 # back to sigma^2
 click 415 43 # Compare
 shot screenshot-compare.png 3
+click 478 43 # Raw
+shot screenshot-raw.png 2
 click 345 43 # Curves
 # The results with only the characteristics that have a limit (the verdicts).
 click 403 612
