@@ -64,12 +64,7 @@ pub fn decade_label(mark: GridMark) -> String {
     if mark.step_size < 0.5 {
         return String::new();
     }
-    let n = mark.value.round() as i32;
-    match n {
-        -2..=-1 => format!("{:.*}", (-n) as usize, 10f64.powi(n)),
-        0..=3 => format!("{}", 10i64.pow(n as u32)),
-        _ => format!("1e{n}"),
-    }
+    crate::figure::decade_text(mark.value)
 }
 
 /// Tick marks of a linear axis (the residuals): about five, at least 24 points apart, at

@@ -3,6 +3,7 @@
 
 use super::command::{Command, CurveId};
 use super::curves::{plot_curve, plot_style};
+use super::drawn::panel;
 use super::model::Model;
 use super::plot::curves_plot;
 
@@ -70,7 +71,14 @@ impl CompareView {
                                 ui.set_width(w);
                                 ui.strong(&s.unit.spec.channels[c].name);
                                 let plot_h = ui.available_height() - 4.0;
-                                curves_plot(ui, &format!("compare{c}"), &curves, &style, plot_h);
+                                let drawn = panel(&curves, &style);
+                                curves_plot(
+                                    ui,
+                                    &format!("compare{c}"),
+                                    (&curves, &drawn),
+                                    &style,
+                                    plot_h,
+                                );
                             });
                         });
                     }

@@ -2,18 +2,17 @@
 //! lines and tangents, the residuals under them, and a legend beside the plot (never over
 //! the data): one entry per run, the symbols explained once, the tangents' read-offs.
 
-use allan_core::units::{SensorKind, to_report};
+use allan_core::fit::FitOptions;
+use allan_core::units::SensorKind;
 
 use super::colors::{curve_color, term_color};
 use super::command::{Command, CurveId};
-use super::drawn::{PlotCurve, PlotStyle};
+use super::drawn::{PlotCurve, PlotStyle, panel};
 use super::model::Model;
-use super::numfmt::number;
 use super::plot::curves_plot;
 use super::residuals::residuals_plot;
 use super::settings::{Quantity, other_method};
-use super::tangent::tangent;
-use allan_core::fit::FitOptions;
+use crate::figure::Panel;
 
 /// The curve `id` as drawn (colour from what it is, unit from the plot settings).
 pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
@@ -44,31 +43,10 @@ pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
     })
 }
 
-/// The y-axis label for `curves`: the quantity and the unit they share.
+/// The y-axis label for `curves`: the quantity and the units they are drawn in.
 pub fn y_label(curves: &[PlotCurve<'_>], quantity: Quantity) -> String {
-    let first = curves.first().map(|c| c.shown_unit);
-    let same = first.filter(|u| curves.iter().all(|c| c.shown_unit == *u));
-    match (quantity, same) {
-        (Quantity::Variance, Some(u)) => format!("σ² (({u})²)"),
-        (Quantity::Deviation, Some(u)) => format!("σ ({u})"),
-        (q, None) => {
-            let mut units: Vec<&str> = curves.iter().map(|c| c.shown_unit).collect();
-            units.dedup();
-            units.sort_unstable();
-            units.dedup();
-            match q {
-                Quantity::Variance => format!(
-                    "σ² ({})",
-                    units
-                        .iter()
-                        .map(|u| format!("({u})²"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-                Quantity::Deviation => format!("σ ({})", units.join(", ")),
-            }
-        }
-    }
+    let units: Vec<&str> = curves.iter().map(|c| c.shown_unit).collect();
+    quantity.axis_title(&units)
 }
 
 pub fn plot_style<'a>(
@@ -143,16 +121,17 @@ impl CurvesView {
         let reset = std::mem::take(&mut self.reset);
         let mut style = plot_style(model, &curves, "curves", reset);
         style.decorated = decorated;
+        let drawn = panel(&curves, &style);
         egui::Panel::right("legend")
             .resizable(true)
             .default_size(210.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    legend_ui(ui, &curves, &style, &mut out);
+                    legend_ui(ui, &curves, &drawn, &style, &mut out);
                 });
             });
         let h = ui.available_height();
-        let plot = curves_plot(ui, "curves", &curves, &style, (h * 0.72).max(200.0));
+        let plot = curves_plot(ui, "curves", (&curves, &drawn), &style, (h * 0.72).max(200.0));
         let methods = [
             model.settings.fit.method,
             other_method(model.settings.fit.method),
@@ -168,8 +147,7 @@ impl CurvesView {
         residuals_plot(
             ui,
             "curves",
-            &curves,
-            methods,
+            &drawn,
             ui.available_height().max(80.0),
             reset,
         );
@@ -189,6 +167,7 @@ impl CurvesView {
 fn legend_ui(
     ui: &mut egui::Ui,
     curves: &[PlotCurve<'_>],
+    drawn: &Panel,
     style: &PlotStyle<'_>,
     out: &mut Vec<Command>,
 ) {
@@ -230,33 +209,13 @@ fn legend_ui(
             ui.label(egui::RichText::new(text).small());
         });
     }
-    let Some(c) = curves.iter().find(|c| Some(c.id) == style.decorated) else {
+    let Some(name) = &drawn.decorated else {
         return;
     };
     ui.separator();
-    ui.label(egui::RichText::new(format!("{} ({method})", c.name)).strong());
-    let fit = c.fits.and_then(|f| f.get(style.method));
-    for t in fit
-        .map(|f| f.terms.iter().collect::<Vec<_>>())
-        .unwrap_or_default()
-    {
-        let fitted = fit
-            .and_then(|f| f.coefficients.get(t))
-            .map(|v| to_report(c.unit, t, v));
-        let read = tangent(&c.curve.points, t, style.max_error)
-            .map(|tg| to_report(c.unit, t, tg.coefficient));
-        let fitted = match fitted {
-            Some(q) if q.value > 0.0 => format!("{} {}", number(q.value), q.unit),
-            _ => "not resolved".into(),
-        };
-        let read = read.map_or(String::new(), |q| {
-            format!("\n   tangent ≤ {} {}", number(q.value), q.unit)
-        });
-        ui.label(
-            egui::RichText::new(format!("{} = {fitted}{read}", t.letter()))
-                .small()
-                .color(neutral),
-        );
+    ui.label(egui::RichText::new(format!("{name} ({method})")).strong());
+    for line in &drawn.readout {
+        ui.label(egui::RichText::new(line).small().color(neutral));
     }
 }
 

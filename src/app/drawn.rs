@@ -7,8 +7,9 @@ use allan_core::units::RateUnit;
 use egui::Color32;
 
 use super::command::CurveId;
-use super::settings::Quantity;
+use super::settings::{Quantity, other_method};
 use super::source::MethodFits;
+use crate::figure::{CurveInput, Panel, PanelStyle};
 
 /// One curve as drawn.
 pub struct PlotCurve<'a> {
@@ -46,10 +47,7 @@ pub struct PlotStyle<'a> {
 impl PlotStyle<'_> {
     /// The drawn y of a variance: log10 sigma^2, or log10 sigma.
     pub fn y(&self, avar: f64) -> f64 {
-        match self.quantity {
-            Quantity::Variance => avar.log10(),
-            Quantity::Deviation => 0.5 * avar.log10(),
-        }
+        self.quantity.y(avar)
     }
 }
 
@@ -57,13 +55,29 @@ impl PlotStyle<'_> {
 /// tau axes line up.
 pub const Y_AXIS_WIDTH: f32 = 64.0;
 
-/// The log10 tau range every plot of `curves` starts from: the points, a margin each side.
-pub fn x_bounds(curves: &[PlotCurve<'_>]) -> Option<(f64, f64)> {
-    let (lo, hi) = curves
+/// The plot model of `curves` drawn as `style` says: the same one the print figures draw.
+pub fn panel(curves: &[PlotCurve<'_>], style: &PlotStyle<'_>) -> Panel {
+    let methods = [style.method, other_method(style.method)];
+    let inputs: Vec<CurveInput<'_>> = curves
         .iter()
-        .flat_map(|c| c.curve.points.iter().map(|p| p.tau_s.log10()))
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
-            (a.min(x), b.max(x))
-        });
-    (lo < hi).then_some((lo - 0.3, hi + 0.3))
+        .map(|c| CurveInput {
+            name: c.name.clone(),
+            rgb: [c.color.r(), c.color.g(), c.color.b()],
+            curve: c.curve,
+            fits: methods.map(|m| c.fits.and_then(|f| f.get(m))),
+            unit: c.unit,
+            k2: c.k2,
+        })
+        .collect();
+    Panel::build(
+        &inputs,
+        &PanelStyle {
+            quantity: style.quantity,
+            max_error: style.max_error,
+            intervals: style.intervals,
+            terms: style.terms,
+            tangents: style.tangents,
+            decorated: curves.iter().position(|c| Some(c.id) == style.decorated),
+        },
+    )
 }

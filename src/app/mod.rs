@@ -18,10 +18,8 @@ mod import;
 mod import_dialog;
 pub mod import_spec;
 mod jobs;
-mod labels;
 mod menu;
 pub mod model;
-mod numfmt;
 mod plot;
 mod raw;
 mod readout;
@@ -33,7 +31,6 @@ pub mod settings;
 pub mod source;
 mod status;
 mod studio;
-mod tangent;
 mod widgets;
 
 use std::path::PathBuf;
@@ -41,10 +38,10 @@ use std::path::PathBuf;
 pub use command::{Command, CurveId, UICommand};
 pub use curves::curves_shown;
 pub use model::Model;
-pub use numfmt::number;
+pub use crate::figure::number;
 pub use settings::Settings;
 pub use studio::Studio;
-pub use tangent::{Tangent, tangent};
+pub use crate::figure::{Tangent, tangent};
 
 /// The bundled sample unit, found from the working folder or from the build's source.
 pub fn sample_unit() -> Option<PathBuf> {

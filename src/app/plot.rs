@@ -3,12 +3,13 @@
 //! and the tangents at the characteristic slopes with the value read off, labels placed
 //! clear of each other and of the data. The y range comes from the data and intervals.
 
-use egui::{Align2, PointerButton};
+use egui::{Align2, Color32, PointerButton};
 use egui_plot::{Line, LineStyle, Plot, Points, VLine};
 
 use super::axes::{decade_label, decade_marks_x, decade_marks_y};
 use super::colors::term_color;
-use super::drawn::{PlotCurve, PlotStyle, Y_AXIS_WIDTH, x_bounds};
+use super::drawn::{PlotCurve, PlotStyle, Y_AXIS_WIDTH};
+use crate::figure::{Panel, Trace};
 
 /// What the user did on the plot.
 pub struct PlotOutput {
@@ -17,29 +18,11 @@ pub struct PlotOutput {
     pub tau_range: Option<(f64, f64)>,
 }
 
-/// The y range of the data and their intervals (never of the term lines), with a margin.
-fn y_bounds(curves: &[PlotCurve<'_>], style: &PlotStyle<'_>) -> Option<(f64, f64)> {
-    let values = curves.iter().flat_map(|c| {
-        c.curve.points.iter().flat_map(move |p| {
-            let (lo, hi) = p.ci.unwrap_or((p.avar, p.avar));
-            [p.avar, lo, hi]
-                .into_iter()
-                .filter(|v| *v > 0.0 && v.is_finite())
-                .map(move |v| v * c.k2)
-        })
-    });
-    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-        (a.min(style.y(v)), b.max(style.y(v)))
-    });
-    let margin = 0.08 * (hi - lo).max(0.5);
-    (lo <= hi).then_some((lo - margin, hi + margin))
-}
-
 /// The curves plot.
 pub fn curves_plot(
     ui: &mut egui::Ui,
     id: &str,
-    curves: &[PlotCurve<'_>],
+    (curves, panel): (&[PlotCurve<'_>], &Panel),
     style: &PlotStyle<'_>,
     height: f32,
 ) -> PlotOutput {
@@ -58,15 +41,15 @@ pub fn curves_plot(
         .label_formatter(|_| None)
         .link_axis(link, [true, false])
         .link_cursor(link, [true, false]);
-    if let Some((lo, hi)) = x_bounds(curves) {
+    if let Some((lo, hi)) = panel.x_bounds {
         plot = plot.default_x_bounds(lo, hi);
     }
-    if let Some((lo, hi)) = y_bounds(curves, style) {
+    if let Some((lo, hi)) = panel.y_bounds {
         plot = plot.default_y_bounds(lo, hi);
     }
     // A new data extent (curves shown or hidden, another unit or quantity) starts from the
     // whole data again; otherwise the user's zoom stays.
-    let extent = (x_bounds(curves), y_bounds(curves, style));
+    let extent = (panel.x_bounds, panel.y_bounds);
     let key = ui.make_persistent_id((id, "extent"));
     let changed = ui.data(|d| d.get_temp::<String>(key)) != Some(format!("{extent:?}"));
     ui.data_mut(|d| d.insert_temp(key, format!("{extent:?}")));
@@ -75,8 +58,8 @@ pub fn curves_plot(
     }
     let neutral = term_color(ui.visuals());
     let response = plot.show(ui, |pui| {
-        for c in curves {
-            draw_curve(pui, c, style);
+        for t in &panel.traces {
+            draw_trace(pui, t);
         }
         if let Some((lo, hi)) = style.tau_range {
             for x in [lo, hi] {
@@ -87,10 +70,7 @@ pub fn curves_plot(
                 );
             }
         }
-        let labels = match curves.iter().find(|c| Some(c.id) == style.decorated) {
-            Some(c) => super::decorate::decorate(pui, c, curves, style, neutral),
-            None => Vec::new(),
-        };
+        let labels = super::decorate::decorate(pui, panel, neutral);
         (pui.pointer_coordinate(), labels)
     });
     let (pointer, labels) = response.inner;
@@ -131,53 +111,31 @@ pub fn curves_plot(
     }
 }
 
-fn draw_curve(pui: &mut egui_plot::PlotUi<'_>, c: &PlotCurve<'_>, style: &PlotStyle<'_>) {
-    let fit = c.fits.and_then(|f| f.get(style.method));
-    let pts = &c.curve.points;
-    let used = |i: usize| match fit {
-        Some(f) => f.used.get(i).copied().unwrap_or(false),
-        None => pts[i].rel_error <= style.max_error,
-    };
-    let at = |i: usize| [pts[i].tau_s.log10(), style.y(pts[i].avar * c.k2)];
-    if style.intervals {
-        for p in pts {
-            if let Some((lo, hi)) = p.ci.filter(|(lo, _)| *lo > 0.0) {
-                let x = p.tau_s.log10();
-                pui.line(
-                    Line::new("", vec![[x, style.y(lo * c.k2)], [x, style.y(hi * c.k2)]])
-                        .color(c.color.gamma_multiply(0.6))
-                        .width(1.0)
-                        .allow_hover(false),
-                );
-            }
-        }
+fn draw_trace(pui: &mut egui_plot::PlotUi<'_>, t: &Trace) {
+    let color = Color32::from_rgb(t.rgb[0], t.rgb[1], t.rgb[2]);
+    for seg in &t.intervals {
+        pui.line(
+            Line::new("", seg.to_vec())
+                .color(color.gamma_multiply(0.6))
+                .width(1.0)
+                .allow_hover(false),
+        );
     }
-    let filled: Vec<[f64; 2]> = (0..pts.len()).filter(|&i| used(i)).map(at).collect();
-    let hollow: Vec<[f64; 2]> = (0..pts.len()).filter(|&i| !used(i)).map(at).collect();
-    pui.points(
-        Points::new("", filled)
-            .color(c.color)
-            .radius(3.5)
-            .allow_hover(false),
-    );
-    pui.points(
-        Points::new("", hollow)
-            .color(c.color)
-            .filled(false)
-            .radius(3.5)
-            .allow_hover(false),
-    );
-    let (Some(f), Some((x0, x1))) = (fit, x_bounds(std::slice::from_ref(c))) else {
-        return;
-    };
-    let model: Vec<[f64; 2]> = (0..200)
-        .map(|i| x0 + (x1 - x0) * f64::from(i) / 199.0)
-        .map(|x| [x, style.y(f.coefficients.model(10f64.powf(x)) * c.k2)])
-        .collect();
-    pui.line(
-        Line::new("", model)
-            .color(c.color)
-            .width(2.0)
-            .allow_hover(false),
-    );
+    for (pts, filled) in [(&t.filled, true), (&t.hollow, false)] {
+        pui.points(
+            Points::new("", pts.clone())
+                .color(color)
+                .filled(filled)
+                .radius(3.5)
+                .allow_hover(false),
+        );
+    }
+    if !t.model.is_empty() {
+        pui.line(
+            Line::new("", t.model.clone())
+                .color(color)
+                .width(2.0)
+                .allow_hover(false),
+        );
+    }
 }

@@ -5,7 +5,7 @@
 use egui_plot::{PlotPoint, PlotTransform};
 
 use super::drawn::{PlotCurve, PlotStyle};
-use super::numfmt::number;
+use crate::figure::number;
 use super::settings::Quantity;
 
 /// Shows the nearest measured point (within 24 px of the pointer) of any curve: tau, m,

@@ -1,21 +1,14 @@
 //! The residual plot under the curves: `ln sigma^2 - ln p^2` of the chosen method (filled
 //! circles) and of the method beside it in the table (hollow squares).
 
-use allan_core::fit::FitMethod;
 use egui::Color32;
 use egui_plot::{HLine, MarkerShape, Plot, Points};
 
 use super::axes::{decade_label, decade_marks_x, linear_marks};
-use super::drawn::{PlotCurve, Y_AXIS_WIDTH, x_bounds};
+use super::drawn::Y_AXIS_WIDTH;
+use crate::figure::Panel;
 
-pub fn residuals_plot(
-    ui: &mut egui::Ui,
-    link: &str,
-    curves: &[PlotCurve<'_>],
-    methods: [FitMethod; 2],
-    height: f32,
-    reset: bool,
-) {
+pub fn residuals_plot(ui: &mut egui::Ui, link: &str, panel: &Panel, height: f32, reset: bool) {
     let link = egui::Id::unique(("plot-link", link));
     let mut plot = Plot::new(("residuals", link))
         .height(height)
@@ -30,7 +23,7 @@ pub fn residuals_plot(
         .allow_boxed_zoom(false)
         .link_axis(link, [true, false])
         .link_cursor(link, [true, false]);
-    if let Some((lo, hi)) = x_bounds(curves) {
+    if let Some((lo, hi)) = panel.x_bounds {
         plot = plot.default_x_bounds(lo, hi);
     }
     if reset {
@@ -38,30 +31,19 @@ pub fn residuals_plot(
     }
     plot.show(ui, |pui| {
         pui.hline(HLine::new("", 0.0).color(Color32::GRAY));
-        for c in curves {
-            for (k, method) in methods.into_iter().enumerate() {
-                let Some(f) = c.fits.and_then(|f| f.get(method)) else {
-                    continue;
-                };
-                let pts: Vec<[f64; 2]> = c
-                    .curve
-                    .points
-                    .iter()
-                    .zip(&f.residuals)
-                    .zip(&f.used)
-                    .filter(|(_, used)| **used)
-                    .filter_map(|((p, r), _)| r.map(|r| [p.tau_s.log10(), r]))
-                    .collect();
+        for t in &panel.traces {
+            let color = Color32::from_rgb(t.rgb[0], t.rgb[1], t.rgb[2]);
+            for (k, pts) in t.residuals.iter().enumerate() {
                 let shape = if k == 0 {
                     MarkerShape::Circle
                 } else {
                     MarkerShape::Square
                 };
                 pui.points(
-                    Points::new("", pts)
+                    Points::new("", pts.clone())
                         .shape(shape)
                         .filled(k == 0)
-                        .color(c.color)
+                        .color(color)
                         .radius(3.0)
                         .allow_hover(false),
                 );

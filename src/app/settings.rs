@@ -9,6 +9,8 @@ use allan_core::units::{RateUnit, SensorKind};
 use allan_core::{AnalysisOptions, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
 
+pub use crate::figure::Quantity;
+
 /// Recent files kept.
 const RECENT: usize = 10;
 
@@ -93,15 +95,6 @@ impl AnalysisSettings {
             ..Default::default()
         }
     }
-}
-
-/// The plotted quantity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Quantity {
-    /// Allan variance sigma^2, slopes -2 .. +2.
-    Variance,
-    /// Allan deviation sigma, slopes -1 .. +1.
-    Deviation,
 }
 
 /// The rate units the window offers (plots, data files), each of one sensor kind.

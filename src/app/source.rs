@@ -162,16 +162,7 @@ impl Source {
 
     /// A short name of a run: its file name without `.gz`, `.csv`, `.txt` or `.dat`.
     pub fn run_name(&self, run: usize) -> String {
-        let mut name = self.unit.spec.runs[run]
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| format!("run {}", run + 1));
-        for ext in [".gz", ".csv", ".txt", ".dat"] {
-            if name.len() > ext.len() && name.to_ascii_lowercase().ends_with(ext) {
-                name.truncate(name.len() - ext.len());
-            }
-        }
-        name
+        crate::figure::run_label(&self.unit.spec.runs[run], run)
     }
 
     /// The report, when one is computed and did not fail.

@@ -187,5 +187,5 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         Format::Md => output::markdown(&results, a.unit.as_ref()),
         Format::Table => output::table(&results, a.unit.as_ref()),
     };
-    super::args::emit(&text, a.output.as_deref(), &a.files)
+    super::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
 }

@@ -8,18 +8,18 @@ where
     s.parse::<T>().map_err(|e| e.to_string())
 }
 
-/// Writes `text` to `path` (atomically, never over one of `inputs`) or to stdout.
+/// Writes `bytes` to `path` (atomically, never over one of `inputs`) or to stdout.
 pub fn emit(
-    text: &str,
+    bytes: &[u8],
     path: Option<&std::path::Path>,
     inputs: &[std::path::PathBuf],
 ) -> anyhow::Result<()> {
     match path {
-        Some(p) => Ok(crate::export::write_atomic(p, text.as_bytes(), inputs)?),
+        Some(p) => Ok(crate::export::write_atomic(p, bytes, inputs)?),
         None => {
             use std::io::Write;
             let mut out = std::io::stdout().lock();
-            out.write_all(text.as_bytes())?;
+            out.write_all(bytes)?;
             out.flush()?;
             Ok(())
         }

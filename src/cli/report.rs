@@ -3,14 +3,19 @@
 
 use std::path::PathBuf;
 
-use allan_core::report::{Report, ReportOptions, build_report};
+use allan_core::report::{Report, ReportOptions, analyze_unit, report_from_curves};
 use allan_core::unit::read_unit;
 use allan_core::units::SensorKind;
 use allan_core::{AnalysisOptions, FitOptions, TauGrid, TermSet};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 
+use anyhow::Context;
+
+use crate::export::html::{HtmlOptions, RunFile, html_report};
 use crate::export::tables::settings_lines;
+use crate::figure::{Figure, FigureOptions, Quantity, channel_panel, png, svg};
+use allan_core::AllanVariance;
 use crate::export::{Style, long, paper};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -26,6 +31,12 @@ pub enum ReportFormat {
     Md,
     Csv,
     Json,
+    /// One self-contained HTML file: runs, settings, tables, methods, figures (inline SVG).
+    Html,
+    /// The curves figure (every channel, or those of --channel) as SVG.
+    Svg,
+    /// The curves figure as PNG of --width-mm x --height-mm at --dpi.
+    Png,
 }
 
 #[derive(Debug, Args)]
@@ -51,6 +62,21 @@ pub struct ReportArgs {
     /// CSV with decimal commas (fields are then separated by semicolons).
     #[arg(long)]
     decimal_comma: bool,
+    /// Channels of the SVG/PNG figure (by name; repeatable; default: every channel).
+    #[arg(long)]
+    channel: Vec<String>,
+    /// Figure width (mm).
+    #[arg(long, default_value_t = FigureOptions::default().width_mm)]
+    width_mm: f64,
+    /// Figure height (mm).
+    #[arg(long, default_value_t = FigureOptions::default().height_mm)]
+    height_mm: f64,
+    /// PNG resolution (pixels per inch).
+    #[arg(long, default_value_t = FigureOptions::default().dpi)]
+    dpi: f64,
+    /// Leave out the residual panels.
+    #[arg(long)]
+    no_residuals: bool,
     /// Write there (atomically) instead of stdout.
     #[arg(long, short)]
     output: Option<PathBuf>,
@@ -71,9 +97,41 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
         bootstrap: a.bootstrap,
         ..Default::default()
     };
-    let report = build_report(&unit, &options)?;
+    let curves = analyze_unit(&unit, &options.analysis)?;
+    let report = report_from_curves(&unit, &curves, &options)?;
     let settings = settings_lines(&options);
+    let figure = FigureOptions {
+        width_mm: a.width_mm,
+        height_mm: a.height_mm,
+        dpi: a.dpi,
+        residuals: !a.no_residuals,
+    };
     let text = match (a.format, a.layout) {
+        (ReportFormat::Html, _) => {
+            let files = unit
+                .runs
+                .iter()
+                .map(|p| RunFile::read(p).with_context(|| format!("cannot read {}", p.display())))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            let options = HtmlOptions {
+                quantity: Quantity::Variance,
+                max_error: a.max_error,
+                figure,
+            };
+            html_report(&report, &curves, &files, &settings, &options)?
+        }
+        (ReportFormat::Svg | ReportFormat::Png, _) => {
+            let fig = unit_figure(&report, &curves, &a.channel, a.max_error)?;
+            match a.format {
+                ReportFormat::Svg => svg(&fig, &figure)?,
+                _ => {
+                    let mut inputs = unit.runs.clone();
+                    inputs.push(a.unit.clone());
+                    let bytes = png(&fig, &figure)?;
+                    return super::args::emit(&bytes, a.output.as_deref(), &inputs);
+                }
+            }
+        }
         (ReportFormat::Json, _) => serde_json::to_string_pretty(&to_json(&report))? + "\n",
         (ReportFormat::Md, Layout::Paper) => paper(&report, Style::Markdown, &settings),
         (ReportFormat::Csv, Layout::Paper) => paper(
@@ -94,7 +152,36 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
     };
     let mut inputs = unit.runs.clone();
     inputs.push(a.unit.clone());
-    super::args::emit(&text, a.output.as_deref(), &inputs)
+    super::args::emit(text.as_bytes(), a.output.as_deref(), &inputs)
+}
+
+/// The figure of the channels named in `names` (every channel when empty), MPO fits.
+fn unit_figure(
+    report: &Report,
+    curves: &[Vec<AllanVariance>],
+    names: &[String],
+    max_error: f64,
+) -> anyhow::Result<Figure> {
+    let channels = &report.unit.channels;
+    for n in names {
+        if !channels.iter().any(|c| &c.name == n) {
+            let known: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
+            anyhow::bail!("no channel {n} in {}: it has {}", report.unit.name, known.join(", "));
+        }
+    }
+    let panels = (0..channels.len())
+        .filter(|&c| names.is_empty() || names.contains(&channels[c].name))
+        .map(|c| channel_panel(report, curves, c, 0, Quantity::Variance, max_error))
+        .collect();
+    let runs = report.unit.runs.len();
+    Ok(Figure {
+        title: format!(
+            "{}: {runs} run{}",
+            report.unit.name,
+            if runs == 1 { "" } else { "s" }
+        ),
+        panels,
+    })
 }
 
 fn to_json(r: &Report) -> serde_json::Value {

@@ -174,5 +174,5 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
         w.write_record(&row)?;
     }
     let out = String::from_utf8(w.into_inner()?)?;
-    super::args::emit(&out, a.output.as_deref(), &[])
+    super::args::emit(out.as_bytes(), a.output.as_deref(), &[])
 }

@@ -4,6 +4,7 @@
 
 mod atomic;
 pub mod curves;
+pub mod html;
 pub mod rounding;
 pub mod tables;
 

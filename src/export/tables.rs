@@ -14,9 +14,16 @@ use super::rounding::RowScale;
 pub enum Style {
     Markdown,
     Csv { decimal_comma: bool },
+    /// HTML tables (for the one-file report), numbers rounded as in Markdown.
+    Html,
 }
 
 impl Style {
+    /// Numbers rounded to their uncertainty in a shared scale (for people), or in full.
+    fn rounded(self) -> bool {
+        !matches!(self, Style::Csv { .. })
+    }
+
     /// A value in the files: 5 significant digits in exponent form (a decimal comma when
     /// asked), so that no digit of the report is lost to a spreadsheet.
     fn number(self, v: f64) -> String {
@@ -62,8 +69,9 @@ pub fn settings_lines(options: &ReportOptions) -> Vec<String> {
 fn settings_head(style: Style, settings: &[String]) -> String {
     match style {
         Style::Csv { .. } => settings.iter().map(|l| format!("# {l}\n")).collect(),
-        Style::Markdown if settings.is_empty() => String::new(),
+        Style::Markdown | Style::Html if settings.is_empty() => String::new(),
         Style::Markdown => format!("Settings: {}.\n\n", settings.join("; ")),
+        Style::Html => format!("<p>Settings: {}.</p>\n", escape(&settings.join("; "))),
     }
 }
 
@@ -80,6 +88,18 @@ fn write_rows(style: Style, rows: &[Vec<String>]) -> String {
             }
             s
         }
+        Style::Html => {
+            let mut s = String::from("<table>\n");
+            for (i, row) in rows.iter().enumerate() {
+                let tag = if i == 0 { "th" } else { "td" };
+                s.push_str("<tr>");
+                for c in row {
+                    s.push_str(&format!("<{tag}>{}</{tag}>", escape(c)));
+                }
+                s.push_str("</tr>\n");
+            }
+            s + "</table>\n"
+        }
         Style::Csv { decimal_comma } => {
             let mut w = csv::WriterBuilder::new()
                 .delimiter(if decimal_comma { b';' } else { b',' })
@@ -91,6 +111,14 @@ fn write_rows(style: Style, rows: &[Vec<String>]) -> String {
             String::from_utf8(w.into_inner().expect("CSV into memory")).expect("UTF-8 cells")
         }
     }
+}
+
+/// `text` with the HTML special characters escaped.
+pub fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 fn sensor_name(s: SensorKind) -> &'static str {
@@ -136,8 +164,10 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
         if chans.is_empty() {
             continue;
         }
-        if style == Style::Markdown {
-            s.push_str(&format!("## {title}\n\n"));
+        match style {
+            Style::Markdown => s.push_str(&format!("## {title}\n\n")),
+            Style::Html => s.push_str(&format!("<h3>{title}</h3>\n")),
+            Style::Csv { .. } => {}
         }
         let mut head = vec!["characteristic".to_string(), "unit".to_string()];
         for &c in &chans {
@@ -157,9 +187,10 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
                 .flat_map(|e| e.per_run.iter().chain([&e.mean]))
                 .fold(0.0f64, |a, v| a.max(v.abs()));
             let exponent = RowScale::new(measured, measured, None).exponent;
-            let unit = match style {
-                Style::Markdown => RowScale::with_exponent(exponent, 0.0, None).unit(any.unit),
-                Style::Csv { .. } => any.unit.to_string(),
+            let unit = if style.rounded() {
+                RowScale::with_exponent(exponent, 0.0, None).unit(any.unit)
+            } else {
+                any.unit.to_string()
             };
             let mut row = vec![term.name().to_string(), unit];
             for &c in &chans {
@@ -185,9 +216,12 @@ fn cell(e: &Entry, style: Style, exponent: i32) -> String {
         return "not resolved".into();
     }
     let sc = RowScale::with_exponent(exponent, e.mean, e.uncertainty);
-    let number = |v: f64| match style {
-        Style::Markdown => sc.format(v),
-        Style::Csv { .. } => style.number(v),
+    let number = |v: f64| {
+        if style.rounded() {
+            sc.format(v)
+        } else {
+            style.number(v)
+        }
     };
     let mut cell = match e.uncertainty {
         Some(u) => format!("{} ± {}", number(e.mean), number(u)),
@@ -210,9 +244,10 @@ fn cell(e: &Entry, style: Style, exponent: i32) -> String {
         } else {
             v.as_str()
         };
-        let limit = match style {
-            Style::Markdown => sc.format_short(l),
-            Style::Csv { .. } => style.number(l),
+        let limit = if style.rounded() {
+            sc.format_short(l)
+        } else {
+            style.number(l)
         };
         cell.push_str(&format!(" (limit {limit}, {v})"));
     }

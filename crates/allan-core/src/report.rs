@@ -160,16 +160,24 @@ pub struct Report {
 }
 
 /// Analyses every run of `unit` and builds its report.
+pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, ReportError> {
+    report_from_curves(unit, &analyze_unit(unit, &options.analysis)?, options)
+}
+
+/// The variance curves of every run of `unit`, `curves[run][channel]`.
 /// Each run is analysed while the next one loads (the load's serial reading then overlaps
 /// the analysis), so at most two runs' samples are held at once.
-pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, ReportError> {
+pub fn analyze_unit(
+    unit: &UnitSpec,
+    analysis: &AnalysisOptions,
+) -> Result<Vec<Vec<AllanVariance>>, ReportError> {
     let runs = unit.runs.len();
     let mut curves = Vec::with_capacity(runs);
     let mut next = (runs > 0).then(|| load_run(unit, 0, None)).transpose()?;
     for run in 0..runs {
         let (columns, dt_s) = next.take().expect("loaded above");
         let (analysed, loaded) = crate::util::par_join(
-            || analyze_run(unit, run, columns, dt_s, &options.analysis),
+            || analyze_run(unit, run, columns, dt_s, analysis),
             || {
                 (run + 1 < runs)
                     .then(|| load_run(unit, run + 1, None))
@@ -179,7 +187,7 @@ pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, 
         curves.push(analysed?);
         next = loaded?;
     }
-    report_from_curves(unit, &curves, options)
+    Ok(curves)
 }
 
 /// The channels of run `run` of `unit` (in the unit's channel order) and its sample

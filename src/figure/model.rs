@@ -1,0 +1,321 @@
+//! The plot model both the window and the print figures draw: for each curve its points
+//! (used filled, left out hollow), intervals, fitted polynomial and residuals; for the
+//! decorated curve its term lines and tangents with their labels' candidate places. All in
+//! plot coordinates: x = log10 tau (s), y = log10 sigma^2 or log10 sigma in the drawn unit.
+
+use allan_core::AllanVariance;
+use allan_core::fit::Fit;
+use allan_core::units::{RateUnit, to_report};
+use serde::{Deserialize, Serialize};
+
+use super::numfmt::number;
+use super::tangent::tangent;
+
+/// The plotted quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Quantity {
+    /// Allan variance sigma^2, slopes -2 .. +2.
+    Variance,
+    /// Allan deviation sigma, slopes -1 .. +1.
+    Deviation,
+}
+
+impl Quantity {
+    /// The drawn y of a variance: log10 sigma^2, or log10 sigma.
+    pub fn y(self, avar: f64) -> f64 {
+        self.slope_factor() * avar.log10()
+    }
+
+    /// Drawn slope per variance slope: 1 for sigma^2, 1/2 for sigma.
+    pub fn slope_factor(self) -> f64 {
+        match self {
+            Quantity::Variance => 1.0,
+            Quantity::Deviation => 0.5,
+        }
+    }
+
+    /// The y-axis title for curves drawn in the rate units `units` (one title per unit).
+    pub fn axis_title(self, units: &[&str]) -> String {
+        let mut units: Vec<&str> = units.to_vec();
+        units.sort_unstable();
+        units.dedup();
+        match self {
+            Quantity::Variance if units.len() == 1 => format!("σ² (({})²)", units[0]),
+            Quantity::Variance => {
+                let squared: Vec<String> = units.iter().map(|u| format!("({u})²")).collect();
+                format!("σ² ({})", squared.join(", "))
+            }
+            Quantity::Deviation => format!("σ ({})", units.join(", ")),
+        }
+    }
+}
+
+/// One curve to draw.
+pub struct CurveInput<'a> {
+    pub name: String,
+    pub rgb: [u8; 3],
+    pub curve: &'a AllanVariance,
+    /// The fits of the drawn method and of the method beside it (its residuals only).
+    pub fits: [Option<&'a Fit>; 2],
+    /// The channel's rate unit (report units of the tangents' read-off).
+    pub unit: &'a RateUnit,
+    /// sigma^2 in the channel's unit times this is sigma^2 in the drawn unit.
+    pub k2: f64,
+}
+
+/// What is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PanelStyle {
+    pub quantity: Quantity,
+    /// Eq. (1) bound of the points the tangents may touch (and, without a fit, are used).
+    pub max_error: f64,
+    pub intervals: bool,
+    pub terms: bool,
+    pub tangents: bool,
+    /// The index of the curve whose term lines and tangents are drawn.
+    pub decorated: Option<usize>,
+}
+
+/// One curve as drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    pub name: String,
+    pub rgb: [u8; 3],
+    pub filled: Vec<[f64; 2]>,
+    pub hollow: Vec<[f64; 2]>,
+    /// Vertical segments of the confidence intervals.
+    pub intervals: Vec<[[f64; 2]; 2]>,
+    /// The fitted polynomial over the curve's tau range and a margin (empty without a fit).
+    pub model: Vec<[f64; 2]>,
+    /// `ln sigma^2 - ln p^2` of the used points, of the drawn method and the one beside it.
+    pub residuals: [Vec<[f64; 2]>; 2],
+}
+
+/// A term line (dashed) or a tangent (dotted).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MarkKind {
+    Term,
+    Tangent,
+}
+
+/// A line of the decorated curve with its label.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    pub kind: MarkKind,
+    pub path: Vec<[f64; 2]>,
+    pub text: String,
+    /// Candidate label centres in order of preference: a plot point and a downward offset
+    /// in text heights (the renderer scales it to its font).
+    pub candidates: Vec<([f64; 2], f32)>,
+}
+
+/// A whole plot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panel {
+    pub traces: Vec<Trace>,
+    pub marks: Vec<Mark>,
+    /// log10 tau range of the points and a margin.
+    pub x_bounds: Option<(f64, f64)>,
+    /// y range of the points and intervals (never of the term lines) and a margin.
+    pub y_bounds: Option<(f64, f64)>,
+    /// The decorated curve's name.
+    pub decorated: Option<String>,
+    /// Read-off lines of the decorated curve: fitted value and tangent bound per term.
+    pub readout: Vec<String>,
+}
+
+/// log10 tau range of `curves` and 0.3 decades each side.
+fn x_bounds<'a>(curves: impl IntoIterator<Item = &'a AllanVariance>) -> Option<(f64, f64)> {
+    let (lo, hi) = curves
+        .into_iter()
+        .flat_map(|c| c.points.iter().map(|p| p.tau_s.log10()))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+            (a.min(x), b.max(x))
+        });
+    (lo < hi).then_some((lo - 0.3, hi + 0.3))
+}
+
+fn y_bounds(curves: &[CurveInput<'_>], q: Quantity) -> Option<(f64, f64)> {
+    let values = curves.iter().flat_map(|c| {
+        c.curve.points.iter().flat_map(move |p| {
+            let (lo, hi) = p.ci.unwrap_or((p.avar, p.avar));
+            [p.avar, lo, hi]
+                .into_iter()
+                .filter(|v| *v > 0.0 && v.is_finite())
+                .map(move |v| q.y(v * c.k2))
+        })
+    });
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let margin = 0.08 * (hi - lo).max(0.5);
+    (lo <= hi).then_some((lo - margin, hi + margin))
+}
+
+fn trace(c: &CurveInput<'_>, style: &PanelStyle) -> Trace {
+    let q = style.quantity;
+    let pts = &c.curve.points;
+    let used = |i: usize| match c.fits[0] {
+        Some(f) => f.used.get(i).copied().unwrap_or(false),
+        None => pts[i].rel_error <= style.max_error,
+    };
+    let at = |i: usize| [pts[i].tau_s.log10(), q.y(pts[i].avar * c.k2)];
+    let intervals = pts
+        .iter()
+        .filter(|_| style.intervals)
+        .filter_map(|p| {
+            let (lo, hi) = p.ci.filter(|(lo, _)| *lo > 0.0)?;
+            let x = p.tau_s.log10();
+            Some([[x, q.y(lo * c.k2)], [x, q.y(hi * c.k2)]])
+        })
+        .collect();
+    let model = match (c.fits[0], x_bounds([c.curve])) {
+        (Some(f), Some((x0, x1))) => (0..200)
+            .map(|i| x0 + (x1 - x0) * f64::from(i) / 199.0)
+            .map(|x| [x, q.y(f.coefficients.model(10f64.powf(x)) * c.k2)])
+            .collect(),
+        _ => Vec::new(),
+    };
+    let residuals = c.fits.map(|f| {
+        f.map(|f| {
+            pts.iter()
+                .zip(&f.residuals)
+                .zip(&f.used)
+                .filter(|(_, used)| **used)
+                .filter_map(|((p, r), _)| r.map(|r| [p.tau_s.log10(), r]))
+                .collect()
+        })
+        .unwrap_or_default()
+    });
+    Trace {
+        name: c.name.clone(),
+        rgb: c.rgb,
+        filled: (0..pts.len()).filter(|&i| used(i)).map(at).collect(),
+        hollow: (0..pts.len()).filter(|&i| !used(i)).map(at).collect(),
+        intervals,
+        model,
+        residuals,
+    }
+}
+
+/// The term lines and tangents of `c` over the log10 tau range `x0..x1`, term lines kept
+/// within a decade of the y range `y0..y1`.
+fn marks(c: &CurveInput<'_>, style: &PanelStyle, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Vec<Mark> {
+    let Some(fit) = c.fits[0] else {
+        return Vec::new();
+    };
+    let q = style.quantity;
+    let xs: Vec<f64> = (0..=60)
+        .map(|i| x0 + (x1 - x0) * f64::from(i) / 60.0)
+        .collect();
+    let mut out = Vec::new();
+    for term in fit.terms.iter().filter(|_| style.terms) {
+        let Some(coef) = fit.coefficients.get(term).filter(|&v| v > 0.0) else {
+            continue;
+        };
+        let y = |x: f64| q.y(term.value(coef, 10f64.powf(x)) * c.k2);
+        let path = xs
+            .iter()
+            .map(|&x| [x, y(x)])
+            .filter(|p| p[1] > y0 - 1.0 && p[1] < y1 + 1.0)
+            .collect();
+        // Below the term's line, nearest first to where the term dominates the fit (there
+        // the line meets the curve, so not at it).
+        let share = |x: f64| term.value(coef, 10f64.powf(x)) / fit.coefficients.model(10f64.powf(x));
+        let home = xs
+            .iter()
+            .copied()
+            .max_by(|a, b| share(*a).total_cmp(&share(*b)))
+            .unwrap_or(x0);
+        let mut cands: Vec<f64> = xs.iter().copied().filter(|&x| share(x) < 0.5).collect();
+        cands.sort_by(|a, b| (a - home).abs().total_cmp(&(b - home).abs()));
+        let candidates = [0.7, 1.7, 2.7]
+            .iter()
+            .flat_map(|&dy| cands.iter().map(move |&x| ([x, y(x)], dy)))
+            .collect();
+        let slope = q.slope_factor() * f64::from(term.exponent());
+        out.push(Mark {
+            kind: MarkKind::Term,
+            path,
+            text: format!("{} ({slope:+})", term.letter()),
+            candidates,
+        });
+    }
+    for term in fit.terms.iter().filter(|_| style.tangents) {
+        let Some(tg) = tangent(&c.curve.points, term, style.max_error) else {
+            continue;
+        };
+        let y = |x: f64| q.y(10f64.powf(tg.at(x)) * c.k2);
+        let r = to_report(c.unit, term, tg.coefficient);
+        let candidates = [0.9, 1.9, 2.9, 3.9]
+            .iter()
+            .flat_map(|&dy| {
+                (0..12).flat_map(move |k| [(f64::from(k) * 0.08, dy), (-f64::from(k) * 0.08, dy)])
+            })
+            .map(|(dx, dy)| ([tg.log_tau + dx, y(tg.log_tau + dx)], dy))
+            .collect();
+        out.push(Mark {
+            kind: MarkKind::Tangent,
+            path: [tg.log_tau - 1.0, tg.log_tau + 1.0]
+                .iter()
+                .map(|&x| [x, y(x)])
+                .collect(),
+            text: format!("{} ≤ {} {}", term.letter(), number(r.value), r.unit),
+            candidates,
+        });
+    }
+    out
+}
+
+/// The decorated curve's read-off: per term the fitted value ("not resolved" when the fit
+/// set it to zero) and the tangent's bound.
+fn readout(c: &CurveInput<'_>, style: &PanelStyle) -> Vec<String> {
+    let Some(fit) = c.fits[0] else {
+        return Vec::new();
+    };
+    let mut out = Vec::new();
+    for t in fit.terms.iter() {
+        out.push(match fit.coefficients.get(t).map(|v| to_report(c.unit, t, v)) {
+            Some(q) if q.value > 0.0 => format!("{} = {} {}", t.letter(), number(q.value), q.unit),
+            _ => format!("{} not resolved", t.letter()),
+        });
+        if let Some(tg) = tangent(&c.curve.points, t, style.max_error) {
+            let q = to_report(c.unit, t, tg.coefficient);
+            out.push(format!("    tangent ≤ {} {}", number(q.value), q.unit));
+        }
+    }
+    out
+}
+
+impl Panel {
+    /// The plot of `curves` drawn as `style` says.
+    pub fn build(curves: &[CurveInput<'_>], style: &PanelStyle) -> Panel {
+        let x_bounds = x_bounds(curves.iter().map(|c| c.curve));
+        let y_bounds = y_bounds(curves, style.quantity);
+        let decorated = style.decorated.and_then(|i| curves.get(i));
+        let marks = match (decorated, x_bounds, y_bounds) {
+            (Some(c), Some(xb), Some(yb)) => marks(c, style, xb, yb),
+            _ => Vec::new(),
+        };
+        Panel {
+            traces: curves.iter().map(|c| trace(c, style)).collect(),
+            marks,
+            x_bounds,
+            y_bounds,
+            decorated: decorated.map(|c| c.name.clone()),
+            readout: decorated.map(|c| readout(c, style)).unwrap_or_default(),
+        }
+    }
+
+    /// Every measured point (labels never cover one).
+    pub fn points(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.traces
+            .iter()
+            .flat_map(|t| t.filled.iter().chain(&t.hollow).copied())
+    }
+
+    /// Every point of the fitted lines (labels keep off them where they can).
+    pub fn model_points(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.traces.iter().flat_map(|t| t.model.iter().copied())
+    }
+}
