@@ -1,6 +1,6 @@
 //! The results table and the exports through the window (egui_kittest, no display):
 //! switched-off terms keep their rows, "not resolved", the bootstrap setting, the table and
-//! the curve data written to files.
+//! the curve data, the figures and the HTML report written to files.
 
 mod common;
 
@@ -195,4 +195,50 @@ fn curve_data_export_holds_every_shown_point() {
         let r = &row[col("residual_ls")];
         assert_eq!(r.parse::<f64>().ok(), fit.residuals[i]);
     }
+}
+
+#[test]
+fn figure_and_report_exports_draw_what_the_window_shows() {
+    let mut h = harness();
+    let dir = tempfile::tempdir().unwrap();
+    // The curves view as SVG: the window's y axis title and its two MA1 runs, one fitted
+    // line each.
+    let svg = dir.path().join("curves.svg");
+    command(&mut h, Command::ExportPlot(svg.clone()));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let texts: Vec<&str> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|n| n.text().map(str::trim))
+        .collect();
+    assert!(texts.contains(&"σ² ((m/s^2)²)"), "{texts:?}");
+    assert!(texts.contains(&"τ (s)"), "{texts:?}");
+    let fitted = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("polyline") && n.attribute("opacity") == Some("1"))
+        .filter(|n| ["#1F77B4", "#AEC7E8"].contains(&n.attribute("stroke").unwrap_or("")))
+        .count();
+    assert_eq!(fitted, 2);
+    // The compare grid as PNG at the size of the figure settings.
+    command(
+        &mut h,
+        Command::SetView(allan_studio::app::settings::View::Compare),
+    );
+    let mut figure = h.state().model.settings.figure;
+    figure.width_mm = 254.0;
+    figure.height_mm = 127.0;
+    figure.dpi = 100.0;
+    command(&mut h, Command::SetFigure(figure));
+    let png = dir.path().join("grid.png");
+    command(&mut h, Command::ExportPlot(png.clone()));
+    let img = image::open(&png).unwrap();
+    assert_eq!((img.width(), img.height()), (1000, 500));
+    // The report of the unit.
+    let html = dir.path().join("report.html");
+    command(&mut h, Command::ExportReport(html.clone()));
+    let text = std::fs::read_to_string(&html).unwrap();
+    assert_eq!(text.matches("<svg").count(), 8);
+    assert!(!text.contains("http"));
+    h.get_by_label_contains("wrote");
 }

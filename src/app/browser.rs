@@ -13,6 +13,7 @@ pub enum SaveFor {
     Table,
     Curves,
     Plot,
+    Report,
     Session,
     UnitFile(Box<super::import_spec::ImportSpec>),
 }
@@ -28,6 +29,7 @@ impl SaveFor {
             }
             Self::Curves => Command::ExportCurves(path),
             Self::Plot => Command::ExportPlot(path),
+            Self::Report => Command::ExportReport(path),
             Self::Session => Command::SaveSession(path),
             Self::UnitFile(spec) => Command::SaveUnitFile { spec: *spec, path },
         }

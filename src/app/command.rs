@@ -65,8 +65,13 @@ pub enum Command {
     },
     /// Write the shown curves' points (CSV).
     ExportCurves(PathBuf),
-    /// Write the curves plot as PNG (from the next frame's screenshot).
+    /// Write the plot of the view (curves, or the compare grid) as a figure: SVG or PNG
+    /// by the extension.
     ExportPlot(PathBuf),
+    /// Write the one-file HTML report of the chosen curve's unit.
+    ExportReport(PathBuf),
+    /// Size and resolution of exported figures.
+    SetFigure(crate::figure::FigureOptions),
     SaveSession(PathBuf),
     /// A message for the status line.
     Status(String),
@@ -84,6 +89,7 @@ pub enum UICommand {
     ExportTable,
     ExportCurves,
     ExportPlot,
+    ExportReport,
     SaveSession,
     Settings,
     ToggleTheme,
@@ -97,11 +103,12 @@ pub enum UICommand {
 }
 
 impl UICommand {
-    pub const ALL: [UICommand; 14] = [
+    pub const ALL: [UICommand; 15] = [
         Self::Open,
         Self::ExportTable,
         Self::ExportCurves,
         Self::ExportPlot,
+        Self::ExportReport,
         Self::SaveSession,
         Self::Settings,
         Self::ToggleTheme,
@@ -130,8 +137,12 @@ impl UICommand {
                 "Write the shown curves' points as CSV: tau, m, sigma^2, sigma, interval, eq. (1) error, used by the fit, residual of each method",
             ),
             Self::ExportPlot => (
-                "Export plot as PNG…",
-                "Write the curves plot as it is on screen",
+                "Export figure…",
+                "Write the plot of this view (curves, or the compare grid) for print: .svg (vector) or .png at the size and resolution of Settings > Figures",
+            ),
+            Self::ExportReport => (
+                "Export report (HTML)…",
+                "Write one self-contained HTML file: the runs (size, SHA-256), the settings, the tables, MPO against LS, a figure per channel; prints to PDF from a browser",
             ),
             Self::SaveSession => (
                 "Save session…",
@@ -194,6 +205,10 @@ impl UICommand {
                 Key::E,
             )),
             Self::ExportPlot => cmd(Key::P),
+            Self::ExportReport => Some(KeyboardShortcut::new(
+                Modifiers::COMMAND.plus(Modifiers::SHIFT),
+                Key::R,
+            )),
             Self::SaveSession => cmd(Key::S),
             Self::Settings => cmd(Key::Comma),
             Self::ToggleTheme => cmd(Key::D),

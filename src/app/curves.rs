@@ -73,7 +73,7 @@ pub fn plot_style<'a>(
 }
 
 /// The curves shown (ticked in the data panel), in the data panel's order.
-fn shown_ids(model: &Model) -> Vec<CurveId> {
+pub fn shown_ids(model: &Model) -> Vec<CurveId> {
     model
         .sources
         .iter()
@@ -99,8 +99,6 @@ pub fn curves_shown(model: &Model) -> Vec<(CurveId, egui::Color32)> {
 pub struct CurvesView {
     /// Reset the plots' bounds on the next frame.
     pub reset: bool,
-    /// The curves plot's rectangle in the last frame (a plot PNG is cropped to it).
-    pub plot_rect: Option<egui::Rect>,
 }
 
 impl CurvesView {
@@ -131,7 +129,13 @@ impl CurvesView {
                 });
             });
         let h = ui.available_height();
-        let plot = curves_plot(ui, "curves", (&curves, &drawn), &style, (h * 0.72).max(200.0));
+        let plot = curves_plot(
+            ui,
+            "curves",
+            (&curves, &drawn),
+            &style,
+            (h * 0.72).max(200.0),
+        );
         let methods = [
             model.settings.fit.method,
             other_method(model.settings.fit.method),
@@ -144,14 +148,7 @@ impl CurvesView {
             ))
             .small(),
         );
-        residuals_plot(
-            ui,
-            "curves",
-            &drawn,
-            ui.available_height().max(80.0),
-            reset,
-        );
-        self.plot_rect = Some(plot.response.rect);
+        residuals_plot(ui, "curves", &drawn, ui.available_height().max(80.0), reset);
         if let Some(r) = plot.tau_range {
             out.push(Command::SetFit(FitOptions {
                 tau_range: Some(r),

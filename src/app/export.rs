@@ -1,6 +1,6 @@
 //! The window's exports: the report tables of every source (through the shared table
-//! writers) and the plot as PNG (cropped from a screenshot of the window). Every file is
-//! written atomically and never over an opened file.
+//! writers), the curve data, and the window's screenshot as PNG. (Figures and the HTML
+//! report: `figures.rs`.) Every file is written atomically and never over an opened file.
 
 use std::path::{Path, PathBuf};
 
@@ -81,37 +81,12 @@ pub fn curves_text(sources: &[Source], settings: &[String]) -> Result<String, St
     Ok(curves_csv(&rows, settings))
 }
 
-/// PNG bytes of `image`, cropped to `rect` (in points) when given.
-pub fn png_bytes(
-    image: &egui::ColorImage,
-    rect: Option<egui::Rect>,
-    pixels_per_point: f32,
-) -> Result<Vec<u8>, String> {
+/// PNG bytes of the window's screenshot `image`.
+pub fn png_bytes(image: &egui::ColorImage) -> Result<Vec<u8>, String> {
     let [w, h] = image.size;
-    let (x0, y0, x1, y1) = match rect {
-        Some(r) => {
-            let clamp =
-                |v: f32, max: usize| (v * pixels_per_point).round().clamp(0.0, max as f32) as usize;
-            (
-                clamp(r.min.x, w),
-                clamp(r.min.y, h),
-                clamp(r.max.x, w),
-                clamp(r.max.y, h),
-            )
-        }
-        None => (0, 0, w, h),
-    };
-    if x1 <= x0 || y1 <= y0 {
-        return Err("nothing to write: the plot is not on screen".into());
-    }
-    let mut rgba = Vec::with_capacity((x1 - x0) * (y1 - y0) * 4);
-    for y in y0..y1 {
-        for p in &image.pixels[y * w + x0..y * w + x1] {
-            rgba.extend_from_slice(&p.to_array());
-        }
-    }
-    let img = image::RgbaImage::from_raw((x1 - x0) as u32, (y1 - y0) as u32, rgba)
-        .ok_or("internal error: image size")?;
+    let rgba: Vec<u8> = image.pixels.iter().flat_map(|p| p.to_array()).collect();
+    let img =
+        image::RgbaImage::from_raw(w as u32, h as u32, rgba).ok_or("internal error: image size")?;
     let mut out = std::io::Cursor::new(Vec::new());
     img.write_to(&mut out, image::ImageFormat::Png)
         .map_err(|e| e.to_string())?;

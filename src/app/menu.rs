@@ -4,6 +4,7 @@ use super::command::{Command, UICommand};
 use super::model::Model;
 use super::settings::Rate;
 use super::widgets::NumberField;
+use crate::figure::FigureOptions;
 
 #[derive(Default)]
 pub struct MenuBar;
@@ -38,6 +39,7 @@ impl MenuBar {
                     UICommand::ExportTable,
                     UICommand::ExportCurves,
                     UICommand::ExportPlot,
+                    UICommand::ExportReport,
                     UICommand::SaveSession,
                 ] {
                     if c.menu_button(ui) {
@@ -136,8 +138,47 @@ impl SettingsWindow {
                 if let Some(v) = boot.show(ui) {
                     out.push(Command::SetBootstrap(v.round() as usize));
                 }
+                ui.separator();
+                ui.strong("Figures (File > Export figure, the HTML report)");
+                out.extend(figure_settings(ui, &s.figure));
             });
         self.open = open;
         out
     }
+}
+
+/// The exported figures' size, resolution and residual panel.
+fn figure_settings(ui: &mut egui::Ui, f: &FigureOptions) -> Option<Command> {
+    let mut new = *f;
+    ui.horizontal(|ui| {
+        let w = NumberField::new("width", f.width_mm, 40.0..=1000.0)
+            .unit("mm")
+            .tooltip("Width of the figure; the HTML report scales its figures to the page")
+            .width(50.0)
+            .id_salt("figure-width");
+        if let Some(v) = w.show(ui) {
+            new.width_mm = v;
+        }
+        let h = NumberField::new("height", f.height_mm, 30.0..=1000.0)
+            .unit("mm")
+            .width(50.0)
+            .id_salt("figure-height");
+        if let Some(v) = h.show(ui) {
+            new.height_mm = v;
+        }
+    });
+    ui.horizontal(|ui| {
+        let dpi = NumberField::new("PNG resolution", f.dpi, 50.0..=1200.0)
+            .unit("dpi")
+            .tooltip("Pixels per inch of a PNG figure (an SVG is vector)")
+            .width(50.0)
+            .id_salt("figure-dpi");
+        if let Some(v) = dpi.show(ui) {
+            new.dpi = v;
+        }
+        let (w, h) = new.pixels(new.dpi);
+        ui.label(format!("= {w} × {h} px"));
+    });
+    ui.checkbox(&mut new.residuals, "residual panel under each plot");
+    (new != *f).then_some(Command::SetFigure(new))
 }

@@ -13,6 +13,7 @@ mod data;
 mod decorate;
 mod drawn;
 mod export;
+mod figures;
 mod fit_panel;
 mod import;
 mod import_dialog;
@@ -35,13 +36,13 @@ mod widgets;
 
 use std::path::PathBuf;
 
+pub use crate::figure::number;
+pub use crate::figure::{Tangent, tangent};
 pub use command::{Command, CurveId, UICommand};
 pub use curves::curves_shown;
 pub use model::Model;
-pub use crate::figure::number;
 pub use settings::Settings;
 pub use studio::Studio;
-pub use crate::figure::{Tangent, tangent};
 
 /// The bundled sample unit, found from the working folder or from the build's source.
 pub fn sample_unit() -> Option<PathBuf> {

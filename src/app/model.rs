@@ -270,8 +270,10 @@ impl Model {
                     self.request_import(&spec.files.clone(), Some(id), Some(spec));
                 }
             }
-            // Taken by the window (screenshot, file dialog) before the model sees them.
-            Command::ExportPlot(_) | Command::ChooseUnitFile(_) => {}
+            Command::SetFigure(f) => self.settings.figure = f,
+            // Taken by the window (the figures drawn from the views, a file dialog) before
+            // the model sees them; the writes come back as `Written`.
+            Command::ExportPlot(_) | Command::ExportReport(_) | Command::ChooseUnitFile(_) => {}
         }
     }
 

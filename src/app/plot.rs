@@ -13,7 +13,6 @@ use crate::figure::{Panel, Trace};
 
 /// What the user did on the plot.
 pub struct PlotOutput {
-    pub response: egui::Response,
     /// A tau range (s) dragged with the right button.
     pub tau_range: Option<(f64, f64)>,
 }
@@ -105,10 +104,7 @@ pub fn curves_plot(
             tau_range = Some((10f64.powf(a), 10f64.powf(b)));
         }
     }
-    PlotOutput {
-        response: response.response,
-        tau_range,
-    }
+    PlotOutput { tau_range }
 }
 
 fn draw_trace(pui: &mut egui_plot::PlotUi<'_>, t: &Trace) {

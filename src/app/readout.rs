@@ -5,8 +5,8 @@
 use egui_plot::{PlotPoint, PlotTransform};
 
 use super::drawn::{PlotCurve, PlotStyle};
-use crate::figure::number;
 use super::settings::Quantity;
+use crate::figure::number;
 
 /// Shows the nearest measured point (within 24 px of the pointer) of any curve: tau, m,
 /// the value, its interval, the eq. (1) error and the residual of the drawn fit.

@@ -1,10 +1,10 @@
-//! Screenshots of the window: `--screenshot PATH` (the whole window once the analysis is
-//! shown, then the window closes) and the plot PNG export (cropped to the curves plot).
+//! The screenshot of the window for `--screenshot PATH`: the whole window once the analysis
+//! is shown, then the window closes. (Figures are drawn for print, not screenshots: see
+//! `crate::figure`.)
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, PoisonError};
 
-use super::command::Command;
 use super::export::{png_bytes, write};
 use super::model::Model;
 
@@ -14,8 +14,6 @@ type Shot = Arc<Mutex<Option<Arc<egui::ColorImage>>>>;
 pub struct Screenshot {
     /// Where a PNG of the whole window goes, then the app exits.
     pub window_png: Option<PathBuf>,
-    /// A plot PNG asked for.
-    pub plot_png: Option<PathBuf>,
     /// Whether the `--screenshot` run showed errors (the process then exits non-zero).
     pub showed_errors: bool,
     shot: Shot,
@@ -26,30 +24,17 @@ pub struct Screenshot {
 
 impl Screenshot {
     /// Asks for a screenshot when one is wanted and the analysis is shown, and writes it
-    /// when it arrives; gives the commands that report the writes.
-    pub fn logic(
-        &mut self,
-        ctx: &egui::Context,
-        model: &Model,
-        plot_rect: Option<egui::Rect>,
-    ) -> Vec<Command> {
-        let mut out = Vec::new();
+    /// when it arrives.
+    pub fn logic(&mut self, ctx: &egui::Context, model: &Model) {
         let image = self
             .shot
             .lock()
             .unwrap_or_else(PoisonError::into_inner)
             .take();
-        let ppp = ctx.pixels_per_point();
         if let Some(image) = image {
             self.pending = false;
-            if let Some(path) = self.plot_png.take() {
-                let result = png_bytes(&image, plot_rect, ppp)
-                    .and_then(|b| write(&path, &b, &model.inputs()));
-                out.push(Command::Written { path, result });
-            } else if let Some(path) = self.window_png.take() {
-                if let Err(e) =
-                    png_bytes(&image, None, ppp).and_then(|b| write(&path, &b, &model.inputs()))
-                {
+            if let Some(path) = self.window_png.take() {
+                if let Err(e) = png_bytes(&image).and_then(|b| write(&path, &b, &model.inputs())) {
                     eprintln!("allan-studio: {e}");
                     self.showed_errors = true;
                 }
@@ -65,8 +50,7 @@ impl Screenshot {
         let ready = (!model.busy() && !model.sources.is_empty())
             || !model.errors.is_empty()
             || (model.import.is_some() && !model.busy());
-        let wanted = self.plot_png.is_some()
-            || (self.window_png.is_some() && ready && self.frames_ready > 2);
+        let wanted = self.window_png.is_some() && ready && self.frames_ready > 2;
         self.frames_ready = if ready { self.frames_ready + 1 } else { 0 };
         if wanted && !self.pending {
             self.pending = true;
@@ -80,6 +64,5 @@ impl Screenshot {
         if self.window_png.is_some() {
             ctx.request_repaint();
         }
-        out
     }
 }

@@ -9,6 +9,7 @@ use allan_core::units::{RateUnit, SensorKind};
 use allan_core::{AnalysisOptions, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
 
+use crate::figure::FigureOptions;
 pub use crate::figure::Quantity;
 
 /// Recent files kept.
@@ -224,6 +225,8 @@ pub struct Settings {
     pub decimal_comma: bool,
     /// The import dialog's choices, by the files' columns (most recent first).
     pub imports: Vec<(String, super::import_spec::ImportSpec)>,
+    /// Size and resolution of exported figures.
+    pub figure: FigureOptions,
 }
 
 impl Default for Settings {
@@ -241,6 +244,7 @@ impl Default for Settings {
             bootstrap: 40,
             decimal_comma: false,
             imports: Vec::new(),
+            figure: FigureOptions::default(),
         }
     }
 }

@@ -147,10 +147,7 @@ impl Studio {
         for a in actions {
             self.action(a, &mut commands);
         }
-        commands.extend(
-            self.screenshot
-                .logic(&ctx, &self.model, self.curves.plot_rect),
-        );
+        self.screenshot.logic(&ctx, &self.model);
         let title = match self.model.sources.first() {
             Some(s) if self.model.sources.len() > 1 => format!(
                 "Allan Studio — {} (+{} more)",
@@ -172,7 +169,14 @@ impl Studio {
         }
         for c in commands {
             match c {
-                Command::ExportPlot(path) => self.screenshot.plot_png = Some(path),
+                Command::ExportPlot(path) => {
+                    let result = super::figures::write_figure(&self.model, &path);
+                    self.model.apply(Command::Written { path, result });
+                }
+                Command::ExportReport(path) => {
+                    let result = super::figures::write_report(&self.model, &path);
+                    self.model.apply(Command::Written { path, result });
+                }
                 Command::ChooseUnitFile(spec) => {
                     let name = format!("{}.toml", spec.name);
                     let mut more = Vec::new();
@@ -220,10 +224,19 @@ impl Studio {
             }
             UICommand::ExportPlot => {
                 self.browser.save(
-                    "Export the curves plot",
-                    &[("PNG", "png")],
-                    "curves.png",
+                    "Export the figure",
+                    &[("SVG (vector)", "svg"), ("PNG", "png")],
+                    "curves.svg",
                     SaveFor::Plot,
+                    out,
+                );
+            }
+            UICommand::ExportReport => {
+                self.browser.save(
+                    "Export the report",
+                    &[("HTML", "html")],
+                    "report.html",
+                    SaveFor::Report,
                     out,
                 );
             }

@@ -14,9 +14,9 @@ use anyhow::Context;
 
 use crate::export::html::{HtmlOptions, RunFile, html_report};
 use crate::export::tables::settings_lines;
+use crate::export::{Style, long, paper};
 use crate::figure::{Figure, FigureOptions, Quantity, channel_panel, png, svg};
 use allan_core::AllanVariance;
-use crate::export::{Style, long, paper};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Layout {
@@ -166,7 +166,11 @@ fn unit_figure(
     for n in names {
         if !channels.iter().any(|c| &c.name == n) {
             let known: Vec<&str> = channels.iter().map(|c| c.name.as_str()).collect();
-            anyhow::bail!("no channel {n} in {}: it has {}", report.unit.name, known.join(", "));
+            anyhow::bail!(
+                "no channel {n} in {}: it has {}",
+                report.unit.name,
+                known.join(", ")
+            );
         }
     }
     let panels = (0..channels.len())

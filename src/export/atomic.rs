@@ -38,7 +38,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8], inputs: &[PathBuf]) -> Result<(),
         path: path.to_path_buf(),
         source,
     };
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    // Readable as any other new file (the mode 0666 less the umask), or with the mode of
+    // the file it replaces; a temporary file alone would be private (0600).
+    let mut builder = tempfile::Builder::new();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = std::fs::metadata(path).map_or(0o666, |m| m.permissions().mode() & 0o7777);
+        builder.permissions(std::fs::Permissions::from_mode(mode));
+    }
+    let mut tmp = builder.tempfile_in(dir).map_err(io)?;
     tmp.write_all(bytes).map_err(io)?;
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
@@ -64,5 +73,20 @@ mod tests {
         assert_eq!(std::fs::read(&out).unwrap(), b"c,d\n");
         // Only the file itself is left in the folder (no temporary file).
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        // A replaced file keeps its mode; a new one gets the mode of any new file (0666
+        // less the umask), not the private 0600 of a temporary file.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+            std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).unwrap();
+            write_atomic(&out, b"e\n", &[]).unwrap();
+            assert_eq!(mode(&out), 0o640);
+            let fresh = dir.path().join("fresh.csv");
+            write_atomic(&fresh, b"f\n", &[]).unwrap();
+            let plain = dir.path().join("plain");
+            std::fs::File::create(&plain).unwrap();
+            assert_eq!(mode(&fresh), mode(&plain));
+        }
     }
 }

@@ -208,6 +208,9 @@ pub fn html_report<C: Borrow<AllanVariance>>(
             Some(rest) => rest.split_once("?>").map_or(rest, |(_, r)| r),
             None => svg,
         };
+        // Inside HTML an <svg> is SVG without its namespace attribute (and the report then
+        // holds no URL at all).
+        let svg = svg.replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1);
         s.push_str(&format!(
             "<figure>\n{}\n<figcaption>{}: every run, the first with its term lines and tangents; residuals of both methods under it.</figcaption>\n</figure>\n",
             svg.trim(),

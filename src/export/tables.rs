@@ -13,7 +13,9 @@ use super::rounding::RowScale;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
     Markdown,
-    Csv { decimal_comma: bool },
+    Csv {
+        decimal_comma: bool,
+    },
     /// HTML tables (for the one-file report), numbers rounded as in Markdown.
     Html,
 }

@@ -200,7 +200,12 @@ fn trace(c: &CurveInput<'_>, style: &PanelStyle) -> Trace {
 
 /// The term lines and tangents of `c` over the log10 tau range `x0..x1`, term lines kept
 /// within a decade of the y range `y0..y1`.
-fn marks(c: &CurveInput<'_>, style: &PanelStyle, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Vec<Mark> {
+fn marks(
+    c: &CurveInput<'_>,
+    style: &PanelStyle,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+) -> Vec<Mark> {
     let Some(fit) = c.fits[0] else {
         return Vec::new();
     };
@@ -221,7 +226,8 @@ fn marks(c: &CurveInput<'_>, style: &PanelStyle, (x0, x1): (f64, f64), (y0, y1):
             .collect();
         // Below the term's line, nearest first to where the term dominates the fit (there
         // the line meets the curve, so not at it).
-        let share = |x: f64| term.value(coef, 10f64.powf(x)) / fit.coefficients.model(10f64.powf(x));
+        let share =
+            |x: f64| term.value(coef, 10f64.powf(x)) / fit.coefficients.model(10f64.powf(x));
         let home = xs
             .iter()
             .copied()
@@ -275,10 +281,14 @@ fn readout(c: &CurveInput<'_>, style: &PanelStyle) -> Vec<String> {
     };
     let mut out = Vec::new();
     for t in fit.terms.iter() {
-        out.push(match fit.coefficients.get(t).map(|v| to_report(c.unit, t, v)) {
-            Some(q) if q.value > 0.0 => format!("{} = {} {}", t.letter(), number(q.value), q.unit),
-            _ => format!("{} not resolved", t.letter()),
-        });
+        out.push(
+            match fit.coefficients.get(t).map(|v| to_report(c.unit, t, v)) {
+                Some(q) if q.value > 0.0 => {
+                    format!("{} = {} {}", t.letter(), number(q.value), q.unit)
+                }
+                _ => format!("{} not resolved", t.letter()),
+            },
+        );
         if let Some(tg) = tangent(&c.curve.points, t, style.max_error) {
             let q = to_report(c.unit, t, tg.coefficient);
             out.push(format!("    tangent ≤ {} {}", number(q.value), q.unit));

@@ -110,8 +110,11 @@ pub fn png(fig: &Figure, o: &FigureOptions) -> Result<Vec<u8>, FigureError> {
     }
     let img = image::RgbImage::from_raw(w, h, rgb).ok_or_else(|| err("buffer size"))?;
     let mut bytes = Vec::new();
-    img.write_to(&mut std::io::Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .map_err(err)?;
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .map_err(err)?;
     Ok(bytes)
 }
 
@@ -153,7 +156,13 @@ fn draw<DB: DrawingBackend>(
             .map_err(err)?
     };
     let n = fig.panels.len().max(1);
-    let cols = if n == 1 { 1 } else if n <= 4 { 2 } else { 3 };
+    let cols = if n == 1 {
+        1
+    } else if n <= 4 {
+        2
+    } else {
+        3
+    };
     let rows = n.div_ceil(cols);
     let cells = body.split_evenly((rows, cols));
     for (cell, p) in cells.iter().zip(&fig.panels) {
@@ -252,7 +261,11 @@ fn draw_panel<DB: DrawingBackend>(
         .caption(&p.title, s.font(8.5).color(&INK))
         .margin(s.px(4.0))
         .margin_top(s.px(6.0))
-        .x_label_area_size(if resid.is_some() { s.px(4.0) } else { s.px(20.0) })
+        .x_label_area_size(if resid.is_some() {
+            s.px(4.0)
+        } else {
+            s.px(20.0)
+        })
         .y_label_area_size(s.px(34.0))
         .build_cartesian_2d(
             Axis {
@@ -299,16 +312,29 @@ fn draw_panel<DB: DrawingBackend>(
         for part in clip_polyline(&t.model, bx) {
             let pts: Vec<(f64, f64)> = part.iter().map(|q| (q[0], q[1])).collect();
             chart
-                .draw_series(LineSeries::new(pts, c.stroke_width(s.px(1.1).max(1) as u32)))
+                .draw_series(LineSeries::new(
+                    pts,
+                    c.stroke_width(s.px(1.1).max(1) as u32),
+                ))
                 .map_err(err)?;
         }
         let r = s.px(1.8).max(2);
         let at = |q: &[f64; 2]| (q[0], q[1]);
         chart
-            .draw_series(t.filled.iter().filter(|q| inside(q, bx)).map(|q| Circle::new(at(q), r, c.filled())))
+            .draw_series(
+                t.filled
+                    .iter()
+                    .filter(|q| inside(q, bx))
+                    .map(|q| Circle::new(at(q), r, c.filled())),
+            )
             .map_err(err)?;
         chart
-            .draw_series(t.hollow.iter().filter(|q| inside(q, bx)).map(|q| Circle::new(at(q), r, c.stroke_width(thin))))
+            .draw_series(
+                t.hollow
+                    .iter()
+                    .filter(|q| inside(q, bx))
+                    .map(|q| Circle::new(at(q), r, c.stroke_width(thin))),
+            )
             .map_err(err)?;
     }
     let dot = s.px(0.5).max(1);
@@ -357,7 +383,11 @@ where
         egui::pos2(xr.end as f32, yr.end as f32),
     );
     let (cx, cy) = cell.get_base_pixel();
-    let mut placer = Placer::new(area, p.panel.points().map(to).collect(), p.panel.model_points().map(to).collect());
+    let mut placer = Placer::new(
+        area,
+        p.panel.points().map(to).collect(),
+        p.panel.model_points().map(to).collect(),
+    );
     let font = s.font(6.5);
     let line_h = s.px(9.0) as f32;
     for m in &p.panel.marks {
@@ -375,8 +405,11 @@ where
         };
         // The cell's coordinates are relative to its corner.
         let rel = |x: f32, y: f32| (x as i32 - cx, y as i32 - cy);
-        cell.draw(&Rectangle::new([rel(r.min.x, r.min.y), rel(r.max.x, r.max.y)], WHITE.mix(0.85).filled()))
-            .map_err(err)?;
+        cell.draw(&Rectangle::new(
+            [rel(r.min.x, r.min.y), rel(r.max.x, r.max.y)],
+            WHITE.mix(0.85).filled(),
+        ))
+        .map_err(err)?;
         let style = font
             .clone()
             .color(&INK)
@@ -385,7 +418,8 @@ where
                 plotters::style::text_anchor::VPos::Center,
             ));
         let c = r.center();
-        cell.draw(&Text::new(m.text.clone(), rel(c.x, c.y), style)).map_err(err)?;
+        cell.draw(&Text::new(m.text.clone(), rel(c.x, c.y), style))
+            .map_err(err)?;
     }
     Ok(())
 }
@@ -459,7 +493,9 @@ fn draw_residuals<DB: DrawingBackend>(
     for t in &p.panel.traces {
         let c = rgb(t.rgb);
         let pts = |k: usize| t.residuals[k].iter().map(|q| (q[0], q[1]));
-        chart.draw_series(pts(0).map(|q| Circle::new(q, r, c.filled()))).map_err(err)?;
+        chart
+            .draw_series(pts(0).map(|q| Circle::new(q, r, c.filled())))
+            .map_err(err)?;
         chart
             .draw_series(pts(1).map(|q| {
                 EmptyElement::at(q)
@@ -503,8 +539,10 @@ fn draw_legend<DB: DrawingBackend>(
     let thin = s.px(0.6).max(1) as u32;
     for t in &p.panel.traces {
         let r = [(x, y + s.px(1.0)), (x + s.px(12.0), y + s.px(6.0))];
-        area.draw(&Rectangle::new(r, rgb(t.rgb).filled())).map_err(err)?;
-        area.draw(&Text::new(t.name.clone(), (tx, y), font.clone())).map_err(err)?;
+        area.draw(&Rectangle::new(r, rgb(t.rgb).filled()))
+            .map_err(err)?;
+        area.draw(&Text::new(t.name.clone(), (tx, y), font.clone()))
+            .map_err(err)?;
         y += line;
     }
     y += line / 2;
@@ -516,7 +554,10 @@ fn draw_legend<DB: DrawingBackend>(
         (Key::Solid, format!("fitted polynomial ({method})")),
         (Key::Dashed, "each term, its slope".to_string()),
         (Key::Dotted, "tangent: slope read-off (≤)".to_string()),
-        (Key::Squares, format!("residuals: {method} filled, {other} squares")),
+        (
+            Key::Squares,
+            format!("residuals: {method} filled, {other} squares"),
+        ),
     ];
     for (key, text) in keys {
         let cy = y + s.px(3.5);
@@ -549,16 +590,22 @@ fn draw_legend<DB: DrawingBackend>(
             )),
         }
         .map_err(err)?;
-        area.draw(&Text::new(text, (tx, y), font.clone())).map_err(err)?;
+        area.draw(&Text::new(text, (tx, y), font.clone()))
+            .map_err(err)?;
         y += line;
     }
     if let Some(name) = &p.panel.decorated {
         y += line / 2;
-        area.draw(&Text::new(format!("{name} ({method})"), (x, y), font.clone()))
-            .map_err(err)?;
+        area.draw(&Text::new(
+            format!("{name} ({method})"),
+            (x, y),
+            font.clone(),
+        ))
+        .map_err(err)?;
         y += line;
         for text in &p.panel.readout {
-            area.draw(&Text::new(text.clone(), (x, y), font.clone())).map_err(err)?;
+            area.draw(&Text::new(text.clone(), (x, y), font.clone()))
+                .map_err(err)?;
             y += line;
         }
     }

@@ -1,0 +1,151 @@
+//! The window's figures for print and its one-file report: the plot of the view (the
+//! curves as drawn, or the compare grid) through the same plot model the window draws, as
+//! SVG or PNG; the HTML report of the chosen curve's unit.
+
+use std::path::Path;
+
+use allan_core::AllanVariance;
+
+use super::command::CurveId;
+use super::curves::{plot_curve, plot_style, shown_ids};
+use super::drawn::panel;
+use super::export::write;
+use super::model::Model;
+use super::settings::{View, other_method};
+use crate::export::html::{HtmlOptions, RunFile, html_report};
+use crate::export::tables::settings_lines;
+use crate::figure::{Figure, FigurePanel, png, svg};
+
+/// The panel of `ids` drawn as the window draws them (`decorated` gets the term lines and
+/// tangents when `marks`).
+fn view_panel(
+    model: &Model,
+    ids: &[CurveId],
+    decorated: Option<CurveId>,
+    marks: bool,
+) -> FigurePanel {
+    let curves: Vec<_> = ids.iter().filter_map(|&id| plot_curve(model, id)).collect();
+    let mut style = plot_style(model, &curves, "figure", false);
+    style.decorated = decorated;
+    style.terms &= marks;
+    style.tangents &= marks;
+    let method = model.settings.fit.method;
+    FigurePanel {
+        title: String::new(),
+        y_label: style.y_label.clone(),
+        panel: panel(&curves, &style),
+        methods: [method, other_method(method)].map(|m| m.label().to_string()),
+    }
+}
+
+/// The figure of the view: the curves view's plot, or the compare grid of the first unit.
+pub fn view_figure(model: &Model) -> Result<Figure, String> {
+    let method = model.settings.fit.method.label();
+    match model.settings.view {
+        View::Compare => {
+            let s = model
+                .sources
+                .first()
+                .ok_or("nothing to draw: open a unit first")?;
+            let panels = (0..s.channels())
+                .map(|c| {
+                    let ids: Vec<CurveId> = (0..s.runs())
+                        .map(|run| CurveId {
+                            source: s.id,
+                            channel: c,
+                            run,
+                        })
+                        .collect();
+                    let mut p = view_panel(model, &ids, None, false);
+                    p.title = s.unit.spec.channels[c].name.clone();
+                    p
+                })
+                .collect();
+            Ok(Figure {
+                title: format!("{}: {method} fits", s.name()),
+                panels,
+            })
+        }
+        _ => {
+            let ids = shown_ids(model);
+            if ids.is_empty() {
+                return Err("nothing to draw: no curve is shown".into());
+            }
+            let decorated = model
+                .selected
+                .filter(|s| ids.contains(s))
+                .or_else(|| ids.first().copied());
+            let mut names: Vec<String> = Vec::new();
+            for id in &ids {
+                if let Some(s) = model.sources.iter().find(|s| s.id == id.source) {
+                    let n = format!("{} {}", s.name(), s.unit.spec.channels[id.channel].name);
+                    if !names.contains(&n) {
+                        names.push(n);
+                    }
+                }
+            }
+            let mut p = view_panel(model, &ids, decorated, true);
+            p.title = format!("{method} fit");
+            Ok(Figure {
+                title: names.join(", "),
+                panels: vec![p],
+            })
+        }
+    }
+}
+
+/// Writes the figure of the view to `path`: SVG for `.svg`, else PNG.
+pub fn write_figure(model: &Model, path: &Path) -> Result<(), String> {
+    write(path, &figure_bytes(model, path)?, &model.inputs())
+}
+
+/// Writes the HTML report of the chosen curve's unit to `path`.
+pub fn write_report(model: &Model, path: &Path) -> Result<(), String> {
+    write(path, report_html(model)?.as_bytes(), &model.inputs())
+}
+
+/// The figure of the view as the bytes of `path`'s format: SVG for `.svg`, else PNG.
+fn figure_bytes(model: &Model, path: &Path) -> Result<Vec<u8>, String> {
+    let fig = view_figure(model)?;
+    let o = &model.settings.figure;
+    let is_svg = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
+    if is_svg {
+        svg(&fig, o).map(String::into_bytes)
+    } else {
+        png(&fig, o)
+    }
+    .map_err(|e| e.to_string())
+}
+
+/// The HTML report of the chosen curve's unit (else the first one).
+fn report_html(model: &Model) -> Result<String, String> {
+    let s = model
+        .selected
+        .and_then(|c| model.sources.iter().find(|s| s.id == c.source))
+        .or_else(|| model.sources.first())
+        .ok_or("nothing to report: open a unit or data files first")?;
+    let report = match &s.report {
+        Some((Ok(r), _)) => r,
+        Some((Err(e), _)) => return Err(format!("{}: {e}", s.name())),
+        None => return Err(format!("{}: the report is still being computed", s.name())),
+    };
+    let curves: Vec<Vec<&AllanVariance>> = (0..s.runs())
+        .map(|r| (0..s.channels()).map(|c| s.curve(r, c)).collect())
+        .collect();
+    let files = s
+        .unit
+        .spec
+        .runs
+        .iter()
+        .map(|p| RunFile::read(p).map_err(|e| format!("{}: {e}", p.display())))
+        .collect::<Result<Vec<_>, String>>()?;
+    let options = HtmlOptions {
+        quantity: model.settings.plot.quantity,
+        max_error: model.settings.fit.max_error,
+        figure: model.settings.figure,
+    };
+    let settings = settings_lines(&model.settings.report_options());
+    html_report(report, &curves, &files, &settings, &options).map_err(|e| e.to_string())
+}
