@@ -242,3 +242,20 @@ fn figure_and_report_exports_draw_what_the_window_shows() {
     assert!(!text.contains("http"));
     h.get_by_label_contains("wrote");
 }
+
+#[test]
+fn figure_size_is_typed_in_the_settings() {
+    let mut h = harness();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Comma);
+    settle(&mut h);
+    type_into(&mut h, "width", "254");
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    type_into(&mut h, "PNG resolution", "100");
+    h.key_press(egui::Key::Enter);
+    settle(&mut h);
+    let f = h.state().model.settings.figure;
+    assert_eq!((f.width_mm, f.dpi), (254.0, 100.0));
+    // 254 mm at 100 per inch, 110 mm likewise, as the window says.
+    h.get_by_label_contains("= 1000 × 433 px");
+}

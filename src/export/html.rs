@@ -14,7 +14,9 @@ use sha2::{Digest, Sha256};
 
 use super::rounding::RowScale;
 use super::tables::{Style, escape, find, paper};
-use crate::figure::{Figure, FigureError, FigureOptions, Quantity, channel_panel, svg};
+use crate::figure::{
+    FAMILY, FONT, Figure, FigureError, FigureOptions, Quantity, channel_panel, svg,
+};
 
 /// One run's file as read for the report.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -62,10 +64,20 @@ const STYLE: &str = "body{font-family:sans-serif;font-size:10pt;color:#222;max-w
 h1{font-size:16pt}h2{font-size:13pt;margin-top:1.4em;break-after:avoid}h3{font-size:11pt;break-after:avoid}
 table{border-collapse:collapse;margin:.4em 0 1em;font-size:8.5pt;break-inside:avoid}
 td,th{border:1px solid #bbb;padding:2px 5px;text-align:left;vertical-align:top}th{background:#eee}
-td.num{text-align:right;font-variant-numeric:tabular-nums}code{font-size:8pt}
+td.num{text-align:right;font-variant-numeric:tabular-nums}code{font-size:7pt;word-break:break-all}
 figure{margin:.6em 0;break-inside:avoid}figure svg{width:100%;height:auto}
 figcaption{font-size:8.5pt;color:#444}
 @page{size:A4;margin:14mm}@media print{h2{break-before:auto}}";
+
+/// The figures' font, embedded (the figures were laid out in it; no network to fetch it).
+fn font_face() -> String {
+    use base64::Engine;
+    let data = base64::engine::general_purpose::STANDARD.encode(FONT);
+    let family = FAMILY.split(',').next().unwrap_or(FAMILY).trim();
+    format!(
+        "@font-face{{font-family:\"{family}\";src:url(data:font/ttf;base64,{data}) format(\"truetype\")}}"
+    )
+}
 
 /// Size in bytes for people: kB / MB with three digits.
 fn size_text(bytes: u64) -> String {
@@ -128,18 +140,32 @@ fn methods_table(report: &Report) -> String {
             let reference = ea.mean.abs().max(eb.mean.abs());
             let exponent = RowScale::new(reference, reference, None).exponent;
             let show = |e: &allan_core::report::Entry| {
-                if !e.all_resolved() {
+                let unresolved = e.resolved.iter().filter(|r| !**r).count();
+                if unresolved == e.resolved.len() {
                     return "not resolved".to_string();
                 }
                 let sc = RowScale::with_exponent(exponent, e.mean, e.uncertainty);
-                match e.uncertainty {
+                let mut text = match e.uncertainty {
                     Some(u) => format!("{} ± {}", sc.format(e.mean), sc.format(u)),
                     None => sc.format(e.mean),
+                };
+                if unresolved > 0 {
+                    text.push_str(&format!(
+                        " (not resolved in {unresolved} of {} runs)",
+                        e.resolved.len()
+                    ));
                 }
+                text
             };
             let z = match (ea.uncertainty, eb.uncertainty) {
                 (Some(ua), Some(ub)) if both && ua.hypot(ub) > 0.0 => {
-                    format!("{:+.1}", (eb.mean - ea.mean) / ua.hypot(ub))
+                    // No "-0.0": a difference that rounds to zero is zero.
+                    let z = (eb.mean - ea.mean) / ua.hypot(ub);
+                    if z.abs() < 0.05 {
+                        "0.0".to_string()
+                    } else {
+                        format!("{z:+.1}")
+                    }
                 }
                 _ => String::new(),
             };
@@ -172,7 +198,8 @@ pub fn html_report<C: Borrow<AllanVariance>>(
 ) -> Result<String, FigureError> {
     let name = escape(&report.unit.name);
     let mut s = format!(
-        "<!DOCTYPE html>\n<html lang=en>\n<head>\n<meta charset=utf-8>\n<title>{name}: Allan variance report</title>\n<style>\n{STYLE}\n</style>\n</head>\n<body>\n<h1>{name}: Allan variance report</h1>\n"
+        "<!DOCTYPE html>\n<html lang=en>\n<head>\n<meta charset=utf-8>\n<title>{name}: Allan variance report</title>\n<style>\n{STYLE}\n{}\n</style>\n</head>\n<body>\n<h1>{name}: Allan variance report</h1>\n",
+        font_face()
     );
     s.push_str(&format!(
         "<p>{} channels, {} runs. Each table cell: the mean over the runs ± its standard uncertainty (parametric bootstrap), rounded to two digits of the uncertainty, in the row's unit and scale; then the spread between the runs. <i>not resolved</i>: a run's fit set the term to zero (an upper bound only, not judged against the limit).</p>\n",

@@ -2,18 +2,24 @@
 //! draw (`model`), the tangent read-off, label placement, and the print renderer (SVG and
 //! PNG through plotters).
 
+mod axis;
 mod clip;
 mod colors;
 pub mod labels;
+mod legend;
 pub mod model;
 mod numfmt;
 mod render;
+mod residuals;
+mod style;
 pub mod tangent;
 mod unit;
 
+pub use axis::decade_text;
 pub use colors::curve_rgb;
 pub use model::{CurveInput, Mark, MarkKind, Panel, PanelStyle, Quantity, Trace};
 pub use numfmt::number;
-pub use render::{Figure, FigureError, FigureOptions, FigurePanel, decade_text, png, svg};
+pub use render::{Figure, FigureError, FigureOptions, FigurePanel, png, svg};
+pub use style::{FAMILY, FONT};
 pub use tangent::{Tangent, tangent};
 pub use unit::{channel_panel, run_label};

@@ -4,19 +4,16 @@
 //! PNG at a chosen size and resolution. Text is set in egui's own font (Ubuntu Light), so
 //! the figure looks the same on every machine and needs no system fonts.
 
-use std::ops::Range;
-
 use plotters::coord::Shift;
-use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 
+use super::axis::{Axis, decade_text, decades};
 use super::clip::{clip_polyline, inside};
 use super::labels::Placer;
+use super::legend::draw_legend;
 use super::model::{MarkKind, Panel};
-
-/// Font family name the figures register their font under.
-const FAMILY: &str = "sans-serif";
+use super::residuals::draw_residuals;
+use super::style::{GRID, GRID_MINOR, INK, Scale, err, register_font, rgb};
 
 /// A figure's size and resolution.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -68,21 +65,10 @@ pub struct Figure {
 #[error("cannot draw the figure: {0}")]
 pub struct FigureError(String);
 
-fn err<E: std::fmt::Debug>(e: E) -> FigureError {
-    FigureError(format!("{e:?}"))
-}
-
-fn register_font() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        // The bytes are a valid TrueType font shipped with egui; failing here is a bug.
-        plotters::style::register_font(
-            FAMILY,
-            FontStyle::Normal,
-            epaint_default_fonts::UBUNTU_LIGHT,
-        )
-        .unwrap_or_else(|_| panic!("egui's Ubuntu Light font does not load"));
-    });
+impl FigureError {
+    pub(super) fn new(message: String) -> Self {
+        Self(message)
+    }
 }
 
 /// The figure as an SVG document.
@@ -118,27 +104,6 @@ pub fn png(fig: &Figure, o: &FigureOptions) -> Result<Vec<u8>, FigureError> {
     Ok(bytes)
 }
 
-/// Sizes in pixels from points: `px` per point.
-#[derive(Clone, Copy)]
-struct Scale(f64);
-
-impl Scale {
-    fn px(self, pt: f64) -> i32 {
-        (pt * self.0).round() as i32
-    }
-    fn font(self, pt: f64) -> FontDesc<'static> {
-        FontDesc::new(FontFamily::Name(FAMILY), pt * self.0, FontStyle::Normal)
-    }
-}
-
-const INK: RGBColor = RGBColor(0x30, 0x30, 0x30);
-const GRID: RGBColor = RGBColor(0xdd, 0xdd, 0xdd);
-const GRID_MINOR: RGBColor = RGBColor(0xf0, 0xf0, 0xf0);
-
-fn rgb(c: [u8; 3]) -> RGBColor {
-    RGBColor(c[0], c[1], c[2])
-}
-
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
@@ -169,69 +134,6 @@ fn draw<DB: DrawingBackend>(
         draw_panel(cell, p, o, s)?;
     }
     Ok(())
-}
-
-/// Decade tick label: the same as the window's axes.
-pub fn decade_text(log10: f64) -> String {
-    let n = log10.round() as i32;
-    match n {
-        -2..=-1 => format!("{:.*}", (-n) as usize, 10f64.powi(n)),
-        0..=3 => format!("{}", 10i64.pow(n as u32)),
-        _ => format!("1e{n}"),
-    }
-}
-
-/// A linear axis (of log10 values) with the given bold and light grid marks.
-struct Axis {
-    range: Range<f64>,
-    bold: Vec<f64>,
-    light: Vec<f64>,
-}
-
-impl Ranged for Axis {
-    type FormatOption = DefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, v: &f64, (a, b): (i32, i32)) -> i32 {
-        let f = (v - self.range.start) / (self.range.end - self.range.start);
-        a + (f * f64::from(b - a)).round() as i32
-    }
-
-    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
-        if hint.max_num_points() == 0 {
-            Vec::new()
-        } else if hint.weight().allow_light_points() {
-            self.light.clone()
-        } else {
-            self.bold.clone()
-        }
-    }
-
-    fn range(&self) -> Range<f64> {
-        self.range.clone()
-    }
-}
-
-/// Decades of `lo..hi`, every `step`-th, and the 2..9 minor marks when a decade is wide.
-fn decades(lo: f64, hi: f64, max_labels: usize) -> (Vec<f64>, Vec<f64>) {
-    let span = hi - lo;
-    let step = [1, 2, 3, 5, 10]
-        .into_iter()
-        .find(|&k| span / f64::from(k) <= max_labels as f64)
-        .unwrap_or(10);
-    let major: Vec<f64> = ((lo.ceil() as i32)..=(hi.floor() as i32))
-        .filter(|d| d.rem_euclid(step) == 0)
-        .map(f64::from)
-        .collect();
-    let minor = if step == 1 {
-        ((lo.floor() as i32)..=(hi.ceil() as i32))
-            .flat_map(|d| (2..10).map(move |k| f64::from(d) + f64::from(k).log10()))
-            .filter(|v| (lo..=hi).contains(v))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    (major, minor)
 }
 
 fn draw_panel<DB: DrawingBackend>(
@@ -394,7 +296,11 @@ where
         let (tw, th) = cell
             .estimate_text_size(&m.text, &font.clone().into_text_style(cell))
             .map_err(err)?;
-        let size = egui::vec2(tw as f32 + s.px(3.0) as f32, th as f32 + s.px(1.5) as f32);
+        // 12 % wider than set in Ubuntu Light: an SVG viewer without it sets a wider font.
+        let size = egui::vec2(
+            tw as f32 * 1.12 + s.px(3.0) as f32,
+            th as f32 + s.px(1.5) as f32,
+        );
         let centres: Vec<egui::Pos2> = m
             .candidates
             .iter()
@@ -420,194 +326,6 @@ where
         let c = r.center();
         cell.draw(&Text::new(m.text.clone(), rel(c.x, c.y), style))
             .map_err(err)?;
-    }
-    Ok(())
-}
-
-/// Ticks of `-max..max` at 1, 2 or 5 times a power of ten, about five.
-fn linear_ticks(max: f64) -> Vec<f64> {
-    let raw = 2.0 * max / 5.0;
-    let p = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|k| k * p)
-        .find(|&s| s >= raw)
-        .unwrap_or(10.0 * p);
-    let n = (max / step).floor() as i32;
-    (-n..=n).map(|k| f64::from(k) * step).collect()
-}
-
-fn draw_residuals<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    p: &FigurePanel,
-    (x0, x1): (f64, f64),
-    xmaj: &[f64],
-    s: Scale,
-) -> Result<(), FigureError> {
-    let max = p
-        .panel
-        .traces
-        .iter()
-        .flat_map(|t| t.residuals.iter().flatten().map(|q| q[1].abs()))
-        .fold(0.0f64, f64::max)
-        .max(0.05)
-        * 1.15;
-    let ticks = linear_ticks(max);
-    let step = ticks.get(1).zip(ticks.first()).map_or(1.0, |(b, a)| b - a);
-    let decimals = (-step.log10().floor()).max(0.0) as usize;
-    let mut chart = ChartBuilder::on(area)
-        .margin(s.px(4.0))
-        .margin_top(0)
-        .x_label_area_size(s.px(20.0))
-        .y_label_area_size(s.px(34.0))
-        .build_cartesian_2d(
-            Axis {
-                range: x0..x1,
-                bold: xmaj.to_vec(),
-                light: Vec::new(),
-            },
-            Axis {
-                range: -max..max,
-                bold: ticks,
-                light: Vec::new(),
-            },
-        )
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_label_formatter(&|v| decade_text(*v))
-        .y_label_formatter(&|v| format!("{v:.*}", decimals))
-        .label_style(s.font(7.0).color(&INK))
-        .axis_desc_style(s.font(8.0).color(&INK))
-        .x_desc("τ (s)")
-        .y_desc("ln σ² − ln p²")
-        .bold_line_style(GRID)
-        .light_line_style(WHITE)
-        .axis_style(INK)
-        .draw()
-        .map_err(err)?;
-    chart
-        .draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], INK.mix(0.5)))
-        .map_err(err)?;
-    let r = s.px(1.6).max(2);
-    for t in &p.panel.traces {
-        let c = rgb(t.rgb);
-        let pts = |k: usize| t.residuals[k].iter().map(|q| (q[0], q[1]));
-        chart
-            .draw_series(pts(0).map(|q| Circle::new(q, r, c.filled())))
-            .map_err(err)?;
-        chart
-            .draw_series(pts(1).map(|q| {
-                EmptyElement::at(q)
-                    + Rectangle::new([(-r, -r), (r, r)], c.stroke_width(s.px(0.6).max(1) as u32))
-            }))
-            .map_err(err)?;
-    }
-    Ok(())
-}
-
-/// A symbol of the legend's key.
-#[derive(Clone, Copy)]
-enum Key {
-    Filled,
-    Hollow,
-    Bar,
-    Solid,
-    Dashed,
-    Dotted,
-    Squares,
-}
-
-/// Beside the plot: a swatch and name per curve, the symbols, and the decorated curve's
-/// values (fitted, tangent bound).
-fn draw_legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    p: &FigurePanel,
-    s: Scale,
-) -> Result<(), FigureError> {
-    // Smaller type when the legend would not fit beside the plot (a grid of panels).
-    let rows = p.panel.traces.len() as f64 + 7.5 + p.panel.readout.len() as f64 + 1.5;
-    let (_, h) = area.dim_in_pixel();
-    let top = s.px(22.0);
-    let room = f64::from(h) - f64::from(top) - f64::from(s.px(2.0));
-    let s = Scale(s.0 * (room / (rows * f64::from(s.px(9.0)))).clamp(0.4, 1.0));
-    let font = s.font(6.5).color(&INK);
-    let line = s.px(9.0);
-    let x = s.px(4.0);
-    let tx = x + s.px(16.0);
-    let mut y = top;
-    let thin = s.px(0.6).max(1) as u32;
-    for t in &p.panel.traces {
-        let r = [(x, y + s.px(1.0)), (x + s.px(12.0), y + s.px(6.0))];
-        area.draw(&Rectangle::new(r, rgb(t.rgb).filled()))
-            .map_err(err)?;
-        area.draw(&Text::new(t.name.clone(), (tx, y), font.clone()))
-            .map_err(err)?;
-        y += line;
-    }
-    y += line / 2;
-    let [method, other] = &p.methods;
-    let keys = [
-        (Key::Filled, format!("point used by the {method} fit")),
-        (Key::Hollow, "left out (eq. (1) bound, τ range)".to_string()),
-        (Key::Bar, "confidence interval (68 %)".to_string()),
-        (Key::Solid, format!("fitted polynomial ({method})")),
-        (Key::Dashed, "each term, its slope".to_string()),
-        (Key::Dotted, "tangent: slope read-off (≤)".to_string()),
-        (
-            Key::Squares,
-            format!("residuals: {method} filled, {other} squares"),
-        ),
-    ];
-    for (key, text) in keys {
-        let cy = y + s.px(3.5);
-        let (x0, x1) = (x, x + s.px(12.0));
-        let stroke = INK.stroke_width(thin);
-        let r = s.px(1.8).max(2);
-        let h = |a: i32, b: i32| PathElement::new([(a, cy), (b, cy)], stroke);
-        match key {
-            Key::Filled => area.draw(&Circle::new((x0 + s.px(6.0), cy), r, INK.filled())),
-            Key::Hollow => area.draw(&Circle::new((x0 + s.px(6.0), cy), r, stroke)),
-            Key::Bar => area.draw(&PathElement::new(
-                [(x0 + s.px(6.0), y), (x0 + s.px(6.0), y + s.px(7.0))],
-                stroke,
-            )),
-            Key::Solid => area.draw(&PathElement::new(
-                [(x0, cy), (x1, cy)],
-                INK.stroke_width(s.px(1.1).max(1) as u32),
-            )),
-            Key::Dashed => area
-                .draw(&h(x0, x0 + s.px(3.0)))
-                .and_then(|_| area.draw(&h(x0 + s.px(5.0), x0 + s.px(8.0))))
-                .and_then(|_| area.draw(&h(x0 + s.px(10.0), x1))),
-            Key::Dotted => (0..5).try_for_each(|k| {
-                let c = (x0 + s.px(1.0 + 2.5 * f64::from(k)), cy);
-                area.draw(&Circle::new(c, s.px(0.5).max(1), INK.filled()))
-            }),
-            Key::Squares => area.draw(&Rectangle::new(
-                [(x0 + s.px(4.0), cy - r), (x0 + s.px(4.0) + 2 * r, cy + r)],
-                stroke,
-            )),
-        }
-        .map_err(err)?;
-        area.draw(&Text::new(text, (tx, y), font.clone()))
-            .map_err(err)?;
-        y += line;
-    }
-    if let Some(name) = &p.panel.decorated {
-        y += line / 2;
-        area.draw(&Text::new(
-            format!("{name} ({method})"),
-            (x, y),
-            font.clone(),
-        ))
-        .map_err(err)?;
-        y += line;
-        for text in &p.panel.readout {
-            area.draw(&Text::new(text.clone(), (x, y), font.clone()))
-                .map_err(err)?;
-            y += line;
-        }
     }
     Ok(())
 }
