@@ -360,4 +360,97 @@ fn report_of_a_unit_in_every_layout() {
     // The unit file and the runs are never overwritten.
     let out = run(&["report", u, "-o", d.join("r1.csv").to_str().unwrap()]);
     assert!(!out.status.success());
+    // The one-file report and the figures, written to files.
+    let html = d.join("report.html");
+    let out = run(&[
+        "report",
+        u,
+        "--terms",
+        "NB",
+        "--bootstrap",
+        "5",
+        "--format",
+        "html",
+        "-o",
+        html.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&html).unwrap();
+    assert!(text.contains("<th>G MPO</th><th>G LS</th>"), "{text}");
+    assert!(
+        text.contains("r1.csv") && text.contains("<td class=num>20000</td><td class=num>0.01</td>")
+    );
+    assert!(!text.contains("http"));
+    let png = d.join("g.png");
+    let out = run(&[
+        "report",
+        u,
+        "--terms",
+        "NB",
+        "--bootstrap",
+        "0",
+        "--format",
+        "png",
+        "--channel",
+        "G",
+        "--width-mm",
+        "101.6",
+        "--height-mm",
+        "50.8",
+        "--dpi",
+        "200",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let img = image::open(&png).unwrap();
+    // 4 x 2 inches at 200 per inch.
+    assert_eq!((img.width(), img.height()), (800, 400));
+    // A channel the unit does not have: the error names it and the channels there are.
+    let out = run(&[
+        "report",
+        u,
+        "--format",
+        "svg",
+        "--channel",
+        "X",
+        "-o",
+        d.join("x.svg").to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no channel X in U: it has G"), "{err}");
+    assert!(!d.join("x.svg").exists());
+}
+
+/// README shows the sample unit's Markdown report as the program prints it now.
+#[test]
+fn readme_holds_the_sample_report_as_it_prints() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let readme = std::fs::read_to_string(format!("{root}/README.md")).unwrap();
+    let begin = "<!-- report:begin -->\n```markdown\n";
+    let shown = readme
+        .split_once(begin)
+        .and_then(|(_, rest)| rest.split_once("```\n<!-- report:end -->"))
+        .map(|(block, _)| block)
+        .expect("README's report block");
+    let out = bin()
+        .current_dir(root)
+        .args(["report", "sample_data/bins/unit.toml"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert_eq!(
+        shown,
+        String::from_utf8(out.stdout).unwrap(),
+        "README's report block is stale: paste the output of `allan-studio report sample_data/bins/unit.toml`"
+    );
 }
