@@ -76,12 +76,7 @@ pub fn linear_marks(input: GridInput) -> Vec<GridMark> {
     }
     let span = hi - lo;
     let raw = (span / 5.0).max(24.0 * input.base_step_size.max(1e-12) / GRID_SPACING_MIN);
-    let p = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
-        .into_iter()
-        .map(|k| k * p)
-        .find(|&s| s >= raw)
-        .unwrap_or(10.0 * p);
+    let step = crate::figure::nice_step(raw);
     let mut v = (lo / step).ceil() * step;
     let mut out = Vec::new();
     while v < hi {

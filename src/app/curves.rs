@@ -13,6 +13,7 @@ use super::plot::curves_plot;
 use super::residuals::residuals_plot;
 use super::settings::{Quantity, other_method};
 use crate::figure::Panel;
+use crate::figure::key::{Key, legend_key};
 
 /// The curve `id` as drawn (colour from what it is, unit from the plot settings).
 pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
@@ -192,14 +193,12 @@ fn legend_ui(
     ui.separator();
     let method = style.method.label();
     let neutral = term_color(ui.visuals());
-    for (key, text) in [
-        (Key::Filled, "point used by the fit".to_string()),
-        (Key::Hollow, "left out (eq. (1) bound, τ range)".to_string()),
-        (Key::Bar, "confidence interval (68 %)".to_string()),
-        (Key::Solid, format!("fitted polynomial ({method})")),
-        (Key::Dashed, "each term of the fit, its slope".to_string()),
-        (Key::Dotted, "tangent: slope read-off (≤)".to_string()),
-    ] {
+    let other = other_method(style.method).label();
+    // The residuals' symbols are said over their plot.
+    for (key, text) in legend_key(method, other)
+        .into_iter()
+        .filter(|(k, _)| *k != Key::Squares)
+    {
         ui.horizontal(|ui| {
             let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 12.0), egui::Sense::hover());
             key.paint(ui.painter(), rect, neutral);
@@ -216,18 +215,12 @@ fn legend_ui(
     }
 }
 
-/// A symbol of the legend's key.
-#[derive(Clone, Copy)]
-enum Key {
-    Filled,
-    Hollow,
-    Bar,
-    Solid,
-    Dashed,
-    Dotted,
+/// How the window paints a symbol of the key.
+trait Paint {
+    fn paint(self, p: &egui::Painter, r: egui::Rect, color: egui::Color32);
 }
 
-impl Key {
+impl Paint for Key {
     fn paint(self, p: &egui::Painter, r: egui::Rect, color: egui::Color32) {
         let c = r.center();
         let stroke = egui::Stroke::new(1.5, color);
@@ -258,6 +251,14 @@ impl Key {
                 for k in 0..5 {
                     p.circle_filled(egui::pos2(r.left() + 2.0 + 4.5 * k as f32, c.y), 1.0, color);
                 }
+            }
+            Key::Squares => {
+                p.rect_stroke(
+                    egui::Rect::from_center_size(c, egui::vec2(6.0, 6.0)),
+                    0.0,
+                    stroke,
+                    egui::StrokeKind::Middle,
+                );
             }
         }
     }

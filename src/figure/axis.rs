@@ -69,15 +69,19 @@ pub fn decades(lo: f64, hi: f64, max_labels: usize) -> (Vec<f64>, Vec<f64>) {
     (major, minor)
 }
 
-/// Ticks of `-max..max` at 1, 2 or 5 times a power of ten, about five.
-pub fn linear_ticks(max: f64) -> Vec<f64> {
-    let raw = 2.0 * max / 5.0;
+/// The smallest of 1, 2, 5 or 10 times a power of ten that is at least `raw` (> 0).
+pub fn nice_step(raw: f64) -> f64 {
     let p = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 5.0, 10.0]
+    [1.0, 2.0, 5.0, 10.0]
         .into_iter()
         .map(|k| k * p)
         .find(|&s| s >= raw)
-        .unwrap_or(10.0 * p);
+        .unwrap_or(10.0 * p)
+}
+
+/// Ticks of `-max..max` at 1, 2 or 5 times a power of ten, about five.
+pub fn linear_ticks(max: f64) -> Vec<f64> {
+    let step = nice_step(2.0 * max / 5.0);
     let n = (max / step).floor() as i32;
     (-n..=n).map(|k| f64::from(k) * step).collect()
 }

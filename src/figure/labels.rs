@@ -21,7 +21,10 @@ pub struct Placer {
 
 impl Placer {
     /// Labels inside `area` (screen points), never over `points`, off `lines` if possible.
-    pub fn new(area: Rect, points: Vec<Pos2>, lines: Vec<Pos2>) -> Self {
+    pub fn new(area: Rect, mut points: Vec<Pos2>, mut lines: Vec<Pos2>) -> Self {
+        // Sorted by x, so that a rectangle looks only at those in its columns.
+        points.sort_by(|a, b| a.x.total_cmp(&b.x));
+        lines.sort_by(|a, b| a.x.total_cmp(&b.x));
         Self {
             area: area.shrink(2.0),
             points,
@@ -34,7 +37,14 @@ impl Placer {
     /// clear of labels, points and lines, else of labels and points; `None` when none fits
     /// (the caller lists the value elsewhere).
     pub fn place(&mut self, size: Vec2, centres: &[Pos2]) -> Option<Rect> {
-        let clear = |r: &Rect, set: &[Pos2]| !set.iter().any(|&o| r.expand(3.0).contains(o));
+        let clear = |r: &Rect, set: &[Pos2]| {
+            let r = r.expand(3.0);
+            let from = set.partition_point(|p| p.x < r.min.x);
+            !set[from..]
+                .iter()
+                .take_while(|p| p.x <= r.max.x)
+                .any(|&o| r.contains(o))
+        };
         let fits = |r: &Rect, lines: bool| {
             self.area.contains_rect(*r)
                 && !self.placed.iter().any(|p| p.intersects(*r))

@@ -4,20 +4,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::key::{Key, legend_key};
 use super::render::{FigureError, FigurePanel};
 use super::style::{INK, Scale, err, rgb};
-
-/// A symbol of the legend's key.
-#[derive(Clone, Copy)]
-enum Key {
-    Filled,
-    Hollow,
-    Bar,
-    Solid,
-    Dashed,
-    Dotted,
-    Squares,
-}
 
 /// Beside the plot: a swatch and name per curve, the symbols, and the decorated curve's
 /// values (fitted, tangent bound).
@@ -48,18 +37,7 @@ pub fn draw_legend<DB: DrawingBackend>(
     }
     y += line / 2;
     let [method, other] = &p.methods;
-    let keys = [
-        (Key::Filled, format!("point used by the {method} fit")),
-        (Key::Hollow, "left out (eq. (1) bound, τ range)".to_string()),
-        (Key::Bar, "confidence interval (68 %)".to_string()),
-        (Key::Solid, format!("fitted polynomial ({method})")),
-        (Key::Dashed, "each term, its slope".to_string()),
-        (Key::Dotted, "tangent: slope read-off (≤)".to_string()),
-        (
-            Key::Squares,
-            format!("residuals: {method} filled, {other} squares"),
-        ),
-    ];
+    let keys = legend_key(method, other);
     for (key, text) in keys {
         let cy = y + s.px(3.5);
         let (x0, x1) = (x, x + s.px(12.0));

@@ -5,6 +5,7 @@
 mod axis;
 mod clip;
 mod colors;
+pub mod key;
 pub mod labels;
 mod legend;
 pub mod model;
@@ -15,7 +16,7 @@ mod style;
 pub mod tangent;
 mod unit;
 
-pub use axis::decade_text;
+pub use axis::{decade_text, nice_step};
 pub use colors::curve_rgb;
 pub use model::{CurveInput, Mark, MarkKind, Panel, PanelStyle, Quantity, Trace};
 pub use numfmt::number;
