@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 
 use allan_core::confidence::ONE_SIGMA;
+use allan_core::load::bag::is_bag;
 use allan_core::load::{
     BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load, sample_interval,
 };
@@ -88,13 +89,18 @@ pub struct AnalyzeArgs {
     /// f32le f64le (or ..be), e.g. i32le:8:0.
     #[arg(long, value_parser = super::args::parse_from_str::<BinaryFormat>)]
     pub binary: Option<BinaryFormat>,
+    /// The sensor_msgs/Imu topic of ROS bags (.bag, .db3, .mcap or a ROS 2 bag folder;
+    /// default: the bag's only Imu topic). Bags give gyro_x..z (rad/s) and accel_x..z
+    /// (m/s^2) as rates, dt from the header stamps.
+    #[arg(long)]
+    pub topic: Option<String>,
     /// Output format.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
     /// Write there instead of stdout.
     #[arg(long, short)]
     pub output: Option<PathBuf>,
-    /// Input files (CSV with a header row, one column per channel).
+    /// Input files (CSV with a header row, one column per channel; binary; ROS bags).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
 }
@@ -125,7 +131,6 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         time_column: a.time_column.clone(),
         ignore_gaps: a.ignore_gaps,
     };
-    let file_format = a.binary.map_or(FileFormat::Text, FileFormat::Binary);
     if !(a.confidence > 0.0 && a.confidence < 1.0) {
         bail!(
             "--confidence {} must lie strictly between 0 and 1",
@@ -150,14 +155,44 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     let mut results = Vec::new();
     for path in &a.files {
         let file = path.display().to_string();
+        let bag = is_bag(path);
+        if a.topic.is_some() && !bag {
+            bail!("{file}: --topic is for ROS bags (.bag, .db3, .mcap)");
+        }
+        let file_format = match a.binary {
+            _ if bag => FileFormat::Bag {
+                topic: a.topic.clone(),
+            },
+            Some(b) => FileFormat::Binary(b),
+            None => FileFormat::Text,
+        };
         let table = load(path, &file_format, &text, &a.columns, None)?;
+        for note in &table.notes {
+            eprintln!("allan-studio: {file}: {note}");
+        }
         let (dt, _) = sample_interval(a.dt, &table, None)?;
+        // A bag's IMU gives rates in SI units, whatever --input and --unit say.
+        let (input, scale) = if bag {
+            (SampleKind::Rate, 1.0)
+        } else {
+            (a.input, a.scale)
+        };
         // Channels in parallel (each one's taus are parallel too); results in column order.
         let channel = |col: allan_core::load::Column| -> anyhow::Result<ChannelResult> {
             let where_ = || format!("{file}: column '{}'", col.name);
             let samples = col.values.len();
+            let unit = if bag {
+                let si = if col.name.starts_with("gyro") {
+                    "rad/s"
+                } else {
+                    "m/s^2"
+                };
+                si.parse::<RateUnit>().ok()
+            } else {
+                a.unit.clone()
+            };
             let curve =
-                analyze_samples(col.values, dt, a.input, a.scale, &options).with_context(where_)?;
+                analyze_samples(col.values, dt, input, scale, &options).with_context(where_)?;
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
             let used = fit.used.iter().filter(|u| **u).count();
             if used < fit.terms.len() {
@@ -173,6 +208,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
                 samples,
                 curve,
                 fit,
+                unit,
             })
         };
         let done: Vec<anyhow::Result<ChannelResult>> =
@@ -182,10 +218,10 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         }
     }
     let text = match a.format {
-        Format::Json => output::json(&results, a.unit.as_ref())?,
-        Format::Csv => output::csv(&results, a.unit.as_ref()),
-        Format::Md => output::markdown(&results, a.unit.as_ref()),
-        Format::Table => output::table(&results, a.unit.as_ref()),
+        Format::Json => output::json(&results)?,
+        Format::Csv => output::csv(&results),
+        Format::Md => output::markdown(&results),
+        Format::Table => output::table(&results),
     };
     super::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
 }

@@ -2,10 +2,12 @@
 
 mod analyze;
 mod args;
+mod imu_config;
 mod output;
 mod report;
 mod sample_unit;
 mod simulate;
+mod topics;
 
 use clap::{Parser, Subcommand};
 
@@ -39,6 +41,11 @@ pub enum Command {
     SampleUnit(sample_unit::SampleUnitArgs),
     /// Simulated run of the five noise terms, written as CSV (increments per sample).
     Simulate(simulate::SimulateArgs),
+    /// The topics of a ROS bag: type, messages, rate, duration.
+    Topics(topics::TopicsArgs),
+    /// The IMU noise block of a VIO config (Kalibr, OpenVINS, VINS, ORB-SLAM3) from the MPO
+    /// fits of the six axes of ROS bags.
+    ImuConfig(imu_config::ImuConfigArgs),
 }
 
 /// Runs a subcommand.
@@ -48,5 +55,7 @@ pub fn run(command: Command) -> anyhow::Result<()> {
         Command::Report(args) => report::run(&args),
         Command::SampleUnit(args) => sample_unit::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Topics(args) => topics::run(&args),
+        Command::ImuConfig(args) => imu_config::run(&args),
     }
 }

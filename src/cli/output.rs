@@ -15,6 +15,8 @@ pub struct ChannelResult {
     pub samples: usize,
     pub curve: AllanVariance,
     pub fit: Fit,
+    /// The rate unit of the scaled samples, when known (the coefficients in report units).
+    pub unit: Option<RateUnit>,
 }
 
 const GENERIC_RATE: &str = "u/s";
@@ -68,13 +70,14 @@ struct JsonQuantity {
     unit: &'static str,
 }
 
-pub fn json(results: &[ChannelResult], unit: Option<&RateUnit>) -> anyhow::Result<String> {
-    let rate = rate_label(unit);
+pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
     let channels = results
         .iter()
         .map(|r| {
+            let unit = r.unit.as_ref();
+            let rate = rate_label(unit);
             let pts = &r.curve.points;
-            let rows = coefficient_rows(r, unit);
+            let rows = coefficient_rows(r);
             let coefficients = rows
                 .iter()
                 .map(|row| (row.term.to_string(), row.value))
@@ -99,7 +102,7 @@ pub fn json(results: &[ChannelResult], unit: Option<&RateUnit>) -> anyhow::Resul
                 samples: r.samples,
                 input: r.curve.kind.as_str(),
                 estimator: r.curve.estimator.as_str(),
-                rate_unit: rate.clone(),
+                rate_unit: rate,
                 confidence: r.curve.confidence,
                 tau: pts.iter().map(|p| p.tau_s).collect(),
                 avar: pts.iter().map(|p| p.avar).collect(),
@@ -139,7 +142,8 @@ struct CoefficientRow {
     report: Option<Quantity>,
 }
 
-fn coefficient_rows(r: &ChannelResult, unit: Option<&RateUnit>) -> Vec<CoefficientRow> {
+fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
+    let unit = r.unit.as_ref();
     let rate = rate_label(unit);
     Term::ALL
         .iter()
@@ -156,7 +160,7 @@ fn coefficient_rows(r: &ChannelResult, unit: Option<&RateUnit>) -> Vec<Coefficie
         .collect()
 }
 
-pub fn csv(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
+pub fn csv(results: &[ChannelResult]) -> String {
     let mut s = String::from(
         "file,name,tau_s,avar,adev,terms,rel_error,alpha,edf,ci_low,ci_high,fit_used,residual\n",
     );
@@ -183,7 +187,7 @@ pub fn csv(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
     }
     s.push_str("\nfile,name,method,terms,objective,term,value,unit,report_value,report_unit\n");
     for r in results {
-        for row in coefficient_rows(r, unit) {
+        for row in coefficient_rows(r) {
             let _ = writeln!(
                 s,
                 "{},{},{},{},{:.9e},{},{},{},{},{}",
@@ -227,7 +231,7 @@ fn header(r: &ChannelResult) -> String {
     )
 }
 
-pub fn markdown(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
+pub fn markdown(results: &[ChannelResult]) -> String {
     let mut s = String::new();
     for r in results {
         let _ = writeln!(s, "## {}\n", header(r));
@@ -252,7 +256,7 @@ pub fn markdown(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
             s,
             "\n| term | coefficient | unit | report value | report unit |\n|---|---:|---|---:|---|"
         );
-        for row in coefficient_rows(r, unit) {
+        for row in coefficient_rows(r) {
             let _ = writeln!(
                 s,
                 "| {} ({}) | {} | {} | {} | {} |",
@@ -275,7 +279,7 @@ pub fn markdown(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
     s
 }
 
-pub fn table(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
+pub fn table(results: &[ChannelResult]) -> String {
     let mut s = String::new();
     for r in results {
         let _ = writeln!(s, "{}", header(r));
@@ -307,7 +311,7 @@ pub fn table(results: &[ChannelResult], unit: Option<&RateUnit>) -> String {
                 r.fit.residuals[i].map_or("-".to_string(), |v| format!("{v:+.4}")),
             );
         }
-        for row in coefficient_rows(r, unit) {
+        for row in coefficient_rows(r) {
             let value = row
                 .value
                 .map_or("off".to_string(), |x| format!("{x:.5e} {}", row.unit));

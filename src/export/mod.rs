@@ -7,6 +7,7 @@ pub mod curves;
 pub mod html;
 pub mod rounding;
 pub mod tables;
+pub mod vio;
 
 pub use atomic::{WriteError, write_atomic};
 pub use rounding::RowScale;

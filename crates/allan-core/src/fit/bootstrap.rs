@@ -23,6 +23,50 @@ pub fn coefficient_uncertainty(
     replicates: usize,
     seed: u64,
 ) -> Result<[Option<f64>; 5], FitError> {
+    let samples = refits(curve, options, replicates, seed)?;
+    let n = samples.len() as f64;
+    Ok(Term::ALL.map(|t| {
+        options.terms.contains(t).then(|| {
+            let mean = samples.iter().map(|s| s[t.index()]).sum::<f64>() / n;
+            (samples
+                .iter()
+                .map(|s| (s[t.index()] - mean).powi(2))
+                .sum::<f64>()
+                / (n - 1.0).max(1.0))
+            .sqrt()
+        })
+    }))
+}
+
+/// The `quantile` (e.g. 0.95) of each coefficient over `replicates` refits drawn with
+/// `seed` (`None` for terms off): an upper bound for a term the fit of the measured curve
+/// set to zero (the empirical quantile, the smallest refit value at or above it).
+pub fn coefficient_quantile(
+    curve: &AllanVariance,
+    options: &FitOptions,
+    replicates: usize,
+    seed: u64,
+    quantile: f64,
+) -> Result<[Option<f64>; 5], FitError> {
+    let samples = refits(curve, options, replicates, seed)?;
+    Ok(Term::ALL.map(|t| {
+        options.terms.contains(t).then(|| {
+            let mut v: Vec<f64> = samples.iter().map(|s| s[t.index()]).collect();
+            v.sort_by(f64::total_cmp);
+            let k = ((quantile * v.len() as f64).ceil() as usize).clamp(1, v.len().max(1)) - 1;
+            v.get(k).copied().unwrap_or(f64::NAN)
+        })
+    }))
+}
+
+/// The coefficients of `replicates` refits of `curve`, each point redrawn from its
+/// chi-squared distribution.
+fn refits(
+    curve: &AllanVariance,
+    options: &FitOptions,
+    replicates: usize,
+    seed: u64,
+) -> Result<Vec<[f64; 5]>, FitError> {
     let used = fit_selection(curve, options)?;
     let pts: Vec<(f64, f64, f64)> = curve
         .points
@@ -57,16 +101,5 @@ pub fn coefficient_uncertainty(
         let (c, _) = fit_points(&tau, &avar, options.method, options.terms)?;
         samples.push(Term::ALL.map(|t| c.get(t).unwrap_or(f64::NAN)));
     }
-    let n = samples.len() as f64;
-    Ok(Term::ALL.map(|t| {
-        options.terms.contains(t).then(|| {
-            let mean = samples.iter().map(|s| s[t.index()]).sum::<f64>() / n;
-            (samples
-                .iter()
-                .map(|s| (s[t.index()] - mean).powi(2))
-                .sum::<f64>()
-                / (n - 1.0).max(1.0))
-            .sqrt()
-        })
-    }))
+    Ok(samples)
 }

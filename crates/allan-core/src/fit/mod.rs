@@ -19,6 +19,6 @@ mod normalized;
 mod problem;
 mod types;
 
-pub use bootstrap::coefficient_uncertainty;
+pub use bootstrap::{coefficient_quantile, coefficient_uncertainty};
 pub use curve::{fit_curve, fit_points, fit_selection, log_residual, objective};
 pub use types::{Fit, FitError, FitMethod, FitOptions};

@@ -220,5 +220,7 @@ pub(super) fn read(
         dt_s: None,
         time_column: None,
         time_jitter: None,
+        notes: Vec::new(),
+        topic: None,
     })
 }

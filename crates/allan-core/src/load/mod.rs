@@ -3,6 +3,8 @@
 //! and can be cancelled; bad input gives a [`LoadError`] naming the file, the line and the
 //! column, never a panic and never a partial table.
 
+#[cfg(feature = "bags")]
+pub mod bag;
 mod binary;
 mod fast;
 mod parallel;
@@ -11,7 +13,6 @@ mod rows;
 mod stream;
 mod text;
 mod time;
-
 mod types;
 
 use std::path::Path;
@@ -30,6 +31,11 @@ pub enum Format {
     #[default]
     Text,
     Binary(BinaryFormat),
+    /// A ROS bag: the `sensor_msgs/Imu` topic named, or the bag's only one.
+    #[cfg(feature = "bags")]
+    Bag {
+        topic: Option<String>,
+    },
 }
 
 /// Reads the channels `columns` (names or 1-based numbers; empty: all) of `path`.
@@ -44,12 +50,14 @@ pub fn load(
         path: path.to_path_buf(),
         source,
     })?;
-    if meta.is_dir() {
-        return Err(LoadError::Directory {
-            path: path.to_path_buf(),
-        });
-    }
+    let directory = || LoadError::Directory {
+        path: path.to_path_buf(),
+    };
     match format {
+        // A ROS 2 bag may be a folder.
+        #[cfg(feature = "bags")]
+        Format::Bag { topic } => bag::read(path, topic.as_deref(), columns, text.ignore_gaps),
+        _ if meta.is_dir() => Err(directory()),
         Format::Text => text::read(path, text, columns, progress),
         Format::Binary(f) => binary::read(path, f, columns, progress),
     }

@@ -226,6 +226,8 @@ pub(super) fn read_rows(
             dt_s: None,
             time_column: time_index.map(|i| header[i].clone()),
             time_jitter: None,
+            notes: Vec::new(),
+            topic: None,
         },
         times,
         time_lines,

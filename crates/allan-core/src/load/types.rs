@@ -47,6 +47,11 @@ pub struct Table {
     pub time_column: Option<String>,
     /// Largest deviation of a time step from `dt_s`, relative to `dt_s`.
     pub time_jitter: Option<f64>,
+    /// What was noticed and worked around while reading (a bag's repeated stamps, the
+    /// messages dropped in its gaps), for the user to see.
+    pub notes: Vec<String>,
+    /// The bag topic read.
+    pub topic: Option<String>,
 }
 
 /// Progress of a load: called with (bytes read, total bytes of the file), and a flag that
@@ -67,6 +72,12 @@ pub enum LoadError {
     },
     #[error("{path}: is a directory, not a file")]
     Directory { path: PathBuf },
+    #[error("{path}: {}{reason}", topic.as_ref().map_or(String::new(), |t| format!("topic {t}: ")))]
+    Bag {
+        path: PathBuf,
+        topic: Option<String>,
+        reason: String,
+    },
     #[error("{path}: line {line}: {message}")]
     Syntax {
         path: PathBuf,
@@ -207,6 +218,8 @@ mod tests {
             dt_s,
             time_column: None,
             time_jitter: None,
+            notes: Vec::new(),
+            topic: None,
         }
     }
 

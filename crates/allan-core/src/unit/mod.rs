@@ -76,6 +76,8 @@ struct RawUnit {
     decimal_comma: Option<bool>,
     header: Option<bool>,
     binary: Option<String>,
+    /// The sensor_msgs/Imu topic of bag runs.
+    topic: Option<String>,
     runs: Vec<String>,
     #[serde(rename = "channel")]
     channels: Vec<RawChannel>,
@@ -147,8 +149,16 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
         }
         _ => {}
     }
+    let base = path.parent().unwrap_or(Path::new("."));
+    let runs: Vec<PathBuf> = raw.runs.iter().map(|r| base.join(r)).collect();
+    #[cfg(feature = "bags")]
+    let bags = raw.topic.is_some() || runs.iter().any(|r| crate::load::bag::is_bag(r));
+    #[cfg(not(feature = "bags"))]
+    let bags = false;
     let input = match &raw.input {
         Some(s) => s.parse::<SampleKind>().map_err(invalid)?,
+        // A bag's IMU messages are rates.
+        None if bags => SampleKind::Rate,
         None => SampleKind::Increments,
     };
     let delimiter = match raw.delimiter.as_deref() {
@@ -164,13 +174,21 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
         }
     };
     let format = match &raw.binary {
+        Some(_) if bags => {
+            return Err(invalid(
+                "'binary' and bag runs ('topic') exclude each other".into(),
+            ));
+        }
         Some(b) => Format::Binary(b.parse::<BinaryFormat>().map_err(invalid)?),
+        #[cfg(feature = "bags")]
+        None if bags => Format::Bag {
+            topic: raw.topic.clone(),
+        },
         None => Format::Text,
     };
-    let base = path.parent().unwrap_or(Path::new("."));
-    let runs: Vec<PathBuf> = raw.runs.iter().map(|r| base.join(r)).collect();
     for (r, resolved) in raw.runs.iter().zip(&runs) {
-        if !resolved.is_file() {
+        // A ROS 2 bag may be a folder.
+        if !(resolved.is_file() || bags && resolved.is_dir()) {
             return Err(invalid(format!(
                 "run '{r}' ({}) is not a file",
                 resolved.display()

@@ -39,6 +39,8 @@ struct OutUnit {
     header: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     binary: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    topic: Option<String>,
     runs: Vec<String>,
     #[serde(rename = "channel")]
     channels: Vec<OutChannel>,
@@ -76,9 +78,11 @@ pub fn to_toml(unit: &UnitSpec, base: &Path) -> Result<String, WriteUnitError> {
         Delimiter::Tab => "tab",
         Delimiter::Whitespace => "space",
     });
-    let binary = match &unit.format {
-        Format::Text => None,
-        Format::Binary(b) => Some(b.to_string()),
+    let (binary, topic) = match &unit.format {
+        Format::Text => (None, None),
+        Format::Binary(b) => (Some(b.to_string()), None),
+        #[cfg(feature = "bags")]
+        Format::Bag { topic } => (None, topic.clone()),
     };
     let out = OutUnit {
         name: unit.name.clone(),
@@ -94,6 +98,7 @@ pub fn to_toml(unit: &UnitSpec, base: &Path) -> Result<String, WriteUnitError> {
         decimal_comma: unit.text.decimal_comma,
         header: unit.text.header,
         binary,
+        topic,
         runs: unit
             .runs
             .iter()

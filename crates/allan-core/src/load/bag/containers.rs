@@ -1,0 +1,179 @@
+//! The three bag containers, each read in one pass in record order: every message is
+//! handed to a callback with its topic, record time (ns) and serialised body. ROS 1 through
+//! `rosbag` (bz2 and lz4 chunks), ROS 2 SQLite through `rusqlite` (read-only), MCAP through
+//! `mcap` (zstd and lz4 chunks).
+
+use std::path::Path;
+
+/// A topic as the container declares it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Topic {
+    pub name: String,
+    pub msg_type: String,
+    /// ROS 1 serialisation, else CDR.
+    pub ros1: bool,
+}
+
+/// What is done with each message: `(topic, record time in ns, body)`.
+pub type Visit<'a> = dyn FnMut(&Topic, i64, &[u8]) -> Result<(), String> + 'a;
+
+fn mmap(path: &Path) -> Result<memmap2::Mmap, String> {
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    // SAFETY: the file is only read; a file changed under the map while it is read is the
+    // documented hazard of memory maps (the bytes read may then be inconsistent, which the
+    // container's checks catch as a format error).
+    unsafe { memmap2::Mmap::map(&file) }.map_err(|e| e.to_string())
+}
+
+/// The index position of a ROS 1 bag's header record, `None` when there is no readable one.
+/// Layout: `#ROSBAG V2.0\n`, then the record: header length, fields `length name=value`
+/// (op = 0x03, index_pos u64, conn_count, chunk_count), data length, padding.
+fn ros1_index_pos(bytes: &[u8]) -> Option<u64> {
+    let magic = b"#ROSBAG V2.0\n";
+    let rest = bytes.strip_prefix(magic.as_slice())?;
+    let len = u32::from_le_bytes(rest.get(..4)?.try_into().ok()?) as usize;
+    let mut fields = rest.get(4..4 + len)?;
+    while fields.len() >= 4 {
+        let n = u32::from_le_bytes(fields[..4].try_into().ok()?) as usize;
+        let field = fields.get(4..4 + n)?;
+        if let Some(v) = field.strip_prefix(b"index_pos=".as_slice()) {
+            return Some(u64::from_le_bytes(v.get(..8)?.try_into().ok()?));
+        }
+        fields = &fields[4 + n..];
+    }
+    None
+}
+
+/// A ROS 1 `.bag` (format 2.0).
+pub fn ros1(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
+    use rosbag::{ChunkRecord, MessageRecord, RosBag};
+    // The reader slices up to the index position unchecked: a truncated file is refused
+    // here first.
+    let bytes = mmap(path)?;
+    match ros1_index_pos(&bytes) {
+        None => return Err("not a ROS 1 bag (no #ROSBAG V2.0 header)".into()),
+        Some(0) => {
+            return Err(
+                "the bag was not closed (no index): reindex it with `rosbag reindex`".into(),
+            );
+        }
+        Some(p) if p > bytes.len() as u64 => {
+            return Err(format!(
+                "truncated: the index is at byte {p}, the file has {} bytes",
+                bytes.len()
+            ));
+        }
+        Some(_) => {}
+    }
+    drop(bytes);
+    let bag = RosBag::new(path).map_err(|e| e.to_string())?;
+    let mut topics: std::collections::HashMap<u32, Topic> = std::collections::HashMap::new();
+    for record in bag.chunk_records() {
+        let record = record.map_err(|e| format!("a damaged or truncated chunk ({e})"))?;
+        let ChunkRecord::Chunk(chunk) = record else {
+            continue;
+        };
+        for msg in chunk.messages() {
+            match msg.map_err(|e| format!("a damaged record ({e})"))? {
+                MessageRecord::Connection(c) => {
+                    topics.insert(
+                        c.id,
+                        Topic {
+                            name: c.topic.to_string(),
+                            msg_type: c.tp.to_string(),
+                            ros1: true,
+                        },
+                    );
+                }
+                MessageRecord::MessageData(m) => {
+                    let topic = topics.get(&m.conn_id).ok_or_else(|| {
+                        format!(
+                            "a message of connection {} before its declaration",
+                            m.conn_id
+                        )
+                    })?;
+                    let t = i64::try_from(m.time)
+                        .map_err(|_| "a record time out of range".to_string())?;
+                    visit(topic, t, m.data)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A ROS 2 SQLite `.db3`.
+pub fn sqlite(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
+    use rusqlite::{Connection, OpenFlags};
+    let db = Connection::open_with_flags(
+        path,
+        OpenFlags::SQLITE_OPEN_READ_ONLY | OpenFlags::SQLITE_OPEN_NO_MUTEX,
+    )
+    .map_err(|e| e.to_string())?;
+    let sql = |e: rusqlite::Error| format!("not a readable ROS 2 bag ({e})");
+    let mut topics = std::collections::HashMap::new();
+    {
+        let mut q = db
+            .prepare("SELECT id, name, type, serialization_format FROM topics")
+            .map_err(sql)?;
+        let rows = q
+            .query_map([], |r| {
+                Ok((
+                    r.get::<_, i64>(0)?,
+                    r.get::<_, String>(1)?,
+                    r.get::<_, String>(2)?,
+                    r.get::<_, String>(3)?,
+                ))
+            })
+            .map_err(sql)?;
+        for row in rows {
+            let (id, name, msg_type, format) = row.map_err(sql)?;
+            topics.insert(
+                id,
+                Topic {
+                    name,
+                    msg_type,
+                    ros1: format == "ros1",
+                },
+            );
+        }
+    }
+    let mut q = db
+        .prepare("SELECT topic_id, timestamp, data FROM messages ORDER BY timestamp, id")
+        .map_err(sql)?;
+    let mut rows = q.query([]).map_err(sql)?;
+    while let Some(row) = rows.next().map_err(sql)? {
+        let id: i64 = row.get(0).map_err(sql)?;
+        let t: i64 = row.get(1).map_err(sql)?;
+        let data = row
+            .get_ref(2)
+            .map_err(sql)?
+            .as_blob()
+            .map_err(|e| sql(e.into()))?;
+        let topic = topics
+            .get(&id)
+            .ok_or_else(|| format!("a message of topic id {id}, which the bag does not declare"))?;
+        visit(topic, t, data)?;
+    }
+    Ok(())
+}
+
+/// An MCAP file.
+pub fn mcap(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
+    let bytes = mmap(path)?;
+    let stream =
+        mcap::MessageStream::new(&bytes).map_err(|e| format!("not a readable MCAP file ({e})"))?;
+    let mut topics: std::collections::HashMap<u16, Topic> = std::collections::HashMap::new();
+    for msg in stream {
+        let msg = msg.map_err(|e| format!("a damaged or truncated MCAP record ({e})"))?;
+        let ch = &msg.channel;
+        let topic = topics.entry(ch.id).or_insert_with(|| Topic {
+            name: ch.topic.clone(),
+            msg_type: ch.schema.as_ref().map_or(String::new(), |s| s.name.clone()),
+            ros1: ch.message_encoding == "ros1",
+        });
+        let t = i64::try_from(msg.log_time).map_err(|_| "a log time out of range".to_string())?;
+        visit(topic, t, &msg.data)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,163 @@
+//! `allan-studio imu-config FILE... --target kalibr|openvins|vins|orbslam3`: the noise block
+//! of a visual-inertial estimator's config from the MPO fits of the six IMU axes of ROS bags
+//! (or CSV files with the columns gyro_x..z in rad/s and accel_x..z in m/s^2 and a time
+//! column).
+
+use std::path::{Path, PathBuf};
+
+use allan_core::confidence::ONE_SIGMA;
+use allan_core::fit::FitOptions;
+use allan_core::load::bag::{CHANNELS, is_bag};
+use allan_core::load::{Format, TextOptions, load, sample_interval};
+use allan_core::{AnalysisOptions, SampleKind, analyze_samples};
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+
+use crate::export::vio::{Axes, AxisNoise, Coefficient, ImuNoise, Target, axis_noise, config_text};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TargetArg {
+    Kalibr,
+    Openvins,
+    Vins,
+    Orbslam3,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AxesArg {
+    Worst,
+    Mean,
+}
+
+#[derive(Debug, Args)]
+pub struct ImuConfigArgs {
+    /// ROS bags (or CSV files with gyro_x..z, accel_x..z and a time column); several are
+    /// averaged axis by axis.
+    #[arg(required = true)]
+    files: Vec<PathBuf>,
+    /// The sensor_msgs/Imu topic (default: the bag's only one).
+    #[arg(long)]
+    topic: Option<String>,
+    #[arg(long, value_enum)]
+    target: TargetArg,
+    /// One value per sensor: the worst axis, or the mean of the three.
+    #[arg(long, value_enum, default_value_t = AxesArg::Worst)]
+    axes: AxesArg,
+    /// Multiply every value by this (estimators are often tuned with inflated noise).
+    #[arg(long, default_value_t = 1.0)]
+    inflate: f64,
+    /// Bootstrap refits for the upper bound of a K the fit sets to zero.
+    #[arg(long, default_value_t = 100)]
+    bootstrap: usize,
+    /// Read on over gaps (dropped messages) in the stamps.
+    #[arg(long)]
+    ignore_gaps: bool,
+    /// Write there (atomically) instead of stdout.
+    #[arg(long, short)]
+    output: Option<PathBuf>,
+}
+
+/// The six axes of one recording and its sample interval.
+fn recording(
+    path: &Path,
+    a: &ImuConfigArgs,
+) -> anyhow::Result<([AxisNoise; 6], f64, Option<String>)> {
+    let bag = is_bag(path);
+    if a.topic.is_some() && !bag {
+        bail!(
+            "{}: --topic is for ROS bags (.bag, .db3, .mcap)",
+            path.display()
+        );
+    }
+    let format = if bag {
+        Format::Bag {
+            topic: a.topic.clone(),
+        }
+    } else {
+        Format::Text
+    };
+    let text = TextOptions {
+        ignore_gaps: a.ignore_gaps,
+        ..Default::default()
+    };
+    let columns: Vec<String> = CHANNELS.iter().map(|c| c.to_string()).collect();
+    let table = load(path, &format, &text, &columns, None)?;
+    for note in &table.notes {
+        eprintln!("allan-studio: {}: {note}", path.display());
+    }
+    let (dt_s, _) = sample_interval(None, &table, None)?;
+    let topic = table.topic.clone();
+    let analysis = AnalysisOptions {
+        confidence: Some(ONE_SIGMA),
+        ..Default::default()
+    };
+    let fit = FitOptions::default();
+    let axes: Vec<AxisNoise> = table
+        .columns
+        .into_iter()
+        .map(|c| {
+            let name = c.name.clone();
+            analyze_samples(c.values, dt_s, SampleKind::Rate, 1.0, &analysis)
+                .map_err(anyhow::Error::from)
+                .and_then(|curve| axis_noise(&curve, &fit, a.bootstrap).map_err(anyhow::Error::msg))
+                .with_context(|| format!("{}: {name}", path.display()))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let axes: [AxisNoise; 6] = axes.try_into().map_err(|_| anyhow::anyhow!("six axes"))?;
+    Ok((axes, dt_s, topic))
+}
+
+/// The mean of each axis over the recordings (a bound stays a bound).
+fn mean_axes(all: &[[AxisNoise; 6]]) -> [AxisNoise; 6] {
+    let n = all.len() as f64;
+    std::array::from_fn(|i| {
+        let k = all.iter().map(|r| r[i].k.value()).sum::<f64>() / n;
+        let bound = all.iter().find_map(|r| match r[i].k {
+            Coefficient::Bound(_, how) => Some(how),
+            Coefficient::Fitted(_) => None,
+        });
+        let bs: Vec<f64> = all.iter().filter_map(|r| r[i].b).collect();
+        AxisNoise {
+            n: all.iter().map(|r| r[i].n).sum::<f64>() / n,
+            k: bound.map_or(Coefficient::Fitted(k), |how| Coefficient::Bound(k, how)),
+            b: (bs.len() == all.len()).then(|| bs.iter().sum::<f64>() / n),
+        }
+    })
+}
+
+pub fn run(a: &ImuConfigArgs) -> anyhow::Result<()> {
+    if !(a.inflate.is_finite() && a.inflate > 0.0) {
+        bail!("--inflate {} must be a number > 0", a.inflate);
+    }
+    let mut all = Vec::new();
+    let mut dts = Vec::new();
+    let mut topic = a.topic.clone();
+    for path in &a.files {
+        let (axes, dt_s, read) = recording(path, a)?;
+        all.push(axes);
+        dts.push(dt_s);
+        topic = topic.or(read);
+    }
+    let noise = ImuNoise {
+        topic,
+        rate_hz: dts.len() as f64 / dts.iter().sum::<f64>(),
+        sources: a.files.iter().map(|p| p.display().to_string()).collect(),
+        axes: mean_axes(&all),
+    };
+    let target = match a.target {
+        TargetArg::Kalibr => Target::Kalibr,
+        TargetArg::Openvins => Target::OpenVins,
+        TargetArg::Vins => Target::Vins,
+        TargetArg::Orbslam3 => Target::OrbSlam3,
+    };
+    let axes = match a.axes {
+        AxesArg::Worst => Axes::Worst,
+        AxesArg::Mean => Axes::Mean,
+    };
+    let program = format!("Allan Studio {}", env!("CARGO_PKG_VERSION"));
+    let (text, warnings) = config_text(&noise, target, axes, a.inflate, &program);
+    for w in &warnings {
+        eprintln!("allan-studio: warning: {w}");
+    }
+    super::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
+}

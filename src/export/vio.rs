@@ -1,0 +1,286 @@
+//! IMU noise parameters for visual-inertial estimators, from the MPO fits of the six axes:
+//! Kalibr `imu.yaml`, the OpenVINS `kalibr_imu_chain.yaml` block, VINS-Mono/Fusion and
+//! ORB-SLAM3 keys. All take continuous-time values: the noise density is the white-noise
+//! coefficient N (u/sqrt(s) is u/s/sqrt(Hz)), the random walk the rate random walk K
+//! (u/s^1.5 is u/s^2/sqrt(Hz)), in SI units: rad/s/sqrt(Hz), rad/s^2/sqrt(Hz),
+//! m/s^2/sqrt(Hz), m/s^3/sqrt(Hz).
+
+use std::fmt::Write;
+
+use allan_core::fit::{FitOptions, coefficient_quantile, fit_curve};
+use allan_core::{AllanVariance, Term};
+
+use crate::figure::tangent;
+
+/// The estimator the block is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    Kalibr,
+    OpenVins,
+    Vins,
+    OrbSlam3,
+}
+
+/// How the three axes of a sensor become one value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axes {
+    /// The largest of the three (the estimator then never trusts an axis too much).
+    Worst,
+    Mean,
+}
+
+/// A coefficient of one axis: fitted, or an upper bound where the fit set it to zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Coefficient {
+    Fitted(f64),
+    /// Not resolved; the bound and where it comes from.
+    Bound(f64, &'static str),
+}
+
+impl Coefficient {
+    pub fn value(self) -> f64 {
+        match self {
+            Coefficient::Fitted(v) | Coefficient::Bound(v, _) => v,
+        }
+    }
+
+    fn text(self) -> String {
+        match self {
+            Coefficient::Fitted(v) => format!("{v:.4e}"),
+            Coefficient::Bound(v, how) => format!("< {v:.4e} ({how})"),
+        }
+    }
+}
+
+/// One axis: N, K and (for reference) B, in SI units of its sensor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisNoise {
+    pub n: f64,
+    pub k: Coefficient,
+    pub b: Option<f64>,
+}
+
+/// What the block is made from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImuNoise {
+    pub topic: Option<String>,
+    pub rate_hz: f64,
+    /// The recordings, for the header comment.
+    pub sources: Vec<String>,
+    /// gyro x y z, then accel x y z.
+    pub axes: [AxisNoise; 6],
+}
+
+const AXIS: [&str; 3] = ["x", "y", "z"];
+
+/// One sensor's N or K (`pick`) over its axes as `axes` says, and the comment that shows
+/// the per-axis values and which was taken.
+fn combine(v: &[AxisNoise], pick: impl Fn(&AxisNoise) -> Coefficient, axes: Axes) -> (f64, String) {
+    let values: Vec<Coefficient> = v.iter().map(&pick).collect();
+    let per_axis: Vec<String> = values
+        .iter()
+        .zip(AXIS)
+        .map(|(c, a)| format!("{a} {}", c.text()))
+        .collect();
+    let (value, which) = match axes {
+        Axes::Worst => {
+            let (i, c) = values
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.value().total_cmp(&b.1.value()))
+                .expect("three axes");
+            (c.value(), format!("worst axis ({}) taken", AXIS[i]))
+        }
+        Axes::Mean => (
+            values.iter().map(|c| c.value()).sum::<f64>() / 3.0,
+            "mean of the axes taken".to_string(),
+        ),
+    };
+    (value, format!("{}; {which}", per_axis.join(", ")))
+}
+
+/// N, K and B of one axis's curve (SI units), K bounded where the fit sets it to zero: the
+/// bootstrap's 95 % quantile, else the +1/2 tangent (IEEE 952's slope read-off).
+pub fn axis_noise(
+    curve: &AllanVariance,
+    fit: &FitOptions,
+    bootstrap: usize,
+) -> Result<AxisNoise, String> {
+    let f = fit_curve(curve, fit).map_err(|e| e.to_string())?;
+    let get = |t: Term| f.coefficients.get(t).filter(|v| *v > 0.0);
+    let n = get(Term::N).ok_or("the white noise N is not resolved")?;
+    let k = match get(Term::K) {
+        Some(k) => Coefficient::Fitted(k),
+        None => {
+            let q = if bootstrap > 0 {
+                coefficient_quantile(curve, fit, bootstrap, 0x5eed, 0.95)
+                    .map_err(|e| e.to_string())?[Term::K.index()]
+            } else {
+                None
+            };
+            match q.filter(|v| *v > 0.0) {
+                Some(b) => Coefficient::Bound(b, "95 % of the bootstrap refits"),
+                None => {
+                    let t = tangent(&curve.points, Term::K, fit.max_error)
+                        .ok_or("K is not resolved and no point bounds it")?;
+                    Coefficient::Bound(t.coefficient, "the +1/2 tangent")
+                }
+            }
+        }
+    };
+    Ok(AxisNoise {
+        n,
+        k,
+        b: get(Term::B),
+    })
+}
+
+/// One value of the block: key, value, unit and its comment lines.
+struct Entry {
+    key: &'static str,
+    value: f64,
+    unit: &'static str,
+    what: String,
+}
+
+/// The config text for `target` and the warnings (also written into it) for stderr.
+pub fn config_text(
+    noise: &ImuNoise,
+    target: Target,
+    axes: Axes,
+    inflate: f64,
+    program: &str,
+) -> (String, Vec<String>) {
+    let (gyro, accel) = noise.axes.split_at(3);
+    let (gn, gn_c) = combine(gyro, |a| Coefficient::Fitted(a.n), axes);
+    let (gk, gk_c) = combine(gyro, |a| a.k, axes);
+    let (an, an_c) = combine(accel, |a| Coefficient::Fitted(a.n), axes);
+    let (ak, ak_c) = combine(accel, |a| a.k, axes);
+    let mut warnings = Vec::new();
+    for (v, sensor) in [(gyro, "gyro"), (accel, "accel")] {
+        for (a, axis) in v.iter().zip(AXIS) {
+            if let Coefficient::Bound(b, how) = a.k {
+                warnings.push(format!(
+                    "{sensor} {axis}: the rate random walk K is not resolved (the fit set it to zero, or the run is too short for the +1/2 slope); the upper bound {b:.4e} ({how}) is written instead"
+                ));
+            }
+        }
+    }
+    let entries = [
+        Entry {
+            key: "accelerometer_noise_density",
+            value: an * inflate,
+            unit: "m/s^2/sqrt(Hz)",
+            what: format!("accel white noise N: {an_c}"),
+        },
+        Entry {
+            key: "accelerometer_random_walk",
+            value: ak * inflate,
+            unit: "m/s^3/sqrt(Hz)",
+            what: format!("accel rate random walk K: {ak_c}"),
+        },
+        Entry {
+            key: "gyroscope_noise_density",
+            value: gn * inflate,
+            unit: "rad/s/sqrt(Hz)",
+            what: format!("gyro white noise N: {gn_c}"),
+        },
+        Entry {
+            key: "gyroscope_random_walk",
+            value: gk * inflate,
+            unit: "rad/s^2/sqrt(Hz)",
+            what: format!("gyro rate random walk K: {gk_c}"),
+        },
+    ];
+    let key = |e: &Entry| -> &'static str {
+        match (target, e.key) {
+            (Target::Vins, "accelerometer_noise_density") => "acc_n",
+            (Target::Vins, "accelerometer_random_walk") => "acc_w",
+            (Target::Vins, "gyroscope_noise_density") => "gyr_n",
+            (Target::Vins, "gyroscope_random_walk") => "gyr_w",
+            (Target::OrbSlam3, "accelerometer_noise_density") => "IMU.NoiseAcc",
+            (Target::OrbSlam3, "accelerometer_random_walk") => "IMU.AccWalk",
+            (Target::OrbSlam3, "gyroscope_noise_density") => "IMU.NoiseGyro",
+            (Target::OrbSlam3, "gyroscope_random_walk") => "IMU.GyroWalk",
+            (_, k) => k,
+        }
+    };
+    let mut s = String::new();
+    if matches!(target, Target::OpenVins | Target::Vins | Target::OrbSlam3) {
+        s.push_str("%YAML:1.0\n");
+    }
+    let _ = writeln!(
+        s,
+        "# {program}: IMU noise from the MPO fit of the Allan variance of each axis"
+    );
+    let _ = writeln!(s, "# of {}", noise.sources.join(", "));
+    s.push_str("# Continuous-time values (noise density = N, random walk = K), SI units.\n");
+    if inflate != 1.0 {
+        let _ = writeln!(
+            s,
+            "# Every value below is inflated by {inflate} (the fitted values times {inflate})."
+        );
+    }
+    for w in &warnings {
+        let _ = writeln!(s, "# NOTE: {w}");
+    }
+    let b = |v: &[AxisNoise]| -> String {
+        v.iter()
+            .zip(AXIS)
+            .map(|(a, x)| {
+                a.b.map_or(format!("{x} not resolved"), |b| format!("{x} {b:.4e}"))
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(
+        s,
+        "# Bias instability B, for reference (not an input of this estimator): gyro {} rad/s, accel {} m/s^2",
+        b(gyro),
+        b(accel)
+    );
+    let indent = if target == Target::OpenVins { "  " } else { "" };
+    if target == Target::OpenVins {
+        s.push_str("imu0:\n  T_i_b:\n");
+        for r in 0..4 {
+            let row: Vec<&str> = (0..4).map(|c| if r == c { "1.0" } else { "0.0" }).collect();
+            let _ = writeln!(s, "    - [{}]", row.join(", "));
+        }
+    }
+    for e in &entries {
+        let _ = writeln!(s, "{indent}# {} ({}, continuous-time)", e.what, e.unit);
+        let _ = writeln!(s, "{indent}{}: {:e}", key(e), e.value);
+    }
+    let topic = noise.topic.as_deref().unwrap_or("/imu0");
+    match target {
+        Target::Kalibr => {
+            let _ = writeln!(s, "rostopic: {topic}");
+            let _ = writeln!(
+                s,
+                "update_rate: {:.3}  # Hz, from the header stamps",
+                noise.rate_hz
+            );
+        }
+        Target::OpenVins => {
+            let _ = writeln!(s, "  model: calibrated");
+            let _ = writeln!(s, "  rostopic: {topic}");
+            let _ = writeln!(s, "  time_offset: 0.0");
+            let _ = writeln!(
+                s,
+                "  update_rate: {:.3}  # Hz, from the header stamps",
+                noise.rate_hz
+            );
+        }
+        Target::Vins => {
+            let _ = writeln!(s, "imu_topic: \"{topic}\"");
+        }
+        Target::OrbSlam3 => {
+            let _ = writeln!(
+                s,
+                "IMU.Frequency: {:.3}  # Hz, from the header stamps",
+                noise.rate_hz
+            );
+        }
+    }
+    (s, warnings)
+}
