@@ -251,3 +251,61 @@ fn edit_import_reanalyses_in_place_and_choices_are_remembered() {
     assert_eq!(offered.columns[0].name, "GX");
     assert_eq!(offered.interval, Interval::Dt(0.02));
 }
+
+#[test]
+fn a_bag_opens_as_an_imu_unit_without_the_dialog() {
+    let mut h = harness();
+    let bag = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/bags/imu_mcap");
+    command(&mut h, Command::Open(vec![bag.clone()]));
+    assert!(
+        h.state().model.import.is_none(),
+        "no import dialog for a bag"
+    );
+    assert!(
+        h.state().model.errors.is_empty(),
+        "{:?}",
+        h.state().model.errors
+    );
+    let s = &h.state().model.sources[0];
+    let names: Vec<&str> = s
+        .unit
+        .spec
+        .channels
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "gyro_x", "gyro_y", "gyro_z", "accel_x", "accel_y", "accel_z"
+        ]
+    );
+    assert_eq!(s.unit.spec.channels[0].sensor, SensorKind::Gyro);
+    assert_eq!(s.unit.spec.channels[0].unit.label, "rad/s");
+    // The curve is the one the CLI computes from the same bag.
+    let curve = s.curve(0, 0);
+    assert!((curve.dt_s - 0.01).abs() < 1e-12);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_allan-studio"))
+        .args([
+            "analyze",
+            bag.to_str().unwrap(),
+            "--format",
+            "json",
+            "--columns",
+            "gyro_x",
+        ])
+        .output()
+        .unwrap();
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let avar: Vec<f64> = json["channels"][0]["avar"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert_eq!(curve.points.len(), avar.len());
+    for (p, a) in curve.points.iter().zip(&avar) {
+        // The same samples; the sums may round in another order (last bits).
+        assert!((p.avar / a - 1.0).abs() < 1e-12, "{} {a}", p.avar);
+    }
+}

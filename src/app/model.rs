@@ -3,7 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
-use allan_core::unit::to_toml;
+use allan_core::load::bag::is_bag;
+use allan_core::unit::{imu_unit, to_toml};
 use allan_worker::{JobHandle, LoadedUnit, Output, WorkerError};
 
 use super::command::{Command, CurveId};
@@ -298,6 +299,7 @@ impl Model {
     /// unit; a file that cannot be read is listed, the others stay).
     pub fn open(&mut self, paths: Vec<PathBuf>) {
         let mut data = Vec::new();
+        let mut bags = Vec::new();
         for p in paths
             .into_iter()
             .map(|p| std::path::absolute(&p).unwrap_or(p))
@@ -313,12 +315,33 @@ impl Model {
                     }
                     Err(e) => self.errors.push(e),
                 },
+                _ if is_bag(&p) => bags.push(p),
                 _ => data.push(p),
             }
         }
         if !data.is_empty() {
             self.request_import(&data, None, None);
         }
+        if !bags.is_empty() {
+            self.open_bags(bags);
+        }
+    }
+
+    /// Opens ROS bags as the runs of one IMU unit (six channels, each bag's Imu topic), no
+    /// import dialog needed; bags already open are re-analysed in their place.
+    fn open_bags(&mut self, paths: Vec<PathBuf>) {
+        let replace = self
+            .sources
+            .iter()
+            .find(|s| s.opened == paths)
+            .map(|s| s.id);
+        let unit = imu_unit(&paths, None);
+        let kind = JobKind::Open {
+            paths,
+            replace,
+            import: None,
+        };
+        self.jobs.open(Opening::Import(unit), kind, &self.settings);
     }
 
     /// Previews data files for the import dialog (on the worker); unreadable ones go to
@@ -340,6 +363,10 @@ impl Model {
         replace: Option<u64>,
         import: Option<ImportSpec>,
     ) {
+        // Bags have no unit file (a session lists them as they were opened).
+        if import.is_none() && !paths.is_empty() && paths.iter().all(|p| is_bag(p)) {
+            return self.open_bags(paths);
+        }
         let replace = replace.or_else(|| {
             self.sources
                 .iter()

@@ -135,6 +135,25 @@ pub fn axis_noise(
     })
 }
 
+/// `v` in full precision (it reads back to the same float64) as a float for YAML 1.1
+/// readers too (PyYAML, which Kalibr uses, takes `1e-3` for a string): a mantissa with a
+/// point and an exponent with its sign, e.g. `9.3359e-5`, `2.0e+0`.
+pub fn yaml_float(v: f64) -> String {
+    let s = format!("{v:e}");
+    let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+    let mantissa = if mantissa.contains('.') {
+        mantissa.to_string()
+    } else {
+        format!("{mantissa}.0")
+    };
+    let exponent = if exponent.starts_with('-') {
+        exponent.to_string()
+    } else {
+        format!("+{exponent}")
+    };
+    format!("{mantissa}e{exponent}")
+}
+
 /// One value of the block: key, value, unit and its comment lines.
 struct Entry {
     key: &'static str,
@@ -249,7 +268,7 @@ pub fn config_text(
     }
     for e in &entries {
         let _ = writeln!(s, "{indent}# {} ({}, continuous-time)", e.what, e.unit);
-        let _ = writeln!(s, "{indent}{}: {:e}", key(e), e.value);
+        let _ = writeln!(s, "{indent}{}: {}", key(e), yaml_float(e.value));
     }
     let topic = noise.topic.as_deref().unwrap_or("/imu0");
     match target {
@@ -283,4 +302,22 @@ pub fn config_text(
         }
     }
     (s, warnings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::yaml_float;
+
+    #[test]
+    fn yaml_floats_keep_every_digit_and_read_as_floats() {
+        for (v, text) in [
+            (9.335914237834632e-5, "9.335914237834632e-5"),
+            (2.0, "2.0e+0"),
+            (150.0, "1.5e+2"),
+            (1e-3, "1.0e-3"),
+        ] {
+            assert_eq!(yaml_float(v), text);
+            assert_eq!(yaml_float(v).parse::<f64>().unwrap(), v);
+        }
+    }
 }

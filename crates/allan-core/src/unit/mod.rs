@@ -272,3 +272,53 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
         channels,
     })
 }
+
+/// The unit of IMU bags opened without a unit file: the runs `runs`, the topic `topic` (or
+/// each bag's only Imu topic), six channels (gyro_x..z in rad/s, accel_x..z in m/s^2) as
+/// rates, read on over dropped messages.
+#[cfg(feature = "bags")]
+pub fn imu_unit(runs: &[PathBuf], topic: Option<String>) -> UnitSpec {
+    use crate::load::bag::CHANNELS;
+    let first = runs.first().cloned().unwrap_or_default();
+    let stem = first
+        .file_stem()
+        .map_or("bag".into(), |s| s.to_string_lossy().into_owned());
+    let channels = CHANNELS
+        .iter()
+        .map(|&c| {
+            let gyro = c.starts_with("gyro");
+            ChannelSpec {
+                name: c.to_string(),
+                sensor: if gyro {
+                    SensorKind::Gyro
+                } else {
+                    SensorKind::Accelerometer
+                },
+                column: c.to_string(),
+                scale: 1.0,
+                unit: (if gyro { "rad/s" } else { "m/s^2" })
+                    .parse()
+                    .expect("known unit"),
+                limits: [None; 5],
+            }
+        })
+        .collect();
+    UnitSpec {
+        path: first,
+        name: if runs.len() > 1 {
+            format!("{stem} (+{} runs)", runs.len() - 1)
+        } else {
+            stem
+        },
+        dt_s: None,
+        fallback_dt_s: None,
+        input: SampleKind::Rate,
+        format: Format::Bag { topic },
+        text: TextOptions {
+            ignore_gaps: true,
+            ..Default::default()
+        },
+        runs: runs.to_vec(),
+        channels,
+    }
+}
