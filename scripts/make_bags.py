@@ -70,32 +70,32 @@ def text(ros, data):
     return STORES[ros].types["std_msgs/msg/String"](data=data)
 
 
+def fill(w, ros, ts, gyro, accel):
+    """The Imu messages (recorded 2 ms after their stamp, as a driver would) and a status
+    string every 100 of them, serialised for ROS `ros` (1 or 2), into the open writer `w`."""
+    store = STORES[ros]
+    serialize = store.serialize_ros1 if ros == 1 else store.serialize_cdr
+    imu = w.add_connection(IMU, "sensor_msgs/msg/Imu", typestore=store)
+    other = w.add_connection(OTHER, "std_msgs/msg/String", typestore=store)
+    for i, (t, g, a) in enumerate(zip(ts, gyro, accel)):
+        w.write(imu, t + 2_000_000, serialize(message(ros, t, g, a), "sensor_msgs/msg/Imu"))
+        if i % 100 == 0:
+            w.write(other, t + 3_000_000, serialize(text(ros, f"ok {i}"), "std_msgs/msg/String"))
+
+
 def write_ros1(path, ts, gyro, accel, compression=None):
-    store = STORES[1]
     path.unlink(missing_ok=True)
     w = Writer1(path)
     if compression:
         w.set_compression(compression)
     with w:
-        imu = w.add_connection(IMU, "sensor_msgs/msg/Imu", typestore=store)
-        other = w.add_connection(OTHER, "std_msgs/msg/String", typestore=store)
-        for i, (t, g, a) in enumerate(zip(ts, gyro, accel)):
-            # Record time a little after the stamp, as a driver would.
-            w.write(imu, t + 2_000_000, store.serialize_ros1(message(1, t, g, a), "sensor_msgs/msg/Imu"))
-            if i % 100 == 0:
-                w.write(other, t + 3_000_000, store.serialize_ros1(text(1, f"ok {i}"), "std_msgs/msg/String"))
+        fill(w, 1, ts, gyro, accel)
 
 
 def write_ros2(path, ts, gyro, accel, plugin):
-    store = STORES[2]
     shutil.rmtree(path, ignore_errors=True)
     with Writer2(path, version=8, storage_plugin=plugin) as w:
-        imu = w.add_connection(IMU, "sensor_msgs/msg/Imu", typestore=store)
-        other = w.add_connection(OTHER, "std_msgs/msg/String", typestore=store)
-        for i, (t, g, a) in enumerate(zip(ts, gyro, accel)):
-            w.write(imu, t + 2_000_000, store.serialize_cdr(message(2, t, g, a), "sensor_msgs/msg/Imu"))
-            if i % 100 == 0:
-                w.write(other, t + 3_000_000, store.serialize_cdr(text(2, f"ok {i}"), "std_msgs/msg/String"))
+        fill(w, 2, ts, gyro, accel)
 
 
 def main():

@@ -14,6 +14,25 @@ use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{AnalysisOptions, SampleKind, analyze_samples};
 use allan_studio::export::vio::{Coefficient, axis_noise};
 
+/// Runs the built binary with `args`.
+fn run(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_allan-studio"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// Runs the built binary, which must succeed, and gives its stdout.
+fn run_ok(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/bags")
@@ -93,12 +112,7 @@ fn topics_are_listed_with_type_count_and_rate() {
         assert!(list[1].msg_type.ends_with("String"));
         assert_eq!(list[1].count, 4);
     }
-    let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
-        .args(["topics", data("imu_mcap").to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let text = String::from_utf8(out.stdout).unwrap();
+    let text = run_ok(&["topics", data("imu_mcap").to_str().unwrap()]);
     assert!(
         text.contains("/imu0") && text.contains("sensor_msgs/msg/Imu") && text.contains("<- IMU"),
         "{text}"
@@ -143,15 +157,12 @@ fn each_bad_bag_gives_its_message() {
         );
     }
     // The CLI: exit 1, the message on stderr, nothing on stdout.
-    let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
-        .args([
-            "analyze",
-            data("imu.bag").to_str().unwrap(),
-            "--topic",
-            "/status",
-        ])
-        .output()
-        .unwrap();
+    let out = run(&[
+        "analyze",
+        data("imu.bag").to_str().unwrap(),
+        "--topic",
+        "/status",
+    ]);
     assert_eq!(out.status.code(), Some(1));
     assert!(out.stdout.is_empty());
     assert!(
@@ -181,33 +192,22 @@ fn repeated_stamps_and_dropped_messages_are_counted() {
 
 /// `analyze` of the bag as JSON.
 fn analyze_json(path: &Path) -> serde_json::Value {
-    let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
-        .args(["analyze", path.to_str().unwrap(), "--format", "json"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    let text = run_ok(&["analyze", path.to_str().unwrap(), "--format", "json"]);
+    serde_json::from_str(&text).unwrap()
 }
 
 #[test]
 fn kalibr_values_are_the_fits_of_analyze_in_si_units() {
     let path = data("imu_db3");
     let json = analyze_json(&path);
-    let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
-        .args([
-            "imu-config",
-            path.to_str().unwrap(),
-            "--target",
-            "kalibr",
-            "--bootstrap",
-            "0",
-        ])
-        .output()
-        .unwrap();
+    let out = run(&[
+        "imu-config",
+        path.to_str().unwrap(),
+        "--target",
+        "kalibr",
+        "--bootstrap",
+        "0",
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -271,19 +271,16 @@ fn kalibr_values_are_the_fits_of_analyze_in_si_units() {
         ("vins", ["gyr_n", "acc_n"]),
         ("orbslam3", ["IMU.NoiseGyro", "IMU.NoiseAcc"]),
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
-            .args([
-                "imu-config",
-                path.to_str().unwrap(),
-                "--target",
-                target,
-                "--bootstrap",
-                "0",
-                "--inflate",
-                "2",
-            ])
-            .output()
-            .unwrap();
+        let out = run(&[
+            "imu-config",
+            path.to_str().unwrap(),
+            "--target",
+            target,
+            "--bootstrap",
+            "0",
+            "--inflate",
+            "2",
+        ]);
         let text = String::from_utf8(out.stdout).unwrap();
         assert!(text.starts_with("%YAML:1.0\n"), "{text}");
         assert!(text.contains("inflated by 2"), "{text}");
@@ -356,25 +353,17 @@ fn a_unit_file_takes_bag_runs_and_a_topic() {
         ),
     )
     .unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
-        .args([
-            "report",
-            unit.to_str().unwrap(),
-            "--format",
-            "json",
-            "--bootstrap",
-            "0",
-            "--terms",
-            "QN",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let text = run_ok(&[
+        "report",
+        unit.to_str().unwrap(),
+        "--format",
+        "json",
+        "--bootstrap",
+        "0",
+        "--terms",
+        "QN",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
     let n = json["entries"]
         .as_array()
         .unwrap()
@@ -395,10 +384,7 @@ fn a_unit_file_takes_bag_runs_and_a_topic() {
         .unwrap()
         .replace("/imu0", "/status");
     std::fs::write(&unit, text).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
-        .args(["report", unit.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let out = run(&["report", unit.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(1));
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(

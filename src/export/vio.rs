@@ -271,23 +271,18 @@ pub fn config_text(
         let _ = writeln!(s, "{indent}{}: {}", key(e), yaml_float(e.value));
     }
     let topic = noise.topic.as_deref().unwrap_or("/imu0");
+    let rate = format!(
+        "update_rate: {:.3}  # Hz, from the header stamps",
+        noise.rate_hz
+    );
     match target {
         Target::Kalibr => {
-            let _ = writeln!(s, "rostopic: {topic}");
-            let _ = writeln!(
-                s,
-                "update_rate: {:.3}  # Hz, from the header stamps",
-                noise.rate_hz
-            );
+            let _ = writeln!(s, "rostopic: {topic}\n{rate}");
         }
         Target::OpenVins => {
-            let _ = writeln!(s, "  model: calibrated");
-            let _ = writeln!(s, "  rostopic: {topic}");
-            let _ = writeln!(s, "  time_offset: 0.0");
             let _ = writeln!(
                 s,
-                "  update_rate: {:.3}  # Hz, from the header stamps",
-                noise.rate_hz
+                "  model: calibrated\n  rostopic: {topic}\n  time_offset: 0.0\n  {rate}"
             );
         }
         Target::Vins => {
