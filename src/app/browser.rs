@@ -14,6 +14,7 @@ pub enum SaveFor {
     Curves,
     Plot,
     Report,
+    ImuConfig,
     Session,
     UnitFile(Box<super::import_spec::ImportSpec>),
 }
@@ -30,6 +31,7 @@ impl SaveFor {
             Self::Curves => Command::ExportCurves(path),
             Self::Plot => Command::ExportPlot(path),
             Self::Report => Command::ExportReport(path),
+            Self::ImuConfig => Command::ExportImuConfig(path),
             Self::Session => Command::SaveSession(path),
             Self::UnitFile(spec) => Command::SaveUnitFile { spec: *spec, path },
         }

@@ -72,6 +72,17 @@ pub enum Command {
     ExportReport(PathBuf),
     /// Size and resolution of exported figures.
     SetFigure(crate::figure::FigureOptions),
+    /// Write the IMU noise block of a VIO config (the target of the settings).
+    ExportImuConfig(PathBuf),
+    /// The IMU config export's settings.
+    SetVio(super::settings::VioSettings),
+    /// Open ROS bags as the runs of one IMU unit, reading `topic`.
+    OpenBags {
+        paths: Vec<PathBuf>,
+        topic: String,
+    },
+    /// Close the bag dialog without opening.
+    CancelBags,
     SaveSession(PathBuf),
     /// A message for the status line.
     Status(String),
@@ -90,6 +101,7 @@ pub enum UICommand {
     ExportCurves,
     ExportPlot,
     ExportReport,
+    ExportImuConfig,
     SaveSession,
     Settings,
     ToggleTheme,
@@ -103,12 +115,13 @@ pub enum UICommand {
 }
 
 impl UICommand {
-    pub const ALL: [UICommand; 15] = [
+    pub const ALL: [UICommand; 16] = [
         Self::Open,
         Self::ExportTable,
         Self::ExportCurves,
         Self::ExportPlot,
         Self::ExportReport,
+        Self::ExportImuConfig,
         Self::SaveSession,
         Self::Settings,
         Self::ToggleTheme,
@@ -143,6 +156,10 @@ impl UICommand {
             Self::ExportReport => (
                 "Export report (HTML)…",
                 "Write one self-contained HTML file: the runs (size, SHA-256), the settings, the tables, MPO against LS, a figure per channel; prints to PDF from a browser",
+            ),
+            Self::ExportImuConfig => (
+                "Export IMU config (VIO)…",
+                "Write the noise block of a visual-inertial estimator's config (Kalibr, OpenVINS, VINS, ORB-SLAM3: Settings) from the MPO fits of the chosen unit's 3 gyro and 3 accelerometer channels, in SI units, continuous-time",
             ),
             Self::SaveSession => (
                 "Save session…",
@@ -209,6 +226,7 @@ impl UICommand {
                 Modifiers::COMMAND.plus(Modifiers::SHIFT),
                 Key::R,
             )),
+            Self::ExportImuConfig => None,
             Self::SaveSession => cmd(Key::S),
             Self::Settings => cmd(Key::Comma),
             Self::ToggleTheme => cmd(Key::D),

@@ -122,9 +122,7 @@ fn figure_bytes(model: &Model, path: &Path) -> Result<Vec<u8>, String> {
 /// The HTML report of the chosen curve's unit (else the first one).
 fn report_html(model: &Model) -> Result<String, String> {
     let s = model
-        .selected
-        .and_then(|c| model.sources.iter().find(|s| s.id == c.source))
-        .or_else(|| model.sources.first())
+        .chosen_source()
         .ok_or("nothing to report: open a unit or data files first")?;
     let report = match &s.report {
         Some((Ok(r), _)) => r,

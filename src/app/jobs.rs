@@ -39,6 +39,10 @@ pub enum JobKind {
         replace: Option<u64>,
         prefill: Option<Box<ImportSpec>>,
     },
+    /// The topics of ROS bags for the bag dialog.
+    Topics {
+        paths: Vec<PathBuf>,
+    },
     Fit(CurveId),
     Report {
         source: u64,
@@ -100,6 +104,7 @@ impl Jobs {
             JobKind::Open { replace, .. } | JobKind::Preview { replace, .. } => {
                 *replace != Some(id)
             }
+            JobKind::Topics { .. } => true,
         });
     }
 
@@ -168,6 +173,14 @@ impl Jobs {
             Opening::Import(spec) => self.worker.submit(slot, jobs::open_spec(spec, analysis)),
         };
         self.track(handle, kind, "queued");
+    }
+
+    /// Lists the topics of ROS bags for the bag dialog.
+    pub fn topics(&mut self, paths: Vec<PathBuf>) {
+        static LISTS: AtomicU64 = AtomicU64::new(1);
+        let slot = Slot::Load(u64::MAX / 2 - LISTS.fetch_add(1, Ordering::Relaxed));
+        let handle = self.worker.submit(slot, jobs::bag_topics(paths.clone()));
+        self.track(handle, JobKind::Topics { paths }, "queued");
     }
 
     /// Previews data files for the import dialog, read as `prefill` says (else detected).

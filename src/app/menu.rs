@@ -3,7 +3,9 @@
 use super::command::{Command, UICommand};
 use super::model::Model;
 use super::settings::Rate;
+use super::settings::VioSettings;
 use super::widgets::NumberField;
+use crate::export::vio::{Axes, Target};
 use crate::figure::FigureOptions;
 
 #[derive(Default)]
@@ -40,6 +42,7 @@ impl MenuBar {
                     UICommand::ExportCurves,
                     UICommand::ExportPlot,
                     UICommand::ExportReport,
+                    UICommand::ExportImuConfig,
                     UICommand::SaveSession,
                 ] {
                     if c.menu_button(ui) {
@@ -141,6 +144,9 @@ impl SettingsWindow {
                 ui.separator();
                 ui.strong("Figures (File > Export figure, the HTML report)");
                 out.extend(figure_settings(ui, &s.figure));
+                ui.separator();
+                ui.strong("IMU config (File > Export IMU config)");
+                out.extend(vio_settings(ui, &s.vio));
             });
         self.open = open;
         out
@@ -181,4 +187,34 @@ fn figure_settings(ui: &mut egui::Ui, f: &FigureOptions) -> Option<Command> {
     });
     ui.checkbox(&mut new.residuals, "residual panel under each plot");
     (new != *f).then_some(Command::SetFigure(new))
+}
+
+/// The IMU config export's target, axes rule and inflation.
+fn vio_settings(ui: &mut egui::Ui, v: &VioSettings) -> Option<Command> {
+    let mut new = *v;
+    ui.horizontal(|ui| {
+        ui.label("for");
+        egui::ComboBox::from_id_salt("vio-target")
+            .selected_text(new.target.label())
+            .show_ui(ui, |ui| {
+                for t in Target::ALL {
+                    ui.selectable_value(&mut new.target, t, t.label());
+                }
+            });
+    });
+    ui.horizontal(|ui| {
+        ui.label("per sensor");
+        ui.selectable_value(&mut new.axes, Axes::Worst, "worst axis")
+            .on_hover_text("The largest of the three axes' values");
+        ui.selectable_value(&mut new.axes, Axes::Mean, "mean of the axes");
+    });
+    let inflate = NumberField::new("inflate by", v.inflate, 1e-3..=1e3)
+        .unit("×")
+        .tooltip("Every value times this (estimators are often tuned with inflated noise)")
+        .width(50.0)
+        .id_salt("vio-inflate");
+    if let Some(x) = inflate.show(ui) {
+        new.inflate = x;
+    }
+    (new != *v).then_some(Command::SetVio(new))
 }

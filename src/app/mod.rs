@@ -4,6 +4,8 @@
 //! `allan-worker`, so the window never waits for it.
 
 mod axes;
+mod bag_dialog;
+mod bags;
 mod browser;
 mod colors;
 pub mod command;
@@ -21,6 +23,7 @@ pub mod import_spec;
 mod jobs;
 mod menu;
 pub mod model;
+mod opening;
 mod plot;
 mod raw;
 mod readout;
@@ -32,6 +35,7 @@ pub mod settings;
 pub mod source;
 mod status;
 mod studio;
+mod vio_export;
 mod widgets;
 
 use std::path::PathBuf;

@@ -3,17 +3,17 @@
 
 use std::path::{Path, PathBuf};
 
-use allan_core::load::bag::is_bag;
-use allan_core::unit::{imu_unit, to_toml};
+use allan_core::unit::to_toml;
 use allan_worker::{JobHandle, LoadedUnit, Output, WorkerError};
 
+use super::bags::BagRequest;
 use super::command::{Command, CurveId};
 use super::import::{self, ImportRequest};
 use super::import_spec::ImportSpec;
-use super::jobs::{JobKind, Jobs, Opening, names, open_error};
+use super::jobs::{JobKind, Jobs, open_error};
 use super::settings::Settings;
 use super::source::{MethodFits, ReportKey, Source, report_of};
-use super::{export, session};
+use super::{bags, export, session};
 use crate::export::tables::settings_lines;
 
 /// Everything the window shows.
@@ -29,6 +29,8 @@ pub struct Model {
     pub selected: Option<CurveId>,
     /// Data files waiting for the import dialog.
     pub import: Option<ImportRequest>,
+    /// Bags waiting for the bag dialog's choice of topic.
+    pub bag: Option<BagRequest>,
     next_source: u64,
 }
 
@@ -42,6 +44,7 @@ impl Model {
             status: String::new(),
             selected: None,
             import: None,
+            bag: None,
             next_source: 1,
         }
     }
@@ -53,6 +56,14 @@ impl Model {
 
     pub fn busy(&self) -> bool {
         !self.jobs.is_empty()
+    }
+
+    /// The unit of the chosen curve, else the first one opened (what the exports of one
+    /// unit write).
+    pub fn chosen_source(&self) -> Option<&Source> {
+        self.selected
+            .and_then(|c| self.source(c.source))
+            .or_else(|| self.sources.first())
     }
 
     pub fn source(&self, id: u64) -> Option<&Source> {
@@ -109,7 +120,17 @@ impl Model {
                 self.errors.extend(errors);
                 self.import = request.or(self.import.take());
             }
-            (JobKind::Open { paths, .. } | JobKind::Preview { paths, .. }, Err(e)) => {
+            (JobKind::Topics { paths }, Ok(Output::Topics(lists))) => {
+                self.next_source += 1;
+                self.bag = bags::request(self.next_source, paths, lists, &mut self.errors)
+                    .or(self.bag.take());
+            }
+            (
+                JobKind::Open { paths, .. }
+                | JobKind::Preview { paths, .. }
+                | JobKind::Topics { paths },
+                Err(e),
+            ) => {
                 // A bad file: the error panel says why; what was open stays as it was.
                 self.errors.push(open_error(&paths, &e));
             }
@@ -272,9 +293,18 @@ impl Model {
                 }
             }
             Command::SetFigure(f) => self.settings.figure = f,
+            Command::SetVio(v) => self.settings.vio = v,
+            Command::OpenBags { paths, topic } => {
+                self.bag = None;
+                self.open_bags(paths, Some(topic));
+            }
+            Command::CancelBags => self.bag = None,
             // Taken by the window (the figures drawn from the views, a file dialog) before
             // the model sees them; the writes come back as `Written`.
-            Command::ExportPlot(_) | Command::ExportReport(_) | Command::ChooseUnitFile(_) => {}
+            Command::ExportPlot(_)
+            | Command::ExportReport(_)
+            | Command::ExportImuConfig(_)
+            | Command::ChooseUnitFile(_) => {}
         }
     }
 
@@ -292,104 +322,6 @@ impl Model {
                 .errors
                 .push(format!("Export to {}: {e}", path.display())),
         }
-    }
-
-    /// Opens files: each unit file (`.toml`) as a unit, a session file (`.json`) with its
-    /// settings and sources, the data files through the import dialog (as the runs of one
-    /// unit; a file that cannot be read is listed, the others stay).
-    pub fn open(&mut self, paths: Vec<PathBuf>) {
-        let mut data = Vec::new();
-        let mut bags = Vec::new();
-        for p in paths
-            .into_iter()
-            .map(|p| std::path::absolute(&p).unwrap_or(p))
-        {
-            match p.extension().and_then(|e| e.to_str()) {
-                Some(e) if e.eq_ignore_ascii_case("toml") => self.submit_open(vec![p], None, None),
-                Some(e) if e.eq_ignore_ascii_case("json") => match session::read_session(&p) {
-                    Ok(session) => {
-                        session.settings.apply_to(&mut self.settings);
-                        for s in session.sources {
-                            self.submit_open(s.files, None, s.import);
-                        }
-                    }
-                    Err(e) => self.errors.push(e),
-                },
-                _ if is_bag(&p) => bags.push(p),
-                _ => data.push(p),
-            }
-        }
-        if !data.is_empty() {
-            self.request_import(&data, None, None);
-        }
-        if !bags.is_empty() {
-            self.open_bags(bags);
-        }
-    }
-
-    /// Opens ROS bags as the runs of one IMU unit (six channels, each bag's Imu topic), no
-    /// import dialog needed; bags already open are re-analysed in their place.
-    fn open_bags(&mut self, paths: Vec<PathBuf>) {
-        let replace = self
-            .sources
-            .iter()
-            .find(|s| s.opened == paths)
-            .map(|s| s.id);
-        let unit = imu_unit(&paths, None);
-        let kind = JobKind::Open {
-            paths,
-            replace,
-            import: None,
-        };
-        self.jobs.open(Opening::Import(unit), kind, &self.settings);
-    }
-
-    /// Previews data files for the import dialog (on the worker); unreadable ones go to
-    /// the error panel when the previews come back.
-    fn request_import(
-        &mut self,
-        files: &[PathBuf],
-        replace: Option<u64>,
-        prefill: Option<ImportSpec>,
-    ) {
-        self.jobs.preview(files.to_vec(), replace, prefill);
-    }
-
-    /// Opens a unit file (no import) or imported files; files already open are
-    /// re-analysed in their place.
-    fn submit_open(
-        &mut self,
-        paths: Vec<PathBuf>,
-        replace: Option<u64>,
-        import: Option<ImportSpec>,
-    ) {
-        // Bags have no unit file (a session lists them as they were opened).
-        if import.is_none() && !paths.is_empty() && paths.iter().all(|p| is_bag(p)) {
-            return self.open_bags(paths);
-        }
-        let replace = replace.or_else(|| {
-            self.sources
-                .iter()
-                .find(|s| s.opened == paths)
-                .map(|s| s.id)
-        });
-        let opening = match &import {
-            Some(spec) => match spec.unit() {
-                Ok(u) => Opening::Import(u),
-                Err(e) => {
-                    return self
-                        .errors
-                        .push(format!("Could not open {}: {e}", names(&paths)));
-                }
-            },
-            None => Opening::UnitFile(paths[0].clone()),
-        };
-        let kind = JobKind::Open {
-            paths,
-            replace,
-            import,
-        };
-        self.jobs.open(opening, kind, &self.settings);
     }
 
     /// Tracks a job started elsewhere (its progress is drawn).

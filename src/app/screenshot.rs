@@ -46,10 +46,10 @@ impl Screenshot {
                 ctx.send_viewport_cmd(egui::ViewportCommand::Close);
             }
         }
-        // Ready: the analysis shown, an error, or the import dialog waiting for the user.
+        // Ready: the analysis shown, an error, or a dialog (import, bag) waiting for the user.
         let ready = (!model.busy() && !model.sources.is_empty())
             || !model.errors.is_empty()
-            || (model.import.is_some() && !model.busy());
+            || ((model.import.is_some() || model.bag.is_some()) && !model.busy());
         let wanted = self.window_png.is_some() && ready && self.frames_ready > 2;
         self.frames_ready = if ready { self.frames_ready + 1 } else { 0 };
         if wanted && !self.pending {

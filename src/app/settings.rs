@@ -9,6 +9,7 @@ use allan_core::units::{RateUnit, SensorKind};
 use allan_core::{AnalysisOptions, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
 
+use crate::export::vio::{Axes, Target};
 use crate::figure::FigureOptions;
 pub use crate::figure::Quantity;
 
@@ -227,6 +228,27 @@ pub struct Settings {
     pub imports: Vec<(String, super::import_spec::ImportSpec)>,
     /// Size and resolution of exported figures.
     pub figure: FigureOptions,
+    /// What File > Export IMU config writes.
+    pub vio: VioSettings,
+}
+
+/// The IMU config export's target, axes rule and inflation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct VioSettings {
+    pub target: Target,
+    pub axes: Axes,
+    pub inflate: f64,
+}
+
+impl Default for VioSettings {
+    fn default() -> Self {
+        Self {
+            target: Target::Kalibr,
+            axes: Axes::Worst,
+            inflate: 1.0,
+        }
+    }
 }
 
 impl Default for Settings {
@@ -245,6 +267,7 @@ impl Default for Settings {
             decimal_comma: false,
             imports: Vec::new(),
             figure: FigureOptions::default(),
+            vio: VioSettings::default(),
         }
     }
 }

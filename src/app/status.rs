@@ -45,7 +45,12 @@ impl StatusBar {
             let fits = model
                 .jobs
                 .values()
-                .filter(|j| !matches!(j.kind, JobKind::Open { .. } | JobKind::Preview { .. }))
+                .filter(|j| {
+                    !matches!(
+                        j.kind,
+                        JobKind::Open { .. } | JobKind::Preview { .. } | JobKind::Topics { .. }
+                    )
+                })
                 .count();
             let loads = model.jobs.len() - fits;
             // Fixed width, so nothing beside it moves when jobs come and go.

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 
 use egui::Panel;
 
+use super::bag_dialog::BagDialog;
 use super::browser::{FileBrowser, SaveFor};
 use super::command::{Command, UICommand};
 use super::compare::CompareView;
@@ -33,6 +34,7 @@ pub struct Studio {
     results: ResultsPanel,
     status: StatusBar,
     import: ImportDialog,
+    bag: BagDialog,
     browser: FileBrowser,
     pub screenshot: Screenshot,
     /// Commands queued from outside (tests, drag and drop), applied with the frame's own.
@@ -53,6 +55,7 @@ impl Studio {
             results: ResultsPanel::default(),
             status: StatusBar::default(),
             import: ImportDialog::default(),
+            bag: BagDialog::default(),
             browser: FileBrowser::default(),
             screenshot: Screenshot::default(),
             pending: Vec::new(),
@@ -144,6 +147,7 @@ impl Studio {
         });
         commands.extend(self.settings_window.ui(&ctx, model));
         commands.extend(self.import.ui(&ctx, model));
+        commands.extend(self.bag.ui(&ctx, model));
         for a in actions {
             self.action(a, &mut commands);
         }
@@ -175,6 +179,10 @@ impl Studio {
                 }
                 Command::ExportReport(path) => {
                     let result = super::figures::write_report(&self.model, &path);
+                    self.model.apply(Command::Written { path, result });
+                }
+                Command::ExportImuConfig(path) => {
+                    let result = super::vio_export::write_imu_config(&self.model, &path);
                     self.model.apply(Command::Written { path, result });
                 }
                 Command::ChooseUnitFile(spec) => {
@@ -237,6 +245,16 @@ impl Studio {
                     &[("HTML", "html")],
                     "report.html",
                     SaveFor::Report,
+                    out,
+                );
+            }
+            UICommand::ExportImuConfig => {
+                let t = self.model.settings.vio.target;
+                self.browser.save(
+                    "Export the IMU config",
+                    &[("YAML", "yaml")],
+                    t.file_name(),
+                    SaveFor::ImuConfig,
                     out,
                 );
             }

@@ -13,7 +13,7 @@ use allan_core::{AllanVariance, Term};
 use crate::figure::tangent;
 
 /// The estimator the block is for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Target {
     Kalibr,
     OpenVins,
@@ -21,8 +21,36 @@ pub enum Target {
     OrbSlam3,
 }
 
+impl Target {
+    pub const ALL: [Target; 4] = [
+        Target::Kalibr,
+        Target::OpenVins,
+        Target::Vins,
+        Target::OrbSlam3,
+    ];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Target::Kalibr => "Kalibr imu.yaml",
+            Target::OpenVins => "OpenVINS kalibr_imu_chain.yaml",
+            Target::Vins => "VINS-Mono/Fusion",
+            Target::OrbSlam3 => "ORB-SLAM3",
+        }
+    }
+
+    /// The usual file name.
+    pub fn file_name(self) -> &'static str {
+        match self {
+            Target::Kalibr => "imu.yaml",
+            Target::OpenVins => "kalibr_imu_chain.yaml",
+            Target::Vins => "vins_imu.yaml",
+            Target::OrbSlam3 => "orbslam3_imu.yaml",
+        }
+    }
+}
+
 /// How the three axes of a sensor become one value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Axes {
     /// The largest of the three (the estimator then never trusts an axis too much).
     Worst,
@@ -186,31 +214,41 @@ pub fn config_text(
         }
     }
     let entries = [
-        Entry {
-            key: "accelerometer_noise_density",
-            value: an * inflate,
-            unit: "m/s^2/sqrt(Hz)",
-            what: format!("accel white noise N: {an_c}"),
-        },
-        Entry {
-            key: "accelerometer_random_walk",
-            value: ak * inflate,
-            unit: "m/s^3/sqrt(Hz)",
-            what: format!("accel rate random walk K: {ak_c}"),
-        },
-        Entry {
-            key: "gyroscope_noise_density",
-            value: gn * inflate,
-            unit: "rad/s/sqrt(Hz)",
-            what: format!("gyro white noise N: {gn_c}"),
-        },
-        Entry {
-            key: "gyroscope_random_walk",
-            value: gk * inflate,
-            unit: "rad/s^2/sqrt(Hz)",
-            what: format!("gyro rate random walk K: {gk_c}"),
-        },
-    ];
+        (
+            "accelerometer_noise_density",
+            an,
+            "m/s^2/sqrt(Hz)",
+            "accel white noise N",
+            an_c,
+        ),
+        (
+            "accelerometer_random_walk",
+            ak,
+            "m/s^3/sqrt(Hz)",
+            "accel rate random walk K",
+            ak_c,
+        ),
+        (
+            "gyroscope_noise_density",
+            gn,
+            "rad/s/sqrt(Hz)",
+            "gyro white noise N",
+            gn_c,
+        ),
+        (
+            "gyroscope_random_walk",
+            gk,
+            "rad/s^2/sqrt(Hz)",
+            "gyro rate random walk K",
+            gk_c,
+        ),
+    ]
+    .map(|(key, value, unit, name, axes)| Entry {
+        key,
+        value: value * inflate,
+        unit,
+        what: format!("{name}: {axes}"),
+    });
     let key = |e: &Entry| -> &'static str {
         match (target, e.key) {
             (Target::Vins, "accelerometer_noise_density") => "acc_n",

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
+use allan_core::load::bag::topics;
 use allan_core::load::{Progress, TextOptions, preview};
 use allan_core::report::{ReportOptions, analyze_run, load_run, report_from_curves};
 use allan_core::unit::{UnitSpec, read_unit};
@@ -43,6 +44,24 @@ pub fn preview_files(
             })
             .collect();
         Ok(Output::Previews(previews))
+    }
+}
+
+/// The topics of each ROS bag of `paths` (one pass over each).
+pub fn bag_topics(
+    paths: Vec<PathBuf>,
+) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+    move |ctx| {
+        let n = paths.len().max(1) as f32;
+        let lists = paths
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                ctx.progress("listing the topics", i as f32 / n);
+                topics(p).map_err(|e| e.to_string())
+            })
+            .collect();
+        Ok(Output::Topics(lists))
     }
 }
 

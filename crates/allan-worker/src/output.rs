@@ -5,6 +5,7 @@ use std::sync::Arc;
 use allan_core::AllanVariance;
 use allan_core::fit::Fit;
 use allan_core::load::Preview;
+use allan_core::load::bag::TopicInfo;
 use allan_core::report::Report;
 use allan_core::unit::UnitSpec;
 
@@ -19,6 +20,8 @@ pub enum Output {
     Report(Box<Report>),
     /// One preview per file (the import dialog's), or why the file cannot be read.
     Previews(Vec<Result<Preview, String>>),
+    /// The topics of each bag (the bag dialog's), or why it cannot be read.
+    Topics(Vec<Result<Vec<TopicInfo>, String>>),
 }
 
 /// One channel of one run: its variance curve and its samples for drawing.
