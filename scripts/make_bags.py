@@ -2,7 +2,8 @@
 """Test fixtures for the bag readers: the same simulated IMU recording written as a ROS 1 bag,
 a ROS 2 SQLite bag and a ROS 2 MCAP bag (by the `rosbags` package, no ROS needed), each with
 a second topic of another type, and the samples as CSV (float repr: exact round trip).
-Also a ROS 1 bag with one duplicated stamp and one dropped message, and an empty ROS 2 bag.
+Also a ROS 1 bag with one duplicated stamp and one dropped message, one whose header stamps
+are zero, and an empty ROS 2 bag.
 
     pip install rosbags numpy
     python3 scripts/make_bags.py tests/data/bags
@@ -70,26 +71,28 @@ def text(ros, data):
     return STORES[ros].types["std_msgs/msg/String"](data=data)
 
 
-def fill(w, ros, ts, gyro, accel):
-    """The Imu messages (recorded 2 ms after their stamp, as a driver would) and a status
-    string every 100 of them, serialised for ROS `ros` (1 or 2), into the open writer `w`."""
+def fill(w, ros, ts, gyro, accel, stamped=True):
+    """The Imu messages (recorded 2 ms after their stamp, as a driver would; the stamps zero
+    unless `stamped`) and a status string every 100 of them, serialised for ROS `ros` (1 or
+    2), into the open writer `w`."""
     store = STORES[ros]
     serialize = store.serialize_ros1 if ros == 1 else store.serialize_cdr
     imu = w.add_connection(IMU, "sensor_msgs/msg/Imu", typestore=store)
     other = w.add_connection(OTHER, "std_msgs/msg/String", typestore=store)
     for i, (t, g, a) in enumerate(zip(ts, gyro, accel)):
-        w.write(imu, t + 2_000_000, serialize(message(ros, t, g, a), "sensor_msgs/msg/Imu"))
+        body = message(ros, t if stamped else 0, g, a)
+        w.write(imu, t + 2_000_000, serialize(body, "sensor_msgs/msg/Imu"))
         if i % 100 == 0:
             w.write(other, t + 3_000_000, serialize(text(ros, f"ok {i}"), "std_msgs/msg/String"))
 
 
-def write_ros1(path, ts, gyro, accel, compression=None):
+def write_ros1(path, ts, gyro, accel, compression=None, stamped=True):
     path.unlink(missing_ok=True)
     w = Writer1(path)
     if compression:
         w.set_compression(compression)
     with w:
-        fill(w, 1, ts, gyro, accel)
+        fill(w, 1, ts, gyro, accel, stamped)
 
 
 def write_ros2(path, ts, gyro, accel, plugin):
@@ -114,6 +117,9 @@ def main():
     keep = [i for i in range(101) if i != 70]
     write_ros1(OUT / "imu_gaps.bag", [t[i] for i in keep], g[keep], a[keep])
     write_ros2(OUT / "empty_db3", [], [], [], StoragePlugin.SQLITE3)
+    # 50 messages whose header stamps are all zero (dt from the record times).
+    g, a = samples(10, 50)
+    write_ros1(OUT / "imu_nostamp.bag", stamps(50, dt_ns), g, a, stamped=False)
     for p in sorted(OUT.rglob("*")):
         if p.is_file():
             print(f"{p} {p.stat().st_size} bytes")

@@ -214,19 +214,7 @@ fn kalibr_values_are_the_fits_of_analyze_in_si_units() {
         String::from_utf8_lossy(&out.stderr)
     );
     let yaml = String::from_utf8(out.stdout).unwrap();
-    let value = |key: &str| -> f64 {
-        let line = yaml
-            .lines()
-            .find(|l| l.starts_with(&format!("{key}:")))
-            .unwrap_or_else(|| panic!("no {key} in\n{yaml}"));
-        line[key.len() + 1..]
-            .split('#')
-            .next()
-            .unwrap()
-            .trim()
-            .parse()
-            .unwrap()
-    };
+    let value = |key: &str| yaml_value(&yaml, key);
     // From each axis's report value (deg/sqrt(h) for gyros, m/s/sqrt(h) for accelerometers)
     // back to SI: N [rad/s/sqrt(Hz)] = N [deg/sqrt(h)] * pi/180 / 60.
     let report_n = |axis: &str| -> f64 {
@@ -391,4 +379,125 @@ fn a_unit_file_takes_bag_runs_and_a_topic() {
         e.contains("imu.bag: topic /status: is std_msgs/String, not sensor_msgs/Imu"),
         "{e}"
     );
+}
+
+#[test]
+fn zero_header_stamps_fall_back_to_the_record_times() {
+    let t = bag(&data("imu_nostamp.bag"), None, false).unwrap();
+    assert_eq!(t.columns[0].values.len(), 50);
+    // Recorded every 10 ms (2 ms after the stamps that would have been).
+    assert!((t.dt_s.unwrap() - 0.01).abs() < 1e-12);
+    assert_eq!(
+        t.time_column.as_deref(),
+        Some("/imu0 record times (the header stamps are zero)")
+    );
+}
+
+/// The value of `key` in `imu-config`'s YAML.
+fn yaml_value(yaml: &str, key: &str) -> f64 {
+    let line = yaml
+        .lines()
+        .find(|l| l.starts_with(&format!("{key}:")))
+        .unwrap_or_else(|| panic!("no {key} in\n{yaml}"));
+    line[key.len() + 1..]
+        .split('#')
+        .next()
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap()
+}
+
+#[test]
+fn kalibr_n_and_k_are_analyzes_report_values_in_si() {
+    // 2^18 samples at 100 Hz (44 min) of N and K on six columns (seeded apart).
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("imu.csv");
+    let mut args = vec![
+        "simulate",
+        "--dt",
+        "0.01",
+        "--samples",
+        "262144",
+        "--rate",
+        "--time",
+    ];
+    args.extend(["--seed", "3", "-o", csv.to_str().unwrap()]);
+    let specs = [
+        "gyro_x:n=1e-4,k=2e-5",
+        "gyro_y:n=1e-4,k=2e-5",
+        "gyro_z:n=1e-4,k=2e-5",
+        "accel_x:n=1e-3,k=1e-4",
+        "accel_y:n=1e-3,k=1e-4",
+        "accel_z:n=1e-3,k=1e-4",
+    ];
+    for s in &specs {
+        args.extend(["--channel", s]);
+    }
+    run_ok(&args);
+    let yaml = run_ok(&[
+        "imu-config",
+        csv.to_str().unwrap(),
+        "--target",
+        "kalibr",
+        "--bootstrap",
+        "0",
+    ]);
+    assert!(!yaml.contains("NOTE"), "K resolved on every axis:\n{yaml}");
+    // analyze in report units: N deg/sqrt(h), K deg/h/sqrt(h) (gyros); m/s/sqrt(h),
+    // m/s^2/sqrt(h) (accelerometers).
+    let report = |columns: &str, unit: &str, term: &str| -> Vec<f64> {
+        let text = run_ok(&[
+            "analyze",
+            csv.to_str().unwrap(),
+            "--input",
+            "rate",
+            "--unit",
+            unit,
+            "--columns",
+            columns,
+            "--format",
+            "json",
+        ]);
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        json["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["fit"]["report"][term]["value"].as_f64().unwrap())
+            .collect()
+    };
+    let worst = |v: Vec<f64>| v.into_iter().fold(0.0, f64::max);
+    let gyros = "gyro_x,gyro_y,gyro_z";
+    let accels = "accel_x,accel_y,accel_z";
+    let deg = std::f64::consts::PI / 180.0;
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() <= 1e-12;
+    // deg/sqrt(h) -> rad/s/sqrt(Hz): x pi/180 / 60; deg/h/sqrt(h) -> rad/s^2/sqrt(Hz):
+    // x pi/180 / 3600 / 60; m/s/sqrt(h) -> m/s^2/sqrt(Hz): / 60; m/s^2/sqrt(h) ->
+    // m/s^3/sqrt(Hz): / 60.
+    let cases = [
+        (
+            "gyroscope_noise_density",
+            worst(report(gyros, "rad/s", "N")) * deg / 60.0,
+        ),
+        (
+            "gyroscope_random_walk",
+            worst(report(gyros, "rad/s", "K")) * deg / 3600.0 / 60.0,
+        ),
+        (
+            "accelerometer_noise_density",
+            worst(report(accels, "m/s^2", "N")) / 60.0,
+        ),
+        (
+            "accelerometer_random_walk",
+            worst(report(accels, "m/s^2", "K")) / 60.0,
+        ),
+    ];
+    for (key, want) in cases {
+        let got = yaml_value(&yaml, key);
+        assert!(close(got, want), "{key}: {got} against {want}");
+    }
+    // And near the simulated truth (the engine's recovery on 44 min).
+    let n = yaml_value(&yaml, "gyroscope_noise_density");
+    assert!((n / 1e-4 - 1.0).abs() < 0.05, "{n}");
 }
