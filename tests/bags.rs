@@ -501,3 +501,42 @@ fn kalibr_n_and_k_are_analyzes_report_values_in_si() {
     let n = yaml_value(&yaml, "gyroscope_noise_density");
     assert!((n / 1e-4 - 1.0).abs() < 0.05, "{n}");
 }
+
+#[test]
+fn damaged_bags_give_errors_never_panics() {
+    // Bytes overwritten at seeded places, in every format: an error or a table, never a
+    // panic (a table only when the damage missed what is read, e.g. a covariance).
+    let dir = tempfile::tempdir().unwrap();
+    let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x
+    };
+    for name in ["imu.bag", "imu_mcap/imu_mcap.mcap", "imu_db3/imu_db3.db3"] {
+        let clean = std::fs::read(data(name)).unwrap();
+        let path = dir.path().join(Path::new(name).file_name().unwrap());
+        let (mut errors, mut tables) = (0, 0);
+        for _ in 0..200 {
+            let mut bytes = clean.clone();
+            for _ in 0..1 + next() % 8 {
+                let at = (next() % bytes.len() as u64) as usize;
+                bytes[at] = next() as u8;
+            }
+            std::fs::write(&path, &bytes).unwrap();
+            match std::panic::catch_unwind(|| bag(&path, None, true)) {
+                Ok(Ok(_)) => tables += 1,
+                Ok(Err(e)) => {
+                    assert!(
+                        e.to_string().starts_with(&path.display().to_string()),
+                        "{e}"
+                    );
+                    errors += 1;
+                }
+                Err(_) => panic!("{name}: the reader panicked on a damaged copy"),
+            }
+        }
+        eprintln!("{name}: {errors} errors, {tables} tables read");
+    }
+}
