@@ -4,7 +4,6 @@
 use std::path::PathBuf;
 
 use allan_core::confidence::ONE_SIGMA;
-use allan_core::load::bag::is_bag;
 use allan_core::load::{
     BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load, sample_interval,
 };
@@ -155,17 +154,8 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     let mut results = Vec::new();
     for path in &a.files {
         let file = path.display().to_string();
-        let bag = is_bag(path);
-        if a.topic.is_some() && !bag {
-            bail!("{file}: --topic is for ROS bags (.bag, .db3, .mcap)");
-        }
-        let file_format = match a.binary {
-            _ if bag => FileFormat::Bag {
-                topic: a.topic.clone(),
-            },
-            Some(b) => FileFormat::Binary(b),
-            None => FileFormat::Text,
-        };
+        let file_format = super::args::input_format(path, a.topic.as_deref(), a.binary)?;
+        let bag = matches!(file_format, FileFormat::Bag { .. });
         let table = load(path, &file_format, &text, &a.columns, None)?;
         for note in &table.notes {
             eprintln!("allan-studio: {file}: {note}");

@@ -25,3 +25,25 @@ pub fn emit(
         }
     }
 }
+
+/// How `path` is read: a ROS bag (`topic`, or its only Imu topic) when it is one, else
+/// `binary` or text; `--topic` on a file that is not a bag is refused.
+pub(super) fn input_format(
+    path: &std::path::Path,
+    topic: Option<&str>,
+    binary: Option<allan_core::load::BinaryFormat>,
+) -> anyhow::Result<allan_core::load::Format> {
+    use allan_core::load::Format;
+    if allan_core::load::bag::is_bag(path) {
+        return Ok(Format::Bag {
+            topic: topic.map(str::to_string),
+        });
+    }
+    if topic.is_some() {
+        anyhow::bail!(
+            "{}: --topic is for ROS bags (.bag, .db3, .mcap)",
+            path.display()
+        );
+    }
+    Ok(binary.map_or(Format::Text, Format::Binary))
+}

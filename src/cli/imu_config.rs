@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use allan_core::confidence::ONE_SIGMA;
 use allan_core::fit::FitOptions;
-use allan_core::load::bag::{CHANNELS, is_bag};
-use allan_core::load::{Format, TextOptions, load, sample_interval};
+use allan_core::load::bag::CHANNELS;
+use allan_core::load::{TextOptions, load, sample_interval};
 use allan_core::{AnalysisOptions, SampleKind, analyze_samples};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -62,20 +62,7 @@ fn recording(
     path: &Path,
     a: &ImuConfigArgs,
 ) -> anyhow::Result<([AxisNoise; 6], f64, Option<String>)> {
-    let bag = is_bag(path);
-    if a.topic.is_some() && !bag {
-        bail!(
-            "{}: --topic is for ROS bags (.bag, .db3, .mcap)",
-            path.display()
-        );
-    }
-    let format = if bag {
-        Format::Bag {
-            topic: a.topic.clone(),
-        }
-    } else {
-        Format::Text
-    };
+    let format = super::args::input_format(path, a.topic.as_deref(), None)?;
     let text = TextOptions {
         ignore_gaps: a.ignore_gaps,
         ..Default::default()

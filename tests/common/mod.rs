@@ -4,6 +4,8 @@
 
 #![allow(dead_code)] // each test binary uses its part
 
+pub mod cli;
+
 use std::time::{Duration, Instant};
 
 use allan_core::Term;

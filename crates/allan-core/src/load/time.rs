@@ -49,16 +49,21 @@ pub(super) fn check(
             ),
         ));
     }
+    Ok(Some(interval(times, &s)))
+}
+
+/// The interval and jitter of `times` surveyed as `s`: the median step and its jitter when
+/// there are gaps; without gaps the mean step (first to last), the most precise interval.
+pub(super) fn interval(times: &[f64], s: &TimeSurvey) -> (f64, f64) {
     if !s.gaps.is_empty() {
-        return Ok(Some((s.dt_s, s.jitter)));
+        return (s.dt_s, s.jitter);
     }
-    // Without gaps the mean step (first to last) is the most precise interval.
     let dt = (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64;
     let jitter = times
         .windows(2)
         .map(|w| (w[1] - w[0] - dt).abs() / dt)
         .fold(0.0, f64::max);
-    Ok(Some((dt, jitter)))
+    (dt, jitter)
 }
 
 /// What the time column says.

@@ -9,7 +9,7 @@ pub mod imu;
 
 use std::path::{Path, PathBuf};
 
-use super::time::survey_times;
+use super::time::{interval, survey_times};
 use super::types::{Column, LoadError, Table};
 use containers::Topic;
 
@@ -331,17 +331,7 @@ pub fn read(
             s.gaps.len()
         ));
     }
-    let dt_s = if s.gaps.is_empty() {
-        times[times.len() - 1] / (times.len() - 1) as f64
-    } else {
-        s.dt_s
-    };
-    let jitter = times
-        .windows(2)
-        .map(|w| w[1] - w[0])
-        .filter(|&d| d <= 1.5 * dt_s)
-        .map(|d| (d - dt_s).abs() / dt_s)
-        .fold(0.0, f64::max);
+    let (dt_s, jitter) = interval(&times, &s);
     let pick = |k: usize| -> Vec<f64> {
         kept.iter()
             .map(|&i| {
