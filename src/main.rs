@@ -9,10 +9,11 @@ use allan_studio::{app, cli};
 use clap::Parser;
 
 fn main() -> ExitCode {
+    app::mark_launch();
     let args = cli::Cli::parse();
     let result = match args.command {
         Some(command) => cli::run(command),
-        None => app::run_window(args.files, args.screenshot),
+        None => app::run_window(args.files, args.screenshot, args.timing),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

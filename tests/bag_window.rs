@@ -63,7 +63,7 @@ fn a_bag_opens_through_the_bag_dialog_as_an_imu_unit() {
     assert_eq!(s.unit.spec.channels[0].sensor, SensorKind::Gyro);
     assert_eq!(s.unit.spec.channels[0].unit.label, "rad/s");
     // The curve is the one the CLI computes from the same bag.
-    let curve = s.curve(0, 0);
+    let curve = s.analysed(0, 0).unwrap();
     assert!((curve.dt_s - 0.01).abs() < 1e-12);
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_allan-studio"))
         .args([

@@ -34,7 +34,8 @@ fn typing_20_into_the_bound_gives_20_percent() {
     let s = &h.state().model.sources[0];
     let fit = s.fit(0, 4, FitMethod::Mpo).unwrap();
     let within: Vec<bool> = s
-        .curve(0, 4)
+        .analysed(0, 4)
+        .unwrap()
         .points
         .iter()
         .map(|p| p.rel_error <= 0.2)
@@ -42,7 +43,8 @@ fn typing_20_into_the_bound_gives_20_percent() {
     assert_eq!(fit.used, within);
     assert!(
         within.iter().filter(|u| **u).count()
-            > s.curve(0, 4)
+            > s.analysed(0, 4)
+                .unwrap()
                 .points
                 .iter()
                 .filter(|p| p.rel_error <= 0.1)
@@ -115,7 +117,7 @@ fn the_b_tangent_ignores_points_beyond_the_bound() {
         )]),
     );
     let s = &h.state().model.sources[0];
-    let pts = &s.curve(0, 4).points;
+    let pts = &s.analysed(0, 4).unwrap().points;
     // Naively: the lowest sigma^2 among points within the 10 % bound, as B in deg/h.
     let floor = pts
         .iter()
@@ -213,7 +215,11 @@ fn every_view_draws_and_a_session_reopens() {
 #[test]
 fn analysis_settings_reanalyse_in_place() {
     let mut h = harness();
-    let octave = h.state().model.sources[0].curve(0, 0).points.len();
+    let octave = h.state().model.sources[0]
+        .analysed(0, 0)
+        .unwrap()
+        .points
+        .len();
     let mut a = h.state().model.settings.analysis;
     a.grid = allan_studio::app::settings::GridDensity::PerDecade(10);
     a.estimator = allan_core::Estimator::Modified;
@@ -225,7 +231,10 @@ fn analysis_settings_reanalyse_in_place() {
         "re-analysed, not opened twice"
     );
     assert_eq!(s.id, 1);
-    assert_eq!(s.curve(0, 0).estimator, allan_core::Estimator::Modified);
-    assert!(s.curve(0, 0).points.len() > 2 * octave);
+    assert_eq!(
+        s.analysed(0, 0).unwrap().estimator,
+        allan_core::Estimator::Modified
+    );
+    assert!(s.analysed(0, 0).unwrap().points.len() > 2 * octave);
     assert!(s.report_ok().is_some());
 }

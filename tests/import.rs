@@ -216,7 +216,7 @@ fn a_session_brings_everything_back() {
         vec![recording()]
     );
     assert_eq!(
-        m.sources[0].curve(0, 0).estimator,
+        m.sources[0].analysed(0, 0).unwrap().estimator,
         allan_core::Estimator::Overlapping
     );
 }

@@ -183,7 +183,7 @@ fn curve_data_export_holds_every_shown_point() {
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();
     // MA1's two runs are shown: every point of both, in order, read back exactly.
     let s = &h.state().model.sources[0];
-    let (a, b) = (s.curve(0, 0), s.curve(1, 0));
+    let (a, b) = (s.analysed(0, 0).unwrap(), s.analysed(1, 0).unwrap());
     assert_eq!(rows.len(), a.points.len() + b.points.len());
     let fit = s.fit(0, 0, FitMethod::Ls).unwrap();
     for (i, (row, p)) in rows.iter().zip(&a.points).enumerate() {

@@ -1,6 +1,6 @@
 //! The real window under a display (`.ci/run` runs this under Xvfb with Mesa's software
 //! GL): it opens on the sample unit, draws the analysis, writes a PNG and exits; the PNG
-//! must show the plot, not a blank window.
+//! must show the plot, not a blank window; `--timing` reports the stages it drew.
 
 use std::process::Command;
 
@@ -14,6 +14,7 @@ fn window_opens_on_the_sample_unit_and_draws_it() {
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("window.png");
     let out = Command::new(env!("CARGO_BIN_EXE_allan-studio"))
+        .arg("--timing")
         .arg("--screenshot")
         .arg(&png)
         .env("XDG_RUNTIME_DIR", dir.path())
@@ -25,6 +26,28 @@ fn window_opens_on_the_sample_unit_and_draws_it() {
         out.status,
         String::from_utf8_lossy(&out.stderr)
     );
+    // `--timing` names each stage once, in the order they come, at times that grow.
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stages: Vec<(&str, f64)> = stderr
+        .lines()
+        .filter_map(|l| l.strip_prefix("timing: "))
+        .filter_map(|l| {
+            let (what, at) = l.rsplit_once(" at ")?;
+            Some((what, at.strip_suffix(" s")?.parse().ok()?))
+        })
+        .collect();
+    let names: Vec<&str> = stages.iter().map(|s| s.0).collect();
+    assert_eq!(
+        names,
+        [
+            "window drawn",
+            "first curve with its fit drawn",
+            "every shown curve with its fit drawn",
+            "report table drawn"
+        ],
+        "{stderr}"
+    );
+    assert!(stages.windows(2).all(|w| w[0].1 <= w[1].1), "{stderr}");
     let img = image::open(&png).expect("a PNG").to_rgb8();
     let (w, h) = img.dimensions();
     assert!(w >= 800 && h >= 600, "{w}x{h}");

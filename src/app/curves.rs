@@ -29,14 +29,7 @@ pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
         id,
         name: format!("{} {}", spec.name, s.run_name(id.run)),
         color: curve_color(si, id.channel, id.run),
-        curve: s
-            .unit
-            .runs
-            .get(id.run)?
-            .channels
-            .get(id.channel)?
-            .curve
-            .as_ref(),
+        curve: s.curve(id.run, id.channel)?.as_ref(),
         fits: s.fits(id.run, id.channel),
         unit: &spec.unit,
         k2: k * k,

@@ -149,11 +149,14 @@ fn run_row(
         {
             out.push(Command::SetVisible(vec![(id, on)]));
         }
-        let n = s.curve(r, c).points.len();
-        let tip = format!(
-            "Term lines, tangents and the raw view for {} of this run ({n} taus)",
-            s.unit.spec.channels[c].name
-        );
+        let name = &s.unit.spec.channels[c].name;
+        let tip = match s.curve(r, c) {
+            Some(curve) => format!(
+                "Term lines, tangents and the raw view for {name} of this run ({} taus)",
+                curve.points.len()
+            ),
+            None => format!("{name} of this run: still being analysed"),
+        };
         if ui
             .selectable_label(model.selected == Some(id), s.run_name(r))
             .on_hover_text(tip)

@@ -62,19 +62,19 @@ pub fn curves_text(sources: &[Source], settings: &[String]) -> Result<String, St
         .map(|(i, c, r, run)| {
             let s = &sources[*i];
             let spec = &s.unit.spec.channels[*c];
-            CurveRows {
+            Ok(CurveRows {
                 unit: s.name(),
                 channel: &spec.name,
                 run,
                 rate_unit: &spec.unit.label,
-                curve: s.curve(*r, *c),
+                curve: s.analysed(*r, *c)?,
                 fits: FitMethod::ALL
                     .iter()
                     .filter_map(|&m| s.fit(*r, *c, m))
                     .collect(),
-            }
+            })
         })
-        .collect();
+        .collect::<Result<_, String>>()?;
     if rows.is_empty() {
         return Err("no curve is shown".into());
     }

@@ -130,8 +130,8 @@ fn report_html(model: &Model) -> Result<String, String> {
         None => return Err(format!("{}: the report is still being computed", s.name())),
     };
     let curves: Vec<Vec<&AllanVariance>> = (0..s.runs())
-        .map(|r| (0..s.channels()).map(|c| s.curve(r, c)).collect())
-        .collect();
+        .map(|r| (0..s.channels()).map(|c| s.analysed(r, c)).collect())
+        .collect::<Result<_, String>>()?;
     let files = s
         .unit
         .spec

@@ -32,6 +32,8 @@ pub enum JobKind {
         replace: Option<u64>,
         /// The import dialog's choices the files were opened with.
         import: Option<ImportSpec>,
+        /// The source that shows the channels as they arrive (a new unit's).
+        shown_as: Option<u64>,
     },
     /// Previews of data files for the import dialog.
     Preview {
@@ -48,6 +50,14 @@ pub enum JobKind {
         source: u64,
         key: ReportKey,
     },
+}
+
+/// What the worker handed back.
+pub enum Arrival {
+    /// A part of a running job's result.
+    Partial(JobId, JobKind, Output),
+    /// A finished job's result.
+    Done(JobKind, Result<Output, WorkerError>),
 }
 
 /// A job in flight, with its last progress.
@@ -101,19 +111,22 @@ impl Jobs {
         self.retain(|kind| match kind {
             JobKind::Fit(c) => c.source != id,
             JobKind::Report { source, .. } => *source != id,
-            JobKind::Open { replace, .. } | JobKind::Preview { replace, .. } => {
-                *replace != Some(id)
-            }
+            JobKind::Open {
+                replace, shown_as, ..
+            } => *replace != Some(id) && *shown_as != Some(id),
+            JobKind::Preview { replace, .. } => *replace != Some(id),
             JobKind::Topics { .. } => true,
         });
     }
 
-    /// Drains the worker: progress is noted, finished jobs come back with their results.
-    pub fn poll(&mut self) -> Vec<(JobKind, Result<Output, WorkerError>)> {
-        let mut done = Vec::new();
-        for event in self.worker.poll() {
+    /// The next part of a result or finished job from the worker, noting progress on the
+    /// way. One at a time: what the model does with one (e.g. showing an open job's unit
+    /// in a source) holds for the next.
+    pub fn next(&mut self) -> Option<Arrival> {
+        loop {
+            let event = self.worker.try_next()?;
             let id = event.job();
-            match event {
+            let arrival = match event {
                 Event::Progress {
                     stage, fraction, ..
                 } => {
@@ -121,19 +134,45 @@ impl Jobs {
                         j.stage = stage;
                         j.fraction = fraction;
                     }
+                    None
                 }
-                Event::Done { output, .. } => {
-                    done.extend(self.running.remove(&id).map(|j| (j.kind, Ok(output))));
-                }
-                Event::Failed { error, .. } => {
-                    done.extend(self.running.remove(&id).map(|j| (j.kind, Err(error))));
-                }
+                Event::Partial { output, .. } => self
+                    .running
+                    .get(&id)
+                    .map(|j| Arrival::Partial(id, j.kind.clone(), output)),
+                Event::Done { output, .. } => self
+                    .running
+                    .remove(&id)
+                    .map(|j| Arrival::Done(j.kind, Ok(output))),
+                Event::Failed { error, .. } => self
+                    .running
+                    .remove(&id)
+                    .map(|j| Arrival::Done(j.kind, Err(error))),
                 Event::Cancelled { .. } => {
                     self.running.remove(&id);
+                    None
                 }
+            };
+            if arrival.is_some() {
+                return arrival;
             }
         }
-        done
+    }
+
+    /// Notes that the channels of open job `job` are shown as they arrive in `source`.
+    pub fn show_in(&mut self, job: JobId, source: u64) {
+        if let Some(Job {
+            kind: JobKind::Open { shown_as, .. },
+            ..
+        }) = self.running.get_mut(&job)
+        {
+            *shown_as = Some(source);
+        }
+    }
+
+    /// Whether a fit of `id` is running.
+    pub fn fitting(&self, id: CurveId) -> bool {
+        self.running.values().any(|j| j.kind == JobKind::Fit(id))
     }
 
     /// Submits a job of one's own (benchmarks, tests).

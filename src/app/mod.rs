@@ -3,6 +3,7 @@
 //! model and gives back commands, and the screenshot plumbing. The computation runs in
 //! `allan-worker`, so the window never waits for it.
 
+mod arrival;
 mod axes;
 mod bag_dialog;
 mod bags;
@@ -35,6 +36,7 @@ pub mod settings;
 pub mod source;
 mod status;
 mod studio;
+mod timing;
 mod vio_export;
 mod widgets;
 
@@ -47,6 +49,7 @@ pub use curves::curves_shown;
 pub use model::Model;
 pub use settings::Settings;
 pub use studio::Studio;
+pub use timing::mark_launch;
 
 /// The bundled sample unit, found from the working folder or from the build's source.
 pub fn sample_unit() -> Option<PathBuf> {
@@ -124,7 +127,11 @@ impl eframe::App for AllanApp {
 }
 
 /// Opens the window (blocking until it closes).
-pub fn run_window(files: Vec<PathBuf>, screenshot: Option<PathBuf>) -> anyhow::Result<()> {
+pub fn run_window(
+    files: Vec<PathBuf>,
+    screenshot: Option<PathBuf>,
+    timing: bool,
+) -> anyhow::Result<()> {
     let icon = image::load_from_memory(include_bytes!("../../assets/icon.png"))?.to_rgba8();
     let (w, h) = icon.dimensions();
     let viewport = egui::ViewportBuilder::default()
@@ -151,6 +158,7 @@ pub fn run_window(files: Vec<PathBuf>, screenshot: Option<PathBuf>) -> anyhow::R
             let restore = screenshot.is_none();
             let mut app = AllanApp::new(cc, files, restore);
             app.studio.screenshot.window_png = screenshot;
+            app.studio.timing.print = timing;
             Ok(Box::new(ScreenshotExit { app, flag }))
         }),
     )

@@ -4,13 +4,13 @@
 use std::path::{Path, PathBuf};
 
 use allan_core::unit::to_toml;
-use allan_worker::{JobHandle, LoadedUnit, Output, WorkerError};
+use allan_worker::{JobHandle, Output, WorkerError};
 
 use super::bags::BagRequest;
 use super::command::{Command, CurveId};
 use super::import::{self, ImportRequest};
 use super::import_spec::ImportSpec;
-use super::jobs::{JobKind, Jobs, open_error};
+use super::jobs::{Arrival, JobKind, Jobs, open_error};
 use super::settings::Settings;
 use super::source::{MethodFits, ReportKey, Source, report_of};
 use super::{bags, export, session};
@@ -31,7 +31,7 @@ pub struct Model {
     pub import: Option<ImportRequest>,
     /// Bags waiting for the bag dialog's choice of topic.
     pub bag: Option<BagRequest>,
-    next_source: u64,
+    pub(super) next_source: u64,
 }
 
 impl Model {
@@ -70,7 +70,7 @@ impl Model {
         self.sources.iter().find(|s| s.id == id)
     }
 
-    fn source_mut(&mut self, id: u64) -> Option<&mut Source> {
+    pub(super) fn source_mut(&mut self, id: u64) -> Option<&mut Source> {
         self.sources.iter_mut().find(|s| s.id == id)
     }
 
@@ -89,8 +89,11 @@ impl Model {
 
     /// Drains the worker's events into the model.
     pub fn poll(&mut self) {
-        for (kind, result) in self.jobs.poll() {
-            self.on_result(kind, result);
+        while let Some(arrival) = self.jobs.next() {
+            match arrival {
+                Arrival::Partial(job, kind, output) => self.on_partial(job, kind, output),
+                Arrival::Done(kind, result) => self.on_result(kind, result),
+            }
         }
     }
 
@@ -101,10 +104,11 @@ impl Model {
                     paths,
                     replace,
                     import,
+                    shown_as,
                 },
                 Ok(Output::Unit(unit)),
             ) => {
-                self.add_source(paths, *unit, replace, import);
+                self.add_source(paths, *unit, replace.or(shown_as), import);
             }
             (
                 JobKind::Preview {
@@ -126,12 +130,19 @@ impl Model {
                     .or(self.bag.take());
             }
             (
-                JobKind::Open { paths, .. }
-                | JobKind::Preview { paths, .. }
-                | JobKind::Topics { paths },
+                JobKind::Open {
+                    paths, shown_as, ..
+                },
                 Err(e),
             ) => {
-                // A bad file: the error panel says why; what was open stays as it was.
+                // A bad file: the error panel says why; the channels shown as they arrived
+                // go (never a part shown as the whole); what was open stays as it was.
+                self.errors.push(open_error(&paths, &e));
+                if let Some(id) = shown_as {
+                    self.apply(Command::Close(id));
+                }
+            }
+            (JobKind::Preview { paths, .. } | JobKind::Topics { paths }, Err(e)) => {
                 self.errors.push(open_error(&paths, &e));
             }
             (JobKind::Fit(c), result) => {
@@ -149,45 +160,6 @@ impl Model {
                 .errors
                 .push(format!("internal error: unexpected result for {kind:?}")),
         }
-    }
-
-    /// Adds an analysed unit (as a finished open job would) and fits it; `replace` puts it
-    /// in the place of that source, keeping its id and what was shown.
-    pub fn add_source(
-        &mut self,
-        opened: Vec<PathBuf>,
-        unit: LoadedUnit,
-        replace: Option<u64>,
-        import: Option<ImportSpec>,
-    ) {
-        let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
-        let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
-        let id = old.map_or_else(
-            || {
-                self.next_source += 1;
-                self.next_source - 1
-            },
-            |i| self.sources[i].id,
-        );
-        // What was shown stays; else the first channel of the first unit is shown.
-        let visible = match old {
-            Some(i) if self.sources[i].visible.len() == channels => self.sources[i].visible.clone(),
-            _ => Source::first_shown(channels, runs, self.sources.is_empty()),
-        };
-        self.settings.note_recent(&opened);
-        if self.selected.is_none() && channels > 0 && runs > 0 {
-            self.selected = Some(CurveId {
-                source: id,
-                channel: 0,
-                run: 0,
-            });
-        }
-        let source = Source::new(id, opened, unit, visible, import);
-        match old {
-            Some(i) => self.sources[i] = source,
-            None => self.sources.push(source),
-        }
-        self.refit(Some(id));
     }
 
     pub fn apply(&mut self, command: Command) {
@@ -330,12 +302,13 @@ impl Model {
             paths,
             replace: None,
             import: None,
+            shown_as: None,
         };
         self.jobs.track(handle, kind, "queued");
     }
 
     /// Re-fits every curve of `only` (or of every source) and rebuilds their tables.
-    fn refit(&mut self, only: Option<u64>) {
+    pub(super) fn refit(&mut self, only: Option<u64>) {
         let options = self.settings.fit;
         for s in self
             .sources
@@ -349,20 +322,22 @@ impl Model {
                         channel,
                         run,
                     };
-                    let curve = s.unit.runs[run].channels[channel].curve.clone();
-                    self.jobs.fit(id, curve, options);
+                    if let Some(curve) = s.curve(run, channel) {
+                        self.jobs.fit(id, curve.clone(), options);
+                    }
                 }
             }
         }
         self.rebuild_reports(only);
     }
 
-    fn rebuild_reports(&mut self, only: Option<u64>) {
+    pub(super) fn rebuild_reports(&mut self, only: Option<u64>) {
         let key = self.report_key();
+        // A unit still being analysed gets its table when the last channel is in.
         for s in self
             .sources
             .iter()
-            .filter(|s| only.is_none_or(|o| o == s.id))
+            .filter(|s| only.is_none_or(|o| o == s.id) && !s.is_loading())
         {
             self.jobs.report(s.id, s.unit.clone(), &self.settings, key);
         }

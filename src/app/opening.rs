@@ -59,6 +59,7 @@ impl Model {
             paths,
             replace,
             import: None,
+            shown_as: None,
         };
         self.jobs.open(Opening::Import(unit), kind, &self.settings);
     }
@@ -107,6 +108,7 @@ impl Model {
             paths,
             replace,
             import,
+            shown_as: None,
         };
         self.jobs.open(opening, kind, &self.settings);
     }

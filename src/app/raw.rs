@@ -21,12 +21,8 @@ impl RawView {
             ui.label("The channel's unit was closed.");
             return Vec::new();
         };
-        let Some(ch) = s
-            .unit
-            .runs
-            .get(id.run)
-            .and_then(|r| r.channels.get(id.channel))
-        else {
+        let Some(ch) = s.channel_run(id.run, id.channel) else {
+            ui.label("This run of the channel is still being analysed.");
             return Vec::new();
         };
         let spec = &s.unit.spec.channels[id.channel];

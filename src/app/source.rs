@@ -7,7 +7,8 @@ use std::sync::Arc;
 use allan_core::AllanVariance;
 use allan_core::fit::{Fit, FitMethod, FitOptions};
 use allan_core::report::Report;
-use allan_worker::{LoadedUnit, Output, WorkerError};
+use allan_core::unit::UnitSpec;
+use allan_worker::{ChannelRun, LoadedUnit, Output, WorkerError};
 
 /// The fits of one curve, one per method.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -75,6 +76,9 @@ pub struct Source {
     pub report: Option<(Result<Report, String>, ReportKey)>,
     /// How the data files were imported (none for a unit file).
     pub import: Option<super::import_spec::ImportSpec>,
+    /// While the unit is being analysed: `arriving[run][channel]`, the channels done so far
+    /// (`unit` then has the unit's description and no runs yet).
+    arriving: Option<Vec<Vec<Option<ChannelRun>>>>,
 }
 
 /// The report of a report job, or why there is none.
@@ -102,6 +106,43 @@ impl Source {
             fits: HashMap::new(),
             report: None,
             import,
+            arriving: None,
+        }
+    }
+
+    /// A unit whose channels are still being analysed (none has arrived yet).
+    pub fn loading(
+        id: u64,
+        opened: Vec<PathBuf>,
+        spec: UnitSpec,
+        visible: Vec<Vec<bool>>,
+        import: Option<super::import_spec::ImportSpec>,
+    ) -> Self {
+        let arriving = vec![vec![None; spec.channels.len()]; spec.runs.len()];
+        let unit = LoadedUnit {
+            spec,
+            runs: Vec::new(),
+        };
+        Self {
+            arriving: Some(arriving),
+            ..Self::new(id, opened, unit, visible, import)
+        }
+    }
+
+    /// Whether channels are still being analysed (the report waits for all of them).
+    pub fn is_loading(&self) -> bool {
+        self.arriving.is_some()
+    }
+
+    /// Puts an arrived channel in its place (while loading).
+    pub fn arrived(&mut self, run: usize, channel: usize, data: ChannelRun) {
+        if let Some(slot) = self
+            .arriving
+            .as_mut()
+            .and_then(|a| a.get_mut(run))
+            .and_then(|r| r.get_mut(channel))
+        {
+            *slot = Some(data);
         }
     }
 
@@ -144,11 +185,27 @@ impl Source {
     }
 
     pub fn runs(&self) -> usize {
-        self.unit.runs.len()
+        self.unit.spec.runs.len()
     }
 
-    pub fn curve(&self, run: usize, channel: usize) -> &AllanVariance {
-        &self.unit.runs[run].channels[channel].curve
+    /// Channel `channel` of run `run`, once analysed.
+    pub fn channel_run(&self, run: usize, channel: usize) -> Option<&ChannelRun> {
+        match &self.arriving {
+            Some(a) => a.get(run)?.get(channel)?.as_ref(),
+            None => self.unit.runs.get(run)?.channels.get(channel),
+        }
+    }
+
+    /// The variance curve of `(run, channel)` for an export, or why there is none yet.
+    pub fn analysed(&self, run: usize, channel: usize) -> Result<&AllanVariance, String> {
+        self.curve(run, channel)
+            .map(|c| c.as_ref())
+            .ok_or_else(|| format!("{}: still being analysed", self.name()))
+    }
+
+    /// The variance curve of `(run, channel)`, once analysed.
+    pub fn curve(&self, run: usize, channel: usize) -> Option<&Arc<AllanVariance>> {
+        self.channel_run(run, channel).map(|c| &c.curve)
     }
 
     /// The fits of `(run, channel)`, when there are.

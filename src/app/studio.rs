@@ -21,6 +21,7 @@ use super::results::ResultsPanel;
 use super::screenshot::Screenshot;
 use super::settings::View;
 use super::status::StatusBar;
+use super::timing::Timing;
 
 pub struct Studio {
     pub model: Model,
@@ -37,6 +38,7 @@ pub struct Studio {
     bag: BagDialog,
     browser: FileBrowser,
     pub screenshot: Screenshot,
+    pub timing: Timing,
     /// Commands queued from outside (tests, drag and drop), applied with the frame's own.
     pub pending: Vec<Command>,
 }
@@ -58,6 +60,7 @@ impl Studio {
             bag: BagDialog::default(),
             browser: FileBrowser::default(),
             screenshot: Screenshot::default(),
+            timing: Timing::default(),
             pending: Vec::new(),
         }
     }
@@ -151,6 +154,8 @@ impl Studio {
         for a in actions {
             self.action(a, &mut commands);
         }
+        // What this frame drew (the commands below change the model for the next one).
+        self.timing.frame_drawn(&self.model);
         self.screenshot.logic(&ctx, &self.model);
         let title = match self.model.sources.first() {
             Some(s) if self.model.sources.len() > 1 => format!(

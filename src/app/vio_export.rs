@@ -42,7 +42,7 @@ fn config(model: &Model) -> Result<String, String> {
     let mut axes = Vec::new();
     for c in g.into_iter().chain(a) {
         let k = si_factor(&chans[c].unit);
-        let n = axis_noise(s.curve(0, c), &FitOptions::default(), 100)
+        let n = axis_noise(s.analysed(0, c)?, &FitOptions::default(), 100)
             .map_err(|e| format!("{} {}: {e}", s.name(), chans[c].name))?;
         axes.push(AxisNoise {
             n: n.n * k,
@@ -58,7 +58,7 @@ fn config(model: &Model) -> Result<String, String> {
             allan_core::load::Format::Bag { topic } => topic.clone(),
             _ => None,
         },
-        rate_hz: 1.0 / s.curve(0, 0).dt_s,
+        rate_hz: 1.0 / s.analysed(0, 0)?.dt_s,
         sources: vec![s.run_name(0)],
         axes: axes.try_into().map_err(|_| "six axes".to_string())?,
     };

@@ -28,6 +28,10 @@ pub struct Cli {
     /// README figures).
     #[arg(long, value_name = "PATH")]
     pub screenshot: Option<std::path::PathBuf>,
+    /// Prints to stderr when, after launch, the window first drew itself, the first shown
+    /// curve with its fit, every shown curve with its fit, and the report table.
+    #[arg(long)]
+    pub timing: bool,
 }
 
 #[derive(Debug, Subcommand)]

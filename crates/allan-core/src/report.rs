@@ -8,7 +8,7 @@ use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_sam
 use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
 use crate::load::{LoadError, Progress, load, sample_interval};
 use crate::model::{Term, TermSet};
-use crate::unit::{ChannelSpec, UnitSpec};
+use crate::unit::UnitSpec;
 use crate::units::{report_unit, to_report};
 
 /// What the report computes.
@@ -214,19 +214,32 @@ pub fn analyze_run(
     dt_s: f64,
     analysis: &AnalysisOptions,
 ) -> Result<Vec<AllanVariance>, ReportError> {
-    let name = unit.runs[run].display().to_string();
-    let jobs: Vec<(Vec<f64>, &ChannelSpec)> = columns.into_iter().zip(&unit.channels).collect();
-    crate::util::par_map_into(jobs, |(values, spec)| {
-        analyze_samples(values, dt_s, unit.input, spec.scale, analysis).map_err(|source| {
-            ReportError::Analysis {
-                run: name.clone(),
-                channel: spec.name.clone(),
-                source,
-            }
-        })
+    let jobs: Vec<(usize, Vec<f64>)> = columns.into_iter().enumerate().collect();
+    crate::util::par_map_into(jobs, |(channel, values)| {
+        analyze_channel(unit, run, channel, values, dt_s, analysis)
     })
     .into_iter()
     .collect()
+}
+
+/// The variance curve of channel `channel` of run `run` from its raw samples as loaded
+/// (the unit's input kind and the channel's scale factor applied).
+pub fn analyze_channel(
+    unit: &UnitSpec,
+    run: usize,
+    channel: usize,
+    values: Vec<f64>,
+    dt_s: f64,
+    analysis: &AnalysisOptions,
+) -> Result<AllanVariance, ReportError> {
+    let spec = &unit.channels[channel];
+    analyze_samples(values, dt_s, unit.input, spec.scale, analysis).map_err(|source| {
+        ReportError::Analysis {
+            run: unit.runs[run].display().to_string(),
+            channel: spec.name.clone(),
+            source,
+        }
+    })
 }
 
 /// The report of `unit` from its analysed curves, `curves[run][channel]`: each fitted by

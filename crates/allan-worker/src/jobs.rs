@@ -8,7 +8,7 @@ use std::sync::Arc;
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
 use allan_core::load::bag::topics;
 use allan_core::load::{Progress, TextOptions, preview};
-use allan_core::report::{ReportOptions, analyze_run, load_run, report_from_curves};
+use allan_core::report::{ReportOptions, analyze_channel, load_run, report_from_curves};
 use allan_core::unit::{UnitSpec, read_unit};
 use allan_core::{AllanVariance, AnalysisOptions, SampleKind};
 
@@ -101,6 +101,7 @@ fn analyse(
     spec: UnitSpec,
     analysis: &AnalysisOptions,
 ) -> Result<Output, WorkerError> {
+    ctx.partial(Output::Started(Box::new(spec.clone())));
     let runs = spec.runs.len();
     let name = |run: usize| {
         spec.runs[run]
@@ -117,37 +118,44 @@ fn analyse(
         };
         load_run(&spec, run, Some(&progress)).map_err(job_error)
     };
+    // Each channel is handed back as soon as it is analysed (the window draws it then).
     let analyse_run = |run: usize, columns: Vec<Vec<f64>>, dt_s: f64| {
         ctx.progress(
             &format!("analysing {} ({}/{runs})", name(run), run + 1),
             (run as f32 + 0.8) / runs as f32,
         );
-        let envelopes: Vec<Arc<Envelope>> = columns
-            .iter()
-            .zip(&spec.channels)
-            .map(|(v, c)| {
+        use rayon::prelude::*;
+        let channels: Vec<Result<ChannelRun, WorkerError>> = columns
+            .into_par_iter()
+            .enumerate()
+            .map(|(channel, values)| {
+                if ctx.cancelled() {
+                    return Err(WorkerError::Job("cancelled".into()));
+                }
+                let c = &spec.channels[channel];
                 // Increments are drawn as the rate they stand for (code x scale / dt).
                 let factor = match spec.input {
                     SampleKind::Increments => c.scale / dt_s,
                     SampleKind::Rate | SampleKind::Angle => c.scale,
                 };
-                Arc::new(Envelope::new(v, factor, dt_s))
+                let envelope = Arc::new(Envelope::new(&values, factor, dt_s));
+                let curve = analyze_channel(&spec, run, channel, values, dt_s, analysis)
+                    .map_err(job_error)?;
+                let data = ChannelRun {
+                    curve: Arc::new(curve),
+                    envelope,
+                };
+                ctx.partial(Output::Channel {
+                    run,
+                    channel,
+                    data: data.clone(),
+                });
+                Ok(data)
             })
             .collect();
-        if ctx.cancelled() {
-            return Err(WorkerError::Job("cancelled".into()));
-        }
-        let curves = analyze_run(&spec, run, columns, dt_s, analysis).map_err(job_error)?;
         Ok(LoadedRun {
             dt_s,
-            channels: curves
-                .into_iter()
-                .zip(envelopes)
-                .map(|(c, envelope)| ChannelRun {
-                    curve: Arc::new(c),
-                    envelope,
-                })
-                .collect(),
+            channels: channels.into_iter().collect::<Result<_, _>>()?,
         })
     };
     let mut out = Vec::with_capacity(runs);

@@ -44,6 +44,9 @@ pub enum Event {
         stage: String,
         fraction: f32,
     },
+    /// A part of the result ahead of the rest (an opened unit's channels as each is
+    /// analysed); the job goes on. Never dropped.
+    Partial { job: JobId, output: Output },
     Done {
         job: JobId,
         slot: Slot,
@@ -62,6 +65,7 @@ impl Event {
     pub fn job(&self) -> JobId {
         match self {
             Event::Progress { job, .. }
+            | Event::Partial { job, .. }
             | Event::Done { job, .. }
             | Event::Failed { job, .. }
             | Event::Cancelled { job, .. } => *job,
@@ -88,6 +92,22 @@ impl Context {
     /// The cancel flag, for the loaders' own progress hooks.
     pub fn cancel_flag(&self) -> &AtomicBool {
         &self.cancel
+    }
+
+    /// Hands back a part of the result now (waiting for room in the channel); nothing
+    /// once the job is cancelled.
+    pub fn partial(&self, output: Output) {
+        if !self.cancelled()
+            && self
+                .tx
+                .send(Event::Partial {
+                    job: self.job,
+                    output,
+                })
+                .is_ok()
+        {
+            wake(&self.wake);
+        }
     }
 
     /// Reports `stage` at `fraction` (0..=1); dropped if the channel is full.
@@ -239,6 +259,11 @@ impl Worker {
     /// The events that have arrived, in arrival order, without waiting.
     pub fn poll(&self) -> Vec<Event> {
         self.rx.try_iter().collect()
+    }
+
+    /// The next event that has arrived, without waiting.
+    pub fn try_next(&self) -> Option<Event> {
+        self.rx.try_recv().ok()
     }
 
     /// The next event, waiting at most `timeout` (for tests and the command line).

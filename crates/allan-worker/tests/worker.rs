@@ -17,7 +17,7 @@ const WAIT: Duration = Duration::from_secs(60);
 fn next(w: &Worker) -> Event {
     loop {
         match w.wait(WAIT).expect("an event within a minute") {
-            Event::Progress { .. } => continue,
+            Event::Progress { .. } | Event::Partial { .. } => continue,
             e => return e,
         }
     }
@@ -77,7 +77,11 @@ fn a_real_load_is_cancelled_mid_way() {
     loop {
         match w.wait(WAIT).expect("progress") {
             Event::Progress { stage, .. } if stage.starts_with("reading run1") => break,
-            Event::Progress { .. } => {}
+            Event::Progress { .. }
+            | Event::Partial {
+                output: Output::Started(_),
+                ..
+            } => {}
             e => panic!("finished before it was cancelled: {e:?}"),
         }
     }
@@ -183,15 +187,45 @@ fn jobs_give_the_engines_numbers() {
         Slot::Load(1),
         open_unit(sample_unit(), AnalysisOptions::default()),
     );
-    let unit = match next(&w) {
-        Event::Done {
-            output: Output::Unit(u),
-            ..
-        } => u,
-        e => panic!("{e:?}"),
+    // The unit's description first, then each channel of each run once, as it is done.
+    let mut started = None;
+    let mut arrived = Vec::new();
+    let unit = loop {
+        match w.wait(WAIT).expect("an event within a minute") {
+            Event::Progress { .. } => {}
+            Event::Partial {
+                output: Output::Started(spec),
+                ..
+            } => {
+                assert!(started.is_none() && arrived.is_empty());
+                started = Some(spec);
+            }
+            Event::Partial {
+                output: Output::Channel { run, channel, data },
+                ..
+            } => {
+                assert!(started.is_some());
+                arrived.push((run, channel, data));
+            }
+            Event::Done {
+                output: Output::Unit(u),
+                ..
+            } => break u,
+            e => panic!("{e:?}"),
+        }
     };
     assert_eq!(unit.runs.len(), 2);
     assert_eq!(unit.runs[0].channels.len(), 8);
+    assert_eq!(started.unwrap().channels, unit.spec.channels);
+    arrived.sort_by_key(|a| (a.0, a.1));
+    let order: Vec<(usize, usize)> = arrived.iter().map(|a| (a.0, a.1)).collect();
+    let all: Vec<(usize, usize)> = (0..2).flat_map(|r| (0..8).map(move |c| (r, c))).collect();
+    assert_eq!(order, all);
+    for (run, channel, data) in &arrived {
+        // The very curve of the finished unit (shared, not recomputed).
+        let done = &unit.runs[*run].channels[*channel];
+        assert!(std::sync::Arc::ptr_eq(&data.curve, &done.curve));
+    }
     let spec = read_unit(&sample_unit()).unwrap();
     let (cols, dt) = load_run(&spec, 1, None).unwrap();
     assert_eq!(unit.runs[1].channels[5].envelope.len(), cols[5].len());

@@ -113,26 +113,27 @@ pub(super) fn read_rows(
     progress: Option<&Progress>,
 ) -> Result<Rows, LoadError> {
     let pb = || path.to_path_buf();
-    // Large plain files are read in blocks, then parsed on all threads (`parallel.rs`);
-    // their progress is that of the parse (the read only watches the cancel flag).
-    let big = std::fs::metadata(path).is_ok_and(|m| m.len() >= PARALLEL_BYTES);
+    // Large files are read in blocks, then parsed on all threads (`parallel.rs`); the
+    // progress is that of the parse, or of the decoding for a compressed file.
     let gz = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
-    let parallel = big && !gz && cfg!(feature = "parallel");
+    // Text compresses about fourfold; a compressed file is judged by its text's size.
+    let size = std::fs::metadata(path).map_or(0, |m| m.len());
+    let big = size * if gz { 4 } else { 1 } >= PARALLEL_BYTES;
+    let parallel = big && cfg!(feature = "parallel");
     let quiet = |_: u64, _: u64| {};
     let read_progress = progress.map(|p| Progress {
         report: &quiet,
         cancel: p.cancel,
     });
-    let mut reader = open(
-        path,
-        if parallel {
-            read_progress.as_ref()
-        } else {
-            progress
-        },
-    )?;
+    // The progress of a compressed file is that of its decoding, the slow part.
+    let (stream_progress, parse_progress) = if parallel && !gz {
+        (read_progress.as_ref(), progress)
+    } else {
+        (progress, read_progress.as_ref())
+    };
+    let mut reader = open(path, stream_progress)?;
     let mut buf = Vec::new();
     let mut line_no = 0u64;
     let mut first: Vec<(u64, String)> = Vec::new();
@@ -202,7 +203,13 @@ pub(super) fn read_rows(
         parser.row(*line, text, &mut sink)?;
     }
     if parallel {
-        parse_parallel(&parser, &mut *reader, line_no + 1, &mut sink, progress)?;
+        parse_parallel(
+            &parser,
+            &mut *reader,
+            line_no + 1,
+            &mut sink,
+            parse_progress,
+        )?;
     } else {
         while let Some((line, text)) = next_line(&mut *reader, &mut buf, &mut line_no, path)? {
             parser.row(line, text, &mut sink)?;
