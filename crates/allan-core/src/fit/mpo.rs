@@ -27,11 +27,7 @@ use super::problem::{Candidate, Problem};
 /// Normalised MPO coefficients, one per entry of `prob.terms`.
 pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
     let enabled: Vec<usize> = prob.terms.iter().map(|t| t.index()).collect();
-    let problem = Problem {
-        powers: &prob.powers,
-        y: prob.v.iter().map(|v| v.ln()).collect(),
-        enabled,
-    };
+    let problem = Problem::new(&prob.powers, &prob.v, enabled);
 
     let from_terms = |x: &[f64]| -> [f64; 5] {
         let mut d = [0.0; 5];
@@ -81,9 +77,9 @@ pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
             THOROUGH,
         )
     };
-    let best = finalists
-        .iter()
-        .map(finish)
+    // The finalists are independent: finished on two threads where there are two.
+    let best = crate::util::par_map(&finalists, finish)
+        .into_iter()
         .min_by(|a, b| a.cost.total_cmp(&b.cost))
         .unwrap_or(best);
     problem.enabled.iter().map(|&n| best.d[n]).collect()

@@ -1,6 +1,36 @@
 //! The MPO search's problem (the log-domain objective over a support) and its candidates.
 
 /// A point of the search: normalised coefficients (0 for terms off the support).
+/// Ratios the products of [`Problem::cost`] take directly (2^-900 to 2^900).
+const RATIO_MIN: f64 = 1.4e-271;
+const RATIO_MAX: f64 = 8.4e270;
+
+/// A positive product as `m 2^e`, `m` kept within 2^-100 to 2^100.
+#[derive(Clone, Copy)]
+struct Scaled {
+    m: f64,
+    e: i64,
+}
+
+impl Scaled {
+    const ONE: Self = Self { m: 1.0, e: 0 };
+    const LIMIT: f64 = 1.2676506002282294e30; // 2^100
+
+    fn mul(&mut self, r: f64) {
+        self.m *= r;
+        if !(self.m < Self::LIMIT && self.m > 1.0 / Self::LIMIT) {
+            // m is a normal number here: split off its exponent.
+            let bits = self.m.to_bits();
+            self.e += ((bits >> 52) & 0x7ff) as i64 - 1023;
+            self.m = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
+        }
+    }
+
+    fn ln(self) -> f64 {
+        self.m.ln() + self.e as f64 * std::f64::consts::LN_2
+    }
+}
+
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Candidate {
     pub d: [f64; 5],
@@ -17,12 +47,55 @@ impl Candidate {
 
 pub(super) struct Problem<'a> {
     pub powers: &'a [[f64; 5]],
+    /// `ln v_k`, the log of each point's (normalised) value.
     pub y: Vec<f64>,
+    /// `1 / v_k`.
+    inv_v: Vec<f64>,
     pub enabled: Vec<usize>,
 }
 
+impl<'a> Problem<'a> {
+    /// The problem of the points `v_k` (positive) with the term powers `powers[k]`.
+    pub fn new(powers: &'a [[f64; 5]], v: &[f64], enabled: Vec<usize>) -> Self {
+        Self {
+            powers,
+            y: v.iter().map(|v| v.ln()).collect(),
+            inv_v: v.iter().map(|v| 1.0 / v).collect(),
+            enabled,
+        }
+    }
+}
+
 impl Problem<'_> {
+    /// The objective `sum_k |ln m_k - ln v_k|` (`f64::MAX` where the model is not a
+    /// positive number), by two logarithms instead of one a point: with the ratios
+    /// `r_k = m_k / v_k`, it is `ln prod_{r_k >= 1} r_k - ln prod_{r_k < 1} r_k`. Each
+    /// product is held as a mantissa and a binary exponent, so it neither overflows nor
+    /// underflows; its rounding (half an ulp a factor) leaves an absolute error of about
+    /// `k 1e-16` on the cost, the order of the sum of `k` logarithms. This is the hot
+    /// path of the search (each fit evaluates it thousands of times).
     pub fn cost(&self, d: &[f64; 5]) -> f64 {
+        let (mut above, mut below) = (Scaled::ONE, Scaled::ONE);
+        for (pw, &iv) in self.powers.iter().zip(&self.inv_v) {
+            let model = d[0] * pw[0] + d[1] * pw[1] + d[2] * pw[2] + d[3] * pw[3] + d[4] * pw[4];
+            if !(model > 0.0 && model.is_finite()) {
+                return f64::MAX;
+            }
+            let r = model * iv;
+            if !(r > RATIO_MIN && r < RATIO_MAX) {
+                return self.cost_by_logs(d); // a ratio beyond the products' range
+            }
+            if r >= 1.0 {
+                above.mul(r);
+            } else {
+                below.mul(r);
+            }
+        }
+        above.ln() - below.ln()
+    }
+
+    /// The objective summed one logarithm a point (the reference for [`Self::cost`]).
+    pub fn cost_by_logs(&self, d: &[f64; 5]) -> f64 {
         let mut total = 0.0;
         for (pw, &y) in self.powers.iter().zip(&self.y) {
             let model = d[0] * pw[0] + d[1] * pw[1] + d[2] * pw[2] + d[3] * pw[3] + d[4] * pw[4];
@@ -131,5 +204,38 @@ impl Problem<'_> {
         let mut d = [0.0; 5];
         d[n] = r[r.len() / 2].exp();
         self.candidate(d)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Problem;
+    use rand::{Rng, SeedableRng};
+
+    /// The two-logarithm cost equals the sum of logarithms on random problems, near the
+    /// data and far from it (ratios up to 10^±250), within rounding.
+    #[test]
+    fn products_give_the_sum_of_logarithms() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for case in 0..2000 {
+            let k = rng.random_range(1..=200);
+            let powers: Vec<[f64; 5]> = (0..k)
+                .map(|_| std::array::from_fn(|_| 10f64.powf(rng.random_range(-8.0..8.0))))
+                .collect();
+            let v: Vec<f64> = (0..k).map(|_| 10f64.powf(rng.random_range(-3.0..3.0))).collect();
+            let p = Problem::new(&powers, &v, (0..5).collect());
+            let spread = [0.5, 5.0, 60.0, 250.0][case % 4];
+            let d: [f64; 5] = std::array::from_fn(|_| 10f64.powf(rng.random_range(-spread..spread)));
+            let (fast, naive) = (p.cost(&d), p.cost_by_logs(&d));
+            assert!(
+                (fast - naive).abs() <= 1e-14 * naive.max(1.0) * k as f64,
+                "case {case}: {fast} vs {naive}"
+            );
+        }
+        // A model that is not a positive number costs f64::MAX either way.
+        let powers = [[1.0; 5]];
+        let p = Problem::new(&powers, &[1.0], vec![0]);
+        assert_eq!(p.cost(&[-1.0, 0.0, 0.0, 0.0, 0.0]), f64::MAX);
+        assert_eq!(p.cost(&[f64::INFINITY, 0.0, 0.0, 0.0, 0.0]), f64::MAX);
     }
 }
