@@ -323,7 +323,7 @@ fn progress_is_reported_and_cancel_stops_the_load() {
 }
 
 #[test]
-fn parallel_parse_of_a_large_file_matches_the_stream_and_counts_lines() {
+fn parallel_parse_of_a_large_file_gives_its_numbers_and_counts_lines() {
     let d = tempfile::tempdir().unwrap();
     let mut csv = String::from("# header comment\ntime;a;b\n");
     let rows = 400_000;
@@ -369,9 +369,21 @@ fn parallel_parse_of_a_large_file_matches_the_stream_and_counts_lines() {
         1000,
         "the parse reports its progress up to the end"
     );
-    let b = text(&gz_path).unwrap(); // gzip is read as a stream, one thread
-    assert_eq!(a.columns, b.columns);
-    assert_eq!(a.columns[0].values.len(), rows);
+    // The plain file (mapped) and the gzip one (decoded as a stream) both parse in
+    // blocks; each gives the numbers written.
+    let b = text(&gz_path).unwrap();
+    let truth: Vec<(f64, f64)> = (0..rows)
+        .map(|i| ((i % 101) as f64, -((i as i64 % 37) as f64)))
+        .collect();
+    for t in [&a, &b] {
+        let got: Vec<(f64, f64)> = t.columns[0]
+            .values
+            .iter()
+            .copied()
+            .zip(t.columns[1].values.iter().copied())
+            .collect();
+        assert!(got == truth, "{}", t.path.display());
+    }
     assert!((a.dt_s.unwrap() - 0.01).abs() < 1e-9);
     // A bad value near the end: the line number counts every line before it.
     let bad_row = rows - 10;

@@ -222,10 +222,13 @@ mod tests {
             let powers: Vec<[f64; 5]> = (0..k)
                 .map(|_| std::array::from_fn(|_| 10f64.powf(rng.random_range(-8.0..8.0))))
                 .collect();
-            let v: Vec<f64> = (0..k).map(|_| 10f64.powf(rng.random_range(-3.0..3.0))).collect();
+            let v: Vec<f64> = (0..k)
+                .map(|_| 10f64.powf(rng.random_range(-3.0..3.0)))
+                .collect();
             let p = Problem::new(&powers, &v, (0..5).collect());
             let spread = [0.5, 5.0, 60.0, 250.0][case % 4];
-            let d: [f64; 5] = std::array::from_fn(|_| 10f64.powf(rng.random_range(-spread..spread)));
+            let d: [f64; 5] =
+                std::array::from_fn(|_| 10f64.powf(rng.random_range(-spread..spread)));
             let (fast, naive) = (p.cost(&d), p.cost_by_logs(&d));
             assert!(
                 (fast - naive).abs() <= 1e-14 * naive.max(1.0) * k as f64,

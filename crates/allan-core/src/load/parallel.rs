@@ -1,9 +1,11 @@
-//! The parallel parse of a large plain text file: the rest of the file is read in blocks
-//! cut at line ends, the lines of each block are counted, every channel is allocated once
-//! at its final length, and the blocks are parsed on rayon's pool straight into their
-//! parts of the channels. A block's bytes are freed as soon as it is parsed, so the load
-//! holds little more than the f64 data.
+//! The parallel parse of a large text file: the rest of the file (memory-mapped, or read
+//! from a decompressing stream) is cut into blocks at line ends, the lines of each block
+//! are counted, every channel is allocated once at its final length, and the blocks are
+//! parsed on rayon's pool straight into their parts of the channels. A block read from a
+//! stream is freed as soon as it is parsed, so the load holds little more than the f64
+//! data (a mapped file's pages belong to the page cache).
 
+use std::borrow::Cow;
 use std::io::{BufRead, Read};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -18,9 +20,17 @@ const BLOCK_BYTES: usize = 4 << 20;
 /// Lines between two looks at the cancel flag.
 const CANCEL_EVERY: usize = 1 << 16;
 
+/// The rest of a file after its first lines.
+pub(super) enum Rest<'r> {
+    /// A stream (a compressed file), read into blocks first.
+    Stream(&'r mut dyn BufRead),
+    /// The bytes themselves (a plain file, memory-mapped): cut into blocks in place.
+    Bytes(&'r [u8]),
+}
+
 /// One block's share of the work: its bytes, its first line, and where its rows go.
-struct Block<'s> {
-    bytes: Vec<u8>,
+struct Block<'b, 's> {
+    bytes: Cow<'b, [u8]>,
     first_line: u64,
     columns: Vec<&'s mut [f64]>,
     times: Option<(&'s mut [f64], &'s mut [u64])>,
@@ -50,16 +60,39 @@ fn read_blocks(reader: &mut dyn BufRead, parser: &RowParser) -> Result<Vec<Vec<u
     }
 }
 
-/// Parses the lines of `reader` (the first being line `first_line`) into `sink` after the
+/// `bytes` cut into blocks of about [`BLOCK_BYTES`] that end at a line end (the last one
+/// may not).
+fn cut_blocks(bytes: &[u8]) -> Vec<Cow<'_, [u8]>> {
+    let mut blocks = Vec::new();
+    let mut start = 0;
+    while start < bytes.len() {
+        let end = (start + BLOCK_BYTES).min(bytes.len());
+        let end = bytes[end..]
+            .iter()
+            .position(|&b| b == b'\n')
+            .map_or(bytes.len(), |i| end + i + 1);
+        blocks.push(Cow::Borrowed(&bytes[start..end]));
+        start = end;
+    }
+    blocks
+}
+
+/// Parses the lines of `rest` (the first being line `first_line`) into `sink` after the
 /// rows it holds. The first error by line wins; nothing is kept on an error.
 pub(super) fn parse_parallel(
     parser: &RowParser,
-    reader: &mut dyn BufRead,
+    rest: Rest<'_>,
     first_line: u64,
     sink: &mut Sink,
     progress: Option<&Progress>,
 ) -> Result<(), LoadError> {
-    let blocks = read_blocks(reader, parser)?;
+    let blocks: Vec<Cow<'_, [u8]>> = match rest {
+        Rest::Stream(reader) => read_blocks(reader, parser)?
+            .into_iter()
+            .map(Cow::Owned)
+            .collect(),
+        Rest::Bytes(bytes) => cut_blocks(bytes),
+    };
     // Lines per block (a last line without its newline counts too).
     let lines: Vec<usize> = crate::util::par_map(&blocks, |b| {
         count_newlines(b) + usize::from(b.last() != Some(&b'\n'))
@@ -148,7 +181,7 @@ pub(super) fn parse_parallel(
 /// write none).
 fn parse_block(
     parser: &RowParser,
-    job: Block<'_>,
+    job: Block<'_, '_>,
     progress: Option<&Progress>,
 ) -> Result<usize, LoadError> {
     let Block {

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::parallel::parse_parallel;
+use super::parallel::{Rest, parse_parallel};
 use super::rows::{RowParser, Sink, next_line, parse_number, split};
 use super::stream::open;
 use super::time::{TIME_NAMES, check};
@@ -202,14 +202,14 @@ pub(super) fn read_rows(
     for (line, text) in first.iter().skip(has_header as usize) {
         parser.row(*line, text, &mut sink)?;
     }
-    if parallel {
-        parse_parallel(
-            &parser,
-            &mut *reader,
-            line_no + 1,
-            &mut sink,
-            parse_progress,
-        )?;
+    // A plain file is parsed from its mapped bytes (no copy); else from the stream.
+    let mapped = (parallel && !gz).then(|| map_file(path)).flatten();
+    if let Some(map) = &mapped {
+        let rest = Rest::Bytes(after_lines(map, line_no));
+        parse_parallel(&parser, rest, line_no + 1, &mut sink, parse_progress)?;
+    } else if parallel {
+        let rest = Rest::Stream(&mut *reader);
+        parse_parallel(&parser, rest, line_no + 1, &mut sink, parse_progress)?;
     } else {
         while let Some((line, text)) = next_line(&mut *reader, &mut buf, &mut line_no, path)? {
             parser.row(line, text, &mut sink)?;
@@ -240,4 +240,25 @@ pub(super) fn read_rows(
         time_lines,
         header,
     })
+}
+
+/// The file mapped into memory, or `None` where it cannot be (the stream is read then).
+fn map_file(path: &Path) -> Option<memmap2::Mmap> {
+    let file = std::fs::File::open(path).ok()?;
+    // SAFETY: the map is only read, and only while the file is loaded; a file truncated
+    // by another program meanwhile is the one case the OS cannot make safe (as for any
+    // reader that maps files).
+    unsafe { memmap2::Mmap::map(&file) }.ok()
+}
+
+/// `bytes` after its first `lines` lines (each ended by a newline).
+fn after_lines(bytes: &[u8], lines: u64) -> &[u8] {
+    let mut rest = bytes;
+    for _ in 0..lines {
+        match rest.iter().position(|&b| b == b'\n') {
+            Some(i) => rest = &rest[i + 1..],
+            None => return &[],
+        }
+    }
+    rest
 }
