@@ -6,6 +6,8 @@ integer code increments (2.7 M rows), written here with a fixed seed.
                  all 8 channels, JSON out)
   peer:          pandas.read_csv + allantools.oadev (octave taus) on every column, timed
                  after the imports
+  report:        `report` of a unit of two such runs (the second with another seed), MPO and
+                 LS with the bootstrap's 40 refits per fit (the README's 1 s target)
 
 Usage: python3 scripts/compare_allantools.py [target/release/allan-studio]
 Needs: pip install numpy pandas allantools
@@ -17,8 +19,8 @@ import numpy as np
 ROWS, COLS, DT = 2_700_000, 8, 0.004
 
 
-def write_run(path):
-    rng = np.random.default_rng(2026)
+def write_run(path, seed=2026):
+    rng = np.random.default_rng(seed)
     data = rng.integers(-300, 301, size=(ROWS, COLS))
     header = ",".join(f"ch{i + 1}" for i in range(COLS))
     np.savetxt(path, data, fmt="%d", delimiter=",", header=header, comments="")
@@ -34,6 +36,15 @@ def main():
             _time(lambda: subprocess.run([binary, "analyze", "--dt", str(DT), "--format", "json", path],
                                          check=True, stdout=subprocess.DEVNULL))
             for _ in range(3))
+        write_run(os.path.join(d, "run2.csv"), seed=2027)
+        unit = os.path.join(d, "unit.toml")
+        with open(unit, "w") as f:
+            f.write(f'name = "two 3-hour runs"\ndt = {DT}\nruns = ["run.csv", "run2.csv"]\n')
+            for i in range(COLS):
+                f.write(f'[[channel]]\nname = "ch{i + 1}"\nkind = "gyro"\ncolumn = "ch{i + 1}"\nscale = 1e-6\n')
+        report = min(
+            _time(lambda: subprocess.run([binary, "report", unit], check=True, stdout=subprocess.DEVNULL))
+            for _ in range(3))
         import pandas as pd
         import allantools
         t0 = time.perf_counter()
@@ -46,6 +57,7 @@ def main():
     print(f"allan-studio analyze (whole process, best of 3): {best:.2f} s")
     print(f"pandas.read_csv {t_read:.2f} s + allantools.oadev x {COLS}: {t_peer:.2f} s in all")
     print(f"ratio peer / allan-studio: {t_peer / best:.1f}")
+    print(f"allan-studio report of two such runs, bootstrap 40 (best of 3): {report:.2f} s")
 
 
 def _time(f):

@@ -245,6 +245,27 @@ fn dt_from_a_time_column_and_binary_input() {
     let out = run(&["analyze", "--binary", "i32le:1", raw.to_str().unwrap()]);
     assert!(!out.status.success() && out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).contains("no sample interval"));
+    // A recording larger than the memory the load may plan for: a clear error before any
+    // sample is read, naming the file (2000 values need about 20 kB; 8 kB are allowed).
+    let limited = |limit: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_allan-studio"))
+            .args(["analyze", "--dt", "0.004", "--binary", "i32le:1"])
+            .arg(&raw)
+            .env(allan_core::load::memory::LIMIT_VAR, limit)
+            .output()
+            .unwrap()
+    };
+    let out = limited("8000");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && out.stdout.is_empty(), "{err}");
+    assert!(
+        err.contains(&format!(
+            "{}: 2000 samples need about 20 kB of memory to analyse, and 8 kB are available",
+            raw.display()
+        )),
+        "{err}"
+    );
+    assert!(limited("30000").status.success(), "room for 2000 values");
 }
 
 #[test]

@@ -6,7 +6,7 @@ use crate::edf::estimator_edf;
 use crate::estimator::Estimator;
 use crate::grid::{GridError, TauGrid};
 use crate::noise_id::identify;
-use crate::phase::{Phase, phase};
+use crate::phase::{Phase, into_phase, phase};
 use crate::series::{SampleKind, Series, SeriesError};
 
 /// What to compute.
@@ -92,22 +92,36 @@ pub fn analyze_samples(
     options: &AnalysisOptions,
 ) -> Result<AllanVariance, AnalysisError> {
     let series = Series::new(samples, dt_s, kind)?.with_scale(scale)?;
-    analyze(&series, options)
+    check_level(options)?;
+    let kind = series.kind();
+    // The samples become their cumulative sum: a long run is held once.
+    from_phase(into_phase(series)?, kind, dt_s, options)
 }
 
 /// The variance curve of `series`.
 pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVariance, AnalysisError> {
-    if let Some(level) = options.confidence
-        && !(level > 0.0 && level < 1.0)
-    {
-        return Err(AnalysisError::Level(level));
+    check_level(options)?;
+    from_phase(phase(series)?, series.kind(), series.dt_s(), options)
+}
+
+fn check_level(options: &AnalysisOptions) -> Result<(), AnalysisError> {
+    match options.confidence {
+        Some(level) if !(level > 0.0 && level < 1.0) => Err(AnalysisError::Level(level)),
+        _ => Ok(()),
     }
-    let ph = phase(series)?;
+}
+
+/// The variance curve from the cumulative output of a series of `kind` and interval `dt_s`.
+fn from_phase(
+    ph: Phase,
+    kind: SampleKind,
+    dt_s: f64,
+    options: &AnalysisOptions,
+) -> Result<AllanVariance, AnalysisError> {
     let intervals = ph.intervals();
     let est = options.estimator;
     let factors = options.grid.factors(est.max_m(intervals), intervals)?;
-    let is_phase = series.kind() == SampleKind::Angle;
-    let dt_s = series.dt_s();
+    let is_phase = kind == SampleKind::Angle;
 
     let mut points: Vec<AllanPoint> = crate::util::par_map(&factors, |&m| {
         let (avar, terms) = est.variance(&ph, m);
@@ -140,7 +154,7 @@ pub fn analyze(series: &Series, options: &AnalysisOptions) -> Result<AllanVarian
         estimator: est,
         dt_s,
         intervals,
-        kind: series.kind(),
+        kind,
         confidence: options.confidence,
         points,
     })

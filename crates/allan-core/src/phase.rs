@@ -58,12 +58,35 @@ impl Phase {
     }
 }
 
-pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
-    let kind = series.kind();
-    let to_rate = match kind {
+/// The factor from `(p_{k+m} - p_k) / m` to the physical rate.
+fn rate_factor(series: &Series) -> f64 {
+    match series.kind() {
         SampleKind::Rate => series.scale(),
         SampleKind::Increments | SampleKind::Angle => series.scale() / series.dt_s(),
-    };
+    }
+}
+
+/// The cumulative output of `series`, which is used up: floating-point samples become their
+/// cumulative sum in place, so a long recording is never held twice (the values are those
+/// of [`phase`], bit for bit).
+pub(crate) fn into_phase(series: Series) -> Result<Phase, SeriesError> {
+    let to_rate = rate_factor(&series);
+    let kind = series.kind();
+    match series.samples {
+        Samples::Float(v) => Ok(Phase {
+            data: PhaseData::Wide(match kind {
+                SampleKind::Angle => detrend_angle_in_place(v),
+                SampleKind::Rate | SampleKind::Increments => integrate_floats_in_place(v),
+            }),
+            to_rate,
+        }),
+        Samples::Int(_) => phase(&series),
+    }
+}
+
+pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
+    let kind = series.kind();
+    let to_rate = rate_factor(series);
     let data = match (&series.samples, kind) {
         (Samples::Int(v), SampleKind::Angle) => {
             let mut inc = Vec::with_capacity(v.len() - 1);
@@ -232,6 +255,33 @@ fn integrate_floats(v: &[f64]) -> Vec<f64> {
     p
 }
 
+/// [`integrate_floats`] written over its input: `v[k]` becomes the sum before sample `k`,
+/// and the total is appended (one more slot: on Linux a large block grows in place).
+fn integrate_floats_in_place(mut v: Vec<f64>) -> Vec<f64> {
+    let mut mean = Neumaier::default();
+    v.iter().for_each(|&x| mean.add(x));
+    let mean = mean.value() / v.len() as f64;
+    let mut sum = Neumaier::default();
+    for slot in &mut v {
+        let x = *slot;
+        *slot = sum.value();
+        sum.add(x - mean);
+    }
+    v.reserve_exact(1);
+    v.push(sum.value());
+    v
+}
+
+/// [`detrend_angle`] written over its input.
+fn detrend_angle_in_place(mut v: Vec<f64>) -> Vec<f64> {
+    let n = v.len() - 1;
+    let (first, slope) = (v[0], (v[n] - v[0]) / n as f64);
+    for (k, x) in v.iter_mut().enumerate() {
+        *x = (*x - first) - k as f64 * slope;
+    }
+    v
+}
+
 /// Angle samples with the straight line through the first and last sample removed: the
 /// mean rate, taken out without integrating anything.
 fn detrend_angle(v: &[f64]) -> Vec<f64> {
@@ -325,6 +375,30 @@ mod tests {
         let b = phase(&Series::new(inc.to_vec(), 2.0, SampleKind::Increments).unwrap()).unwrap();
         for k in 0..=a.intervals() {
             assert!((a.at(k) - b.at(k)).abs() < 1e-12, "{k}");
+        }
+    }
+
+    #[test]
+    fn the_in_place_phase_is_the_phase_bit_for_bit() {
+        // Floats with a large bias and a spread of magnitudes, every kind.
+        let v: Vec<f64> = (0..5000)
+            .map(|i| 1e3 + ((i * 7919) % 1000) as f64 * 1.37e-3 - (i % 3) as f64 * 1e-9)
+            .collect();
+        for kind in SampleKind::ALL {
+            let s = Series::new(v.clone(), 0.01, kind)
+                .unwrap()
+                .with_scale(2.5)
+                .unwrap();
+            let (a, b) = (phase(&s).unwrap(), into_phase(s.clone()).unwrap());
+            assert_eq!(a.to_rate, b.to_rate);
+            let (PhaseData::Wide(a), PhaseData::Wide(b)) = (a.data, b.data) else {
+                panic!("floats are summed wide");
+            };
+            assert_eq!(a.len(), b.len());
+            assert!(
+                a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{kind}"
+            );
         }
     }
 

@@ -6,6 +6,7 @@ use std::io::Read;
 use std::path::Path;
 use std::str::FromStr;
 
+use super::memory::check_room;
 use super::stream::{io_error, open};
 use super::types::{Column, LoadError, Progress, Table, no_column, select};
 use crate::series::F64_EXACT_INT;
@@ -162,11 +163,23 @@ pub(super) fn read(
     }
     let size = f.sample.size();
     let record = size * f.channels;
+    // A plain file's records are known from its size: room is checked and each channel
+    // allocated once (a compressed file's grow as they come).
+    let gz = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
+    let expected = if gz {
+        0
+    } else {
+        std::fs::metadata(path).map_or(0, |m| m.len().saturating_sub(f.header_bytes))
+            / record as u64
+    };
+    check_room(path, expected * chosen.len() as u64)?;
     let mut out: Vec<Column> = chosen
         .iter()
         .map(|&i| Column {
             name: header[i].clone(),
-            values: Vec::new(),
+            values: Vec::with_capacity(expected as usize),
         })
         .collect();
     let mut block = vec![0u8; record * 4096];

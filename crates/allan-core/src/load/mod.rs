@@ -7,6 +7,7 @@
 pub mod bag;
 mod binary;
 mod fast;
+pub mod memory;
 mod parallel;
 mod preview;
 mod rows;

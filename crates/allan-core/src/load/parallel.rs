@@ -10,6 +10,7 @@ use std::io::{BufRead, Read};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::fast::FastRow;
+use super::memory::check_room;
 use super::rows::{RowParser, RowValues, Sink};
 use super::stream::io_error;
 use super::types::{LoadError, Progress};
@@ -98,6 +99,7 @@ pub(super) fn parse_parallel(
         count_newlines(b) + usize::from(b.last() != Some(&b'\n'))
     });
     let total_lines: usize = lines.iter().sum();
+    check_room(parser.path, (total_lines * sink.columns.len()) as u64)?;
     let held = sink.rows();
     let rows_max = held + total_lines;
     // Zeroed allocations: their pages are touched only by the threads that fill them.

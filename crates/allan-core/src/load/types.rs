@@ -133,6 +133,29 @@ pub enum LoadError {
     BadInterval { path: PathBuf, dt_s: f64 },
     #[error("{path}: the load was cancelled")]
     Cancelled { path: PathBuf },
+    #[error(
+        "{path}: {values} samples need about {} of memory to analyse, and {} are available: choose fewer channels, or analyse the recording in parts",
+        size_text(*needed_bytes),
+        size_text(*available_bytes)
+    )]
+    TooLarge {
+        path: PathBuf,
+        values: u64,
+        needed_bytes: u64,
+        available_bytes: u64,
+    },
+}
+
+/// A size in bytes as people read it: 20 kB, 310 MB, 5.2 GiB.
+fn size_text(bytes: u64) -> String {
+    let b = bytes as f64;
+    if b >= (1u64 << 30) as f64 {
+        format!("{:.1} GiB", b / (1u64 << 30) as f64)
+    } else if b >= 1e6 {
+        format!("{:.0} MB", b / 1e6)
+    } else {
+        format!("{:.0} kB", b / 1e3)
+    }
 }
 
 /// Indices of the wanted columns (names first, then 1-based numbers), or the first one
