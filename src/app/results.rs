@@ -61,7 +61,7 @@ impl ResultsPanel {
                         );
                     }
                     _ => {
-                        ui.spinner();
+                        super::widgets::busy(ui);
                         ui.label(RichText::new("computing for the current settings…").weak());
                     }
                 }

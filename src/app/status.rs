@@ -57,7 +57,7 @@ impl StatusBar {
             ui.allocate_ui(egui::vec2(190.0, 18.0), |ui| {
                 ui.horizontal(|ui| {
                     if model.busy() {
-                        ui.spinner();
+                        super::widgets::busy(ui);
                         let plural = |n: usize, one: &str, many: &str| {
                             format!("{n} {}", if n == 1 { one } else { many })
                         };

@@ -39,6 +39,8 @@ pub struct Studio {
     browser: FileBrowser,
     pub screenshot: Screenshot,
     pub timing: Timing,
+    /// The window title last set.
+    title: String,
     /// Commands queued from outside (tests, drag and drop), applied with the frame's own.
     pub pending: Vec<Command>,
 }
@@ -61,6 +63,7 @@ impl Studio {
             browser: FileBrowser::default(),
             screenshot: Screenshot::default(),
             timing: Timing::default(),
+            title: String::new(),
             pending: Vec::new(),
         }
     }
@@ -166,7 +169,11 @@ impl Studio {
             Some(s) => format!("Allan Studio — {}", s.name()),
             None => "Allan Studio".into(),
         };
-        ctx.send_viewport_cmd(egui::ViewportCommand::Title(title));
+        // Only when it changes: every viewport command asks for another frame.
+        if title != self.title {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Title(title.clone()));
+            self.title = title;
+        }
         ctx.set_theme(if self.model.settings.dark {
             egui::Theme::Dark
         } else {

@@ -155,6 +155,29 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
+/// A busy indicator that turns ten times a second: egui's spinner repaints the whole window
+/// every frame, which takes the cores from the analysis where the drawing is done in
+/// software (a remote desktop, Xvfb).
+pub fn busy(ui: &mut egui::Ui) {
+    const STEP_S: f64 = 0.1;
+    let size = ui.spacing().interact_size.y * 0.7;
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(size, size), egui::Sense::hover());
+    let t = ui.input(|i| i.time);
+    let start = (t / STEP_S).floor() * STEP_S * 4.0;
+    let radius = size * 0.4;
+    let points: Vec<egui::Pos2> = (0..=16)
+        .map(|i| {
+            let a = start + i as f64 / 16.0 * 4.0;
+            rect.center() + radius * egui::vec2(a.cos() as f32, a.sin() as f32)
+        })
+        .collect();
+    let color = ui.visuals().strong_text_color();
+    ui.painter()
+        .add(egui::Shape::line(points, egui::Stroke::new(2.0, color)));
+    ui.ctx()
+        .request_repaint_after(std::time::Duration::from_secs_f64(STEP_S));
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
