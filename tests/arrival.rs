@@ -35,10 +35,12 @@ fn channels_are_shown_as_they_are_analysed_and_the_table_waits() {
         if let Some(s) = h.state().model.sources.first()
             && s.is_loading()
         {
-            let done = (0..s.runs())
+            let done = s.curves_in();
+            let present = (0..s.runs())
                 .flat_map(|r| (0..s.channels()).map(move |c| (r, c)))
                 .filter(|&(r, c)| s.curve(r, c).is_some())
                 .count();
+            assert_eq!(done, present);
             if done > 0 && done < s.runs() * s.channels() {
                 partly += 1;
             }

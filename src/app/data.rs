@@ -167,7 +167,9 @@ fn run_row(
                 out.push(Command::SetVisible(vec![(id, true)]));
             }
         }
-        if let Some(Err(e)) = s.fits.get(&(r, c)) {
+        if s.curve(r, c).is_none() {
+            ui.label(egui::RichText::new("analysing…").weak());
+        } else if let Some(Err(e)) = s.fits.get(&(r, c)) {
             ui.colored_label(ui.visuals().warn_fg_color, "fit failed")
                 .on_hover_text(e);
         }

@@ -46,10 +46,14 @@ impl ResultsPanel {
                 );
         });
         let n = model.sources.len().max(1);
+        // Each unit's share of the panel, less its state line and the table's header: the
+        // tables fill the panel without growing it.
+        let gap = ui.spacing().item_spacing.y;
+        let height = (ui.available_height() / n as f32 - 2.0 * (LINE_H + gap) - gap).max(80.0);
         for s in &model.sources {
             // One line of fixed height: the table's state (no jump when it changes).
             ui.horizontal(|ui| {
-                ui.set_min_height(20.0);
+                ui.set_min_height(LINE_H);
                 ui.strong(s.name());
                 match &s.report {
                     Some((_, k)) if *k == key => {
@@ -60,13 +64,22 @@ impl ResultsPanel {
                             .weak(),
                         );
                     }
+                    _ if s.is_loading() => {
+                        super::widgets::busy(ui);
+                        let (done, all) = (s.curves_in(), s.runs() * s.channels());
+                        ui.label(
+                            RichText::new(format!(
+                                "the table follows once every curve is analysed ({done} of {all})"
+                            ))
+                            .weak(),
+                        );
+                    }
                     _ => {
                         super::widgets::busy(ui);
                         ui.label(RichText::new("computing for the current settings…").weak());
                     }
                 }
             });
-            let height = (ui.available_height() / n as f32).max(80.0);
             match &s.report {
                 None => {}
                 Some((Err(e), _)) => {
@@ -77,9 +90,15 @@ impl ResultsPanel {
                 }
             }
         }
+        // The panel keeps its height whatever it shows, so the plots above do not jump when
+        // a table arrives.
+        ui.allocate_space(ui.available_size());
         Vec::new()
     }
 }
+
+/// Height of a unit's state line and of the table's header row.
+const LINE_H: f32 = 20.0;
 
 fn rows(r: &Report, channel: usize) -> Vec<(Term, Row<'_>)> {
     let (Some(&first), second) = (r.methods.first(), r.methods.get(1).copied()) else {
@@ -117,6 +136,7 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
     TableBuilder::new(ui)
         .striped(true)
         .resizable(true)
+        .min_scrolled_height(height)
         .max_scroll_height(height)
         .column(Column::auto().at_least(60.0))
         .column(Column::auto().at_least(150.0))
@@ -127,7 +147,7 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
         .column(Column::auto().at_least(70.0))
         .column(Column::auto().at_least(60.0))
         .column(Column::remainder().at_least(90.0))
-        .header(20.0, |mut h| {
+        .header(LINE_H, |mut h| {
             let head = |h: &mut egui_extras::TableRow<'_, '_>, text: String, tip: &str| {
                 h.col(|ui| {
                     ui.strong(text).on_hover_text(tip);

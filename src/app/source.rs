@@ -134,6 +134,14 @@ impl Source {
         self.arriving.is_some()
     }
 
+    /// How many curves have been analysed (all of them once loaded).
+    pub fn curves_in(&self) -> usize {
+        match &self.arriving {
+            Some(a) => a.iter().flatten().filter(|c| c.is_some()).count(),
+            None => self.runs() * self.channels(),
+        }
+    }
+
     /// Puts an arrived channel in its place (while loading).
     pub fn arrived(&mut self, run: usize, channel: usize, data: ChannelRun) {
         if let Some(slot) = self
