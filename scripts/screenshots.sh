@@ -45,7 +45,7 @@ click 478 43 # Raw
 shot screenshot-raw.png 2
 click 345 43 # Curves
 # The results with only the characteristics that have a limit (the verdicts).
-click 403 612
+click 403 637
 shot screenshot-results.png 2
 kill $app 2> /dev/null || true
 sleep 1
