@@ -1,33 +1,16 @@
 //! Local minimisation of the MPO objective on one support (see [`super::mpo`]): a fast
 //! IRLS descent and a Nelder-Mead polish that crosses the kinks of the L1 norm.
 
-use argmin::core::{CostFunction, Error, Executor, State};
-use argmin::solver::neldermead::NelderMead;
-
 use super::problem::{Candidate, Problem};
+use super::simplex::{Stop, minimise};
 
-/// The cost on one support, in log coordinates.
-struct SupportCost<'a> {
-    problem: &'a Problem<'a>,
-    support: &'a [usize],
-}
-
-impl SupportCost<'_> {
-    fn expand(&self, u: &[f64]) -> [f64; 5] {
-        let mut d = [0.0; 5];
-        for (&n, &un) in self.support.iter().zip(u) {
-            d[n] = un.exp();
-        }
-        d
+/// The coefficients on `support` from their logarithms `u` (the polish's variables).
+fn expand(support: &[usize], u: &[f64]) -> [f64; 5] {
+    let mut d = [0.0; 5];
+    for (&n, &un) in support.iter().zip(u) {
+        d[n] = un.exp();
     }
-}
-
-impl CostFunction for SupportCost<'_> {
-    type Param = Vec<f64>;
-    type Output = f64;
-    fn cost(&self, u: &Self::Param) -> Result<f64, Error> {
-        Ok(self.problem.cost(&self.expand(u)))
-    }
+    d
 }
 
 /// How hard [`polish`] works.
@@ -62,10 +45,6 @@ pub(super) fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Can
     if support.is_empty() || (start.polished && effort.rounds <= QUICK.rounds) {
         return start;
     }
-    let sc = SupportCost {
-        problem,
-        support: &support,
-    };
     let mut best_u: Vec<f64> = support.iter().map(|&n| start.d[n].ln()).collect();
     let mut best_cost = problem.cost(&start.d);
     let dim = support.len();
@@ -77,26 +56,14 @@ pub(super) fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Can
             v[i] += step;
             simplex.push(v);
         }
-        let Ok(solver) = NelderMead::new(simplex).with_sd_tolerance(effort.sd_tolerance) else {
-            break;
+        let stop = Stop {
+            sd_tolerance: effort.sd_tolerance,
+            max_iters: effort.iters_per_dim * dim as u64 + 50,
         };
-        let run = Executor::new(
-            SupportCost {
-                problem,
-                support: &support,
-            },
-            solver,
-        )
-        .configure(|s| s.max_iters(effort.iters_per_dim * dim as u64 + 50))
-        .run();
-        let Ok(res) = run else { break };
-        let state = res.state();
-        let cost = state.get_best_cost();
+        let (u, cost) = minimise(|u| problem.cost(&expand(&support, u)), &simplex, stop);
         let gain = best_cost - cost;
-        if let Some(u) = state.get_best_param()
-            && cost < best_cost
-        {
-            best_u = u.clone();
+        if cost < best_cost {
+            best_u = u;
             best_cost = cost;
         }
         if gain <= 1e-12 * (1.0 + best_cost) && step < effort.step {
@@ -105,7 +72,7 @@ pub(super) fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Can
         step *= 0.3;
     }
     let mut best = Candidate {
-        d: sc.expand(&best_u),
+        d: expand(&support, &best_u),
         cost: best_cost,
         polished: true,
     };

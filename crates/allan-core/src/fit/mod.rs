@@ -17,6 +17,7 @@ mod mpo;
 pub(crate) mod nnls;
 mod normalized;
 mod problem;
+mod simplex;
 mod types;
 
 pub use bootstrap::{coefficient_quantile, coefficient_uncertainty};

@@ -8,7 +8,7 @@
 //! keeps them positive without constraints, and a local minimum is found by Gauss-Newton
 //! steps on iteratively reweighted least squares (IRLS, each step accepted only if it lowers
 //! the true objective); IRLS can stall at a kink of the L1 norm, so the most promising
-//! results are polished with argmin's Nelder-Mead, which crosses kinks.
+//! results are polished with a Nelder-Mead simplex (`simplex.rs`), which crosses kinks.
 //!
 //! Every start is descended: the relative and unweighted NNLS fits and each term alone at
 //! its L1-optimal level. From each start that beats the best so far, the supports are
