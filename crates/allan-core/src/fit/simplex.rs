@@ -65,8 +65,8 @@ fn converged(vertices: &[(Point, f64)], tolerance: f64) -> bool {
 /// `a + (b - c) * k`, coordinate by coordinate.
 fn towards(a: &Point, b: &Point, c: &Point, k: f64, dim: usize) -> Point {
     let mut out = [0.0; MAX_DIM];
-    for i in 0..dim {
-        out[i] = a[i] + (b[i] - c[i]) * k;
+    for (o, ((ai, bi), ci)) in out.iter_mut().zip(a.iter().zip(b).zip(c)).take(dim) {
+        *o = ai + (bi - ci) * k;
     }
     out
 }
@@ -78,8 +78,8 @@ fn step(vertices: &mut [(Point, f64)], dim: usize, eval: &impl Fn(&Point) -> f64
     // Centroid of all but the worst: the others added to the best, then scaled.
     let mut x0 = vertices[0].0;
     for v in &vertices[1..n - 1] {
-        for i in 0..dim {
-            x0[i] += v.0[i];
+        for (x, vi) in x0.iter_mut().zip(&v.0).take(dim) {
+            *x += vi;
         }
     }
     let scale = 1.0 / (n - 1) as f64;
