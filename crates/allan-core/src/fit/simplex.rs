@@ -65,7 +65,10 @@ fn converged(vertices: &[(Point, f64)], tolerance: f64) -> bool {
 /// `a + (b - c) * k`, coordinate by coordinate.
 fn towards(a: &Point, b: &Point, c: &Point, k: f64, dim: usize) -> Point {
     let mut out = [0.0; MAX_DIM];
-    for (o, ((ai, bi), ci)) in out.iter_mut().zip(a.iter().zip(b).zip(c)).take(dim) {
+    for (o, ((ai, bi), ci)) in out[..dim]
+        .iter_mut()
+        .zip(a[..dim].iter().zip(&b[..dim]).zip(&c[..dim]))
+    {
         *o = ai + (bi - ci) * k;
     }
     out
@@ -78,12 +81,12 @@ fn step(vertices: &mut [(Point, f64)], dim: usize, eval: &impl Fn(&Point) -> f64
     // Centroid of all but the worst: the others added to the best, then scaled.
     let mut x0 = vertices[0].0;
     for v in &vertices[1..n - 1] {
-        for (x, vi) in x0.iter_mut().zip(&v.0).take(dim) {
+        for (x, vi) in x0[..dim].iter_mut().zip(&v.0[..dim]) {
             *x += vi;
         }
     }
     let scale = 1.0 / (n - 1) as f64;
-    for x in x0.iter_mut().take(dim) {
+    for x in &mut x0[..dim] {
         *x *= scale;
     }
     let (best, worst, second) = (vertices[0].1, vertices[n - 1], vertices[n - 2].1);
