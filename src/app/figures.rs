@@ -3,13 +3,14 @@
 //! SVG or PNG; the HTML report of the chosen curve's unit.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use allan_core::AllanVariance;
 
 use super::command::CurveId;
 use super::curves::{plot_curve, plot_style, shown_ids};
 use super::drawn::panel;
-use super::export::write;
+use super::export_jobs::Render;
 use super::model::Model;
 use super::settings::{View, other_method};
 use crate::export::html::{HtmlOptions, RunFile, html_report};
@@ -94,56 +95,60 @@ pub fn view_figure(model: &Model) -> Result<Figure, String> {
     }
 }
 
-/// Writes the figure of the view to `path`: SVG for `.svg`, else PNG.
-pub fn write_figure(model: &Model, path: &Path) -> Result<(), String> {
-    write(path, &figure_bytes(model, path)?, &model.inputs())
-}
-
-/// Writes the HTML report of the chosen curve's unit to `path`.
-pub fn write_report(model: &Model, path: &Path) -> Result<(), String> {
-    write(path, report_html(model)?.as_bytes(), &model.inputs())
-}
-
-/// The figure of the view as the bytes of `path`'s format: SVG for `.svg`, else PNG.
-fn figure_bytes(model: &Model, path: &Path) -> Result<Vec<u8>, String> {
+/// The figure of the view, drawn on the worker as `path`'s format: SVG for `.svg`, else
+/// PNG.
+pub fn figure_render(model: &Model, path: &Path) -> Result<Render, String> {
     let fig = view_figure(model)?;
-    let o = &model.settings.figure;
+    let o = model.settings.figure;
     let is_svg = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
-    if is_svg {
-        svg(&fig, o).map(String::into_bytes)
-    } else {
-        png(&fig, o)
-    }
-    .map_err(|e| e.to_string())
+    Ok(Box::new(move || {
+        if is_svg {
+            svg(&fig, &o).map(String::into_bytes)
+        } else {
+            png(&fig, &o)
+        }
+        .map_err(|e| e.to_string())
+    }))
 }
 
-/// The HTML report of the chosen curve's unit (else the first one).
-fn report_html(model: &Model) -> Result<String, String> {
+/// The HTML report of the chosen curve's unit (else the first one): the runs are read
+/// (and hashed) and the page written on the worker.
+pub fn report_render(model: &Model) -> Result<Render, String> {
     let s = model
         .chosen_source()
         .ok_or("nothing to report: open a unit or data files first")?;
     let report = match &s.report {
-        Some((Ok(r), _)) => r,
+        Some((Ok(r), _)) => r.clone(),
         Some((Err(e), _)) => return Err(format!("{}: {e}", s.name())),
         None => return Err(format!("{}: the report is still being computed", s.name())),
     };
-    let curves: Vec<Vec<&AllanVariance>> = (0..s.runs())
-        .map(|r| (0..s.channels()).map(|c| s.analysed(r, c)).collect())
+    let curves: Vec<Vec<Arc<AllanVariance>>> = (0..s.runs())
+        .map(|r| {
+            (0..s.channels())
+                .map(|c| s.analysed(r, c).cloned())
+                .collect()
+        })
         .collect::<Result<_, String>>()?;
-    let files = s
-        .unit
-        .spec
-        .runs
-        .iter()
-        .map(|p| RunFile::read(p).map_err(|e| format!("{}: {e}", p.display())))
-        .collect::<Result<Vec<_>, String>>()?;
+    let runs = s.unit.spec.runs.clone();
     let options = HtmlOptions {
         quantity: model.settings.plot.quantity,
         max_error: model.settings.fit.max_error,
         figure: model.settings.figure,
     };
     let settings = settings_lines(&model.settings.report_options());
-    html_report(report, &curves, &files, &settings, &options).map_err(|e| e.to_string())
+    Ok(Box::new(move || {
+        let files = runs
+            .iter()
+            .map(|p| RunFile::read(p).map_err(|e| format!("{}: {e}", p.display())))
+            .collect::<Result<Vec<_>, String>>()?;
+        let curves: Vec<Vec<&AllanVariance>> = curves
+            .iter()
+            .map(|r| r.iter().map(|c| c.as_ref()).collect())
+            .collect();
+        html_report(&report, &curves, &files, &settings, &options)
+            .map(String::into_bytes)
+            .map_err(|e| e.to_string())
+    }))
 }

@@ -50,6 +50,10 @@ pub enum JobKind {
         source: u64,
         key: ReportKey,
     },
+    /// A file being exported.
+    Export {
+        path: PathBuf,
+    },
 }
 
 /// What the worker handed back.
@@ -115,7 +119,7 @@ impl Jobs {
                 replace, shown_as, ..
             } => *replace != Some(id) && *shown_as != Some(id),
             JobKind::Preview { replace, .. } => *replace != Some(id),
-            JobKind::Topics { .. } => true,
+            JobKind::Topics { .. } | JobKind::Export { .. } => true,
         });
     }
 

@@ -16,6 +16,7 @@ mod data;
 mod decorate;
 mod drawn;
 mod export;
+mod export_jobs;
 mod figures;
 mod fit_panel;
 mod import;

@@ -145,6 +145,9 @@ impl Model {
             (JobKind::Preview { paths, .. } | JobKind::Topics { paths }, Err(e)) => {
                 self.errors.push(open_error(&paths, &e));
             }
+            (JobKind::Export { path }, result) => {
+                self.written(&path, result.map(|_| ()).map_err(|e| e.to_string()));
+            }
             (JobKind::Fit(c), result) => {
                 if let Some(s) = self.source_mut(c.source) {
                     s.fits
@@ -287,7 +290,7 @@ impl Model {
         self.written(path, result);
     }
 
-    fn written(&mut self, path: &Path, result: Result<(), String>) {
+    pub(super) fn written(&mut self, path: &Path, result: Result<(), String>) {
         match result {
             Ok(()) => self.status = format!("wrote {}", path.display()),
             Err(e) => self

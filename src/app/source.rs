@@ -205,9 +205,8 @@ impl Source {
     }
 
     /// The variance curve of `(run, channel)` for an export, or why there is none yet.
-    pub fn analysed(&self, run: usize, channel: usize) -> Result<&AllanVariance, String> {
+    pub fn analysed(&self, run: usize, channel: usize) -> Result<&Arc<AllanVariance>, String> {
         self.curve(run, channel)
-            .map(|c| c.as_ref())
             .ok_or_else(|| format!("{}: still being analysed", self.name()))
     }
 

@@ -42,17 +42,16 @@ impl StatusBar {
         }
         ui.horizontal(|ui| {
             ui.set_min_height(20.0);
-            let fits = model
-                .jobs
-                .values()
-                .filter(|j| {
-                    !matches!(
-                        j.kind,
-                        JobKind::Open { .. } | JobKind::Preview { .. } | JobKind::Topics { .. }
-                    )
-                })
-                .count();
-            let loads = model.jobs.len() - fits;
+            let count =
+                |f: fn(&JobKind) -> bool| model.jobs.values().filter(|j| f(&j.kind)).count();
+            let loads = count(|k| {
+                matches!(
+                    k,
+                    JobKind::Open { .. } | JobKind::Preview { .. } | JobKind::Topics { .. }
+                )
+            });
+            let exports = count(|k| matches!(k, JobKind::Export { .. }));
+            let fits = model.jobs.len() - loads - exports;
             // Fixed width, so nothing beside it moves when jobs come and go.
             ui.allocate_ui(egui::vec2(190.0, 18.0), |ui| {
                 ui.horizontal(|ui| {
@@ -67,6 +66,9 @@ impl StatusBar {
                         }
                         if fits > 0 {
                             parts.push(plural(fits, "fit", "fits"));
+                        }
+                        if exports > 0 {
+                            parts.push(plural(exports, "export", "exports"));
                         }
                         ui.label(parts.join(", "));
                     } else {

@@ -185,17 +185,18 @@ impl Studio {
         }
         for c in commands {
             match c {
+                // Gathered from the model here, rendered and written on the worker.
                 Command::ExportPlot(path) => {
-                    let result = super::figures::write_figure(&self.model, &path);
-                    self.model.apply(Command::Written { path, result });
+                    let render = super::figures::figure_render(&self.model, &path);
+                    self.model.export(path, render);
                 }
                 Command::ExportReport(path) => {
-                    let result = super::figures::write_report(&self.model, &path);
-                    self.model.apply(Command::Written { path, result });
+                    let render = super::figures::report_render(&self.model);
+                    self.model.export(path, render);
                 }
                 Command::ExportImuConfig(path) => {
-                    let result = super::vio_export::write_imu_config(&self.model, &path);
-                    self.model.apply(Command::Written { path, result });
+                    let render = super::vio_export::imu_config_render(&self.model);
+                    self.model.export(path, render);
                 }
                 Command::ChooseUnitFile(spec) => {
                     let name = format!("{}.toml", spec.name);

@@ -2,12 +2,13 @@
 //! chosen unit's three gyro and three accelerometer channels (their first run's curves, the
 //! same MPO fit and bounds as `imu-config`), converted from the channels' units to SI.
 
-use std::path::Path;
+use std::sync::Arc;
 
+use allan_core::AllanVariance;
 use allan_core::fit::FitOptions;
 use allan_core::units::{RateUnit, SensorKind};
 
-use super::export::write;
+use super::export_jobs::Render;
 use super::model::Model;
 use crate::export::vio::{AxisNoise, Coefficient, ImuNoise, axis_noise, config_text};
 
@@ -20,8 +21,9 @@ fn si_factor(unit: &RateUnit) -> f64 {
     }
 }
 
-/// The config text of the chosen curve's unit (else the first), as the settings say.
-fn config(model: &Model) -> Result<String, String> {
+/// The config text of the chosen curve's unit (else the first), as the settings say: the
+/// checks here, the fits and their bootstrap bounds in the returned work (the worker's).
+pub fn imu_config_render(model: &Model) -> Result<Render, String> {
     let s = model
         .chosen_source()
         .ok_or("nothing to export: open an IMU recording first")?;
@@ -38,35 +40,46 @@ fn config(model: &Model) -> Result<String, String> {
             a.len()
         ));
     }
-    let v = &model.settings.vio;
-    let mut axes = Vec::new();
-    for c in g.into_iter().chain(a) {
-        let k = si_factor(&chans[c].unit);
-        let n = axis_noise(s.analysed(0, c)?, &FitOptions::default(), 100)
-            .map_err(|e| format!("{} {}: {e}", s.name(), chans[c].name))?;
-        axes.push(AxisNoise {
-            n: n.n * k,
-            k: match n.k {
-                Coefficient::Fitted(x) => Coefficient::Fitted(x * k),
-                Coefficient::Bound(x, how) => Coefficient::Bound(x * k, how),
-            },
-            b: n.b.map(|b| b * k),
-        });
-    }
-    let noise = ImuNoise {
-        topic: match &s.unit.spec.format {
-            allan_core::load::Format::Bag { topic } => topic.clone(),
-            _ => None,
-        },
-        rate_hz: 1.0 / s.analysed(0, 0)?.dt_s,
-        sources: vec![s.run_name(0)],
-        axes: axes.try_into().map_err(|_| "six axes".to_string())?,
+    // Each axis: its curve, the factor to SI and its name for messages.
+    let axes: Vec<(Arc<AllanVariance>, f64, String)> = g
+        .into_iter()
+        .chain(a)
+        .map(|c| {
+            let curve = s.analysed(0, c)?.clone();
+            let name = format!("{} {}", s.name(), chans[c].name);
+            Ok((curve, si_factor(&chans[c].unit), name))
+        })
+        .collect::<Result<_, String>>()?;
+    let topic = match &s.unit.spec.format {
+        allan_core::load::Format::Bag { topic } => topic.clone(),
+        _ => None,
     };
-    let program = format!("Allan Studio {}", env!("CARGO_PKG_VERSION"));
-    Ok(config_text(&noise, v.target, v.axes, v.inflate, &program).0)
-}
-
-/// Writes the IMU config to `path`.
-pub fn write_imu_config(model: &Model, path: &Path) -> Result<(), String> {
-    write(path, config(model)?.as_bytes(), &model.inputs())
+    let rate_hz = 1.0 / axes[0].0.dt_s;
+    let sources = vec![s.run_name(0)];
+    let v = model.settings.vio;
+    Ok(Box::new(move || {
+        let mut noise = Vec::new();
+        for (curve, k, name) in &axes {
+            let n = axis_noise(curve, &FitOptions::default(), 100)
+                .map_err(|e| format!("{name}: {e}"))?;
+            noise.push(AxisNoise {
+                n: n.n * k,
+                k: match n.k {
+                    Coefficient::Fitted(x) => Coefficient::Fitted(x * k),
+                    Coefficient::Bound(x, how) => Coefficient::Bound(x * k, how),
+                },
+                b: n.b.map(|b| b * k),
+            });
+        }
+        let noise = ImuNoise {
+            topic,
+            rate_hz,
+            sources,
+            axes: noise.try_into().map_err(|_| "six axes".to_string())?,
+        };
+        let program = format!("Allan Studio {}", env!("CARGO_PKG_VERSION"));
+        Ok(config_text(&noise, v.target, v.axes, v.inflate, &program)
+            .0
+            .into_bytes())
+    }))
 }

@@ -22,6 +22,8 @@ pub enum Output {
     Previews(Vec<Result<Preview, String>>),
     /// The topics of each bag (the bag dialog's), or why it cannot be read.
     Topics(Vec<Result<Vec<TopicInfo>, String>>),
+    /// A file written by an export job.
+    Written(std::path::PathBuf),
     /// Partial result of an open job: the unit read, its runs not yet analysed.
     Started(Box<UnitSpec>),
     /// Partial result of an open job: one channel of one run analysed.

@@ -21,6 +21,8 @@ pub enum Slot {
     Fit(u64, usize, usize),
     /// The report table of a source.
     Report(u64),
+    /// A file the window exports (each its own).
+    Export(u64),
 }
 
 /// Why a job gave no result.
