@@ -23,6 +23,7 @@ mod phase;
 pub mod report;
 pub mod series;
 pub mod sim;
+pub mod spectrum;
 pub mod unit;
 pub mod units;
 mod util;
