@@ -58,19 +58,23 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
     let sources = vec![s.run_name(0)];
     let v = model.settings.vio;
     Ok(Box::new(move || {
-        let mut noise = Vec::new();
-        for (curve, k, name) in &axes {
-            let n = axis_noise(curve, &FitOptions::default(), 100)
-                .map_err(|e| format!("{name}: {e}"))?;
-            noise.push(AxisNoise {
-                n: n.n * k,
-                k: match n.k {
-                    Coefficient::Fitted(x) => Coefficient::Fitted(x * k),
-                    Coefficient::Bound(x, how) => Coefficient::Bound(x * k, how),
-                },
-                b: n.b.map(|b| b * k),
-            });
-        }
+        use rayon::prelude::*;
+        // The six axes' fits and bootstraps in parallel; results in order.
+        let noise: Vec<AxisNoise> = axes
+            .par_iter()
+            .map(|(curve, k, name)| {
+                let n = axis_noise(curve, &FitOptions::default(), 100)
+                    .map_err(|e| format!("{name}: {e}"))?;
+                Ok(AxisNoise {
+                    n: n.n * k,
+                    k: match n.k {
+                        Coefficient::Fitted(x) => Coefficient::Fitted(x * k),
+                        Coefficient::Bound(x, how) => Coefficient::Bound(x * k, how),
+                    },
+                    b: n.b.map(|b| b * k),
+                })
+            })
+            .collect::<Result<_, String>>()?;
         let noise = ImuNoise {
             topic,
             rate_hz,

@@ -12,6 +12,7 @@ use allan_core::load::{TextOptions, load, sample_interval};
 use allan_core::{AnalysisOptions, SampleKind, analyze_samples};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
+use rayon::prelude::*;
 
 use crate::export::vio::{Axes, AxisNoise, Coefficient, ImuNoise, Target, axis_noise, config_text};
 
@@ -79,9 +80,10 @@ fn recording(
         ..Default::default()
     };
     let fit = FitOptions::default();
+    // The six axes in parallel (each one's fit and bootstrap alone); results in order.
     let axes: Vec<AxisNoise> = table
         .columns
-        .into_iter()
+        .into_par_iter()
         .map(|c| {
             let name = c.name.clone();
             analyze_samples(c.values, dt_s, SampleKind::Rate, 1.0, &analysis)

@@ -67,39 +67,44 @@ fn rate_factor(series: &Series) -> f64 {
 }
 
 /// The cumulative output of `series`, which is used up: floating-point samples become their
-/// cumulative sum in place, so a long recording is never held twice (the values are those
-/// of [`phase`], bit for bit).
+/// cumulative sum in place, so a long recording is never held twice.
 pub(crate) fn into_phase(series: Series) -> Result<Phase, SeriesError> {
     let to_rate = rate_factor(&series);
     let kind = series.kind();
-    match series.samples {
-        Samples::Float(v) => Ok(Phase {
-            data: PhaseData::Wide(match kind {
-                SampleKind::Angle => detrend_angle_in_place(v),
-                SampleKind::Rate | SampleKind::Increments => integrate_floats_in_place(v),
-            }),
-            to_rate,
+    let data = match series.samples {
+        Samples::Float(v) => PhaseData::Wide(match kind {
+            SampleKind::Angle => detrend_angle(v),
+            SampleKind::Rate | SampleKind::Increments => integrate_floats(v),
         }),
-        Samples::Int(_) => phase(&series),
+        Samples::Int(v) => integrate_ints(&v, kind)?,
+    };
+    Ok(Phase { data, to_rate })
+}
+
+/// The cumulative output of `series`, which is kept (floating-point samples are copied
+/// first; integer codes are summed into a new vector either way).
+pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
+    match &series.samples {
+        Samples::Float(_) => into_phase(series.clone()),
+        Samples::Int(v) => Ok(Phase {
+            data: integrate_ints(v, series.kind())?,
+            to_rate: rate_factor(series),
+        }),
     }
 }
 
-pub(crate) fn phase(series: &Series) -> Result<Phase, SeriesError> {
-    let kind = series.kind();
-    let to_rate = rate_factor(series);
-    let data = match (&series.samples, kind) {
-        (Samples::Int(v), SampleKind::Angle) => {
+/// The cumulative output of integer codes of `kind` (angle codes differenced first).
+fn integrate_ints(v: &[i64], kind: SampleKind) -> Result<PhaseData, SeriesError> {
+    match kind {
+        SampleKind::Angle => {
             let mut inc = Vec::with_capacity(v.len() - 1);
             for (i, w) in v.windows(2).enumerate() {
                 inc.push(w[1].checked_sub(w[0]).ok_or(SeriesError::Overflow(i + 1))?);
             }
-            integrate_codes(&inc)?
+            integrate_codes(&inc)
         }
-        (Samples::Int(v), _) => integrate_codes(v)?,
-        (Samples::Float(v), SampleKind::Angle) => PhaseData::Wide(detrend_angle(v)),
-        (Samples::Float(v), _) => PhaseData::Wide(integrate_floats(v)),
-    };
-    Ok(Phase { data, to_rate })
+        SampleKind::Rate | SampleKind::Increments => integrate_codes(v),
+    }
 }
 
 /// Exact integration of integer increments after removing the integer nearest to their
@@ -240,24 +245,10 @@ fn add_carries(out: &mut [i32], chunk: usize, carries: &[i64]) {
     out.chunks_mut(chunk).zip(carries).for_each(add);
 }
 
-/// Neumaier-compensated running sum of `x_i - mean(x)`.
-fn integrate_floats(v: &[f64]) -> Vec<f64> {
-    let mut mean = Neumaier::default();
-    v.iter().for_each(|&x| mean.add(x));
-    let mean = mean.value() / v.len() as f64;
-    let mut p = Vec::with_capacity(v.len() + 1);
-    p.push(0.0);
-    let mut sum = Neumaier::default();
-    for &x in v {
-        sum.add(x - mean);
-        p.push(sum.value());
-    }
-    p
-}
-
-/// [`integrate_floats`] written over its input: `v[k]` becomes the sum before sample `k`,
-/// and the total is appended (one more slot: on Linux a large block grows in place).
-fn integrate_floats_in_place(mut v: Vec<f64>) -> Vec<f64> {
+/// Neumaier-compensated running sum of `x_i - mean(x)`, written over its input: `v[k]`
+/// becomes the sum before sample `k`, and the total is appended (one more slot: on Linux a
+/// large block grows in place).
+fn integrate_floats(mut v: Vec<f64>) -> Vec<f64> {
     let mut mean = Neumaier::default();
     v.iter().for_each(|&x| mean.add(x));
     let mean = mean.value() / v.len() as f64;
@@ -272,25 +263,15 @@ fn integrate_floats_in_place(mut v: Vec<f64>) -> Vec<f64> {
     v
 }
 
-/// [`detrend_angle`] written over its input.
-fn detrend_angle_in_place(mut v: Vec<f64>) -> Vec<f64> {
+/// Angle samples with the straight line through the first and last sample removed (the
+/// mean rate, taken out without integrating anything), written over the input.
+fn detrend_angle(mut v: Vec<f64>) -> Vec<f64> {
     let n = v.len() - 1;
     let (first, slope) = (v[0], (v[n] - v[0]) / n as f64);
     for (k, x) in v.iter_mut().enumerate() {
         *x = (*x - first) - k as f64 * slope;
     }
     v
-}
-
-/// Angle samples with the straight line through the first and last sample removed: the
-/// mean rate, taken out without integrating anything.
-fn detrend_angle(v: &[f64]) -> Vec<f64> {
-    let n = v.len() - 1;
-    let slope = (v[n] - v[0]) / n as f64;
-    v.iter()
-        .enumerate()
-        .map(|(k, &x)| (x - v[0]) - k as f64 * slope)
-        .collect()
 }
 
 /// Neumaier's compensated summation (improved Kahan): the running sum and the rounding

@@ -60,6 +60,29 @@ fn angle_and_increments_agree() {
     }
 }
 
+/// The copying running sums the in-place ones replaced (one output slot per step).
+fn copied_phase(v: &[f64], kind: SampleKind) -> Vec<f64> {
+    if kind == SampleKind::Angle {
+        let n = v.len() - 1;
+        let slope = (v[n] - v[0]) / n as f64;
+        return v
+            .iter()
+            .enumerate()
+            .map(|(k, &x)| (x - v[0]) - k as f64 * slope)
+            .collect();
+    }
+    let mut mean = Neumaier::default();
+    v.iter().for_each(|&x| mean.add(x));
+    let mean = mean.value() / v.len() as f64;
+    let mut p = vec![0.0];
+    let mut sum = Neumaier::default();
+    for &x in v {
+        sum.add(x - mean);
+        p.push(sum.value());
+    }
+    p
+}
+
 #[test]
 fn the_in_place_phase_is_the_phase_bit_for_bit() {
     // Floats with a large bias and a spread of magnitudes, every kind.
@@ -76,9 +99,17 @@ fn the_in_place_phase_is_the_phase_bit_for_bit() {
         let (PhaseData::Wide(a), PhaseData::Wide(b)) = (a.data, b.data) else {
             panic!("floats are summed wide");
         };
+        let reference = copied_phase(&v, kind);
         assert_eq!(a.len(), b.len());
+        assert_eq!(b.len(), reference.len());
         assert!(
             a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()),
+            "{kind}"
+        );
+        assert!(
+            b.iter()
+                .zip(&reference)
+                .all(|(x, y)| x.to_bits() == y.to_bits()),
             "{kind}"
         );
     }

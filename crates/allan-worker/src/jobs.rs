@@ -28,22 +28,33 @@ pub fn open_spec(
     move |ctx| analyse(ctx, spec, &analysis)
 }
 
+/// `read` of each file of `paths` in turn, with `stage` as the progress; a file that
+/// cannot be read gives its message and the others go on.
+fn each_file<T>(
+    ctx: &Context,
+    paths: &[PathBuf],
+    stage: &str,
+    read: impl Fn(&PathBuf) -> Result<T, String>,
+) -> Vec<Result<T, String>> {
+    let n = paths.len().max(1) as f32;
+    paths
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            ctx.progress(stage, i as f32 / n);
+            read(p)
+        })
+        .collect()
+}
+
 /// Previews data files for the import dialog (each read through once).
 pub fn preview_files(
     paths: Vec<PathBuf>,
     text: TextOptions,
 ) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
     move |ctx| {
-        let n = paths.len().max(1) as f32;
-        let previews = paths
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                ctx.progress("previewing", i as f32 / n);
-                preview(p, &text).map_err(|e| e.to_string())
-            })
-            .collect();
-        Ok(Output::Previews(previews))
+        let read = |p: &PathBuf| preview(p, &text).map_err(|e| e.to_string());
+        Ok(Output::Previews(each_file(ctx, &paths, "previewing", read)))
     }
 }
 
@@ -52,16 +63,13 @@ pub fn bag_topics(
     paths: Vec<PathBuf>,
 ) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
     move |ctx| {
-        let n = paths.len().max(1) as f32;
-        let lists = paths
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                ctx.progress("listing the topics", i as f32 / n);
-                topics(p).map_err(|e| e.to_string())
-            })
-            .collect();
-        Ok(Output::Topics(lists))
+        let read = |p: &PathBuf| topics(p).map_err(|e| e.to_string());
+        Ok(Output::Topics(each_file(
+            ctx,
+            &paths,
+            "listing the topics",
+            read,
+        )))
     }
 }
 
