@@ -9,6 +9,9 @@ secs=${1:-600}
 shift || true
 targets=${*:-text binary unit bag pipeline}
 export RUSTC_BOOTSTRAP=1
+# The readers take a share of the available memory; libFuzzer stops a run above 2 GB RSS,
+# so the readers are told of 1 GB (as a machine with that much free would be).
+export ALLAN_STUDIO_MEMORY_LIMIT=${ALLAN_STUDIO_MEMORY_LIMIT:-1000000000}
 cargo fuzz build --release
 mkdir -p logs
 run() {

@@ -2,7 +2,9 @@
 //! (the Python `rosbags` package): one simulated IMU recording as a ROS 1 bag, a ROS 2
 //! SQLite bag and an MCAP bag, each with a second topic of another type, and the same
 //! samples as CSV; a ROS 1 bag with a repeated stamp and a dropped message, one with zero
-//! header stamps; an empty ROS 2 bag.
+//! header stamps; an empty ROS 2 bag. `imu_lz4.mcap` and `imu_zstd.mcap` hold the MCAP bag's
+//! messages rewritten with compressed chunks by the `mcap` package
+//! (`scripts/make_mcap_variants.py`).
 
 mod common;
 
@@ -54,6 +56,8 @@ fn three_formats_give_the_samples_of_the_csv() {
         "imu_db3/imu_db3.db3",
         "imu_mcap",
         "imu_mcap/imu_mcap.mcap",
+        "imu_lz4.mcap",
+        "imu_zstd.mcap",
     ] {
         let table = bag(&bag_data(name), None, false).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert_eq!(table.topic.as_deref(), Some("/imu0"), "{name}");
@@ -71,7 +75,13 @@ fn three_formats_give_the_samples_of_the_csv() {
 
 #[test]
 fn topics_are_listed_with_type_count_and_rate() {
-    for name in ["imu.bag", "imu_db3", "imu_mcap"] {
+    for name in [
+        "imu.bag",
+        "imu_db3",
+        "imu_mcap",
+        "imu_lz4.mcap",
+        "imu_zstd.mcap",
+    ] {
         let list = topics(&bag_data(name)).unwrap();
         assert_eq!(list.len(), 2, "{name}");
         let imu = &list[0];
@@ -117,6 +127,7 @@ fn each_bad_bag_gives_its_message() {
     for (name, keep) in [
         ("imu.bag", 20_000),
         ("imu_mcap/imu_mcap.mcap", 60_000),
+        ("imu_zstd.mcap", 20_000),
         ("imu_db3/imu_db3.db3", 60_000),
     ] {
         let bytes = std::fs::read(bag_data(name)).unwrap();

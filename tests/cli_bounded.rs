@@ -170,15 +170,30 @@ fn a_damaged_mcap_record_is_an_error() {
 }
 
 #[test]
-fn a_ros1_bag_the_reader_panics_on_is_an_error() {
+fn a_ros1_bag_whose_index_lies_inside_its_header_is_an_error() {
     // Found by the bag fuzz target: a damaged bag on which the rosbag crate (0.6) panics
-    // ("slice index starts at 31501 but ends at 31414"); the panic is contained.
+    // ("slice index starts at 31501 but ends at 31414"); refused before the crate reads it.
     let bag = Path::new(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/tests/data/bags/damaged_index.bag"
     ));
-    let out = analyze_bounded(bag, &[]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains("damaged_index.bag"), "{err}");
+    fails_with(
+        &analyze_bounded(bag, &[]),
+        "the index is at byte 31414, inside the header (which ends at byte 31501)",
+    );
+}
+
+#[test]
+fn an_mcap_string_longer_than_its_record_inside_a_compressed_chunk_is_an_error() {
+    // Made by scripts/make_mcap_variants.py: a channel record in an lz4 chunk whose topic
+    // declares 0xF0000000 bytes. The mcap crate would reserve 3.75 GiB (an abort under the
+    // 1 GiB limit of these runs); the record is checked first.
+    let bag = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/data/bags/damaged_lz4_string.mcap"
+    ));
+    fails_with(
+        &analyze_bounded(bag, &[]),
+        "damaged_lz4_string.mcap: a damaged MCAP file (record 3, opcode 0x04, declares more than it holds)",
+    );
 }

@@ -7,13 +7,15 @@ use allan_core::load::{Format, TextOptions, load};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    // The mcap crate panics on some damaged records; the loader contains those panics
-    // (catch_unwind), so they are not crashes here: only panics raised elsewhere abort.
+    // The mcap and rosbag crates panic on some damaged records; the loader contains those
+    // panics (catch_unwind), so they are not crashes here: only panics raised elsewhere
+    // abort. Each one found is still worth a pre-check and a fixture (tests/cli_bounded.rs).
     static HOOK: std::sync::Once = std::sync::Once::new();
     HOOK.call_once(|| {
         let fuzzer = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
-            if !info.location().is_some_and(|l| l.file().contains("/mcap-")) {
+            let file = info.location().map_or("", |l| l.file());
+            if !(file.contains("/mcap-") || file.contains("/rosbag-")) {
                 fuzzer(info);
             }
         }));

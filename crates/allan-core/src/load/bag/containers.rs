@@ -1,7 +1,7 @@
 //! The three bag containers, each read in one pass in record order: every message is
 //! handed to a callback with its topic, record time (ns) and serialised body. ROS 1 through
-//! `rosbag` (bz2 and lz4 chunks), ROS 2 SQLite through `rusqlite` (read-only), MCAP through
-//! `mcap` (zstd and lz4 chunks).
+//! `rosbag` (bz2 and lz4 chunks), ROS 2 SQLite through `rusqlite` (read-only); MCAP in
+//! [`super::mcap_reader`].
 
 use std::path::Path;
 
@@ -17,7 +17,7 @@ pub struct Topic {
 /// What is done with each message: `(topic, record time in ns, body)`.
 pub type Visit<'a> = dyn FnMut(&Topic, i64, &[u8]) -> Result<(), String> + 'a;
 
-fn mmap(path: &Path) -> Result<memmap2::Mmap, String> {
+pub(super) fn mmap(path: &Path) -> Result<memmap2::Mmap, String> {
     let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
     // SAFETY: the file is only read; a file changed under the map while it is read is the
     // documented hazard of memory maps (the bytes read may then be inconsistent, which the
@@ -25,14 +25,18 @@ fn mmap(path: &Path) -> Result<memmap2::Mmap, String> {
     unsafe { memmap2::Mmap::map(&file) }.map_err(|e| e.to_string())
 }
 
-/// The index position of a ROS 1 bag's header record, `None` when there is no readable one.
-/// Layout: `#ROSBAG V2.0\n`, then the record: header length, fields `length name=value`
-/// (op = 0x03, index_pos u64, conn_count, chunk_count), data length, padding.
-fn ros1_index_pos(bytes: &[u8]) -> Option<u64> {
+/// The index position of a ROS 1 bag's header record and the byte where its chunks begin
+/// (after the record), `None` when there is no readable header. Layout: `#ROSBAG V2.0\n`,
+/// then the record: header length, fields `length name=value` (op = 0x03, index_pos u64,
+/// conn_count, chunk_count), data length, padding.
+fn ros1_index_pos(bytes: &[u8]) -> Option<(u64, u64)> {
     let rest = bytes.strip_prefix(ROS1_MAGIC.as_slice())?;
     let len = u32::from_le_bytes(rest.get(..4)?.try_into().ok()?) as usize;
     let v = header_field(rest.get(4..4 + len)?, b"index_pos=")?;
-    Some(u64::from_le_bytes(v.get(..8)?.try_into().ok()?))
+    let index_pos = u64::from_le_bytes(v.get(..8)?.try_into().ok()?);
+    let data = u32::from_le_bytes(rest.get(4 + len..8 + len)?.try_into().ok()?) as u64;
+    let start = (ROS1_MAGIC.len() + 8 + len) as u64 + data;
+    Some((index_pos, start))
 }
 
 const ROS1_MAGIC: &[u8; 13] = b"#ROSBAG V2.0\n";
@@ -103,15 +107,20 @@ fn ros1_records(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
     let bytes = mmap(path)?;
     match ros1_index_pos(&bytes) {
         None => return Err("not a ROS 1 bag (no #ROSBAG V2.0 header)".into()),
-        Some(0) => {
+        Some((0, _)) => {
             return Err(
                 "the bag was not closed (no index): reindex it with `rosbag reindex`".into(),
             );
         }
-        Some(p) if p > bytes.len() as u64 => {
+        Some((p, _)) if p > bytes.len() as u64 => {
             return Err(format!(
                 "truncated: the index is at byte {p}, the file has {} bytes",
                 bytes.len()
+            ));
+        }
+        Some((p, start)) if p < start => {
+            return Err(format!(
+                "a damaged header: the index is at byte {p}, inside the header (which ends at byte {start})"
             ));
         }
         Some(_) => {}
@@ -206,109 +215,6 @@ pub fn sqlite(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
             .get(&id)
             .ok_or_else(|| format!("a message of topic id {id}, which the bag does not declare"))?;
         visit(topic, t, data)?;
-    }
-    Ok(())
-}
-
-/// An MCAP file.
-pub fn mcap(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
-    let bytes = mmap(path)?;
-    // The mcap crate (0.26) panics on some damaged records instead of returning an error
-    // (found by the bag fuzz target): its panics are caught and reported as damage.
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| mcap_records(&bytes, visit)))
-        .unwrap_or_else(|_| Err("a damaged MCAP file (its reader failed on a record)".into()))
-}
-
-/// Checks what the mcap crate (0.26) would allocate before reading it, for the top-level
-/// records: every length-prefixed string or byte field of a header, schema, channel or chunk
-/// record lies within its record, and a chunk claims at most 256 times its compressed length
-/// (or 64 MiB) uncompressed. (The crate allocates a declared length first: 3.3 GB from a
-/// 407-byte file, found by the bag fuzz target.) Records inside chunks are not walked.
-fn mcap_lengths(bytes: &[u8]) -> Result<(), String> {
-    mcap_walk(bytes, 8, true)
-}
-
-fn le_u32(b: &[u8], at: usize) -> Option<usize> {
-    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?) as usize)
-}
-
-fn le_u64(b: &[u8], at: usize) -> Option<u64> {
-    Some(u64::from_le_bytes(b.get(at..at + 8)?.try_into().ok()?))
-}
-
-/// Whether `count` fields of (u32 length, bytes) after `skip` bytes lie within `body`.
-fn fields_fit(body: &[u8], skip: usize, count: usize) -> bool {
-    let mut at = skip;
-    for _ in 0..count {
-        match le_u32(body, at) {
-            Some(n) if at + 4 + n <= body.len() => at += 4 + n,
-            _ => return false,
-        }
-    }
-    true
-}
-
-/// The records of `bytes` from `start` (see [`mcap_lengths`]); `top`: the file's own level,
-/// where an uncompressed chunk's records are walked too.
-fn mcap_walk(bytes: &[u8], start: usize, top: bool) -> Result<(), String> {
-    let mut i = start;
-    while let (Some(&op), Some(len)) = (bytes.get(i), le_u64(bytes, i + 1)) {
-        let Some(body) = usize::try_from(len)
-            .ok()
-            .and_then(|l| bytes.get(i + 9..(i + 9).checked_add(l)?))
-        else {
-            // The reader would go on with what there is (and allocate what the record's
-            // fields declare): a record longer than the file is damage.
-            return Err(format!(
-                "a truncated or damaged MCAP file (record 0x{op:02x} at byte {i} declares {len} bytes)"
-            ));
-        };
-        let sound = match op {
-            0x01 => fields_fit(body, 0, 2),
-            0x03 => fields_fit(body, 2, 3),
-            0x04 => fields_fit(body, 4, 3),
-            0x06 if top => {
-                let claimed = le_u64(body, 16).unwrap_or(u64::MAX);
-                let packed = body.len() as u64;
-                fields_fit(body, 28, 1) && claimed <= (256 * packed).max(64 << 20)
-            }
-            0x02 => break, // the footer
-            _ => true,
-        };
-        if !sound {
-            return Err(format!(
-                "a damaged MCAP file (record 0x{op:02x} at byte {i} declares more than it holds)"
-            ));
-        }
-        // An uncompressed chunk holds its records as they are: they are walked too.
-        if op == 0x06 && top && le_u32(body, 28) == Some(0) {
-            let records = le_u64(body, 32)
-                .and_then(|n| usize::try_from(n).ok())
-                .and_then(|n| body.get(40..40usize.checked_add(n)?));
-            if let Some(records) = records {
-                mcap_walk(records, 0, false)?;
-            }
-        }
-        i += 9 + body.len();
-    }
-    Ok(())
-}
-
-fn mcap_records(bytes: &[u8], visit: &mut Visit<'_>) -> Result<(), String> {
-    mcap_lengths(bytes)?;
-    let stream =
-        mcap::MessageStream::new(bytes).map_err(|e| format!("not a readable MCAP file ({e})"))?;
-    let mut topics: std::collections::HashMap<u16, Topic> = std::collections::HashMap::new();
-    for msg in stream {
-        let msg = msg.map_err(|e| format!("a damaged or truncated MCAP record ({e})"))?;
-        let ch = &msg.channel;
-        let topic = topics.entry(ch.id).or_insert_with(|| Topic {
-            name: ch.topic.clone(),
-            msg_type: ch.schema.as_ref().map_or(String::new(), |s| s.name.clone()),
-            ros1: ch.message_encoding == "ros1",
-        });
-        let t = i64::try_from(msg.log_time).map_err(|_| "a log time out of range".to_string())?;
-        visit(topic, t, &msg.data)?;
     }
     Ok(())
 }

@@ -6,6 +6,7 @@
 
 mod containers;
 pub mod imu;
+mod mcap_reader;
 
 use std::path::{Path, PathBuf};
 
@@ -149,7 +150,7 @@ fn scan(
         let result = match kind {
             Kind::Ros1 => containers::ros1(&file, &mut each),
             Kind::Sqlite => containers::sqlite(&file, &mut each),
-            Kind::Mcap => containers::mcap(&file, &mut each),
+            Kind::Mcap => mcap_reader::mcap(&file, &mut each),
         };
         result.map_err(|reason| bag_error(&file, None, reason))?;
     }
