@@ -10,8 +10,12 @@ package (another writer than rosbags):
   251 bytes. With --sound the same file with the true length (one channel, no messages), to
   check this writer itself.
 
+With --seeds, the bag fuzz target's MCAP seeds instead: the first 20 messages with lz4 and
+with zstd chunks, behind the target's format byte (2: MCAP).
+
     pip install mcap zstandard lz4
     python3 scripts/make_mcap_variants.py tests/data/bags
+    python3 scripts/make_mcap_variants.py tests/data/bags --seeds fuzz/corpus/bag
 """
 import struct
 import sys
@@ -24,13 +28,16 @@ from mcap.writer import CompressionType, Writer
 MAGIC = b"\x89MCAP0\r\n"
 
 
-def recompress(src, out, compression):
+def recompress(src, out, compression, limit=None, chunk_size=16 * 1024, prefix=b""):
     with open(src, "rb") as f, open(out, "wb") as g:
+        g.write(prefix)
         reader = make_reader(f)
-        w = Writer(g, chunk_size=16 * 1024, compression=compression)
+        w = Writer(g, chunk_size=chunk_size, compression=compression)
         w.start(profile="ros2", library="allan-studio fixture")
         schemas, channels = {}, {}
-        for schema, channel, message in reader.iter_messages(log_time_order=False):
+        for n, (schema, channel, message) in enumerate(reader.iter_messages(log_time_order=False)):
+            if n == limit:
+                break
             if schema.id not in schemas:
                 schemas[schema.id] = w.register_schema(schema.name, schema.encoding, schema.data)
             if channel.id not in channels:
@@ -85,6 +92,11 @@ def main():
         damaged(out, True)
         return
     src = out / "imu_mcap" / "imu_mcap.mcap"
+    if "--seeds" in sys.argv[2:]:
+        seeds = Path(sys.argv[sys.argv.index("--seeds") + 1])
+        for name, kind in [("lz4", CompressionType.LZ4), ("zstd", CompressionType.ZSTD)]:
+            recompress(src, seeds / f"mcap_{name}.seed", kind, 20, 1024, b"\x02")
+        return
     recompress(src, out / "imu_lz4.mcap", CompressionType.LZ4)
     recompress(src, out / "imu_zstd.mcap", CompressionType.ZSTD)
     damaged(out / "damaged_lz4_string.mcap", False)
