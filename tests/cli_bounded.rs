@@ -4,6 +4,11 @@
 //! address-space limit of 1 GiB (`ulimit -v`): running out of it would abort the process
 //! instead of printing the message.
 
+#[allow(dead_code)] // only the fixtures' paths are used here
+#[path = "common/cli.rs"]
+mod cli;
+
+use cli::bag_data;
 use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output};
@@ -125,11 +130,7 @@ fn a_binary_file_opened_as_text_is_refused() {
 fn a_bag_chunk_claiming_gigabytes_is_refused() {
     // Found by the bag fuzz target: the ROS 1 reader allocates a chunk's claimed
     // uncompressed size (here 4 GiB) before decompressing it.
-    let mut bytes = std::fs::read(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/bags/imu.bag"
-    ))
-    .unwrap();
+    let mut bytes = std::fs::read(bag_data("imu.bag")).unwrap();
     let at = bytes.windows(5).position(|w| w == b"size=").unwrap() + 5;
     bytes[at..at + 4].copy_from_slice(&[0xff; 4]);
     let dir = tempfile::tempdir().unwrap();
@@ -146,23 +147,14 @@ fn a_damaged_mcap_record_is_an_error() {
     // Found by the bag fuzz target: 200 bytes on which the mcap crate (0.26) panics
     // ("range start index 9 out of range for slice of length 8"); now refused before the
     // crate reads it (and its panics are contained besides).
-    let bag = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/bags/damaged_record.mcap"
-    ));
+    let bag = &bag_data("damaged_record.mcap");
     fails_with(&analyze_bounded(bag, &[]), "damaged MCAP file");
     // A chunk declaring 4e18 bytes in a 160-byte file (the crate read on into it).
-    let bag = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/bags/damaged_chunk.mcap"
-    ));
+    let bag = &bag_data("damaged_chunk.mcap");
     fails_with(&analyze_bounded(bag, &[]), "record 0x06 at byte 8 declares");
     // Also found by it: a header record whose string declares 3.3 GB in a 407-byte file,
     // which the crate would allocate before reading; refused from the record's length.
-    let bag = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/bags/damaged_header.mcap"
-    ));
+    let bag = &bag_data("damaged_header.mcap");
     fails_with(
         &analyze_bounded(bag, &[]),
         "record 0x01 at byte 272 declares more than it holds",
@@ -173,10 +165,7 @@ fn a_damaged_mcap_record_is_an_error() {
 fn a_ros1_bag_whose_index_lies_inside_its_header_is_an_error() {
     // Found by the bag fuzz target: a damaged bag on which the rosbag crate (0.6) panics
     // ("slice index starts at 31501 but ends at 31414"); refused before the crate reads it.
-    let bag = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/bags/damaged_index.bag"
-    ));
+    let bag = &bag_data("damaged_index.bag");
     fails_with(
         &analyze_bounded(bag, &[]),
         "the index is at byte 31414, inside the header (which ends at byte 31501)",
@@ -188,10 +177,7 @@ fn an_mcap_string_longer_than_its_record_inside_a_compressed_chunk_is_an_error()
     // Made by scripts/make_mcap_variants.py: a channel record in an lz4 chunk whose topic
     // declares 0xF0000000 bytes. The mcap crate would reserve 3.75 GiB (an abort under the
     // 1 GiB limit of these runs); the record is checked first.
-    let bag = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/tests/data/bags/damaged_lz4_string.mcap"
-    ));
+    let bag = &bag_data("damaged_lz4_string.mcap");
     fails_with(
         &analyze_bounded(bag, &[]),
         "damaged_lz4_string.mcap: a damaged MCAP file (record 3, opcode 0x04, declares more than it holds)",

@@ -92,6 +92,23 @@ fn ros1_chunk_sizes(bytes: &[u8]) -> Result<(), String> {
     Ok(())
 }
 
+/// Hands a message of connection (or channel) `id` with its record time to `visit`: an id
+/// not declared before it, or a time beyond i64 nanoseconds, is damage.
+pub(super) fn deliver<K: std::hash::Hash + Eq + std::fmt::Display>(
+    topics: &std::collections::HashMap<K, Topic>,
+    kind: &str,
+    id: K,
+    time_ns: u64,
+    body: &[u8],
+    visit: &mut Visit<'_>,
+) -> Result<(), String> {
+    let topic = topics
+        .get(&id)
+        .ok_or_else(|| format!("a message of {kind} {id} before its declaration"))?;
+    let t = i64::try_from(time_ns).map_err(|_| "a record time out of range".to_string())?;
+    visit(topic, t, body)
+}
+
 /// A ROS 1 `.bag` (format 2.0).
 pub fn ros1(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
     // The rosbag crate (0.6) panics on some damaged records instead of returning an error
@@ -147,15 +164,7 @@ fn ros1_records(path: &Path, visit: &mut Visit<'_>) -> Result<(), String> {
                     );
                 }
                 MessageRecord::MessageData(m) => {
-                    let topic = topics.get(&m.conn_id).ok_or_else(|| {
-                        format!(
-                            "a message of connection {} before its declaration",
-                            m.conn_id
-                        )
-                    })?;
-                    let t = i64::try_from(m.time)
-                        .map_err(|_| "a record time out of range".to_string())?;
-                    visit(topic, t, m.data)?;
+                    deliver(&topics, "connection", m.conn_id, m.time, m.data, visit)?;
                 }
             }
         }

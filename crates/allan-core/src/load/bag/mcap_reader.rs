@@ -9,7 +9,7 @@
 //! claim at most 256 times its compressed length (or 64 MiB) uncompressed, and a string, map
 //! or byte field of any record must lie within its record.
 
-use super::containers::{Topic, Visit, mmap};
+use super::containers::{Topic, Visit, deliver, mmap};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -62,15 +62,8 @@ fn records(bytes: &[u8], visit: &mut Visit<'_>) -> Result<(), String> {
                         channels.insert(c.id, topic);
                     }
                     Record::Message { header, data } => {
-                        let topic = channels.get(&header.channel_id).ok_or_else(|| {
-                            format!(
-                                "a message of channel {} before its declaration",
-                                header.channel_id
-                            )
-                        })?;
-                        let t = i64::try_from(header.log_time)
-                            .map_err(|_| "a log time out of range".to_string())?;
-                        visit(topic, t, &data)?;
+                        let (id, t) = (header.channel_id, header.log_time);
+                        deliver(&channels, "channel", id, t, &data, visit)?;
                     }
                     _ => {}
                 }
