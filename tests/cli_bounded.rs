@@ -13,17 +13,24 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output};
 
-/// `analyze --dt 0.01 path` under `ulimit -v 1 GiB`, with extra environment `env`.
-fn analyze_bounded(path: &Path, env: &[(&str, &str)]) -> Output {
+/// `allan-studio SUBCOMMAND... path` under `ulimit -v 1 GiB`, with extra environment `env`.
+fn bounded(subcommand: &[&str], path: &Path, env: &[(&str, &str)]) -> Output {
     let mut c = Command::new("sh");
     c.arg("-c")
-        .arg("ulimit -v 1048576 && exec \"$0\" analyze --dt 0.01 \"$1\"")
+        .arg("ulimit -v 1048576 && exec \"$@\"")
+        .arg("sh")
         .arg(env!("CARGO_BIN_EXE_allan-studio"))
+        .args(subcommand)
         .arg(path);
     for (k, v) in env {
         c.env(k, v);
     }
     c.output().unwrap()
+}
+
+/// `analyze --dt 0.01 path` under `ulimit -v 1 GiB`, with extra environment `env`.
+fn analyze_bounded(path: &Path, env: &[(&str, &str)]) -> Output {
+    bounded(&["analyze", "--dt", "0.01"], path, env)
 }
 
 fn fails_with(out: &Output, wanted: &str) {
@@ -181,5 +188,25 @@ fn an_mcap_string_longer_than_its_record_inside_a_compressed_chunk_is_an_error()
     fails_with(
         &analyze_bounded(bag, &[]),
         "damaged_lz4_string.mcap: a damaged MCAP file (record 3, opcode 0x04, declares more than it holds)",
+    );
+}
+
+#[test]
+fn a_unit_file_that_is_a_device_or_a_recording_is_refused_before_it_is_read() {
+    fails_with(
+        &bounded(&["report"], Path::new("/dev/zero"), &[]),
+        "/dev/zero: is a character device, not a file",
+    );
+    // 18 MB of rows named as a unit file: refused from its length, unread.
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("run.toml");
+    let mut f = std::io::BufWriter::new(std::fs::File::create(&big).unwrap());
+    for _ in 0..2_000_000 {
+        f.write_all(b"0.123456\n").unwrap();
+    }
+    drop(f);
+    fails_with(
+        &bounded(&["report"], &big, &[]),
+        "run.toml: 18000000 bytes, too large for a unit file (at most 16 MB): is this a unit file?",
     );
 }

@@ -1,8 +1,7 @@
 //! Session files as they may arrive (a real one, damaged by flipped, deleted and inserted
 //! bytes and truncation): read back as a session or a typed error, never a panic; a session
-//! that reads puts valid settings in force. (The session reader lives in the window's
-//! crate; this property test stands where a fuzz target would need the GUI stack
-//! instrumented.)
+//! that reads puts valid settings in force (beside the `session` fuzz target, which runs
+//! the reader alone; this test goes on to put the settings in force in a window).
 
 mod common;
 
@@ -10,6 +9,7 @@ use allan_studio::app::Command;
 use allan_studio::app::session::read_session;
 use common::{command, harness};
 use proptest::prelude::*;
+use std::path::Path;
 
 fn saved_session() -> Vec<u8> {
     let mut h = harness();
@@ -91,4 +91,21 @@ fn a_negative_fit_bound_is_refused() {
         panic!("a negative bound was accepted");
     };
     assert!(e.contains("max_error = -0.1 must be a number > 0"), "{e}");
+}
+
+#[test]
+fn a_session_that_is_a_device_or_a_recording_is_refused_before_it_is_read() {
+    let e = read_session(Path::new("/dev/zero")).unwrap_err();
+    assert!(
+        e.contains("/dev/zero: is a character device, not a file"),
+        "{e}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let big = dir.path().join("run.json");
+    std::fs::write(&big, vec![b' '; 16_000_001]).unwrap();
+    let e = read_session(&big).unwrap_err();
+    assert!(
+        e.contains("run.json: 16000001 bytes, too large for a session file (at most 16 MB)"),
+        "{e}"
+    );
 }

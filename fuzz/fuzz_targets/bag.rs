@@ -31,6 +31,11 @@ fuzz_target!(|data: &[u8]| {
     if let Ok(t) = load(&path, &format, &TextOptions::default(), &[], None) {
         let n = t.columns[0].values.len();
         assert!(t.columns.iter().all(|c| c.values.len() == n));
-        assert!(t.columns.iter().flat_map(|c| &c.values).all(|v| v.is_finite()));
+        assert!(
+            t.columns
+                .iter()
+                .flat_map(|c| &c.values)
+                .all(|v| v.is_finite())
+        );
     }
 });

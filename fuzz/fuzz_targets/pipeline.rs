@@ -3,7 +3,9 @@
 //! whose every number is finite, or a typed error.
 #![no_main]
 
-use allan_core::{AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, Series, analyze, fit_curve};
+use allan_core::{
+    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, Series, analyze, fit_curve,
+};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -40,7 +42,13 @@ fuzz_target!(|data: &[u8]| {
         };
         if let Ok(f) = fit_curve(&curve, &fit) {
             assert!(f.objective.is_finite());
-            assert!(f.coefficients.0.iter().flatten().all(|c| c.is_finite() && *c >= 0.0));
+            assert!(
+                f.coefficients
+                    .0
+                    .iter()
+                    .flatten()
+                    .all(|c| c.is_finite() && *c >= 0.0)
+            );
         }
     }
 });

@@ -9,6 +9,10 @@ fuzz_target!(|data: &[u8]| {
         && let Ok(u) = parse_unit(text, std::path::Path::new("/tmp/fuzz/unit.toml"))
     {
         assert!(!u.channels.is_empty());
-        assert!(u.channels.iter().all(|c| c.scale.is_finite() && c.scale != 0.0));
+        assert!(
+            u.channels
+                .iter()
+                .all(|c| c.scale.is_finite() && c.scale != 0.0)
+        );
     }
 });

@@ -103,7 +103,8 @@ pub fn session_text(
 
 /// The session file at `path`, its paths made absolute.
 pub fn read_session(path: &Path) -> Result<Session, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text =
+        allan_core::load::read_settings_text(path, "session file").map_err(|e| e.to_string())?;
     let mut s: Session = serde_json::from_str(&text)
         .map_err(|e| format!("{}: not an Allan Studio session file: {e}", path.display()))?;
     // Values the settings windows would refuse are refused here too (a damaged file).

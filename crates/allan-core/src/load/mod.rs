@@ -74,6 +74,46 @@ pub(crate) fn check_kind(path: &Path) -> Result<std::fs::Metadata, LoadError> {
     })
 }
 
+/// The most a settings file (a unit file, a session) may hold; such files are a few kB.
+pub const SETTINGS_FILE_MAX_BYTES: u64 = 16_000_000;
+
+/// The text of the settings file (`what`: "unit file", "session file") at `path`, read
+/// whole: a regular file of at most [`SETTINGS_FILE_MAX_BYTES`]. A device, a FIFO or a
+/// large file (a recording opened as settings) is refused before it is read.
+pub fn read_settings_text(path: &Path, what: &'static str) -> Result<String, LoadError> {
+    use std::io::Read;
+    let too_large = |bytes| LoadError::SettingsTooLarge {
+        path: path.to_path_buf(),
+        bytes,
+        limit: SETTINGS_FILE_MAX_BYTES,
+        what,
+    };
+    let meta = check_kind(path)?;
+    if meta.is_dir() {
+        return Err(LoadError::Directory {
+            path: path.to_path_buf(),
+        });
+    }
+    if meta.len() > SETTINGS_FILE_MAX_BYTES {
+        return Err(too_large(meta.len()));
+    }
+    let io = |source| LoadError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut text = String::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(SETTINGS_FILE_MAX_BYTES + 1)
+        .read_to_string(&mut text)
+        .map_err(io)?;
+    // A file that grew while it was read.
+    if text.len() as u64 > SETTINGS_FILE_MAX_BYTES {
+        return Err(too_large(text.len() as u64));
+    }
+    Ok(text)
+}
+
 /// Reads the channels `columns` (names or 1-based numbers; empty: all) of `path`.
 pub fn load(
     path: &Path,

@@ -98,6 +98,16 @@ pub enum LoadError {
         limit: usize,
     },
     #[error(
+        "{path}: {bytes} bytes, too large for a {what} (at most {}): is this a {what}?",
+        size_text(*limit)
+    )]
+    SettingsTooLarge {
+        path: PathBuf,
+        bytes: u64,
+        limit: u64,
+        what: &'static str,
+    },
+    #[error(
         "{path}: the decompressed text passes {} and {} of memory are available: is this a compressed recording? (analyse it in parts)",
         size_text(*bytes),
         size_text(*available_bytes)

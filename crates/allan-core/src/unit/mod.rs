@@ -52,11 +52,8 @@ pub struct ChannelSpec {
 /// Why a unit file was refused. Every message names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum UnitError {
-    #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Read(#[from] crate::load::LoadError),
     #[error("{path}: {message}")]
     Toml { path: PathBuf, message: String },
     #[error("{path}: {message}")]
@@ -115,10 +112,7 @@ struct RawLimits {
 
 /// Reads and validates the unit file at `path`.
 pub fn read_unit(path: &Path) -> Result<UnitSpec, UnitError> {
-    let text = std::fs::read_to_string(path).map_err(|source| UnitError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::load::read_settings_text(path, "unit file")?;
     parse_unit(&text, path)
 }
 
