@@ -9,13 +9,15 @@ use libfuzzer_sys::fuzz_target;
 fuzz_target!(|data: &[u8]| {
     // The mcap and rosbag crates panic on some damaged records; the loader contains those
     // panics (catch_unwind), so they are not crashes here: only panics raised elsewhere
-    // abort. Each one found is still worth a pre-check and a fixture (tests/cli_bounded.rs).
+    // abort. Each one found is still worth a pre-check and a fixture (tests/cli_bounded.rs):
+    // with ALLAN_FUZZ_STRICT=1 they abort too, to be found.
     static HOOK: std::sync::Once = std::sync::Once::new();
     HOOK.call_once(|| {
         let fuzzer = std::panic::take_hook();
+        let strict = std::env::var_os("ALLAN_FUZZ_STRICT").is_some();
         std::panic::set_hook(Box::new(move |info| {
             let file = info.location().map_or("", |l| l.file());
-            if !(file.contains("/mcap-") || file.contains("/rosbag-")) {
+            if strict || !(file.contains("/mcap-") || file.contains("/rosbag-")) {
                 fuzzer(info);
             }
         }));
