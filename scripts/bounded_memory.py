@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Peak memory and time of `analyze` on inputs that must not fill the memory (issue 14):
 /dev/zero, a FIFO, 64 MiB of zero bytes as text, a 1 GiB-output gzip bomb of zeros, a
-1 GiB-output gzip bomb of valid rows (memory capped at 200 MB), 8 MiB of random bytes.
+1 GiB-output gzip bomb of valid rows (memory capped at 200 MB), 8 MiB of random bytes,
+the bomb of zeros as compressed binary samples (capped at 200 MB).
 Usage: scripts/bounded_memory.py [target/release/allan-studio]"""
 import gzip, os, random, resource, subprocess, sys, tempfile, time
 
@@ -13,10 +14,10 @@ def bomb(path, pattern, size):
         for _ in range(size >> 20):
             f.write(chunk)
 
-def run(label, path, env=None):
+def run(label, path, env=None, extra=()):
     before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     t0 = time.time()
-    p = subprocess.run([binary, "analyze", "--dt", "0.01", path], capture_output=True,
+    p = subprocess.run([binary, "analyze", "--dt", "0.01", *extra, path], capture_output=True,
                        env={**os.environ, **(env or {})}, text=True, timeout=120)
     dt = time.time() - t0
     peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
@@ -45,3 +46,8 @@ with tempfile.TemporaryDirectory() as d:
     run(f"gzip bomb of zeros ({os.path.getsize(zbomb) >> 10} KiB -> 1 GiB)", zbomb)
     run(f"gzip bomb of rows ({os.path.getsize(rbomb) >> 10} KiB -> 1 GiB), limit 200 MB", rbomb,
         {"ALLAN_STUDIO_MEMORY_LIMIT": "200000000"})
+    codes = os.path.join(d, "codes.bin.gz")
+    os.rename(zbomb, codes)
+    run(f"gzip bomb of zeros as i16 binary samples ({os.path.getsize(codes) >> 10} KiB -> "
+        "1 GiB), limit 200 MB", codes, {"ALLAN_STUDIO_MEMORY_LIMIT": "200000000"},
+        ("--binary", "i16le:1"))

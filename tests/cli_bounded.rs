@@ -114,6 +114,21 @@ fn gzip_bombs_stop_with_a_message() {
         err.contains("rows.csv.gz") && err.contains("available"),
         "{err}"
     );
+    // The same 1 GiB of zeros as compressed binary samples (i16: 512 M valid zeros, a
+    // recording of any length): stopped at the memory available, capped at 200 MB.
+    let codes = dir.path().join("codes.bin.gz");
+    std::fs::rename(&zeros, &codes).unwrap();
+    let out = bounded(
+        &["analyze", "--dt", "0.01", "--binary", "i16le:1"],
+        &codes,
+        &[("ALLAN_STUDIO_MEMORY_LIMIT", "200000000")],
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("codes.bin.gz: 20054016 samples need about"),
+        "{err}"
+    );
 }
 
 #[test]

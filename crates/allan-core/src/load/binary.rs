@@ -6,7 +6,7 @@ use std::io::Read;
 use std::path::Path;
 use std::str::FromStr;
 
-use super::memory::check_room;
+use super::memory::{ROOM_EVERY, check_room};
 use super::stream::{io_error, open};
 use super::types::{Column, LoadError, Progress, Table, no_column, select};
 use crate::series::F64_EXACT_INT;
@@ -164,7 +164,9 @@ pub(super) fn read(
     let size = f.sample.size();
     let record = size * f.channels;
     // A plain file's records are known from its size: room is checked and each channel
-    // allocated once (a compressed file's grow as they come).
+    // allocated once. A compressed file's grow as they come, and the values so far are
+    // checked against the memory available every ROOM_EVERY records (a gzip bomb of zeros
+    // is a valid recording of any length).
     let gz = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
@@ -211,6 +213,9 @@ pub(super) fn read(
                 col.values.push(v);
             }
             records += 1;
+            if gz && records.is_multiple_of(ROOM_EVERY) {
+                check_room(path, records * chosen.len() as u64)?;
+            }
         }
         block.copy_within(whole..filled, 0);
         filled -= whole;

@@ -15,6 +15,10 @@ const BYTES_PER_VALUE: u64 = 10;
 /// the system has: for shared machines, and for testing the check.
 pub const LIMIT_VAR: &str = "ALLAN_STUDIO_MEMORY_LIMIT";
 
+/// Lines (text) or records (binary) between two checks of the memory the values of a
+/// stream of unknown length (a compressed file read serially) take so far.
+pub(super) const ROOM_EVERY: u64 = 1 << 16;
+
 /// Memory the system can still give: `MemAvailable` of `/proc/meminfo` (Linux), capped by
 /// [`LIMIT_VAR`]; `None` where neither is known.
 pub fn available_bytes() -> Option<u64> {

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::memory::check_room;
+use super::memory::{ROOM_EVERY, check_room};
 use super::parallel::{Rest, parse_parallel};
 use super::rows::{RowParser, Sink, next_line, parse_number, split};
 use super::stream::open;
@@ -15,9 +15,6 @@ use super::types::{
 
 /// Plain files at least this large are parsed on all threads.
 const PARALLEL_BYTES: u64 = 4 << 20;
-
-/// Lines between two checks of the memory a serially read file's values take.
-const ROOM_EVERY: u64 = 1 << 16;
 
 /// Lines looked at to detect the layout.
 const SNIFF_LINES: usize = 50;
