@@ -67,6 +67,8 @@ impl PlannerWindow {
             return;
         };
         let levels: Coefficients = fit.coefficients;
+        // A term the fit resolved (a positive level to plan from).
+        let resolved = |t: Term| levels.get(t).filter(|c| *c > 0.0);
         let samples = curve.intervals;
         let dt = curve.dt_s;
         let method = model.settings.fit.method;
@@ -81,7 +83,7 @@ impl PlannerWindow {
         let rate = spec.unit.label.clone();
         egui::Grid::new("planner-levels").striped(true).show(ui, |ui| {
             for t in Term::ALL {
-                let Some(c) = levels.get(t).filter(|c| *c > 0.0) else {
+                let Some(c) = resolved(t) else {
                     continue;
                 };
                 ui.label(format!("{} ({})", t.letter(), t.name()));
@@ -119,15 +121,13 @@ impl PlannerWindow {
             .iter()
             .filter_map(|&t| {
                 self.targets[t.index()]
-                    .filter(|_| levels.get(t).is_some_and(|c| c > 0.0))
+                    .filter(|_| resolved(t).is_some())
                     .map(|u| (t, u))
             })
             .collect();
         let unresolved: Vec<String> = Term::ALL
             .iter()
-            .filter(|t| {
-                self.targets[t.index()].is_some() && !levels.get(**t).is_some_and(|c| c > 0.0)
-            })
+            .filter(|t| self.targets[t.index()].is_some() && resolved(**t).is_none())
             .map(|t| t.letter().to_string())
             .collect();
         if !unresolved.is_empty() {

@@ -108,22 +108,10 @@ pub fn read_session(path: &Path) -> Result<Session, String> {
     let mut s: Session = serde_json::from_str(&text)
         .map_err(|e| format!("{}: not an Allan Studio session file: {e}", path.display()))?;
     // Values the settings windows would refuse are refused here too (a damaged file).
-    let f = &s.settings.fit;
-    if f.max_error.is_nan() || f.max_error <= 0.0 {
-        return Err(format!(
-            "{}: the fit bound max_error = {} must be a number > 0",
-            path.display(),
-            f.max_error
-        ));
-    }
-    if let Some((lo, hi)) = f.tau_range
-        && !(lo.is_finite() && hi.is_finite() && lo <= hi)
-    {
-        return Err(format!(
-            "{}: the tau range {lo} .. {hi} s is not valid",
-            path.display()
-        ));
-    }
+    s.settings
+        .fit
+        .validate()
+        .map_err(|e| format!("{}: {e}", path.display()))?;
     if let Some(dt) = s.settings.file_dt_s
         && !(dt.is_finite() && dt > 0.0)
     {

@@ -203,13 +203,6 @@ pub(crate) fn from_phase(
 /// A variance `v` in (sample rate)^2 times `to_rate^2`, or why it cannot be held in an
 /// `f64` (the samples were normalised, so only the physical result can leave the range).
 fn physical(to_rate: f64, v: f64, tau_s: f64) -> Result<f64, AnalysisError> {
-    let k2 = to_rate * to_rate;
-    let avar = if k2.is_finite() && k2 >= f64::MIN_POSITIVE {
-        k2 * v
-    } else {
-        let a = to_rate.abs() * v.sqrt();
-        a * a
-    };
     if !v.is_finite() {
         // The samples' own sums left the range (magnitudes near 1e308).
         return Err(AnalysisError::Range {
@@ -217,6 +210,13 @@ fn physical(to_rate: f64, v: f64, tau_s: f64) -> Result<f64, AnalysisError> {
             exponent: f64::INFINITY,
         });
     }
+    let k2 = to_rate * to_rate;
+    let avar = if k2.is_finite() && k2 >= f64::MIN_POSITIVE {
+        k2 * v
+    } else {
+        let a = to_rate.abs() * v.sqrt();
+        a * a
+    };
     if v > 0.0 && !(avar.is_finite() && avar >= f64::MIN_POSITIVE) {
         let exponent = 2.0 * to_rate.abs().log10() + v.log10();
         return Err(AnalysisError::Range { tau_s, exponent });

@@ -9,14 +9,7 @@ use crate::model::{Coefficients, TermSet};
 
 /// Which points of `curve` a fit with `options` uses.
 pub fn fit_selection(curve: &AllanVariance, options: &FitOptions) -> Result<Vec<bool>, FitError> {
-    if options.max_error.is_nan() || options.max_error <= 0.0 {
-        return Err(FitError::BadBound(options.max_error));
-    }
-    if let Some((lo, hi)) = options.tau_range
-        && !(lo.is_finite() && hi.is_finite() && lo <= hi)
-    {
-        return Err(FitError::BadRange(lo, hi));
-    }
+    options.validate()?;
     if !curve.points.is_empty() && curve.points.iter().all(|p| p.avar == 0.0) {
         return Err(FitError::Constant);
     }

@@ -74,6 +74,21 @@ impl Default for FitOptions {
     }
 }
 
+impl FitOptions {
+    /// Whether the bound is a number > 0 and the tau range (if any) finite and ordered.
+    pub fn validate(&self) -> Result<(), FitError> {
+        if self.max_error.is_nan() || self.max_error <= 0.0 {
+            return Err(FitError::BadBound(self.max_error));
+        }
+        if let Some((lo, hi)) = self.tau_range
+            && !(lo.is_finite() && hi.is_finite() && lo <= hi)
+        {
+            return Err(FitError::BadRange(lo, hi));
+        }
+        Ok(())
+    }
+}
+
 /// Why a fit could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitError {

@@ -31,20 +31,30 @@ pub(super) fn mmap(path: &Path) -> Result<memmap2::Mmap, String> {
 /// conn_count, chunk_count), data length, padding.
 fn ros1_index_pos(bytes: &[u8]) -> Option<(u64, u64)> {
     let rest = bytes.strip_prefix(ROS1_MAGIC.as_slice())?;
-    let len = u32::from_le_bytes(rest.get(..4)?.try_into().ok()?) as usize;
-    let v = header_field(rest.get(4..4 + len)?, b"index_pos=")?;
-    let index_pos = u64::from_le_bytes(v.get(..8)?.try_into().ok()?);
-    let data = u32::from_le_bytes(rest.get(4 + len..8 + len)?.try_into().ok()?) as u64;
+    let len = le_u32(rest, 0)?;
+    let index_pos = le_u64(header_field(rest.get(4..4 + len)?, b"index_pos=")?, 0)?;
+    let data = le_u32(rest, 4 + len)? as u64;
     let start = (ROS1_MAGIC.len() + 8 + len) as u64 + data;
     Some((index_pos, start))
+}
+
+/// The little-endian u32 (as a length) at byte `at` of `b`, if `b` holds it.
+pub(super) fn le_u32(b: &[u8], at: usize) -> Option<usize> {
+    Some(u32::from_le_bytes(b.get(at..at.checked_add(4)?)?.try_into().ok()?) as usize)
+}
+
+/// The little-endian u64 at byte `at` of `b`, if `b` holds it.
+pub(super) fn le_u64(b: &[u8], at: usize) -> Option<u64> {
+    Some(u64::from_le_bytes(
+        b.get(at..at.checked_add(8)?)?.try_into().ok()?,
+    ))
 }
 
 const ROS1_MAGIC: &[u8; 13] = b"#ROSBAG V2.0\n";
 
 /// The value of field `name` (with its `=`) of a ROS 1 record header.
 fn header_field<'h>(mut fields: &'h [u8], name: &[u8]) -> Option<&'h [u8]> {
-    while fields.len() >= 4 {
-        let n = u32::from_le_bytes(fields[..4].try_into().ok()?) as usize;
+    while let Some(n) = le_u32(fields, 0) {
         let field = fields.get(4..4 + n)?;
         if let Some(v) = field.strip_prefix(name) {
             return Some(v);
@@ -65,18 +75,15 @@ fn ros1_chunk_sizes(bytes: &[u8]) -> Result<(), String> {
     let Some(mut rest) = bytes.strip_prefix(ROS1_MAGIC.as_slice()) else {
         return Ok(());
     };
-    let u32_at = |b: &[u8]| -> Option<usize> {
-        Some(u32::from_le_bytes(b.get(..4)?.try_into().ok()?) as usize)
-    };
-    while let Some(h) = u32_at(rest) {
+    while let Some(h) = le_u32(rest, 0) {
         let Some(header) = rest.get(4..4 + h) else {
             break;
         };
-        let Some(d) = rest.get(4 + h..).and_then(u32_at) else {
+        let Some(d) = le_u32(rest, 4 + h) else {
             break;
         };
         let chunk = header_field(header, b"op=") == Some(&[0x05][..]);
-        if chunk && let Some(size) = header_field(header, b"size=").and_then(u32_at) {
+        if chunk && let Some(size) = header_field(header, b"size=").and_then(|v| le_u32(v, 0)) {
             let limit = (256 * d as u64).max(64 << 20).min(available / 4);
             if size as u64 > limit {
                 return Err(format!(

@@ -9,7 +9,7 @@
 //! claim at most 256 times its compressed length (or 64 MiB) uncompressed, and a string, map
 //! or byte field of any record must lie within its record.
 
-use super::containers::{Topic, Visit, deliver, mmap};
+use super::containers::{Topic, Visit, deliver, le_u32, le_u64, mmap};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -103,14 +103,6 @@ fn layout(opcode: u8) -> &'static [Field] {
         0x0D => &[Fixed(16), Str],                  // metadata index: offset, length, name
         _ => &[],
     }
-}
-
-fn le_u32(b: &[u8], at: usize) -> Option<usize> {
-    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?) as usize)
-}
-
-fn le_u64(b: &[u8], at: usize) -> Option<u64> {
-    Some(u64::from_le_bytes(b.get(at..at + 8)?.try_into().ok()?))
 }
 
 /// The end of a length-prefixed field at `at` when it lies within `body`.
