@@ -158,7 +158,7 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
             head(&mut h, "unit".into(), "Report unit of the row, with the scale every number of the row is given in");
             let with_u = r.entries.iter().any(|e| e.uncertainty.is_some());
             if with_u {
-                head(&mut h, format!("{} mean ± u", m(0)), "Mean over the runs ± its standard uncertainty from the parametric bootstrap of each run's fit (68 %)");
+                head(&mut h, format!("{} mean ± 68 %", m(0)), "Mean over the runs ± the half-width of its 68 % interval: the larger of the runs' own (bootstrap) uncertainty and their scatter s/sqrt(n), with Student's t; hover a value for which part dominates. ! = the fit misses its points");
             } else {
                 head(&mut h, format!("{} mean", m(0)), "Mean over the runs (no bootstrap: Settings, bootstrap refits)");
             }
@@ -206,17 +206,22 @@ fn weak(text: &str) -> Cell {
 /// The cells after the characteristic of a fitted term: unit with the row's scale, mean ±
 /// u, each run, spread, the other method's mean, limit, verdict.
 fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
-    // One scale for the measured values and the limit: between the two (their geometric
-    // mean), so that both read without long runs of zeros.
-    let measured = e.per_run.iter().fold(e.mean.abs(), |a, v| a.max(v.abs()));
-    let reference = match e.limit {
-        Some(l) if measured > 0.0 => (measured * l).sqrt(),
-        _ => measured,
-    };
-    let sc = RowScale::new(reference, e.mean, e.uncertainty);
+    // The row's scale puts its mean between 0.1 and 999 (plain units where it already
+    // reads so); the runs, the spread and the limit (with its own digits) share it.
+    let sc = RowScale::new(e.mean, e.mean, e.uncertainty);
     let unresolved = e.resolved.iter().filter(|r| !**r).count();
     let none = unresolved == e.resolved.len();
     let mut cells = vec![plain(sc.unit(e.unit))];
+    if !e.estimable {
+        cells.push((
+            RichText::new("not estimable").weak(),
+            Some("The estimator cannot see this term (a Hadamard variance cancels a rate ramp): choose OAVAR for it".into()),
+        ));
+        cells.extend((0..e.per_run.len() + 2).map(|_| plain("")));
+        cells.push(plain(e.limit.map_or(String::new(), |l| sc.format_short(l))));
+        cells.push((RichText::new("not estimable").color(Color32::GRAY), None));
+        return cells;
+    }
     cells.push(if none {
         weak("not resolved")
     } else {
@@ -224,14 +229,26 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
             Some(u) => format!("{} ± {}", sc.format(e.mean), sc.format(u)),
             None => sc.format(e.mean),
         };
-        let tip = (unresolved > 0).then(|| {
+        let mut tips: Vec<String> = Vec::new();
+        if let Some(b) = e.budget {
+            tips.push(uncertainty_tip(&b, &sc, e.per_run.len()));
+        }
+        if unresolved > 0 {
             m.push_str(" *");
-            format!(
+            tips.push(format!(
                 "not resolved in {unresolved} of {} runs: the fit set the term to zero (an upper bound only)",
                 e.resolved.len()
-            )
-        });
-        (RichText::new(m), tip)
+            ));
+        }
+        let mut text = RichText::new(m);
+        if e.misses_points() {
+            text = RichText::new(format!("{} !", text.text())).color(FAIL);
+            let worst = e.misfit.iter().fold(0.0f64, |a, &b| a.max(b));
+            tips.push(format!(
+                "the fit misses its points: a used point lies {worst:.1} standard errors from the fitted curve (more than 3): the value is suspect; look at the residuals"
+            ));
+        }
+        (text, (!tips.is_empty()).then(|| tips.join("\n")))
     });
     for (v, ok) in e.per_run.iter().zip(&e.resolved) {
         cells.push(if *ok {
@@ -266,6 +283,20 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
         _ => plain(""),
     });
     cells
+}
+
+/// What the ± of a mean is made of, in the row's scale.
+fn uncertainty_tip(b: &allan_core::report::MeanUncertainty, sc: &RowScale, runs: usize) -> String {
+    let between = b.between.map_or("one run: no scatter".to_string(), |v| {
+        format!("scatter of the {runs} runs s/sqrt(n) {}", sc.format(v))
+    });
+    format!(
+        "68 % interval: k u = {:.2} x {}; within-run (bootstrap) {}, {between}; {} dominates",
+        b.coverage_factor,
+        sc.format(b.combined),
+        sc.format(b.within),
+        b.dominant.as_str()
+    )
 }
 
 /// The cells of a switched-off term that has a limit: marked, the limit, not checked.

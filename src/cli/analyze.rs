@@ -190,6 +190,22 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
                 analyze_samples(col.values, dt, input, scale, &options).with_context(where_)?;
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
             let used = fit.used.iter().filter(|u| **u).count();
+            if !fit.not_estimable.is_empty() {
+                eprintln!(
+                    "allan-studio: {}: {} not estimable with {} (no coefficient given)",
+                    where_(),
+                    fit.not_estimable,
+                    curve.estimator
+                );
+            }
+            if fit.misses_points() {
+                eprintln!(
+                    "allan-studio: warning: {}: the {} fit misses its points (a point lies {:.1} standard errors from the fitted curve)",
+                    where_(),
+                    fit.method.label(),
+                    fit.misfit
+                );
+            }
             if used < fit.terms.len() {
                 eprintln!(
                     "allan-studio: warning: {}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
@@ -204,6 +220,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
                 curve,
                 fit,
                 unit,
+                max_error: fit_options.max_error,
             })
         };
         let done: Vec<anyhow::Result<ChannelResult>> =

@@ -17,6 +17,8 @@ pub struct ChannelResult {
     pub fit: Fit,
     /// The rate unit of the scaled samples, when known (the coefficients in report units).
     pub unit: Option<RateUnit>,
+    /// The fit's reliability bound (the readings take the points within it).
+    pub max_error: f64,
 }
 
 const GENERIC_RATE: &str = "u/s";
@@ -52,6 +54,10 @@ struct JsonChannel<'a> {
     /// Samples the rate was pre-averaged over at each point (1: the full data).
     averaged: Vec<usize>,
     fit: JsonFit,
+    /// The classic readings beside the fit (channel units; null where undefined).
+    readouts: super::readout_json::JsonReadouts,
+    /// The tangent read-off per fitted term (an upper bound; null where no point qualifies).
+    tangents: std::collections::BTreeMap<String, Option<f64>>,
 }
 
 #[derive(Serialize)]
@@ -64,6 +70,12 @@ struct JsonFit {
     #[serde(skip_serializing_if = "Option::is_none")]
     report: Option<std::collections::BTreeMap<String, JsonQuantity>>,
     residuals: Vec<Option<f64>>,
+    /// The largest |ln residual| of the used points in their standard errors.
+    misfit: f64,
+    /// Whether that is beyond 3: the fitted curve misses its points.
+    misses_points: bool,
+    /// Terms asked for that the estimator cannot estimate (no coefficient).
+    not_estimable: String,
 }
 
 #[derive(Serialize)]
@@ -124,7 +136,12 @@ pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
                     coefficient_units,
                     report,
                     residuals: r.fit.residuals.clone(),
+                    misfit: r.fit.misfit,
+                    misses_points: r.fit.misses_points(),
+                    not_estimable: r.fit.not_estimable.to_string(),
                 },
+                readouts: super::readout_json::readouts(&r.curve, &r.fit, r.max_error),
+                tangents: super::readout_json::tangents(&r.curve, &r.fit, r.max_error),
             }
         })
         .collect();

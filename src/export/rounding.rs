@@ -1,10 +1,11 @@
 //! Numbers as a metrologist writes them: a row's values in one power-of-ten scale of the
 //! unit, each rounded to its uncertainty.
 
-/// The notation of one table row: every number divided by `10^exponent` (the multiple of 3
-/// nearest the largest measured value's, so that it reads between about 0.03 and 30, as the
-/// paper's tables print "0.81" under "10^-6 m/s") and printed with the decimals of its
-/// uncertainty.
+/// The notation of one table row: every number divided by `10^exponent` and printed with
+/// the decimals of its uncertainty. The exponent is 0 (the plain unit) where the row's value
+/// already reads between 0.1 and 999, else the multiple of 3 that puts it between 1 and 999
+/// ("0.81" under "10^-6 m/s" becomes "810" under "10^-9 m/s"; a B of 37.4 deg/h reads 37.4
+/// deg/h, never 0.0374 under 10^3 deg/h beside rows in plain deg/h).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RowScale {
     pub exponent: i32,
@@ -12,15 +13,24 @@ pub struct RowScale {
 }
 
 impl RowScale {
-    /// The scale for values of about `reference` (the largest measured magnitude in the
-    /// row), rounded as [`RowScale::with_exponent`] says.
+    /// The scale for values of about `reference` (the row's mean, or the largest in a row
+    /// of several), rounded as [`RowScale::with_exponent`] says.
     pub fn new(reference: f64, value: f64, u: Option<f64>) -> Self {
-        let exponent = if reference > 0.0 && reference.is_finite() {
-            3 * (reference.log10() / 3.0).round() as i32
-        } else {
-            0
-        };
-        Self::with_exponent(exponent, value, u)
+        Self::with_exponent(Self::exponent_for(reference), value, u)
+    }
+
+    /// The row's exponent for values of about `reference`: 0 when `|reference|` reads
+    /// between 0.1 and 999 (as printed, to three significant digits), else the multiple of
+    /// 3 that brings it between 1 and 999.
+    pub fn exponent_for(reference: f64) -> i32 {
+        let r = reference.abs();
+        if !(r > 0.0 && r.is_finite()) || (0.1..999.5).contains(&r) {
+            return 0;
+        }
+        // Rounded to three significant digits first, so 999.7e-6 reads 1.00 under 10^-3.
+        let digits = r.log10().floor() as i32;
+        let r = (r / 10f64.powi(digits - 2)).round() * 10f64.powi(digits - 2);
+        3 * (r.log10() / 3.0).floor() as i32
     }
 
     /// Values in `10^exponent`, rounded to the uncertainty `u` (two significant digits of
@@ -44,9 +54,15 @@ impl RowScale {
         format!("{:.d$}", v / 10f64.powi(self.exponent))
     }
 
-    /// A value given by the user (a limit): in the row's scale, without trailing zeros.
+    /// A value given by the user (a limit): in the row's scale with its own significant
+    /// digits (up to six, trailing zeros dropped), never 0 for a value that is not.
     pub fn format_short(self, v: f64) -> String {
-        let s = self.format(v);
+        let scaled = v / 10f64.powi(self.exponent);
+        if scaled == 0.0 || !scaled.is_finite() {
+            return format!("{scaled}");
+        }
+        let d = (5 - scaled.abs().log10().floor() as i32).max(0) as usize;
+        let s = format!("{scaled:.d$}");
         if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
         } else {
@@ -70,32 +86,45 @@ mod tests {
 
     #[test]
     fn worked_cases() {
-        // (value, uncertainty) in m/s -> as printed in 10^-6 m/s.
+        // (value, uncertainty) in m/s -> as printed in the row's scale.
         let cases = [
-            (8.1206e-7, Some(3.0332e-10), -6, "0.81206", "0.00030"),
-            (1.6413e-7, Some(7.122e-9), -6, "0.1641", "0.0071"),
-            (2.3456e-7, Some(1.23e-8), -6, "0.235", "0.012"),
+            (8.1206e-7, Some(3.0332e-10), -9, "812.06", "0.30"),
+            (1.6413e-7, Some(7.122e-9), -9, "164.1", "7.1"),
+            (2.3456e-7, Some(1.23e-8), -9, "234.6", "12"),
             (0.0123, Some(0.00042), -3, "12.30", "0.42"),
             (2.4061e-6, Some(1.8e-9), -6, "2.4061", "0.0018"),
+            // Issue 21: a B of 37.4 deg/h reads in plain deg/h, not 0.0374 under 10^3.
+            (37.39, Some(0.95), 0, "37.39", "0.95"),
+            (0.1, None, 0, "0.100", ""),
+            (999.0, None, 0, "999", ""),
+            (999.7e-6, None, -3, "1.00", ""),
+            (240.0, Some(17.0), 0, "240", "17"),
         ];
         for (v, u, exponent, value, unc) in cases {
             let s = RowScale::new(v, v, u);
             assert_eq!(s.exponent, exponent, "{v}");
-            assert_eq!(
-                (s.format(v).as_str(), s.format(u.unwrap()).as_str()),
-                (value, unc)
-            );
+            let read = v / 10f64.powi(s.exponent);
+            assert!((0.1..1000.0).contains(&read), "{v} reads {read}");
+            assert_eq!(s.format(v), value);
+            if let Some(u) = u {
+                assert_eq!(s.format(u), unc);
+            }
         }
         assert_eq!(
             RowScale::new(8.1206e-7, 8.1206e-7, None).unit("m/s"),
-            "10^-6 m/s"
+            "10^-9 m/s"
         );
         // No uncertainty: three significant digits of the value.
         let s = RowScale::new(0.5, 0.8766, None);
         assert_eq!((s.exponent, s.format(0.8766)), (0, "0.877".into()));
         assert_eq!(s.unit("deg/h"), "deg/h");
-        // A limit in the row's scale, without trailing zeros.
+        // A limit in the row's scale with its own digits: 4e-4 m/s^2 beside a bias of
+        // 0.16e-6 m/s^2 reads 400 (10^-9 scale: 400000), and in plain units 0.0004, not 0.
         let s = RowScale::new(1.6413e-7, 1.6413e-7, Some(7.122e-9));
-        assert_eq!(s.format_short(400e-6), "400");
+        assert_eq!(s.format_short(400e-6), "400000");
+        let plain = RowScale::new(0.5, 0.5, Some(0.01));
+        assert_eq!(plain.format_short(4e-4), "0.0004");
+        assert_eq!(plain.format_short(30.0), "30");
+        assert_eq!(plain.format_short(2.45678), "2.45678");
     }
 }

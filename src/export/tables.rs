@@ -150,7 +150,7 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
     }
     if style == Style::Markdown {
         s.push_str(&format!(
-            "# {}\n\nRuns: {}; each cell: mean over the runs ± its standard uncertainty (parametric bootstrap, rounded to two digits of it), in the row's unit and scale, then the spread (standard deviation) between the runs; FAIL = mean over the datasheet limit; not resolved = a run's fit set the term to zero (an upper bound only, not judged).\n\n",
+            "# {}\n\nRuns: {}; each cell: mean over the runs ± the half-width of its 68 % interval (the larger of the runs' own bootstrap uncertainty and their scatter s/sqrt(n), Student's t; the part that dominates is named), rounded to two digits of it, in the row's unit and scale, then the spread (standard deviation) between the runs; FAIL = mean over the datasheet limit; not resolved = a run's fit set the term to zero (an upper bound only, not judged); not estimable = the estimator cannot see the term; fit misses its points = a used point lies more than 3 standard errors from the fitted curve (the value is suspect).\n\n",
             r.unit.name,
             r.unit.runs.len()
         ));
@@ -213,6 +213,9 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
 /// A cell of the paper's layout: mean ± u; spread (limit, verdict). Markdown rounds to the
 /// uncertainty in the row's scale `10^exponent`; CSV keeps five digits (for machines).
 fn cell(e: &Entry, style: Style, exponent: i32) -> String {
+    if !e.estimable {
+        return Verdict::NotEstimable.as_str().into();
+    }
     let unresolved = e.resolved.iter().filter(|&&r| !r).count();
     if unresolved == e.resolved.len() {
         return "not resolved".into();
@@ -225,10 +228,19 @@ fn cell(e: &Entry, style: Style, exponent: i32) -> String {
             style.number(v)
         }
     };
-    let mut cell = match e.uncertainty {
-        Some(u) => format!("{} ± {}", number(e.mean), number(u)),
-        None => number(e.mean),
+    let mut cell = match (e.uncertainty, e.budget) {
+        (Some(u), Some(b)) if e.per_run.len() > 1 => format!(
+            "{} ± {} ({})",
+            number(e.mean),
+            number(u),
+            b.dominant.as_str()
+        ),
+        (Some(u), _) => format!("{} ± {}", number(e.mean), number(u)),
+        _ => number(e.mean),
     };
+    if e.misses_points() {
+        cell.push_str("; fit misses its points");
+    }
     // A single run has no spread.
     if e.per_run.len() > 1 {
         cell.push_str(&format!("; spread {}", number(e.spread)));
@@ -271,6 +283,8 @@ pub fn long(r: &Report, style: Style, settings: &[String]) -> String {
         "report_unit",
         "limit",
         "verdict",
+        "uncertainty_part",
+        "fit_misfit",
     ]
     .map(String::from)
     .to_vec();
@@ -286,23 +300,50 @@ pub fn long(r: &Report, style: Style, settings: &[String]) -> String {
                 .map(|u| to_report(&ch.unit, e.term, u).value)
         };
         let runs = e.per_run.iter().enumerate().map(|(i, v)| {
-            let note = if e.resolved[i] {
+            let note = if !e.estimable {
+                Verdict::NotEstimable.as_str()
+            } else if e.resolved[i] {
                 ""
             } else {
                 Verdict::NotResolved.as_str()
             };
-            (r.unit.runs[i].display().to_string(), *v, fit_u(i), note)
+            let misfit = e.misfit.get(i).map(|m| format!("{m:.2}"));
+            (
+                r.unit.runs[i].display().to_string(),
+                *v,
+                fit_u(i),
+                note,
+                String::new(),
+                misfit.unwrap_or_default(),
+            )
         });
+        let part = e.budget.map_or("", |b| b.dominant.as_str()).to_string();
         let summary = [
             (
                 "mean".to_string(),
                 e.mean,
                 e.uncertainty,
                 e.verdict().as_str(),
+                part,
+                String::new(),
             ),
-            ("spread".to_string(), e.spread, None, ""),
+            (
+                "spread".to_string(),
+                e.spread,
+                None,
+                "",
+                String::new(),
+                String::new(),
+            ),
         ];
-        for (run, value, u, verdict) in runs.chain(summary) {
+        let value = |v: f64| {
+            if v.is_finite() {
+                style.number(v)
+            } else {
+                String::new()
+            }
+        };
+        for (run, v, u, verdict, part, misfit) in runs.chain(summary) {
             rows.push(vec![
                 r.unit.name.clone(),
                 ch.name.clone(),
@@ -310,11 +351,13 @@ pub fn long(r: &Report, style: Style, settings: &[String]) -> String {
                 run,
                 e.method.as_str().to_string(),
                 e.term.to_string(),
-                style.number(value),
+                value(v),
                 u.map_or(String::new(), |u| style.number(u)),
                 e.unit.to_string(),
                 limit.clone(),
                 verdict.to_string(),
+                part,
+                misfit,
             ]);
         }
     }

@@ -10,8 +10,6 @@ use std::fmt::Write;
 use allan_core::fit::{FitOptions, coefficient_quantile, fit_curve};
 use allan_core::{AllanVariance, Term};
 
-use crate::figure::tangent;
-
 /// The estimator the block is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Target {
@@ -149,7 +147,7 @@ pub fn axis_noise(
             match q.filter(|v| *v > 0.0) {
                 Some(b) => Coefficient::Bound(b, "95 % of the bootstrap refits"),
                 None => {
-                    let t = tangent(&curve.points, Term::K, fit.max_error)
+                    let t = allan_core::readout::upper_bound(curve, &f, Term::K, fit.max_error)
                         .ok_or("K is not resolved and no point bounds it")?;
                     Coefficient::Bound(t.coefficient, "the +1/2 tangent")
                 }

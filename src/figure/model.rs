@@ -172,7 +172,7 @@ fn trace(c: &CurveInput<'_>, style: &PanelStyle) -> Trace {
     let model = match (c.fits[0], x_bounds([c.curve])) {
         (Some(f), Some((x0, x1))) => (0..200)
             .map(|i| x0 + (x1 - x0) * f64::from(i) / 199.0)
-            .map(|x| [x, q.y(f.coefficients.model(10f64.powf(x)) * c.k2)])
+            .map(|x| [x, q.y(c.curve.model(&f.coefficients, 10f64.powf(x)) * c.k2)])
             .collect(),
         _ => Vec::new(),
     };
@@ -218,7 +218,12 @@ fn marks(
         let Some(coef) = fit.coefficients.get(term).filter(|&v| v > 0.0) else {
             continue;
         };
-        let y = |x: f64| q.y(term.value(coef, 10f64.powf(x)) * c.k2);
+        // The term's model under the curve's estimator (its straight line for OAVAR).
+        let alone = |x: f64| {
+            let tau = 10f64.powf(x);
+            term.value(coef, tau) * c.curve.response_at(tau)[term.index()]
+        };
+        let y = |x: f64| q.y(alone(x) * c.k2);
         let path = xs
             .iter()
             .map(|&x| [x, y(x)])
@@ -226,8 +231,7 @@ fn marks(
             .collect();
         // Below the term's line, nearest first to where the term dominates the fit (there
         // the line meets the curve, so not at it).
-        let share =
-            |x: f64| term.value(coef, 10f64.powf(x)) / fit.coefficients.model(10f64.powf(x));
+        let share = |x: f64| alone(x) / c.curve.model(&fit.coefficients, 10f64.powf(x));
         let home = xs
             .iter()
             .copied()
@@ -249,10 +253,10 @@ fn marks(
         });
     }
     for term in fit.terms.iter().filter(|_| style.tangents) {
-        let Some(tg) = tangent(&c.curve.points, term, style.max_error) else {
+        let Some(tg) = tangent(c.curve, fit, term, style.max_error) else {
             continue;
         };
-        let y = |x: f64| q.y(10f64.powf(tg.at(x)) * c.k2);
+        let y = |x: f64| q.y(10f64.powf(tg.at(c.curve, x)) * c.k2);
         let r = to_report(c.unit, term, tg.coefficient);
         let candidates = [0.9, 1.9, 2.9, 3.9, -0.9, -1.9, -2.9, -3.9]
             .iter()
@@ -290,7 +294,7 @@ fn readout(c: &CurveInput<'_>, style: &PanelStyle) -> Vec<String> {
                 _ => format!("{} not resolved", t.letter()),
             },
         );
-        if let Some(tg) = tangent(&c.curve.points, t, style.max_error) {
+        if let Some(tg) = tangent(c.curve, fit, t, style.max_error) {
             let q = to_report(c.unit, t, tg.coefficient);
             out.push(format!("    tangent ≤ {} {}", number(q.value), q.unit));
         }

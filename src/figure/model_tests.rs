@@ -24,6 +24,7 @@ fn curve() -> AllanVariance {
                 edf: None,
                 ci: Some((0.9 * avar, 1.1 * avar)),
                 averaged: 1,
+                response: [1.0; 5],
             }
         })
         .collect();

@@ -73,6 +73,11 @@ pub struct AllanPoint {
     /// Samples the rate was pre-averaged over for this point (1: the full data; see
     /// [`crate::reduce`]).
     pub averaged: usize,
+    /// The estimator's expectation of each noise term (Q N B K R) over the Allan
+    /// polynomial's term at this tau ([`crate::response`]): 1 for OAVAR; 0 for a term the
+    /// estimator cannot see (the ramp under a Hadamard variance). The fit's model of this
+    /// point is `sum_n C_n tau^n response[n]`.
+    pub response: [f64; 5],
 }
 
 impl AllanPoint {
@@ -150,6 +155,9 @@ pub(crate) fn from_phase(
             let tau_s = at.tau_ratio() * m as f64 * dt_s;
             let avar = physical(ph.to_rate, v, tau_s)?;
             let tau_m = ((tau_s / dt_s).round() as usize).max(1);
+            let ratio = values.ratio_of(at);
+            let response = crate::response::response(at, m / averaged, intervals / averaged + 1)
+                .map(|r| ratio * r);
             let id = identify_noise
                 .then(|| noise_at(&ph, tau_m, is_phase, at))
                 .flatten();
@@ -164,6 +172,7 @@ pub(crate) fn from_phase(
                 edf: None,
                 ci: None,
                 averaged,
+                response,
             })
         });
     let mut points = points.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -271,18 +280,22 @@ impl<'a> LongTau<'a> {
         Self { x: Some(x), ratio }
     }
 
+    /// The factor of a point computed by `est`: TheoBR's bias ratio for TheoBR and TheoH's
+    /// Theo points, 1 for the others.
+    fn ratio_of(&self, est: Estimator) -> f64 {
+        match est {
+            Estimator::TheoBr | Estimator::TheoH => self.ratio,
+            _ => 1.0,
+        }
+    }
+
     /// `(variance in (sample rate)^2, terms, pre-averaging)` of `est` at `m`.
     fn variance(&self, ph: &Phase, est: Estimator, m: usize) -> (f64, usize, usize) {
         match (est.family(), &self.x) {
             (Family::Total, Some(x)) => total_variance(est, x, m),
             (Family::Theo, Some(x)) => {
                 let (v, terms, b) = theo::theo1(x, m);
-                let ratio = if est == Estimator::Theo1 {
-                    1.0
-                } else {
-                    self.ratio
-                };
-                (ratio * v, terms, b)
+                (self.ratio_of(est) * v, terms, b)
             }
             _ => {
                 let (v, terms) = est.variance(ph, m);

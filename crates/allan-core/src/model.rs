@@ -171,11 +171,16 @@ impl Coefficients {
     pub fn set(&mut self, t: Term, v: Option<f64>) {
         self.0[t.index()] = v;
     }
-    /// The polynomial `p^2(tau)`.
+    /// The polynomial `p^2(tau)` (what the overlapping Allan variance expects).
     pub fn model(&self, tau_s: f64) -> f64 {
+        self.model_with(tau_s, &[1.0; 5])
+    }
+    /// What an estimator whose response to each term is `response` expects at `tau`:
+    /// `sum_n C_n tau^n response[n]` ([`crate::response`]).
+    pub fn model_with(&self, tau_s: f64, response: &[f64; 5]) -> f64 {
         Term::ALL
             .iter()
-            .filter_map(|&t| self.get(t).map(|c| t.value(c, tau_s)))
+            .filter_map(|&t| self.get(t).map(|c| t.value(c, tau_s) * response[t.index()]))
             .sum()
     }
     /// The terms that are switched on.

@@ -66,15 +66,116 @@ pub struct Entry {
     /// fit set to zero is "not resolved": the data bound it from above only, so it is never
     /// judged against a limit.
     pub resolved: Vec<bool>,
+    /// Whether the estimator of the curves can estimate the term (a Hadamard variance cannot
+    /// see a rate ramp): where not, there is no value, only "not estimable".
+    pub estimable: bool,
+    /// Each run's fit quality, [`crate::Fit::misfit`] (the same for every term of a fit).
+    pub misfit: Vec<f64>,
     pub mean: f64,
-    /// Standard uncertainty of the mean from the bootstrap of each run,
-    /// `sqrt(sum u_run^2) / runs` (`None` without bootstrap).
+    /// Half-width of the 68.27 % interval of the mean: `coverage_factor` times the combined
+    /// standard uncertainty ([`MeanUncertainty`]; `None` without bootstrap).
     pub uncertainty: Option<f64>,
+    /// How the uncertainty of the mean was made up (`None` without bootstrap).
+    pub budget: Option<MeanUncertainty>,
     /// Sample standard deviation between runs (0 for a single run).
     pub spread: f64,
     pub limit: Option<f64>,
     /// `mean <= limit`, where there is a limit and every run resolved the term.
     pub pass: Option<bool>,
+}
+
+/// The uncertainty of a mean over runs, GUM-style: the within-run part from each run's
+/// bootstrap, `u_w = sqrt(sum u_i^2) / n`, and the between-run part from the scatter of
+/// the runs (Type A), `s / sqrt(n)`. The scatter already holds the within-run noise
+/// (`s^2 / n` estimates the whole variance of the mean), so the combined standard
+/// uncertainty is `u = sqrt(u_w^2 + e^2)` with the excess `e^2 = max(0, s^2 / n - u_w^2)`
+/// that real differences between runs add: `u = max(u_w, s / sqrt(n))`. The 68.27 %
+/// interval is `k u`, `k` Student's t for `n - 1` degrees of freedom where the scatter
+/// dominates, for the bootstrap's replicates less one where the within-run part does.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeanUncertainty {
+    /// Within-run standard uncertainty of the mean, `u_w`.
+    pub within: f64,
+    /// Between-run standard uncertainty of the mean, `s / sqrt(n)` (`None` for one run).
+    pub between: Option<f64>,
+    /// Combined standard uncertainty `u`.
+    pub combined: f64,
+    /// Coverage factor `k` of the 68.27 % interval.
+    pub coverage_factor: f64,
+    /// Which part dominates `u`.
+    pub dominant: Dominant,
+}
+
+/// The larger part of an uncertainty of a mean over runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dominant {
+    /// The fits' own statistical uncertainty (bootstrap).
+    WithinRun,
+    /// The runs differ by more than their fits' uncertainty explains.
+    BetweenRuns,
+}
+
+impl Dominant {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::WithinRun => "within-run",
+            Self::BetweenRuns => "between runs",
+        }
+    }
+}
+
+impl MeanUncertainty {
+    /// From the runs' values and their bootstrap standard uncertainties (`replicates`
+    /// refits each). `None` when a value or an uncertainty is not a number.
+    pub fn new(values: &[f64], within_run: &[f64], replicates: usize) -> Option<Self> {
+        let n = values.len();
+        if n == 0
+            || n != within_run.len()
+            || values.iter().chain(within_run).any(|v| !v.is_finite())
+        {
+            return None;
+        }
+        let nf = n as f64;
+        let within = within_run.iter().map(|u| u * u).sum::<f64>().sqrt() / nf;
+        let between = (n > 1).then(|| spread(values) / nf.sqrt());
+        let (combined, dominant, dof) = match between {
+            Some(b) if b > within => (b, Dominant::BetweenRuns, nf - 1.0),
+            _ => (
+                within,
+                Dominant::WithinRun,
+                (replicates as f64 - 1.0).max(1.0),
+            ),
+        };
+        Some(Self {
+            within,
+            between,
+            combined,
+            coverage_factor: coverage_factor(dof),
+            dominant,
+        })
+    }
+
+    /// Half-width of the 68.27 % interval, `k u`.
+    pub fn half_width(&self) -> f64 {
+        self.coverage_factor * self.combined
+    }
+}
+
+/// Student's t quantile for a central 68.27 % interval with `dof` degrees of freedom.
+pub fn coverage_factor(dof: f64) -> f64 {
+    use statrs::distribution::{ContinuousCDF, StudentsT};
+    let p = 0.5 + crate::confidence::ONE_SIGMA / 2.0;
+    StudentsT::new(0.0, 1.0, dof).map_or(1.0, |t| t.inverse_cdf(p))
+}
+
+/// Sample standard deviation (0 for fewer than two values).
+fn spread(values: &[f64]) -> f64 {
+    let n = values.len() as f64;
+    if values.len() < 2 {
+        return 0.0;
+    }
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
 }
 
 /// What the table says of an entry against its limit.
@@ -86,6 +187,8 @@ pub enum Verdict {
     NotResolved,
     /// No datasheet limit for this characteristic.
     NoLimit,
+    /// The estimator cannot estimate this term.
+    NotEstimable,
 }
 
 impl Verdict {
@@ -96,6 +199,7 @@ impl Verdict {
             Self::Fail => "FAIL",
             Self::NotResolved => "not resolved",
             Self::NoLimit => "",
+            Self::NotEstimable => "not estimable",
         }
     }
 }
@@ -106,7 +210,15 @@ impl Entry {
         self.resolved.iter().all(|&r| r)
     }
 
+    /// Whether some run's fit misses its points ([`crate::Fit::misses_points`]).
+    pub fn misses_points(&self) -> bool {
+        self.misfit.iter().any(|&m| m > crate::Fit::MISFIT_LIMIT)
+    }
+
     pub fn verdict(&self) -> Verdict {
+        if !self.estimable {
+            return Verdict::NotEstimable;
+        }
         match (self.pass, self.all_resolved()) {
             (Some(true), _) => Verdict::Pass,
             (Some(false), _) => Verdict::Fail,
@@ -275,7 +387,11 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                     })
                     .collect();
                 let resolved: Vec<bool> = per_run.iter().map(|&v| v > 0.0).collect();
-                let uncertainty = fits
+                let estimable = fits
+                    .iter()
+                    .all(|run| !run[ci][mi].fit.not_estimable.contains(term));
+                let misfit = fits.iter().map(|run| run[ci][mi].fit.misfit).collect();
+                let budget = fits
                     .iter()
                     .map(|run| {
                         run[ci][mi]
@@ -284,14 +400,9 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                             .map(|u| to_report(&spec.unit, term, u).value)
                     })
                     .collect::<Option<Vec<f64>>>()
-                    .map(|u| u.iter().map(|x| x * x).sum::<f64>().sqrt() / u.len() as f64);
-                let n = per_run.len() as f64;
-                let mean = per_run.iter().sum::<f64>() / n;
-                let spread = if per_run.len() > 1 {
-                    (per_run.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
-                } else {
-                    0.0
-                };
+                    .and_then(|u| MeanUncertainty::new(&per_run, &u, options.bootstrap));
+                let mean = per_run.iter().sum::<f64>() / per_run.len() as f64;
+                let spread = spread(&per_run);
                 let limit = spec.limits[term.index()];
                 entries.push(Entry {
                     channel: ci,
@@ -300,8 +411,11 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                     unit: report_unit(spec.unit.sensor, term).0,
                     per_run,
                     resolved: resolved.clone(),
+                    estimable,
+                    misfit,
                     mean,
-                    uncertainty,
+                    uncertainty: budget.map(|b| b.half_width()),
+                    budget,
                     spread,
                     limit,
                     pass: limit

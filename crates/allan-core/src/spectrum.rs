@@ -169,15 +169,17 @@ pub fn white_band(psd: &Psd, c: &Coefficients, dt_s: f64) -> Option<(f64, f64)> 
 /// The white level read off a spectrum over the band of a fitted polynomial.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WhiteReading {
+    /// The flat stretch the level was read over (Hz).
     pub lo_hz: f64,
     pub hi_hz: f64,
-    /// Median one-sided PSD over the band (rate unit^2 / Hz).
+    /// Mean one-sided PSD over the stretch, each of its log-spaced bins weighing the same
+    /// (rate unit^2 / Hz).
     pub level: f64,
-    /// Bins in the band.
+    /// Welch bins in the stretch.
     pub bins: usize,
-    /// Relative standard error of `level`: each bin is a mean of about `segments` (Hann,
-    /// half overlap: about 0.95 segments' worth each) chi-squared(2) periodograms, the median
-    /// of `bins` of them has 1.25 times the standard error of their mean.
+    /// Relative standard error of `level`: each Welch bin is a mean of about `segments`
+    /// (Hann, half overlap: about 0.95 segments' worth each) chi-squared(2) periodograms,
+    /// the log bins' means combined with equal weights.
     pub rel_error: f64,
 }
 
@@ -188,22 +190,79 @@ impl WhiteReading {
     }
 }
 
-/// The white level of `psd` over [`white_band`] of `c`.
+/// Log-spaced bins per decade of [`read_white`].
+pub const LOG_BINS_PER_DECADE: f64 = 10.0;
+
+/// The white level of `psd` over the flat part of [`white_band`] of `c`. The band is cut
+/// into log-spaced bins (their levels the mean of the Welch bins inside, so every decade
+/// weighs the same, not the highest one most), each less the fit's other terms there; from
+/// the band's low end the stretch grows bin by bin while each bin's level stays within
+/// three of its standard errors and 5 % of the stretch's mean so far: a sensor's roll-off
+/// (or a rise) ends it.
 pub fn read_white(psd: &Psd, c: &Coefficients, dt_s: f64) -> Option<WhiteReading> {
     let (lo_hz, hi_hz) = white_band(psd, c, dt_s)?;
-    let level = median_level(psd, lo_hz, hi_hz)?;
-    let bins = psd
+    let per_bin = 0.95 * psd.segments as f64;
+    // (low edge, high edge, mean level, Welch bins) of each log bin that holds a bin.
+    let step = 10f64.powf(1.0 / LOG_BINS_PER_DECADE);
+    let mut log_bins: Vec<(f64, f64, f64, usize)> = Vec::new();
+    let mut edge = lo_hz;
+    while edge <= hi_hz {
+        let top = (edge * step).min(hi_hz * (1.0 + 1e-12));
+        let inside: Vec<f64> = psd
+            .freq_hz
+            .iter()
+            .zip(&psd.psd)
+            .filter(|(f, _)| **f >= edge && (**f < top || (top >= hi_hz && **f <= top)))
+            .map(|(_, s)| *s)
+            .collect();
+        if !inside.is_empty() {
+            // Less the fit's other terms (one-sided: twice the two-sided PSD) at the bin's
+            // centre, so that flicker at the band's low end does not lift the level.
+            let rest = 2.0 * term_psd(c, (edge * top).sqrt(), dt_s).1;
+            let mean = inside.iter().sum::<f64>() / inside.len() as f64 - rest;
+            log_bins.push((edge, top, mean, inside.len()));
+        }
+        edge = top;
+        if top >= hi_hz {
+            break;
+        }
+    }
+    let mut kept = 0;
+    let mut sum = 0.0;
+    for &(_, _, level, n) in &log_bins {
+        if kept > 0 {
+            let running = sum / kept as f64;
+            let se = 1.0 / (per_bin * n as f64).sqrt();
+            if (level / running - 1.0).abs() > 3.0 * se + 0.05 {
+                break;
+            }
+        }
+        sum += level;
+        kept += 1;
+    }
+    let flat = &log_bins[..kept];
+    let first = flat.first()?;
+    let last = flat.last()?;
+    let level = sum / kept as f64;
+    let bins: usize = flat.iter().map(|b| b.3).sum();
+    // Var of the equal-weight mean of the log bins' means.
+    let var: f64 = flat
+        .iter()
+        .map(|b| 1.0 / (per_bin * b.3 as f64))
+        .sum::<f64>()
+        / (kept * kept) as f64;
+    let hi = psd
         .freq_hz
         .iter()
-        .filter(|f| **f >= lo_hz && **f <= hi_hz)
-        .count();
-    let rel_error = 1.25 / (0.95 * psd.segments as f64 * bins as f64).sqrt();
+        .copied()
+        .filter(|&f| f >= last.0 && f <= last.1)
+        .fold(last.0, f64::max);
     Some(WhiteReading {
-        lo_hz,
-        hi_hz,
+        lo_hz: first.0,
+        hi_hz: hi,
         level,
         bins,
-        rel_error,
+        rel_error: var.sqrt(),
     })
 }
 

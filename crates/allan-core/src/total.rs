@@ -79,9 +79,6 @@ pub(crate) fn reflected_sum(v: &[f64], m: usize) -> (f64, usize) {
     let w = 3 * m;
     let runs = v.len() + 1 - w;
     let half = w / 2;
-    // Distance between the centres of the two half averages (floor(w/2) points each; the
-    // middle point of an odd run belongs to neither).
-    let gap = w.div_ceil(2) as f64;
     let mut prefix = Vec::with_capacity(v.len() + 1);
     prefix.push(0.0);
     let mut acc = 0.0;
@@ -94,38 +91,57 @@ pub(crate) fn reflected_sum(v: &[f64], m: usize) -> (f64, usize) {
     for s in 0..runs {
         let mean1 = (prefix[s + half] - prefix[s]) / half as f64;
         let mean2 = (prefix[s + w] - prefix[s + w - half]) / half as f64;
-        let slope = (mean2 - mean1) / gap;
-        // The line through the first half's mean (its centre is at (half - 1) / 2).
-        let base = mean1 - slope * (half as f64 - 1.0) / 2.0;
-        for (j, e) in ext.iter_mut().enumerate() {
-            *e = v[s + j] - (base + slope * j as f64);
-        }
-        // Index k of the 9m extended run: reflected, the run, reflected.
-        let at = |k: usize| -> f64 {
-            if k < w {
-                ext[w - 1 - k]
-            } else if k < 2 * w {
-                ext[k - w]
-            } else {
-                ext[3 * w - 1 - k]
-            }
-        };
-        let mut s1: f64 = (0..m).map(at).sum();
-        let mut s2: f64 = (m..2 * m).map(at).sum();
-        let mut s3: f64 = (2 * m..3 * m).map(at).sum();
         let mut run = 0.0;
-        for t in 0..2 * w {
-            let d = s1 - 2.0 * s2 + s3;
-            run += d * d;
-            if t + 1 < 2 * w {
-                s1 += at(t + m) - at(t);
-                s2 += at(t + 2 * m) - at(t + m);
-                s3 += at(t + 3 * m) - at(t + 2 * m);
-            }
-        }
+        run_differences(&v[s..s + w], (mean1, mean2), m, &mut ext, |d| run += d * d);
         total += run / (2 * w) as f64;
     }
     (total, runs)
+}
+
+/// The `6m` second differences of `m`-sums of one run of `w = 3m` values whose half
+/// averages (of its first and last `floor(w/2)` values) are `means`: the run less its
+/// half-average line, extended by even reflection to `9m` values (reflected, the run,
+/// reflected), each difference passed to `each`. `ext` is scratch of `w` values. A linear
+/// map of the run, which [`crate::response`] applies to unit vectors.
+pub(crate) fn run_differences(
+    run: &[f64],
+    (mean1, mean2): (f64, f64),
+    m: usize,
+    ext: &mut [f64],
+    mut each: impl FnMut(f64),
+) {
+    let w = run.len();
+    let half = w / 2;
+    // Distance between the centres of the two half averages (floor(w/2) points each; the
+    // middle point of an odd run belongs to neither).
+    let gap = w.div_ceil(2) as f64;
+    let slope = (mean2 - mean1) / gap;
+    // The line through the first half's mean (its centre is at (half - 1) / 2).
+    let base = mean1 - slope * (half as f64 - 1.0) / 2.0;
+    for (j, e) in ext.iter_mut().enumerate() {
+        *e = run[j] - (base + slope * j as f64);
+    }
+    // Index k of the 9m extended run: reflected, the run, reflected.
+    let at = |k: usize| -> f64 {
+        if k < w {
+            ext[w - 1 - k]
+        } else if k < 2 * w {
+            ext[k - w]
+        } else {
+            ext[3 * w - 1 - k]
+        }
+    };
+    let mut s1: f64 = (0..m).map(at).sum();
+    let mut s2: f64 = (m..2 * m).map(at).sum();
+    let mut s3: f64 = (2 * m..3 * m).map(at).sum();
+    for t in 0..2 * w {
+        each(s1 - 2.0 * s2 + s3);
+        if t + 1 < 2 * w {
+            s1 += at(t + m) - at(t);
+            s2 += at(t + 2 * m) - at(t + m);
+            s3 += at(t + 3 * m) - at(t + 2 * m);
+        }
+    }
 }
 
 /// A total variance at `m` on the phase `x` (sample units): the variance in (sample

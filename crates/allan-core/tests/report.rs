@@ -113,6 +113,7 @@ fn white_curve(n: f64) -> allan_core::AllanVariance {
                 edf: None,
                 ci: None,
                 averaged: 1,
+                response: [1.0; 5],
             }
         })
         .collect();

@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{ChiSquared, Distribution};
 
-use super::curve::{fit_points, fit_selection};
+use super::curve::{estimable, fit_points_with, fit_selection};
 use super::types::{FitError, FitOptions};
 use crate::analysis::AllanVariance;
 use crate::model::Term;
@@ -26,7 +26,7 @@ pub fn coefficient_uncertainty(
     let samples = refits(curve, options, replicates, seed)?;
     let n = samples.len() as f64;
     Ok(Term::ALL.map(|t| {
-        options.terms.contains(t).then(|| {
+        fitted(&samples, options, t).then(|| {
             let mean = samples.iter().map(|s| s[t.index()]).sum::<f64>() / n;
             (samples
                 .iter()
@@ -50,13 +50,18 @@ pub fn coefficient_quantile(
 ) -> Result<[Option<f64>; 5], FitError> {
     let samples = refits(curve, options, replicates, seed)?;
     Ok(Term::ALL.map(|t| {
-        options.terms.contains(t).then(|| {
+        fitted(&samples, options, t).then(|| {
             let mut v: Vec<f64> = samples.iter().map(|s| s[t.index()]).collect();
             v.sort_by(f64::total_cmp);
             let k = ((quantile * v.len() as f64).ceil() as usize).clamp(1, v.len().max(1)) - 1;
             v.get(k).copied().unwrap_or(f64::NAN)
         })
     }))
+}
+
+/// Whether term `t` was asked for and fitted (not left out as not estimable).
+fn fitted(samples: &[[f64; 5]], options: &FitOptions, t: Term) -> bool {
+    options.terms.contains(t) && samples.first().is_some_and(|s| !s[t.index()].is_nan())
 }
 
 /// The coefficients of `replicates` refits of `curve`, each point redrawn from its
@@ -68,7 +73,7 @@ fn refits(
     seed: u64,
 ) -> Result<Vec<[f64; 5]>, FitError> {
     let used = fit_selection(curve, options)?;
-    let pts: Vec<(f64, f64, f64)> = curve
+    let pts: Vec<(f64, f64, f64, [f64; 5])> = curve
         .points
         .iter()
         .zip(&used)
@@ -78,6 +83,7 @@ fn refits(
                 p.tau_s,
                 p.avar,
                 p.edf.unwrap_or(2.0 / (p.rel_error * p.rel_error)),
+                p.response,
             )
         })
         .collect();
@@ -88,6 +94,8 @@ fn refits(
         });
     }
     let tau: Vec<f64> = pts.iter().map(|p| p.0).collect();
+    let response: Vec<[f64; 5]> = pts.iter().map(|p| p.3).collect();
+    let terms = estimable(curve, &used, options.terms);
     let draws: Vec<Option<ChiSquared<f64>>> =
         pts.iter().map(|p| ChiSquared::new(p.2).ok()).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -98,7 +106,7 @@ fn refits(
             .zip(&draws)
             .map(|(p, d)| d.as_ref().map_or(p.1, |d| p.1 * d.sample(&mut rng) / p.2))
             .collect();
-        let (c, _) = fit_points(&tau, &avar, options.method, options.terms)?;
+        let (c, _) = fit_points_with(&tau, &avar, &response, options.method, terms)?;
         samples.push(Term::ALL.map(|t| c.get(t).unwrap_or(f64::NAN)));
     }
     Ok(samples)

@@ -27,36 +27,82 @@ pub fn fit_selection(curve: &AllanVariance, options: &FitOptions) -> Result<Vec<
         .collect())
 }
 
-/// Fits the polynomial to the points of `curve` that `options` selects.
+/// The terms of `options` that the estimator of `curve` can estimate: those it responds to
+/// at some used point (a Hadamard variance does not see a rate ramp).
+pub fn estimable(curve: &AllanVariance, used: &[bool], terms: TermSet) -> TermSet {
+    terms
+        .iter()
+        .filter(|t| {
+            curve
+                .points
+                .iter()
+                .zip(used)
+                .any(|(p, &u)| u && p.response[t.index()] > 0.0)
+        })
+        .fold(TermSet::EMPTY, TermSet::with)
+}
+
+/// Fits the estimator's model of the polynomial ([`crate::response`]) to the points of
+/// `curve` that `options` selects. Terms the estimator cannot see are left out and listed
+/// in [`Fit::not_estimable`].
 pub fn fit_curve(curve: &AllanVariance, options: &FitOptions) -> Result<Fit, FitError> {
     let used = fit_selection(curve, options)?;
-    let (tau, avar): (Vec<f64>, Vec<f64>) = curve
+    let picked: Vec<&crate::analysis::AllanPoint> = curve
         .points
         .iter()
         .zip(&used)
         .filter(|(_, u)| **u)
-        .map(|(p, _)| (p.tau_s, p.avar))
-        .unzip();
-    if tau.is_empty() {
+        .map(|(p, _)| p)
+        .collect();
+    if picked.is_empty() {
         return Err(FitError::NoPoints {
             total: curve.points.len(),
             max_error: options.max_error,
         });
     }
-    let (coefficients, objective) = fit_points(&tau, &avar, options.method, options.terms)?;
-    let residuals = curve
+    let terms = estimable(curve, &used, options.terms);
+    let not_estimable = options
+        .terms
+        .iter()
+        .filter(|&t| !terms.contains(t))
+        .fold(TermSet::EMPTY, TermSet::with);
+    let tau: Vec<f64> = picked.iter().map(|p| p.tau_s).collect();
+    let avar: Vec<f64> = picked.iter().map(|p| p.avar).collect();
+    let response: Vec<[f64; 5]> = picked.iter().map(|p| p.response).collect();
+    let (coefficients, objective) = fit_points_with(&tau, &avar, &response, options.method, terms)?;
+    let residuals: Vec<Option<f64>> = curve
         .points
         .iter()
-        .map(|p| log_residual(p.avar, coefficients.model(p.tau_s)))
+        .map(|p| log_residual(p.avar, coefficients.model_with(p.tau_s, &p.response)))
         .collect();
+    let misfit = misfit(curve, &residuals, &used);
     Ok(Fit {
         method: options.method,
-        terms: options.terms,
+        terms,
+        not_estimable,
         coefficients,
         objective,
         residuals,
         used,
+        misfit,
     })
+}
+
+/// The largest `|ln sigma^2 - ln p^2|` of the used points over its standard error: for a
+/// point of `edf` degrees of freedom `sqrt(2 / edf)`, else twice the deviation's relative
+/// error `2 sigma_e` (eq. (1)).
+fn misfit(curve: &AllanVariance, residuals: &[Option<f64>], used: &[bool]) -> f64 {
+    curve
+        .points
+        .iter()
+        .zip(residuals)
+        .zip(used)
+        .filter(|(_, u)| **u)
+        .filter_map(|((p, r), _)| {
+            let se = p.edf.map_or(2.0 * p.rel_error, |edf| (2.0 / edf).sqrt());
+            r.map(|r| r.abs() / se)
+        })
+        .fold(0.0, f64::max)
 }
 
 /// `ln sigma^2 - ln p^2`, when both are positive.
@@ -65,11 +111,24 @@ pub fn log_residual(avar: f64, model: f64) -> Option<f64> {
         .then(|| avar.ln() - model.ln())
 }
 
-/// Fits the polynomial with `terms` to the points `(tau_k, avar_k)` (all positive).
-/// Returns the coefficients and the objective value.
+/// Fits the polynomial with `terms` to the points `(tau_k, avar_k)` (all positive) of an
+/// estimator that responds like the overlapping Allan variance. Returns the coefficients and
+/// the objective value.
 pub fn fit_points(
     tau_s: &[f64],
     avar: &[f64],
+    method: FitMethod,
+    terms: TermSet,
+) -> Result<(Coefficients, f64), FitError> {
+    fit_points_with(tau_s, avar, &vec![[1.0; 5]; tau_s.len()], method, terms)
+}
+
+/// Fits the model `sum_n C_n tau^n response_kn` with `terms` to the points `(tau_k, avar_k)`
+/// (all positive). Returns the coefficients and the objective value.
+pub fn fit_points_with(
+    tau_s: &[f64],
+    avar: &[f64],
+    response: &[[f64; 5]],
     method: FitMethod,
     terms: TermSet,
 ) -> Result<(Coefficients, f64), FitError> {
@@ -82,14 +141,19 @@ pub fn fit_points(
             max_error: f64::NAN,
         });
     }
-    let prob = Normalized::new(tau_s, avar, terms);
+    let prob = Normalized::new(tau_s, avar, response, terms);
     let d = match method {
         FitMethod::Mpo => mpo::solve(&prob),
         FitMethod::Ls => prob.nnls(false),
         FitMethod::Wls => prob.nnls(true),
     };
     let coefficients = prob.coefficients(&d);
-    let objective = objective(method, tau_s, avar, &coefficients);
+    let model: Vec<f64> = tau_s
+        .iter()
+        .zip(response)
+        .map(|(&t, r)| coefficients.model_with(t, r))
+        .collect();
+    let objective = objective_of_models(method, avar, &model);
     // Never a result with a number that is not one: the fit in normalised variables is
     // sound, but its coefficients or objective in the data's units may leave f64.
     if !objective.is_finite() || coefficients.0.iter().flatten().any(|c| !c.is_finite()) {
@@ -98,30 +162,32 @@ pub fn fit_points(
     Ok((coefficients, objective))
 }
 
-/// The objective of `method` for `coefficients` on the points.
+/// The objective of `method` for `coefficients` on the points (the Allan polynomial).
 pub fn objective(
     method: FitMethod,
     tau_s: &[f64],
     avar: &[f64],
     coefficients: &Coefficients,
 ) -> f64 {
-    let pts = tau_s.iter().zip(avar);
+    let model: Vec<f64> = tau_s.iter().map(|&t| coefficients.model(t)).collect();
+    objective_of_models(method, avar, &model)
+}
+
+/// The objective of `method` for the model values `model_k` at the points `avar_k`.
+fn objective_of_models(method: FitMethod, avar: &[f64], model: &[f64]) -> f64 {
+    let pts = avar.iter().zip(model);
     match method {
         FitMethod::Mpo => pts
-            .map(|(&t, &v)| log_residual(v, coefficients.model(t)).map_or(f64::INFINITY, f64::abs))
+            .map(|(&v, &m)| log_residual(v, m).map_or(f64::INFINITY, f64::abs))
             .sum(),
         FitMethod::Ls => {
             // Summed relative to the largest variance, so that the squares of variances
             // near 1e200 do not overflow on the way.
             let scale = avar.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let scale = if scale > 0.0 { scale } else { 1.0 };
-            let sum: f64 = pts
-                .map(|(&t, &v)| ((v - coefficients.model(t)) / scale).powi(2))
-                .sum();
+            let sum: f64 = pts.map(|(&v, &m)| ((v - m) / scale).powi(2)).sum();
             sum * scale * scale
         }
-        FitMethod::Wls => pts
-            .map(|(&t, &v)| (1.0 - coefficients.model(t) / v).powi(2))
-            .sum(),
+        FitMethod::Wls => pts.map(|(&v, &m)| (1.0 - m / v).powi(2)).sum(),
     }
 }

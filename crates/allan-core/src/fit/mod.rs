@@ -21,5 +21,7 @@ mod simplex;
 mod types;
 
 pub use bootstrap::{coefficient_quantile, coefficient_uncertainty};
-pub use curve::{fit_curve, fit_points, fit_selection, log_residual, objective};
+pub use curve::{
+    estimable, fit_curve, fit_points, fit_points_with, fit_selection, log_residual, objective,
+};
 pub use types::{Fit, FitError, FitMethod, FitOptions};

@@ -4,10 +4,11 @@ use super::nnls;
 use crate::model::{Coefficients, Term, TermSet};
 
 /// The fit in normalised variables: `t = tau / tau_g`, `v = sigma^2 / s`, and
-/// `v ~ sum_n d_n t^n`, so that `C_n = d_n s / tau_g^n`.
+/// `v ~ sum_n d_n t^n r_n`, so that `C_n = d_n s / tau_g^n` (`r_n` the estimator's
+/// response to term `n` at the point, [`crate::response`]).
 pub(crate) struct Normalized {
     pub terms: Vec<Term>,
-    /// `t_k^n` for every point and every one of the five exponents.
+    /// `t_k^n r_kn` for every point and every one of the five exponents.
     pub powers: Vec<[f64; 5]>,
     pub v: Vec<f64>,
     tau_g: f64,
@@ -15,15 +16,17 @@ pub(crate) struct Normalized {
 }
 
 impl Normalized {
-    pub fn new(tau_s: &[f64], avar: &[f64], terms: TermSet) -> Self {
+    pub fn new(tau_s: &[f64], avar: &[f64], response: &[[f64; 5]], terms: TermSet) -> Self {
         let geo = |x: &[f64]| (x.iter().map(|v| v.ln()).sum::<f64>() / x.len() as f64).exp();
         let tau_g = geo(tau_s);
         let s = geo(avar);
         let powers = tau_s
             .iter()
-            .map(|&t| {
+            .zip(response)
+            .map(|(&t, r)| {
                 let x = t / tau_g;
-                [1.0 / (x * x), 1.0 / x, 1.0, x, x * x]
+                let p = [1.0 / (x * x), 1.0 / x, 1.0, x, x * x];
+                std::array::from_fn(|n| p[n] * r[n])
             })
             .collect();
         Self {

@@ -114,7 +114,11 @@ pub enum FitError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fit {
     pub method: FitMethod,
+    /// The terms fitted: those asked for that the estimator can estimate.
     pub terms: TermSet,
+    /// Terms asked for that the curve's estimator cannot estimate (its response to them is
+    /// 0: the rate ramp under a Hadamard variance). They have no coefficient.
+    pub not_estimable: TermSet,
     /// Q N B K R for a rate in u/s (Q u, N u/sqrt(s), B u/s, K u/s^1.5, R u/s^2).
     pub coefficients: Coefficients,
     /// The method's objective at the optimum, over the used points: MPO sum |ln residual|,
@@ -124,4 +128,19 @@ pub struct Fit {
     pub residuals: Vec<Option<f64>>,
     /// For every point of the curve: whether the fit used it.
     pub used: Vec<bool>,
+    /// The fit's quality: the largest `|ln sigma^2 - ln p^2|` of its used points in
+    /// standard errors of `ln sigma^2` (`sqrt(2 / edf)`, or `2 sigma_e` of eq. (1)).
+    pub misfit: f64,
+}
+
+impl Fit {
+    /// Above this [`Fit::misfit`] a fit is said to miss its points: a point lies more than
+    /// three standard errors from the fitted curve (with about 20 independent points, chance
+    /// alone does that in about 5 % of fits).
+    pub const MISFIT_LIMIT: f64 = 3.0;
+
+    /// Whether some used point lies beyond [`Fit::MISFIT_LIMIT`] standard errors.
+    pub fn misses_points(&self) -> bool {
+        self.misfit > Self::MISFIT_LIMIT
+    }
 }
