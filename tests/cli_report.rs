@@ -97,7 +97,7 @@ fn report_of_a_unit_in_every_layout() {
     assert!(head[2].contains("terms NB"), "{}", head[2]);
     let csv = csv.join("\n") + "\n";
     assert!(csv.starts_with(
-        "unit;channel;kind;run;method;term;value;uncertainty;report_unit;limit;verdict\n"
+        "unit;channel;kind;run;method;term;value;uncertainty;report_unit;limit;verdict;uncertainty_part;fit_misfit\n"
     ));
     assert!(csv.lines().all(|l| l.split(';').count() == 11), "{csv}");
     assert_eq!(

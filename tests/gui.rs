@@ -66,12 +66,12 @@ fn typing_20_into_the_bound_gives_20_percent() {
 #[test]
 fn switching_mpo_to_ls_changes_the_table() {
     let mut h = harness();
-    h.get_by_label("MPO mean ± u");
-    assert!(h.query_by_label("LS mean ± u").is_none());
+    h.get_by_label("MPO mean ± 68 %");
+    assert!(h.query_by_label("LS mean ± 68 %").is_none());
     let mpo_q = entry(&h, 0, Term::Q, FitMethod::Mpo).mean;
     h.get_by_label("LS").click();
     settle(&mut h);
-    h.get_by_label("LS mean ± u");
+    h.get_by_label("LS mean ± 68 %");
     h.get_by_label("MPO mean");
     let ls = entry(&h, 0, Term::Q, FitMethod::Ls);
     assert!(

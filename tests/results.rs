@@ -132,7 +132,9 @@ fn export_writes_the_table() {
             "uncertainty",
             "report_unit",
             "limit",
-            "verdict"
+            "verdict",
+            "uncertainty_part",
+            "fit_misfit"
         ]
     );
     let rows: Vec<csv::StringRecord> = reader.records().map(Result::unwrap).collect();

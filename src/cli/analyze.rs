@@ -97,9 +97,10 @@ pub struct AnalyzeArgs {
     /// (m/s^2) as rates, dt from the header stamps.
     #[arg(long)]
     pub topic: Option<String>,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    pub format: Format,
+    /// Output format (default: table for analyze; spectrum writes json or csv, json by
+    /// default).
+    #[arg(long, value_enum)]
+    pub format: Option<Format>,
     /// Write there instead of stdout.
     #[arg(long, short)]
     pub output: Option<PathBuf>,
@@ -117,6 +118,19 @@ pub enum DelimiterArg {
 }
 
 pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
+    let results = analyze_files(a, false)?;
+    let text = match a.format.unwrap_or(Format::Table) {
+        Format::Json => output::json(&results)?,
+        Format::Csv => output::csv(&results),
+        Format::Md => output::markdown(&results),
+        Format::Table => output::table(&results),
+    };
+    super::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
+}
+
+/// Every channel of every file of `a` analysed and fitted, in file and column order; with
+/// `with_rate` each keeps its rate samples (the spectrum's input).
+pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<ChannelResult>> {
     if let Some(dt) = a.dt
         && !(dt.is_finite() && dt > 0.0)
     {
@@ -186,6 +200,14 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
             } else {
                 a.unit.clone()
             };
+            let rate = with_rate
+                .then(|| {
+                    allan_core::Series::new(col.values.clone(), dt, input)
+                        .and_then(|s| s.with_scale(scale))
+                        .map(|s| s.rate())
+                })
+                .transpose()
+                .with_context(where_)?;
             let curve =
                 analyze_samples(col.values, dt, input, scale, &options).with_context(where_)?;
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
@@ -221,6 +243,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
                 fit,
                 unit,
                 max_error: fit_options.max_error,
+                rate,
             })
         };
         let done: Vec<anyhow::Result<ChannelResult>> =
@@ -229,11 +252,5 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
             results.push(r?);
         }
     }
-    let text = match a.format {
-        Format::Json => output::json(&results)?,
-        Format::Csv => output::csv(&results),
-        Format::Md => output::markdown(&results),
-        Format::Table => output::table(&results),
-    };
-    super::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
+    Ok(results)
 }

@@ -9,6 +9,7 @@ mod readout_json;
 mod report;
 mod sample_unit;
 mod simulate;
+mod spectrum;
 mod topics;
 
 use clap::{Parser, Subcommand};
@@ -50,6 +51,9 @@ pub enum Command {
     /// How long to record for target uncertainties of the coefficients (e.g. B within 10 %,
     /// K within 20 %), and the uncertainty a record of a given length gives.
     Plan(plan::PlanArgs),
+    /// The Welch PSD of each channel's rate with the white level read where it is flat (the
+    /// same options as analyze; --format json or csv).
+    Spectrum(spectrum::SpectrumArgs),
     /// The topics of a ROS bag: type, messages, rate, duration.
     Topics(topics::TopicsArgs),
     /// The IMU noise block of a VIO config (Kalibr, OpenVINS, VINS, ORB-SLAM3) from the MPO
@@ -66,6 +70,7 @@ pub fn run(command: Command) -> anyhow::Result<()> {
         Command::Simulate(args) => simulate::run(&args),
         Command::Plan(args) => plan::run(&args),
         Command::Topics(args) => topics::run(&args),
+        Command::Spectrum(args) => spectrum::run(&args),
         Command::ImuConfig(args) => imu_config::run(&args),
     }
 }

@@ -19,6 +19,8 @@ pub struct ChannelResult {
     pub unit: Option<RateUnit>,
     /// The fit's reliability bound (the readings take the points within it).
     pub max_error: f64,
+    /// The rate samples (unit/s), kept only for the spectrum.
+    pub rate: Option<Vec<f64>>,
 }
 
 const GENERIC_RATE: &str = "u/s";

@@ -90,14 +90,17 @@ fn panel_holds_the_points_fit_terms_and_tangents_as_computed_by_hand() {
     let term = |text: &str| p.marks.iter().find(|m| m.text == text);
     assert!((slope(term("N (-0.5)").unwrap()) + 0.5).abs() < 1e-9);
     assert!(slope(term("B (+0)").unwrap()).abs() < 1e-9);
-    // The B tangent reads the floor: the lowest used point, sqrt(avar / w), in deg/h.
+    // Flicker never carries half the model within the bound (it would from 5700 s on):
+    // no B tangent, never a bound read where the term does not dominate. N dominates every
+    // point: its tangent is the lowest sqrt(avar tau), at the shortest tau, in deg/sqrt(h).
+    assert!(!p.marks.iter().any(|m| m.text.starts_with("B ≤")));
     let low = c.points[..12]
         .iter()
-        .map(|p| p.avar)
+        .map(|p| (p.avar * p.tau_s).sqrt())
         .fold(f64::INFINITY, f64::min);
-    let b = (low / Term::B.weight()).sqrt() * 3600.0;
-    let tangent = p.marks.iter().find(|m| m.text.starts_with("B ≤")).unwrap();
-    assert_eq!(tangent.text, format!("B ≤ {} deg/h", number(b)));
+    let n = to_report(&unit, Term::N, low);
+    let tangent = p.marks.iter().find(|m| m.text.starts_with("N ≤")).unwrap();
+    assert_eq!(tangent.text, format!("N ≤ {} {}", number(n.value), n.unit));
     assert_eq!(p.decorated.as_deref(), Some("run"));
     assert!(p.readout.iter().any(|l| l.starts_with("N = ")));
 }

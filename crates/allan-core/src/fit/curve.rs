@@ -88,9 +88,14 @@ pub fn fit_curve(curve: &AllanVariance, options: &FitOptions) -> Result<Fit, Fit
     })
 }
 
-/// The largest `|ln sigma^2 - ln p^2|` of the used points over its standard error: for a
-/// point of `edf` degrees of freedom `sqrt(2 / edf)`, else twice the deviation's relative
-/// error `2 sigma_e` (eq. (1)).
+/// Relative model error a fit is allowed on top of a point's statistical one: the method's
+/// own accuracy for flicker, red noise and trend (METHOD.md section 4: under 5 %). Without
+/// it the points at short tau, known to 0.1 % from millions of terms, would call a real
+/// sensor's small departures from the five terms a miss.
+pub const MODEL_FLOOR: f64 = 0.05;
+
+/// The largest `|ln sigma^2 - ln p^2|` of the used points over `sqrt(se^2 + MODEL_FLOOR^2)`,
+/// `se` the standard error of `ln sigma^2` ([`crate::readout::log_standard_error`]).
 fn misfit(curve: &AllanVariance, residuals: &[Option<f64>], used: &[bool]) -> f64 {
     curve
         .points
@@ -99,8 +104,8 @@ fn misfit(curve: &AllanVariance, residuals: &[Option<f64>], used: &[bool]) -> f6
         .zip(used)
         .filter(|(_, u)| **u)
         .filter_map(|((p, r), _)| {
-            let se = p.edf.map_or(2.0 * p.rel_error, |edf| (2.0 / edf).sqrt());
-            r.map(|r| r.abs() / se)
+            let se = crate::readout::log_standard_error(p);
+            r.map(|r| r.abs() / se.hypot(MODEL_FLOOR))
         })
         .fold(0.0, f64::max)
 }

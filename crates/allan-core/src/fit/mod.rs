@@ -22,6 +22,7 @@ mod types;
 
 pub use bootstrap::{coefficient_quantile, coefficient_uncertainty};
 pub use curve::{
-    estimable, fit_curve, fit_points, fit_points_with, fit_selection, log_residual, objective,
+    MODEL_FLOOR, estimable, fit_curve, fit_points, fit_points_with, fit_selection, log_residual,
+    objective,
 };
 pub use types::{Fit, FitError, FitMethod, FitOptions};

@@ -129,14 +129,16 @@ pub struct Fit {
     /// For every point of the curve: whether the fit used it.
     pub used: Vec<bool>,
     /// The fit's quality: the largest `|ln sigma^2 - ln p^2|` of its used points in
-    /// standard errors of `ln sigma^2` (`sqrt(2 / edf)`, or `2 sigma_e` of eq. (1)).
+    /// standard errors of `ln sigma^2` (`sqrt(2 / edf)`, or `2 sigma_e` of eq. (1)), each
+    /// with the method's 5 % model accuracy added in quadrature
+    /// ([`crate::fit::MODEL_FLOOR`]).
     pub misfit: f64,
 }
 
 impl Fit {
     /// Above this [`Fit::misfit`] a fit is said to miss its points: a point lies more than
-    /// three standard errors from the fitted curve (with about 20 independent points, chance
-    /// alone does that in about 5 % of fits).
+    /// three standard errors (and 15 %) from the fitted curve (with about 20 independent
+    /// points, chance alone does that in about 5 % of fits).
     pub const MISFIT_LIMIT: f64 = 3.0;
 
     /// Whether some used point lies beyond [`Fit::MISFIT_LIMIT`] standard errors.

@@ -1,0 +1,138 @@
+//! `allan-studio spectrum`: the Welch PSD of each channel's rate (one-sided, Hann, half
+//! overlap) with the white level read where the PSD is flat inside the band where the
+//! fitted N leads the other terms tenfold ([`allan_core::spectrum::read_white`]). The same
+//! options as `analyze` (the fit gives the band); JSON or CSV.
+
+use allan_core::Term;
+use allan_core::spectrum::{Psd, read_white, segment_for, welch};
+use anyhow::{Context, bail};
+use clap::Args;
+use serde::Serialize;
+
+use super::analyze::{AnalyzeArgs, Format, analyze_files};
+use super::output::ChannelResult;
+
+#[derive(Debug, Args)]
+pub struct SpectrumArgs {
+    #[command(flatten)]
+    pub analyze: AnalyzeArgs,
+}
+
+#[derive(Serialize)]
+struct JsonDoc<'a> {
+    channels: Vec<JsonChannel<'a>>,
+}
+
+#[derive(Serialize)]
+struct JsonChannel<'a> {
+    file: &'a str,
+    name: &'a str,
+    dt: f64,
+    rate_unit: String,
+    /// One-sided PSD of the rate, (rate unit)^2 / Hz.
+    psd_unit: String,
+    segment_len: usize,
+    segments: usize,
+    freq: &'a [f64],
+    psd: &'a [f64],
+    /// The white level, `N = sqrt(S / 2)` in the units of the fit's coefficient N, over
+    /// the flat stretch `f_low .. f_high` (Hz); null where the fit has no band where N leads.
+    white_level: Option<JsonWhite>,
+    /// The fit's own N, for comparison.
+    fit_n: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct JsonWhite {
+    #[serde(rename = "N")]
+    n: f64,
+    f_low: f64,
+    f_high: f64,
+    rel_error: f64,
+}
+
+pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
+    let args = &a.analyze;
+    let format = args.format.unwrap_or(Format::Json);
+    if !matches!(format, Format::Json | Format::Csv) {
+        bail!("spectrum writes --format json or csv");
+    }
+    let results = analyze_files(args, true)?;
+    let spectra: Vec<Psd> = results
+        .iter()
+        .map(|r| {
+            let rate = r.rate.as_deref().unwrap_or_default();
+            welch(rate, r.curve.dt_s, segment_for(rate.len()))
+                .with_context(|| format!("{}: column '{}'", r.file, r.name))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let text = match format {
+        Format::Csv => csv(&results, &spectra),
+        _ => json(&results, &spectra)?,
+    };
+    super::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
+}
+
+fn rate_unit(r: &ChannelResult) -> String {
+    r.unit
+        .as_ref()
+        .map_or("u/s".to_string(), |u| u.label.clone())
+}
+
+fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
+    let channels = results
+        .iter()
+        .zip(spectra)
+        .map(|(r, p)| {
+            let rate = rate_unit(r);
+            let white = read_white(p, &r.fit.coefficients, r.curve.dt_s).map(|w| JsonWhite {
+                n: w.n(),
+                f_low: w.lo_hz,
+                f_high: w.hi_hz,
+                rel_error: w.rel_error / 2.0,
+            });
+            JsonChannel {
+                file: &r.file,
+                name: &r.name,
+                dt: r.curve.dt_s,
+                psd_unit: format!("({rate})^2/Hz"),
+                rate_unit: rate,
+                segment_len: p.segment_len,
+                segments: p.segments,
+                freq: &p.freq_hz,
+                psd: &p.psd,
+                white_level: white,
+                fit_n: r.fit.coefficients.get(Term::N),
+            }
+        })
+        .collect();
+    let mut s = serde_json::to_string_pretty(&JsonDoc { channels })?;
+    s.push('\n');
+    Ok(s)
+}
+
+fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
+    let mut s = String::from("file,name,freq_hz,psd,sqrt_half_psd\n");
+    for (r, p) in results.iter().zip(spectra) {
+        if let Some(w) = read_white(p, &r.fit.coefficients, r.curve.dt_s) {
+            s.push_str(&format!(
+                "# {} {}: white level N = {:.6e} {}/sqrt(Hz) over {:.6e} .. {:.6e} Hz\n",
+                r.file,
+                r.name,
+                w.n(),
+                rate_unit(r),
+                w.lo_hz,
+                w.hi_hz
+            ));
+        }
+        for (f, v) in p.freq_hz.iter().zip(&p.psd) {
+            s.push_str(&format!(
+                "{},{},{f:.6e},{v:.6e},{:.6e}\n",
+                r.file,
+                r.name,
+                (v / 2.0).sqrt()
+            ));
+        }
+    }
+    s
+}
