@@ -39,6 +39,12 @@ pub enum Command {
     ChooseUnitFile(Box<super::import_spec::ImportSpec>),
     /// Close the import dialog, opening nothing.
     CancelImport,
+    /// Read the import dialog's files again (on the worker) with a layout the user chose.
+    RereadImport {
+        request: u64,
+        files: Vec<PathBuf>,
+        text: allan_core::load::TextOptions,
+    },
     /// Open the import dialog on a source's files and choices ("edit import").
     EditImport(u64),
     SetFit(FitOptions),

@@ -1,6 +1,8 @@
 //! The data panel: unit → channel → run with visibility checkboxes; a run's name chooses
-//! the curve the term lines, tangents and raw view belong to; loads with their progress.
+//! the curve the term lines, tangents and raw view belong to; each unit's sample interval
+//! and where it came from; loads with their progress.
 
+use allan_core::load::bag::is_bag;
 use allan_core::units::SensorKind;
 
 use super::colors::curve_color;
@@ -8,6 +10,7 @@ use super::command::{Command, CurveId};
 use super::jobs::{JobKind, names};
 use super::model::Model;
 use super::source::Source;
+use super::widgets::format_value;
 
 #[derive(Default)]
 pub struct DataPanel {
@@ -86,6 +89,10 @@ impl DataPanel {
                             out.push(Command::Close(s.id));
                         }
                     });
+                    if let Some(dt) = interval_text(s) {
+                        ui.label(egui::RichText::new(dt).weak())
+                            .on_hover_text("The sample interval of the runs and where it came from");
+                    }
                     for (c, spec) in s.unit.spec.channels.iter().enumerate() {
                         if !spec.name.to_lowercase().contains(&wanted) {
                             continue;
@@ -135,6 +142,31 @@ impl DataPanel {
         }
         out
     }
+}
+
+/// The runs' sample interval and where it came from: the time column, typed in the import
+/// dialog, the default of Settings (confirmed there), the unit file, a bag's stamps.
+fn interval_text(s: &Source) -> Option<String> {
+    let origin = match (&s.import, s.unit.spec.dt_s) {
+        (Some(i), _) => i.interval.origin(),
+        (None, Some(_)) => "given in the unit file",
+        (None, None) if s.opened.iter().all(|p| is_bag(p)) => "from the message stamps",
+        (None, None) => "from the time column",
+    };
+    let dt = |dt_s: f64| format!("{} s ({} Hz)", format_value(dt_s), format_value(1.0 / dt_s));
+    let runs: Vec<f64> = s.unit.runs.iter().map(|r| r.dt_s).collect();
+    let shown = match (runs.first(), s.unit.spec.dt_s) {
+        (None, None) => return None,
+        (None, Some(d)) => dt(d),
+        (Some(first), _) if runs.iter().all(|d| d == first) => dt(*first),
+        _ => runs
+            .iter()
+            .enumerate()
+            .map(|(r, d)| format!("{}: {}", s.run_name(r), dt(*d)))
+            .collect::<Vec<_>>()
+            .join(", "),
+    };
+    Some(format!("dt {shown}, {origin}"))
 }
 
 /// One run of a channel: its colour, visibility box, name (chooses it) and fit state.

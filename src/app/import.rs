@@ -1,10 +1,8 @@
 //! The model's side of an import: the files waiting for the import dialog (previewed; a
-//! bad file is listed with its reason and the good ones stay), and the choices remembered
-//! per file header.
+//! bad file is listed with its reason and the good ones stay), their re-reads with a
+//! layout the dialog chose, and the choices remembered per file header.
 
-use std::path::PathBuf;
-
-use allan_core::load::{Preview, TextOptions, preview};
+use allan_core::load::{Preview, TextOptions};
 
 use super::import_spec::ImportSpec;
 
@@ -22,6 +20,18 @@ pub struct ImportRequest {
     pub replace: Option<u64>,
     /// The choices to start from ("edit import", or remembered for this header).
     pub prefill: Option<ImportSpec>,
+    /// The last re-read of the files with a layout the dialog chose.
+    pub reread: Option<Reread>,
+}
+
+/// The files of a request read again with another separator, decimal comma or header.
+#[derive(Debug, Clone)]
+pub struct Reread {
+    /// Tells one re-read from the next.
+    pub id: u64,
+    pub text: TextOptions,
+    /// One preview per file, or why a file cannot be read so.
+    pub previews: Result<Vec<Preview>, String>,
 }
 
 /// A request from the previews of the files (one per file, or why it cannot be read), and
@@ -53,16 +63,9 @@ pub fn request(
         previews,
         replace,
         prefill,
+        reread: None,
     });
     (request, errors)
-}
-
-/// Previews of `files` read with `text`, or the first file's error.
-pub fn previews(files: &[PathBuf], text: &TextOptions) -> Result<Vec<Preview>, String> {
-    files
-        .iter()
-        .map(|f| preview(f, text).map_err(|e| e.to_string()))
-        .collect()
 }
 
 /// Why `previews` cannot be runs of one unit (their columns differ), if they cannot.

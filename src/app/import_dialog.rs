@@ -1,28 +1,39 @@
 //! The import dialog: shown when data files are opened, before anything is computed. The
-//! file's layout as detected (changeable), its first rows as parsed, the row count and the
-//! time column's interval, jitter, gaps and backward steps; the sample interval (time
-//! column, or typed as dt or rate); the input kind; per column: used, name, kind, scale,
-//! unit, limits. "Analyse" opens it, "Save as unit file" writes the TOML `report` reads.
+//! file's layout as detected (changeable: the files are read again on the worker and every
+//! choice made that still applies is kept), its first rows as parsed, the row count and
+//! the time column's interval, jitter, gaps and backward steps; the sample interval (time
+//! column, or typed as dt or rate; required without a time column); the input kind; per
+//! column: used, name, kind, scale, unit, limits. "Analyse" opens it, "Save as unit file"
+//! writes the TOML `report` reads.
 
-use allan_core::SampleKind;
-use allan_core::load::{Delimiter, Preview};
-use allan_core::units::SensorKind;
+use allan_core::load::{Delimiter, Preview, TextOptions};
 
 use super::command::Command;
-use super::import::{mismatch, previews};
-use super::import_spec::{ImportSpec, Interval, format_limits, guess, parse_limits, sensor_name};
+use super::import::{ImportRequest, mismatch};
+use super::import_carry::{carry, column_map};
+use super::import_interval::{input_ui, interval_ui};
+use super::import_spec::{ImportSpec, format_limits, guess};
+use super::import_table::{columns_ui, preview_ui};
 use super::model::Model;
-use super::settings::Rate;
-use super::widgets::{NumberField, format_value};
+use super::settings::{Rate, Settings};
 
 /// The import being edited.
 struct Edit {
     request: u64,
     replace: Option<u64>,
     spec: ImportSpec,
+    /// What was guessed from `previews`: the user's choices are what `spec` has otherwise.
+    guessed: ImportSpec,
     previews: Vec<Preview>,
-    /// Why the files cannot be read as set up.
+    /// Why the files cannot be runs of one unit.
     problem: Option<String>,
+    /// Why the files cannot be read with the layout chosen.
+    layout_problem: Option<String>,
+    /// The files are being read again with `spec.text` (the previews are of the layout
+    /// before).
+    rereading: bool,
+    /// The last re-read taken in.
+    reread_seen: Option<u64>,
     /// The limits fields as typed, one per column.
     limits: Vec<String>,
     /// The first limits field that does not read.
@@ -42,69 +53,131 @@ impl ImportDialog {
             return out;
         };
         if self.edit.as_ref().is_none_or(|e| e.request != req.id) {
-            let files: Vec<_> = req.previews.iter().map(|p| p.path.clone()).collect();
-            let spec = match &req.prefill {
-                Some(p) => ImportSpec { files, ..p.clone() },
-                None => {
-                    let mut g = guess(files, &req.previews[0], model.settings.file_unit);
-                    if let (Interval::Dt(_), Some(dt)) = (g.interval, model.settings.file_dt_s) {
-                        g.interval = Interval::Dt(dt);
-                    }
-                    g
-                }
-            };
-            self.edit = Some(Edit {
-                request: req.id,
-                replace: req.replace,
-                limits: spec
-                    .columns
-                    .iter()
-                    .map(|c| format_limits(&c.limits))
-                    .collect(),
-                problem: mismatch(&req.previews),
-                limits_problem: None,
-                previews: req.previews.clone(),
-                spec,
-            });
+            self.edit = Some(Edit::new(req, &model.settings));
         }
         let edit = self.edit.as_mut().expect("set above");
+        if let Some(r) = &req.reread
+            && edit.reread_seen != Some(r.id)
+        {
+            edit.reread_seen = Some(r.id);
+            // A re-read of a layout since changed again is followed by a newer one.
+            if r.text == edit.spec.text {
+                edit.take_reread(r.previews.clone(), model.settings.file_unit);
+            }
+        }
+        let default_dt_s = model.settings.file_dt_s;
         egui::Window::new("Import data files")
             .id(egui::Id::unique("import"))
             .collapsible(false)
             .default_size([980.0, 660.0])
+            .max_size(ctx.content_rect().size() - egui::vec2(24.0, 24.0))
             .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
             .show(ctx, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| edit.ui(ui, &mut out));
+                egui::ScrollArea::vertical().show(ui, |ui| edit.ui(ui, default_dt_s, &mut out));
             });
         out
     }
 }
 
 impl Edit {
-    fn ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
+    fn new(req: &ImportRequest, settings: &Settings) -> Self {
+        let files: Vec<_> = req.previews.iter().map(|p| p.path.clone()).collect();
+        let guessed = guess(files.clone(), &req.previews[0], settings.file_unit);
+        let spec = match &req.prefill {
+            Some(p) => ImportSpec { files, ..p.clone() },
+            None => guessed.clone(),
+        };
+        Self {
+            request: req.id,
+            replace: req.replace,
+            limits: spec
+                .columns
+                .iter()
+                .map(|c| format_limits(&c.limits))
+                .collect(),
+            problem: mismatch(&req.previews),
+            layout_problem: None,
+            rereading: false,
+            reread_seen: req.reread.as_ref().map(|r| r.id),
+            limits_problem: None,
+            previews: req.previews.clone(),
+            guessed,
+            spec,
+        }
+    }
+
+    /// The files as read again with the layout chosen: everything guessed anew from them,
+    /// the user's choices that still apply kept.
+    fn take_reread(&mut self, previews: Result<Vec<Preview>, String>, gyro_unit: Option<Rate>) {
+        self.rereading = false;
+        let v = match previews {
+            Ok(v) if !v.is_empty() => v,
+            Ok(_) => return self.layout_problem = Some("no file".into()),
+            Err(e) => return self.layout_problem = Some(e),
+        };
+        let fresh = guess(self.spec.files.clone(), &v[0], gyro_unit);
+        let map = column_map(
+            &self.spec.columns,
+            &self.previews[0].names,
+            &fresh.columns,
+            &v[0].names,
+        );
+        self.spec = carry(&self.spec, &self.guessed, fresh.clone(), &map);
+        self.limits = map
+            .iter()
+            .zip(&self.spec.columns)
+            .map(|(m, c)| match m.and_then(|j| self.limits.get(j)) {
+                Some(typed) => typed.clone(),
+                None => format_limits(&c.limits),
+            })
+            .collect();
+        self.guessed = fresh;
+        self.problem = mismatch(&v);
+        self.layout_problem = None;
+        self.previews = v;
+    }
+
+    fn ui(&mut self, ui: &mut egui::Ui, default_dt_s: Option<f64>, out: &mut Vec<Command>) {
         self.files_ui(ui);
         ui.separator();
-        self.layout_ui(ui);
-        self.preview_ui(ui);
+        self.layout_ui(ui, out);
+        preview_ui(ui, &self.previews[0]);
         ui.separator();
-        self.interval_ui(ui);
+        let time_dt_s = self.previews[0].time.as_ref().map(|t| t.dt_s);
+        interval_ui(ui, &mut self.spec.interval, time_dt_s, default_dt_s);
+        input_ui(ui, &mut self.spec.input);
         ui.separator();
-        self.columns_ui(ui);
+        self.limits_problem = columns_ui(ui, &mut self.spec.columns, &mut self.limits);
         ui.separator();
+        self.buttons_ui(ui, out);
+    }
+
+    /// What is wrong, Analyse, Save as unit file, Cancel.
+    fn buttons_ui(&self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
         let unit = self.spec.unit();
         let problem = self
-            .problem
+            .layout_problem
             .clone()
+            .or_else(|| self.problem.clone())
             .or_else(|| self.limits_problem.clone())
             .or_else(|| unit.as_ref().err().cloned());
-        if let Some(p) = &problem {
+        if self.rereading {
+            ui.horizontal(|ui| {
+                super::widgets::busy(ui);
+                ui.label("reading the files with the new layout…");
+            });
+        } else if let Some(p) = &problem {
             ui.colored_label(ui.visuals().error_fg_color, p);
         }
+        let why = problem
+            .clone()
+            .unwrap_or_else(|| "the files are being read again".into());
         ui.horizontal(|ui| {
-            let ok = problem.is_none();
+            let ok = problem.is_none() && !self.rereading;
             if ui
                 .add_enabled(ok, egui::Button::new("Analyse"))
                 .on_hover_text("Open the files as the runs of this unit")
+                .on_disabled_hover_text(&why)
                 .clicked()
             {
                 out.push(Command::Import {
@@ -115,6 +188,7 @@ impl Edit {
             if ui
                 .add_enabled(ok, egui::Button::new("Save as unit file…"))
                 .on_hover_text("Write the unit TOML that `allan-studio report` reads; opening it gives the same results")
+                .on_disabled_hover_text(&why)
                 .clicked()
             {
                 out.push(Command::ChooseUnitFile(Box::new(self.spec.clone())));
@@ -157,11 +231,12 @@ impl Edit {
         }
     }
 
-    fn layout_ui(&mut self, ui: &mut egui::Ui) {
+    /// Separator, decimal comma and header; a change reads the files again on the worker.
+    fn layout_ui(&mut self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
         let p = &self.previews[0];
         let mut text = self.spec.text.clone();
         ui.horizontal(|ui| {
-            ui.label("separator");
+            let l = ui.label("separator");
             let name = |d: Delimiter| match d {
                 Delimiter::Comma => "comma",
                 Delimiter::Semicolon => "semicolon",
@@ -185,7 +260,9 @@ impl Edit {
                     ] {
                         ui.selectable_value(&mut text.delimiter, Some(d), name(d));
                     }
-                });
+                })
+                .response
+                .labelled_by(l.id);
             let mut dc = text.decimal_comma.unwrap_or(p.decimal_comma);
             if ui
                 .checkbox(&mut dc, "decimal comma")
@@ -204,181 +281,17 @@ impl Edit {
             }
         });
         if text != self.spec.text {
-            self.spec.text = text;
-            match previews(&self.spec.files, &self.spec.text) {
-                Ok(v) => {
-                    let files = self.spec.files.clone();
-                    let keep = (self.spec.name.clone(), self.spec.text.clone());
-                    self.spec = guess(files, &v[0], None);
-                    (self.spec.name, self.spec.text) = keep;
-                    self.limits = vec![String::new(); self.spec.columns.len()];
-                    self.problem = mismatch(&v);
-                    self.previews = v;
-                }
-                Err(e) => self.problem = Some(e),
-            }
+            self.reread(text, out);
         }
     }
 
-    fn preview_ui(&self, ui: &mut egui::Ui) {
-        let p = &self.previews[0];
-        let time = match (&p.time_column, &p.time) {
-            (Some(c), Some(t)) => {
-                let mut s = format!(
-                    "time column '{c}': dt {} s ({} Hz), jitter {:.2} %",
-                    format_value(t.dt_s),
-                    format_value(1.0 / t.dt_s),
-                    100.0 * t.jitter
-                );
-                let lines = |v: &[u64]| {
-                    v.iter()
-                        .take(5)
-                        .map(u64::to_string)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                };
-                if t.gaps.is_empty() && t.backwards.is_empty() {
-                    s += ", no gaps";
-                }
-                if !t.gaps.is_empty() {
-                    let g: Vec<u64> = t.gaps.iter().map(|g| g.0).collect();
-                    s += &format!(", {} gaps (lines {})", t.gaps.len(), lines(&g));
-                }
-                if !t.backwards.is_empty() {
-                    s += &format!(
-                        ", {} steps back (lines {})",
-                        t.backwards.len(),
-                        lines(&t.backwards)
-                    );
-                }
-                s
-            }
-            _ => "no time column".to_string(),
-        };
-        ui.label(format!("{} rows · {time}", p.rows));
-        egui::ScrollArea::horizontal()
-            .id_salt("import-preview")
-            .show(ui, |ui| {
-                egui::Grid::new("import-rows").striped(true).show(ui, |ui| {
-                    for n in &p.names {
-                        ui.strong(n);
-                    }
-                    ui.end_row();
-                    for row in &p.first_rows {
-                        for f in row {
-                            ui.monospace(f);
-                        }
-                        ui.end_row();
-                    }
-                });
-            });
-    }
-
-    fn interval_ui(&mut self, ui: &mut egui::Ui) {
-        let time = self.previews[0].time.as_ref().map(|t| t.dt_s);
-        ui.horizontal(|ui| {
-            ui.label("sample interval");
-            if let Some(dt) = time {
-                ui.radio_value(
-                    &mut self.spec.interval,
-                    Interval::TimeColumn,
-                    format!("from the time column ({} s)", format_value(dt)),
-                )
-                .on_hover_text("Each file's own time column");
-            }
-            let typed = match self.spec.interval {
-                Interval::Dt(dt) => Some(dt),
-                Interval::TimeColumn => None,
-            };
-            if ui.radio(typed.is_some(), "typed").clicked() && typed.is_none() {
-                self.spec.interval = Interval::Dt(time.unwrap_or(0.01));
-            }
-            if let Some(dt) = typed {
-                let f = NumberField::new("dt", dt, 1e-9..=1e6)
-                    .unit("s")
-                    .tooltip("Sample interval (Enter applies)")
-                    .width(70.0);
-                if let Some(v) = f.show(ui) {
-                    self.spec.interval = Interval::Dt(v);
-                }
-                let hz = NumberField::new("or rate", 1.0 / dt, 1e-6..=1e9)
-                    .unit("Hz")
-                    .tooltip("Sample rate (Enter applies)")
-                    .width(70.0);
-                if let Some(v) = hz.show(ui) {
-                    self.spec.interval = Interval::Dt(1.0 / v);
-                }
-            }
-        });
-        ui.horizontal(|ui| {
-            ui.label("samples are");
-            for (k, text, tip) in [
-                (
-                    SampleKind::Increments,
-                    "increments",
-                    "The output's change over each sample (codes, or angle/velocity per sample)",
-                ),
-                (
-                    SampleKind::Rate,
-                    "rate",
-                    "Angular rate or acceleration samples",
-                ),
-                (
-                    SampleKind::Angle,
-                    "angle / velocity",
-                    "The cumulative output (integrated angle or velocity)",
-                ),
-            ] {
-                ui.radio_value(&mut self.spec.input, k, text)
-                    .on_hover_text(tip);
-            }
-        });
-    }
-
-    fn columns_ui(&mut self, ui: &mut egui::Ui) {
-        self.limits_problem = None;
-        let problem = &mut self.limits_problem;
-        egui::Grid::new("import-columns").striped(true).show(ui, |ui| {
-            for h in ["use", "column", "channel", "kind", "scale", "unit", "limits (report units)"] {
-                ui.strong(h);
-            }
-            ui.end_row();
-            for (c, limits) in self.spec.columns.iter_mut().zip(&mut self.limits) {
-                ui.checkbox(&mut c.used, "").on_hover_text("Analyse this column");
-                ui.label(&c.column);
-                ui.add(egui::TextEdit::singleline(&mut c.name).desired_width(90.0)).on_hover_text("The channel's name in the plots and tables");
-                egui::ComboBox::from_id_salt(("kind", &c.column))
-                    .selected_text(sensor_name(c.sensor))
-                    .show_ui(ui, |ui| {
-                        for s in [SensorKind::Gyro, SensorKind::Accelerometer] {
-                            if ui.selectable_value(&mut c.sensor, s, sensor_name(s)).changed() {
-                                c.unit = Rate::of(s).next().expect("units of a kind");
-                            }
-                        }
-                    });
-                let scale = NumberField::new("×", c.scale, -1e12..=1e12).id_salt(&c.column).tooltip("Physical units per sample value (1 when the values are in the unit)").width(70.0);
-                if let Some(v) = scale.show(ui) {
-                    c.scale = v;
-                }
-                egui::ComboBox::from_id_salt(("unit", &c.column))
-                    .selected_text(c.unit.label())
-                    .show_ui(ui, |ui| {
-                        for r in Rate::of(c.sensor) {
-                            ui.selectable_value(&mut c.unit, r, r.label());
-                        }
-                    });
-                let r = ui.add(egui::TextEdit::singleline(limits).hint_text("e.g. N=0.15 B=3").desired_width(150.0))
-                    .on_hover_text("Datasheet limits, not more than, in report units (gyro: N deg/sqrt(h), B deg/h, ...)");
-                match parse_limits(limits) {
-                    Ok(l) => c.limits = l,
-                    Err(e) => {
-                        problem.get_or_insert(format!("{}: limits: {e}", c.name));
-                        ui.painter().rect_stroke(r.rect.expand(1.0), 2.0, egui::Stroke::new(1.5, ui.visuals().error_fg_color), egui::StrokeKind::Outside);
-                        r.on_hover_text(e);
-                    }
-                }
-                ui.end_row();
-            }
+    fn reread(&mut self, text: TextOptions, out: &mut Vec<Command>) {
+        self.spec.text = text.clone();
+        self.rereading = true;
+        out.push(Command::RereadImport {
+            request: self.request,
+            files: self.spec.files.clone(),
+            text,
         });
     }
 }

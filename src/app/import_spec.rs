@@ -13,13 +13,41 @@ use serde::{Deserialize, Serialize};
 
 use super::settings::Rate;
 
+/// Why files without a time column cannot be analysed yet.
+pub const NO_INTERVAL: &str =
+    "no time column: give the sample interval (dt in s or rate in Hz) before analysing";
+
 /// Where the sample interval comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Interval {
     /// Each file's time column.
     TimeColumn,
-    /// Typed (s).
+    /// Typed (s), as dt or as a rate.
     Dt(f64),
+    /// The default of Settings (s), confirmed in the dialog for files without a time column.
+    SettingsDefault(f64),
+    /// Not given yet: the files have no time column and nothing was typed or confirmed.
+    Missing,
+}
+
+impl Interval {
+    /// The interval given for every run (s); `None`: each file's time column (or none yet).
+    pub fn given_s(self) -> Option<f64> {
+        match self {
+            Self::Dt(dt) | Self::SettingsDefault(dt) => Some(dt),
+            Self::TimeColumn | Self::Missing => None,
+        }
+    }
+
+    /// Where it comes from, for the data panel.
+    pub fn origin(self) -> &'static str {
+        match self {
+            Self::TimeColumn => "from the time column",
+            Self::Dt(_) => "typed in the import dialog",
+            Self::SettingsDefault(_) => "the default of Settings",
+            Self::Missing => "not given",
+        }
+    }
 }
 
 /// One column of the files.
@@ -82,8 +110,13 @@ impl ImportSpec {
         }
         let dt_s = match self.interval {
             Interval::TimeColumn => None,
-            Interval::Dt(dt) if dt.is_finite() && dt > 0.0 => Some(dt),
-            Interval::Dt(dt) => return Err(format!("the sample interval {dt} s must be > 0")),
+            Interval::Missing => return Err(NO_INTERVAL.into()),
+            Interval::Dt(dt) | Interval::SettingsDefault(dt) if dt.is_finite() && dt > 0.0 => {
+                Some(dt)
+            }
+            Interval::Dt(dt) | Interval::SettingsDefault(dt) => {
+                return Err(format!("the sample interval {dt} s must be > 0"));
+            }
         };
         Ok(UnitSpec {
             path: self.files[0].clone(),
@@ -171,7 +204,8 @@ fn unit_from_name(name: &str, sensor: SensorKind) -> Option<Rate> {
 /// 9.8 m/s^2 is an accelerometer), units from the names or the values (an accelerometer
 /// group whose largest mean is near 1 reads g, near 9.8 m/s^2, near 1000 mg; a static gyro
 /// whose noise is below 0.01 reads rad/s, else deg/s, unless `gyro_unit` is given), rate input (increments when every
-/// value is a whole number), and the time column's interval when there is one.
+/// value is a whole number), and the time column's interval when there is one (else the
+/// interval is missing: the user gives it).
 pub fn guess(files: Vec<PathBuf>, preview: &Preview, gyro_unit: Option<Rate>) -> ImportSpec {
     let kinds: Vec<SensorKind> = preview
         .columns
@@ -240,7 +274,7 @@ pub fn guess(files: Vec<PathBuf>, preview: &Preview, gyro_unit: Option<Rate>) ->
         text: TextOptions::default(),
         interval: match &preview.time {
             Some(_) => Interval::TimeColumn,
-            None => Interval::Dt(0.01),
+            None => Interval::Missing,
         },
         input: if integers {
             SampleKind::Increments

@@ -8,6 +8,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use allan_core::AllanVariance;
 use allan_core::fit::{FitMethod, FitOptions};
+use allan_core::load::TextOptions;
 use allan_core::unit::UnitSpec;
 use allan_worker::{Event, JobHandle, JobId, LoadedUnit, Output, Slot, Worker, WorkerError, jobs};
 
@@ -40,6 +41,8 @@ pub enum JobKind {
         paths: Vec<PathBuf>,
         replace: Option<u64>,
         prefill: Option<Box<ImportSpec>>,
+        /// The dialog's request these previews re-read with a layout it chose.
+        reread: Option<(u64, TextOptions)>,
     },
     /// The topics of ROS bags for the bag dialog.
     Topics {
@@ -253,8 +256,25 @@ impl Jobs {
             paths,
             replace,
             prefill: prefill.map(Box::new),
+            reread: None,
         };
         self.track(handle, kind, "previewing");
+    }
+
+    /// Previews the files of the import dialog's request `request` again, read with
+    /// `text` (a layout the user chose); a newer re-read supersedes this one.
+    pub fn reread(&mut self, request: u64, paths: Vec<PathBuf>, text: TextOptions) {
+        let slot = Slot::Load(u64::MAX / 4);
+        let handle = self
+            .worker
+            .submit(slot, jobs::preview_files(paths.clone(), text.clone()));
+        let kind = JobKind::Preview {
+            paths,
+            replace: None,
+            prefill: None,
+            reread: Some((request, text)),
+        };
+        self.track(handle, kind, "re-reading");
     }
 
     /// Fits one curve by every method (the drawn one can then change without a re-fit).

@@ -113,7 +113,7 @@ impl SettingsWindow {
                 let s = &model.settings;
                 let dt = NumberField::new("sample interval", s.file_dt_s.unwrap_or(0.0), 0.0..=1e4)
             .unit("s")
-            .tooltip("Proposed for files without a time column (0: none). A file's own time column is proposed first.")
+            .tooltip("The default interval of files without a time column: the import dialog offers it, used only when ticked there (0: none). A file's own time column comes first.")
             .width(70.0);
                 if let Some(v) = dt.show(ui) {
                     out.push(Command::SetFileDefaults { dt_s: (v > 0.0).then_some(v), unit: s.file_unit });

@@ -112,6 +112,27 @@ impl Model {
             }
             (
                 JobKind::Preview {
+                    reread: Some((request, text)),
+                    ..
+                },
+                result,
+            ) => {
+                self.next_source += 1;
+                let previews = match result {
+                    Ok(Output::Previews(results)) => results.into_iter().collect(),
+                    Ok(_) => Err("internal error: not previews".into()),
+                    Err(e) => Err(e.to_string()),
+                };
+                if let Some(r) = self.import.as_mut().filter(|r| r.id == request) {
+                    r.reread = Some(import::Reread {
+                        id: self.next_source,
+                        text,
+                        previews,
+                    });
+                }
+            }
+            (
+                JobKind::Preview {
                     replace, prefill, ..
                 },
                 Ok(Output::Previews(results)),
@@ -278,6 +299,11 @@ impl Model {
                 self.save(&path, text);
             }
             Command::CancelImport => self.import = None,
+            Command::RereadImport {
+                request,
+                files,
+                text,
+            } => self.jobs.reread(request, files, text),
             Command::EditImport(id) => {
                 if let Some(spec) = self.source(id).and_then(|s| s.import.clone()) {
                     self.request_import(&spec.files.clone(), Some(id), Some(spec));

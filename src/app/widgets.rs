@@ -1,6 +1,8 @@
 //! A number field that takes typed input: the text is kept while the field has focus and
 //! committed on Enter or when focus leaves; a value out of range or not a number is
-//! refused with a visible hint, and the last good value stays in force.
+//! refused with a visible hint, and the last good value stays in force. A field only
+//! passed through (Tab) commits nothing and shows the value as it is now, so a field whose
+//! value another one changed never puts back the old one.
 
 use std::ops::RangeInclusive;
 
@@ -9,6 +11,8 @@ use std::ops::RangeInclusive;
 struct Edit {
     text: String,
     error: Option<String>,
+    /// Typed into since it took focus.
+    edited: bool,
 }
 
 /// A labelled number field. The value shown is `value * display_factor` (100 for a
@@ -23,6 +27,10 @@ pub struct NumberField<'a> {
     pub width: f32,
     /// Tells fields of the same label apart (rows of a table).
     pub id_salt: &'a str,
+    /// No value yet and one is needed: the field is empty, outlined and says "required".
+    pub required: bool,
+    /// The field's name for screen readers (and tests) when `label` does not tell it apart.
+    pub accessible_name: Option<&'a str>,
 }
 
 impl<'a> NumberField<'a> {
@@ -36,6 +44,20 @@ impl<'a> NumberField<'a> {
             tooltip: "",
             width: 60.0,
             id_salt: "",
+            required: false,
+            accessible_name: None,
+        }
+    }
+
+    /// Shown empty, outlined and marked "required" (the value is not used).
+    pub fn required(self, required: bool) -> Self {
+        Self { required, ..self }
+    }
+
+    pub fn accessible_name(self, name: &'a str) -> Self {
+        Self {
+            accessible_name: Some(name),
+            ..self
         }
     }
 
@@ -73,27 +95,38 @@ impl NumberField<'_> {
         ui.horizontal(|ui| {
             let label = ui.label(self.label);
             let focused_before = ui.memory(|m| m.has_focus(id.with("edit")));
-            if !focused_before && edit.error.is_none() {
-                edit.text = shown(self.value);
+            if (!focused_before || !edit.edited) && edit.error.is_none() {
+                edit.text = if self.required {
+                    String::new()
+                } else {
+                    shown(self.value)
+                };
             }
-            let r = ui
-                .add(
-                    egui::TextEdit::singleline(&mut edit.text)
-                        .id(id.with("edit"))
-                        .desired_width(self.width),
-                )
-                .labelled_by(label.id)
-                .on_hover_text(self.tooltip);
+            let r = ui.add(
+                egui::TextEdit::singleline(&mut edit.text)
+                    .id(id.with("edit"))
+                    .hint_text(if self.required { "required" } else { "" })
+                    .desired_width(self.width),
+            );
+            let r = match self.accessible_name {
+                Some(name) => r.accessible_name(name),
+                None => r.labelled_by(label.id),
+            }
+            .on_hover_text(self.tooltip);
             if !self.unit.is_empty() {
                 ui.label(self.unit);
             }
+            if r.changed() {
+                edit.edited = true;
+            }
             let enter = r.has_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
-            if r.lost_focus() || enter {
+            if (r.lost_focus() || enter) && (edit.edited || edit.error.is_some()) {
+                edit.edited = false;
                 match parse(&edit.text) {
                     Some(v) if self.range.contains(&(v / self.display_factor)) => {
                         edit.error = None;
                         edit.text = shown(v / self.display_factor);
-                        if v / self.display_factor != self.value {
+                        if self.required || v / self.display_factor != self.value {
                             committed = Some(v / self.display_factor);
                         }
                     }
@@ -109,8 +142,17 @@ impl NumberField<'_> {
                             }
                         ));
                     }
+                    None if self.required && edit.text.trim().is_empty() => edit.error = None,
                     None => edit.error = Some(format!("'{}' is not a number", edit.text.trim())),
                 }
+            }
+            if self.required && edit.error.is_none() {
+                ui.painter().rect_stroke(
+                    r.rect.expand(1.0),
+                    2.0,
+                    egui::Stroke::new(1.5, ui.visuals().warn_fg_color),
+                    egui::StrokeKind::Outside,
+                );
             }
             if let Some(e) = &edit.error {
                 ui.painter().rect_stroke(
