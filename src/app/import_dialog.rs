@@ -11,7 +11,7 @@ use allan_core::load::{Delimiter, Preview, TextOptions};
 use super::command::Command;
 use super::import::{ImportRequest, mismatch};
 use super::import_carry::{carry, column_map};
-use super::import_interval::{input_ui, interval_ui};
+use super::import_interval::{input_ui, interval_ui, summary};
 use super::import_spec::{ImportSpec, format_limits, guess};
 use super::import_table::{columns_ui, preview_ui};
 use super::model::Model;
@@ -149,11 +149,11 @@ impl Edit {
         ui.separator();
         self.limits_problem = columns_ui(ui, &mut self.spec.columns, &mut self.limits);
         ui.separator();
-        self.buttons_ui(ui, out);
+        self.buttons_ui(ui, time_dt_s, out);
     }
 
-    /// What is wrong, Analyse, Save as unit file, Cancel.
-    fn buttons_ui(&self, ui: &mut egui::Ui, out: &mut Vec<Command>) {
+    /// What is wrong (else what will be analysed), Analyse, Save as unit file, Cancel.
+    fn buttons_ui(&self, ui: &mut egui::Ui, time_dt_s: Option<f64>, out: &mut Vec<Command>) {
         let unit = self.spec.unit();
         let problem = self
             .layout_problem
@@ -168,6 +168,18 @@ impl Edit {
             });
         } else if let Some(p) = &problem {
             ui.colored_label(ui.visuals().error_fg_color, p);
+        } else {
+            let used = self.spec.columns.iter().filter(|c| c.used).count();
+            let runs = self.spec.files.len();
+            let plural = |n: usize, one: &str, many: &str| {
+                format!("{n} {}", if n == 1 { one } else { many })
+            };
+            ui.label(format!(
+                "to analyse: {} of {}, {}",
+                plural(used, "channel", "channels"),
+                plural(runs, "run", "runs"),
+                summary(self.spec.interval, time_dt_s)
+            ));
         }
         let why = problem
             .clone()

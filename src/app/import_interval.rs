@@ -21,7 +21,9 @@ pub fn interval_ui(
     default_dt_s: Option<f64>,
 ) {
     let missing = *interval == Interval::Missing;
-    ui.horizontal(|ui| {
+    // Wrapped: in a narrow window the default's checkbox goes to the next line, not out of
+    // sight.
+    ui.horizontal_wrapped(|ui| {
         ui.strong("sample interval");
         match time_dt_s {
             Some(dt) => {
@@ -77,11 +79,27 @@ pub fn interval_ui(
             }
         }
     });
-    if missing {
-        ui.colored_label(
-            ui.visuals().warn_fg_color,
-            "Type the interval as dt (s) or as a rate (Hz), or tick the default, to analyse.",
-        );
+    // A line of its own in every state, so the dialog does not change height (and the
+    // buttons do not move) when the interval is given.
+    if time_dt_s.is_none() {
+        match *interval {
+            Interval::Missing => ui.colored_label(
+                ui.visuals().warn_fg_color,
+                "Type the interval as dt (s) or as a rate (Hz), or tick the default, to analyse.",
+            ),
+            i => ui.label(egui::RichText::new(summary(i, None)).weak()),
+        };
+    }
+}
+
+/// The interval every run gets and where it comes from.
+pub fn summary(interval: Interval, time_dt_s: Option<f64>) -> String {
+    match (interval.given_s(), time_dt_s) {
+        (Some(dt), _) => format!("dt {}, {}", dt_and_rate(dt), interval.origin()),
+        (None, Some(dt)) if interval == Interval::TimeColumn => {
+            format!("dt {} (first file), {}", dt_and_rate(dt), interval.origin())
+        }
+        _ => "dt not given".into(),
     }
 }
 
