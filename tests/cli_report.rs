@@ -99,7 +99,7 @@ fn report_of_a_unit_in_every_layout() {
     assert!(csv.starts_with(
         "unit;channel;kind;run;method;term;value;uncertainty;report_unit;limit;verdict;uncertainty_part;fit_misfit\n"
     ));
-    assert!(csv.lines().all(|l| l.split(';').count() == 11), "{csv}");
+    assert!(csv.lines().all(|l| l.split(';').count() == 13), "{csv}");
     assert_eq!(
         csv.lines().count(),
         1 + 4 * 4,

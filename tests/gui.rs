@@ -84,7 +84,13 @@ fn switching_mpo_to_ls_changes_the_table() {
     // The row's scale is that of the measured values.
     let measured = ls.mean.max(ls.per_run[0]).max(ls.per_run[1]);
     let shown = allan_studio::export::RowScale::new(measured, ls.mean, Some(u));
-    h.get_by_label(&format!("{} ± {}", shown.format(ls.mean), shown.format(u)));
+    // A fit that misses its points is marked "!" (LS on MA1's quantization-dominated curve).
+    let mark = if ls.misses_points() { " !" } else { "" };
+    h.get_by_label(&format!(
+        "{} ± {}{mark}",
+        shown.format(ls.mean),
+        shown.format(u)
+    ));
     // Every curve has fits by every method: the residual plot can show WLS at once.
     assert!(
         h.state().model.sources[0]

@@ -307,7 +307,7 @@ pub fn long(r: &Report, style: Style, settings: &[String]) -> String {
             } else {
                 Verdict::NotResolved.as_str()
             };
-            let misfit = e.misfit.get(i).map(|m| format!("{m:.2}"));
+            let misfit = e.misfit.get(i).map(|&m| style.number(m));
             (
                 r.unit.runs[i].display().to_string(),
                 *v,
