@@ -262,11 +262,14 @@ fn exact_limit(est: Estimator) -> Option<(usize, &'static [Term])> {
     }
 }
 
+/// A cached response: the estimator, `m`, and the record's points (TOTVAR only, else 0).
+type Key = (Estimator, usize, usize);
+
 /// The response of every term to `est` at averaging factor `m` (after pre-averaging) on a
 /// record of `n_phase` points, without TheoBR's ratio: `E[est] / (C_n tau^n)` per unit
 /// `C_n`. Cached: the channels of a run share their grid.
 pub fn response(est: Estimator, m: usize, n_phase: usize) -> [f64; 5] {
-    static CACHE: OnceLock<Mutex<HashMap<(Estimator, usize, usize), [f64; 5]>>> = OnceLock::new();
+    static CACHE: OnceLock<Mutex<HashMap<Key, [f64; 5]>>> = OnceLock::new();
     let est = match est {
         Estimator::NonOverlapping => Estimator::Overlapping,
         Estimator::Hadamard => Estimator::OverlappingHadamard,
