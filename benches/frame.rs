@@ -80,6 +80,7 @@ fn unit() -> LoadedUnit {
                     scale: 1.0,
                     unit: "deg/s".parse().unwrap(),
                     limits: [None, Some(1.0), Some(30.0), None, None],
+                    bias_limit: allan_core::unit::BiasLimit::Coefficient,
                 })
                 .collect(),
         },

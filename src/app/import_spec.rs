@@ -136,6 +136,7 @@ impl ImportSpec {
                     scale: c.scale,
                     unit: c.unit.unit(),
                     limits: c.limits,
+                    bias_limit: allan_core::unit::BiasLimit::Coefficient,
                 })
                 .collect(),
         })

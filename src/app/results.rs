@@ -269,7 +269,16 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
         Some(_) => weak("not resolved"),
         None => plain(""),
     });
-    cells.push(plain(e.limit.map_or(String::new(), |l| sc.format_short(l))));
+    cells.push(match (e.limit, e.judged) {
+        (Some(l), Some(j)) => (
+            RichText::new(format!("{} (σ min)", sc.format_short(l))),
+            Some(format!(
+                "The unit file gives this limit as the Allan deviation's minimum (B_definition = \"adev_min\"): the runs' measured minimum, {} on average, is judged against it, not the fitted B",
+                sc.format_short(j)
+            )),
+        ),
+        (l, _) => plain(l.map_or(String::new(), |l| sc.format_short(l))),
+    });
     cells.push(match e.verdict() {
         Verdict::Pass => (RichText::new("pass").color(PASS), None),
         Verdict::Fail => (RichText::new("FAIL").color(FAIL).strong(), None),

@@ -263,7 +263,19 @@ fn cell(e: &Entry, style: Style, exponent: i32) -> String {
         } else {
             style.number(l)
         };
-        cell.push_str(&format!(" (limit {limit}, {v})"));
+        match e.judged {
+            Some(j) => {
+                let j = if style.rounded() {
+                    sc.format_short(j)
+                } else {
+                    style.number(j)
+                };
+                cell.push_str(&format!(
+                    " (limit {limit} of the Allan deviation's minimum, measured {j}, {v})"
+                ));
+            }
+            None => cell.push_str(&format!(" (limit {limit}, {v})")),
+        }
     }
     cell
 }

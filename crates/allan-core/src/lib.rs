@@ -17,6 +17,7 @@ pub mod estimator;
 pub mod fit;
 pub mod grid;
 pub mod load;
+mod mean;
 pub mod model;
 pub mod noise_id;
 mod phase;

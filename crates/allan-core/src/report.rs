@@ -8,8 +8,11 @@ use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_sam
 use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
 use crate::load::{LoadError, Progress, load, sample_interval};
 use crate::model::{Term, TermSet};
-use crate::unit::UnitSpec;
+use crate::unit::{BiasLimit, UnitSpec};
 use crate::units::{report_unit, to_report};
+
+pub use crate::mean::{Dominant, MeanUncertainty, coverage_factor};
+use crate::mean::spread;
 
 /// What the report computes.
 #[derive(Debug, Clone, PartialEq)]
@@ -80,102 +83,14 @@ pub struct Entry {
     /// Sample standard deviation between runs (0 for a single run).
     pub spread: f64,
     pub limit: Option<f64>,
-    /// `mean <= limit`, where there is a limit and every run resolved the term.
+    /// What the limit bounds ([`BiasLimit`]; for terms other than B the coefficient).
+    pub limit_basis: BiasLimit,
+    /// The value compared with the limit when it is not `mean`: for a B limit of the Allan
+    /// deviation's minimum, the mean over runs of the measured minimum (report units).
+    pub judged: Option<f64>,
+    /// The judged value (`judged`, else `mean`) `<= limit`, where there is a limit and, for
+    /// a coefficient, every run resolved the term.
     pub pass: Option<bool>,
-}
-
-/// The uncertainty of a mean over runs, GUM-style: the within-run part from each run's
-/// bootstrap, `u_w = sqrt(sum u_i^2) / n`, and the between-run part from the scatter of
-/// the runs (Type A), `s / sqrt(n)`. The scatter already holds the within-run noise
-/// (`s^2 / n` estimates the whole variance of the mean), so the combined standard
-/// uncertainty is `u = sqrt(u_w^2 + e^2)` with the excess `e^2 = max(0, s^2 / n - u_w^2)`
-/// that real differences between runs add: `u = max(u_w, s / sqrt(n))`. The 68.27 %
-/// interval is `k u`, `k` Student's t for `n - 1` degrees of freedom where the scatter
-/// dominates, for the bootstrap's replicates less one where the within-run part does.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MeanUncertainty {
-    /// Within-run standard uncertainty of the mean, `u_w`.
-    pub within: f64,
-    /// Between-run standard uncertainty of the mean, `s / sqrt(n)` (`None` for one run).
-    pub between: Option<f64>,
-    /// Combined standard uncertainty `u`.
-    pub combined: f64,
-    /// Coverage factor `k` of the 68.27 % interval.
-    pub coverage_factor: f64,
-    /// Which part dominates `u`.
-    pub dominant: Dominant,
-}
-
-/// The larger part of an uncertainty of a mean over runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Dominant {
-    /// The fits' own statistical uncertainty (bootstrap).
-    WithinRun,
-    /// The runs differ by more than their fits' uncertainty explains.
-    BetweenRuns,
-}
-
-impl Dominant {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::WithinRun => "within-run",
-            Self::BetweenRuns => "between runs",
-        }
-    }
-}
-
-impl MeanUncertainty {
-    /// From the runs' values and their bootstrap standard uncertainties (`replicates`
-    /// refits each). `None` when a value or an uncertainty is not a number.
-    pub fn new(values: &[f64], within_run: &[f64], replicates: usize) -> Option<Self> {
-        let n = values.len();
-        if n == 0
-            || n != within_run.len()
-            || values.iter().chain(within_run).any(|v| !v.is_finite())
-        {
-            return None;
-        }
-        let nf = n as f64;
-        let within = within_run.iter().map(|u| u * u).sum::<f64>().sqrt() / nf;
-        let between = (n > 1).then(|| spread(values) / nf.sqrt());
-        let (combined, dominant, dof) = match between {
-            Some(b) if b > within => (b, Dominant::BetweenRuns, nf - 1.0),
-            _ => (
-                within,
-                Dominant::WithinRun,
-                (replicates as f64 - 1.0).max(1.0),
-            ),
-        };
-        Some(Self {
-            within,
-            between,
-            combined,
-            coverage_factor: coverage_factor(dof),
-            dominant,
-        })
-    }
-
-    /// Half-width of the 68.27 % interval, `k u`.
-    pub fn half_width(&self) -> f64 {
-        self.coverage_factor * self.combined
-    }
-}
-
-/// Student's t quantile for a central 68.27 % interval with `dof` degrees of freedom.
-pub fn coverage_factor(dof: f64) -> f64 {
-    use statrs::distribution::{ContinuousCDF, StudentsT};
-    let p = 0.5 + crate::confidence::ONE_SIGMA / 2.0;
-    StudentsT::new(0.0, 1.0, dof).map_or(1.0, |t| t.inverse_cdf(p))
-}
-
-/// Sample standard deviation (0 for fewer than two values).
-fn spread(values: &[f64]) -> f64 {
-    let n = values.len() as f64;
-    if values.len() < 2 {
-        return 0.0;
-    }
-    let mean = values.iter().sum::<f64>() / n;
-    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
 }
 
 /// What the table says of an entry against its limit.
@@ -404,6 +319,25 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                 let mean = per_run.iter().sum::<f64>() / per_run.len() as f64;
                 let spread = spread(&per_run);
                 let limit = spec.limits[term.index()];
+                let limit_basis = if term == Term::B {
+                    spec.bias_limit
+                } else {
+                    BiasLimit::Coefficient
+                };
+                let judged = (limit_basis == BiasLimit::DeviationMinimum).then(|| {
+                    let minima: Vec<f64> = fits
+                        .iter()
+                        .enumerate()
+                        .map(|(r, run)| {
+                            let curve = curves[r][ci].borrow();
+                            let m = crate::readout::readouts(curve, &run[ci][mi].fit, options.fit.max_error)
+                                .adev_min
+                                .unwrap_or(f64::NAN);
+                            to_report(&spec.unit, Term::B, m).value
+                        })
+                        .collect();
+                    minima.iter().sum::<f64>() / minima.len() as f64
+                });
                 entries.push(Entry {
                     channel: ci,
                     term,
@@ -418,9 +352,14 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                     budget,
                     spread,
                     limit,
-                    pass: limit
-                        .filter(|_| resolved.iter().all(|&r| r))
-                        .map(|l| mean <= l),
+                    limit_basis,
+                    judged,
+                    pass: match judged {
+                        Some(j) => limit.filter(|_| j.is_finite()).map(|l| j <= l),
+                        None => limit
+                            .filter(|_| resolved.iter().all(|&r| r))
+                            .map(|l| mean <= l),
+                    },
                 });
             }
         }

@@ -83,5 +83,15 @@ fn the_68_percent_interval_of_a_mean_over_runs_covers_68_percent() {
 fn without_a_change_between_runs_the_fits_own_uncertainty_holds() {
     let (c, b) = coverage(FitMethod::Wls, 6, 0.0, 400, 3);
     eprintln!("no level change: coverage {c:.3}, between-run part dominant in {b:.2}");
-    assert!((c - 0.683).abs() <= 0.05 || c > 0.683, "coverage {c}");
+    assert!((c - 0.683).abs() <= 0.05, "coverage {c}");
+}
+
+/// The same with MPO, the table's first method (slower: run by hand, figure in README).
+#[test]
+#[ignore]
+fn mpo_coverage() {
+    for change in [0.05, 0.0] {
+        let (c, b) = coverage(FitMethod::Mpo, 6, change, 300, 4);
+        eprintln!("MPO, level change {change}: coverage {c:.3}, between-run dominant {b:.2}");
+    }
 }

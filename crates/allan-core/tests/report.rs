@@ -149,6 +149,7 @@ fn a_term_fitted_to_zero_is_not_resolved_and_never_passes() {
             scale: 1.0,
             unit: "deg/s".parse().unwrap(),
             limits: [None, Some(1.0), Some(1.0), None, None],
+            bias_limit: allan_core::unit::BiasLimit::Coefficient,
         }],
     };
     let curves = vec![vec![white_curve(1e-3)], vec![white_curve(1.1e-3)]];
@@ -176,5 +177,65 @@ fn a_term_fitted_to_zero_is_not_resolved_and_never_passes() {
         let n = e(Term::N);
         assert!((n.per_run[0] - 0.06).abs() < 1e-6 && (n.per_run[1] - 0.066).abs() < 1e-6);
         assert_eq!(n.verdict(), Verdict::Pass);
+    }
+}
+
+#[test]
+fn a_limit_of_the_deviation_minimum_is_judged_against_the_measured_minimum() {
+    use allan_core::report::{Verdict, report_from_curves};
+    use allan_core::unit::{BiasLimit, ChannelSpec, UnitSpec};
+    // White noise only: B fits to zero (not resolved), but the deviation's minimum is
+    // measured: its last point within the bound, sqrt(N^2 / tau).
+    let curves = vec![vec![white_curve(1e-3)], vec![white_curve(1.1e-3)]];
+    let limit_deg_h = |tight: bool| if tight { 0.1 } else { 100.0 };
+    for tight in [false, true] {
+        let unit = UnitSpec {
+            path: "unit.toml".into(),
+            name: "white".into(),
+            dt_s: Some(0.01),
+            fallback_dt_s: None,
+            input: allan_core::SampleKind::Rate,
+            format: Default::default(),
+            text: Default::default(),
+            runs: vec!["a.csv".into(), "b.csv".into()],
+            channels: vec![ChannelSpec {
+                name: "gx".into(),
+                sensor: allan_core::units::SensorKind::Gyro,
+                column: "gx".into(),
+                scale: 1.0,
+                unit: "deg/s".parse().unwrap(),
+                limits: [None, None, Some(limit_deg_h(tight)), None, None],
+                bias_limit: BiasLimit::DeviationMinimum,
+            }],
+        };
+        let options = ReportOptions {
+            fit: allan_core::FitOptions {
+                terms: "NB".parse().unwrap(),
+                ..Default::default()
+            },
+            bootstrap: 0,
+            ..Default::default()
+        };
+        let r = report_from_curves(&unit, &curves, &options).unwrap();
+        let b = r
+            .entries
+            .iter()
+            .find(|e| e.term == Term::B && e.method == FitMethod::Mpo)
+            .unwrap();
+        // The minimum of each run, by hand, in deg/h.
+        let min = |c: &allan_core::AllanVariance| {
+            c.points
+                .iter()
+                .filter(|p| p.rel_error <= 0.1)
+                .map(|p| p.avar.sqrt())
+                .fold(f64::INFINITY, f64::min)
+                * 3600.0
+        };
+        let want = (min(&curves[0][0]) + min(&curves[1][0])) / 2.0;
+        let judged = b.judged.unwrap();
+        assert!((judged - want).abs() < 1e-9 * want, "{judged} vs {want}");
+        assert_eq!(b.resolved, vec![false, false], "the fitted B is zero");
+        let verdict = if tight { Verdict::Fail } else { Verdict::Pass };
+        assert_eq!(b.verdict(), verdict, "limit {} deg/h, minimum {want}", limit_deg_h(tight));
     }
 }

@@ -26,7 +26,7 @@ name = "FOG1"
 kind = "gyro"
 column = 5
 scale = 1.0e-7
-limits = { B = 30e-3, N = 5e-3 }
+limits = { B = 30e-3, N = 5e-3, B_definition = "adev_min" }
 "#;
 
 fn dir_with_runs() -> tempfile::TempDir {
@@ -63,13 +63,24 @@ fn a_complete_unit() {
         (SensorKind::Gyro, "5", "deg/s")
     );
     assert_eq!(g.limits[1], Some(5e-3));
+    // The gyro's B limit is of the Allan deviation's minimum; the accelerometer's of B.
+    use allan_core::unit::BiasLimit;
+    assert_eq!(
+        (a.bias_limit, g.bias_limit),
+        (BiasLimit::Coefficient, BiasLimit::DeviationMinimum)
+    );
 }
 
 #[test]
 fn wrong_units_are_refused_with_the_reason() {
     let d = dir_with_runs();
     let path = d.path().join("unit.toml");
-    let cases: [(&str, &str, &str); 9] = [
+    let cases: [(&str, &str, &str); 10] = [
+        (
+            "B_definition = \"adev_min\"",
+            "B_definition = \"minimum\"",
+            "B_definition = \"minimum\" is not \"coefficient\" (the fitted B) or \"adev_min\" (the Allan deviation's minimum)",
+        ),
         (
             "dt = 0.004",
             "dt = -1",

@@ -112,6 +112,7 @@ fn errors_and_panics_come_back_as_events() {
                 scale: 1.0,
                 unit: "deg/s".parse().unwrap(),
                 limits: [None; 5],
+                bias_limit: allan_core::unit::BiasLimit::Coefficient,
             })
             .to_vec(),
     };

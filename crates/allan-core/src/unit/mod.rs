@@ -47,6 +47,30 @@ pub struct ChannelSpec {
     pub unit: RateUnit,
     /// Datasheet limits per term (Q N B K R), in the report unit of the sensor.
     pub limits: [Option<f64>; 5],
+    /// What the B limit is a limit of (`[channel.limits] B_definition`).
+    pub bias_limit: BiasLimit,
+}
+
+/// What a datasheet's bias-instability limit bounds. Datasheets often call the Allan
+/// deviation's minimum the "in-run bias stability"; IEEE 952's B is the flicker
+/// coefficient, the minimum over 0.664 for pure flicker. The verdict compares like with
+/// like.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BiasLimit {
+    /// The flicker coefficient B of the fit (`B_definition = "coefficient"`, the default).
+    #[default]
+    Coefficient,
+    /// The Allan deviation's minimum (`B_definition = "adev_min"`).
+    DeviationMinimum,
+}
+
+impl BiasLimit {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Coefficient => "coefficient",
+            Self::DeviationMinimum => "adev_min",
+        }
+    }
 }
 
 /// Why a unit file was refused. Every message names the file.
@@ -108,6 +132,7 @@ struct RawLimits {
     B: Option<f64>,
     K: Option<f64>,
     R: Option<f64>,
+    B_definition: Option<String>,
 }
 
 /// Reads and validates the unit file at `path`.
@@ -236,6 +261,15 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
                 return Err(at(format!("limit {t} = {v} must be a number > 0")));
             }
         }
+        let bias_limit = match l.B_definition.as_deref() {
+            None | Some("coefficient") => BiasLimit::Coefficient,
+            Some("adev_min") => BiasLimit::DeviationMinimum,
+            Some(other) => {
+                return Err(at(format!(
+                    "B_definition = \"{other}\" is not \"coefficient\" (the fitted B) or \"adev_min\" (the Allan deviation's minimum)"
+                )));
+            }
+        };
         channels.push(ChannelSpec {
             name: c.name,
             sensor,
@@ -243,6 +277,7 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
             scale,
             unit,
             limits,
+            bias_limit,
         });
     }
     Ok(UnitSpec {
@@ -295,6 +330,7 @@ pub fn imu_unit(runs: &[PathBuf], topic: Option<String>) -> UnitSpec {
                     .parse()
                     .expect("known unit"),
                 limits: [None; 5],
+                bias_limit: BiasLimit::Coefficient,
             }
         })
         .collect();

@@ -53,7 +53,7 @@ struct OutChannel {
     column: String,
     scale: f64,
     unit: String,
-    limits: std::collections::BTreeMap<String, f64>,
+    limits: std::collections::BTreeMap<String, toml::Value>,
 }
 
 /// `path` relative to `base` when it lies under it, else absolute.
@@ -119,7 +119,13 @@ pub fn to_toml(unit: &UnitSpec, base: &Path) -> Result<String, WriteUnitError> {
                 limits: Term::ALL
                     .iter()
                     .zip(c.limits)
-                    .filter_map(|(t, l)| l.map(|l| (t.to_string(), l)))
+                    .filter_map(|(t, l)| l.map(|l| (t.to_string(), toml::Value::Float(l))))
+                    .chain((c.bias_limit != super::BiasLimit::Coefficient).then(|| {
+                        (
+                            "B_definition".to_string(),
+                            toml::Value::String(c.bias_limit.as_str().into()),
+                        )
+                    }))
                     .collect(),
             })
             .collect(),
