@@ -103,6 +103,17 @@ impl FitPanel {
                 }));
             }
         }
+        let mut skip = f.skip_band_limited;
+        if ui
+            .checkbox(&mut skip, "leave out band-limited points")
+            .on_hover_text("Leave out of the fit the short-tau points that a sensor's low-pass filter pulls below the fitted curve (each below it by more than its standard error, from the shortest tau on). Tangents never use them.")
+            .changed()
+        {
+            out.push(Command::SetFit(FitOptions {
+                skip_band_limited: skip,
+                ..f
+            }));
+        }
         ui.separator();
         let mut p = model.settings.plot.clone();
         ui.horizontal(|ui| {

@@ -62,6 +62,10 @@ pub struct AnalyzeArgs {
     /// Fit only points with tau <= this (s).
     #[arg(long)]
     pub tau_max: Option<f64>,
+    /// Leave out of the fit the short-tau points a sensor's low-pass filter pulls below it
+    /// (band-limited: below a first fit by more than their standard error).
+    #[arg(long)]
+    pub skip_band_limited: bool,
     /// Estimator: oavar (overlapping Allan), avar, mvar (modified), ohvar, hvar (Hadamard), totvar (total), mtotvar, htotvar, theo1 (tau = 0.75 m dt), theobr (bias-removed Theo1), theoh (OAVAR below T/10, TheoBR above).
     #[arg(long, default_value = "oavar", value_parser = super::args::parse_from_str::<Estimator>)]
     pub estimator: Estimator,
@@ -164,6 +168,7 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
         terms: a.terms,
         max_error: a.max_error,
         tau_range,
+        skip_band_limited: a.skip_band_limited,
     };
     let options = AnalysisOptions {
         estimator: a.estimator,

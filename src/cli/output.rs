@@ -152,6 +152,28 @@ pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
     Ok(s)
 }
 
+/// A coefficient that has no value: switched off, or not estimable with the estimator.
+fn absent(r: &ChannelResult, term: Term) -> &'static str {
+    if r.fit.not_estimable.contains(term) {
+        "not estimable"
+    } else {
+        "off"
+    }
+}
+
+/// The fit's quality as a line for people.
+fn quality_line(fit: &Fit) -> String {
+    let verdict = if fit.misses_points() {
+        "the fit misses its points: its coefficients are suspect"
+    } else {
+        "within 3"
+    };
+    format!(
+        "fit quality: worst used point {:.2} standard errors from the curve ({verdict})",
+        fit.misfit
+    )
+}
+
 fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x:.6e}"))
 }
@@ -296,7 +318,8 @@ pub fn markdown(results: &[ChannelResult]) -> String {
                 "| {} ({}) | {} | {} | {} | {} |",
                 row.term,
                 row.term.name(),
-                row.value.map_or("off".to_string(), |x| format!("{x:.5e}")),
+                row.value
+                    .map_or(absent(r, row.term).to_string(), |x| format!("{x:.5e}")),
                 row.unit,
                 row.report
                     .as_ref()
@@ -306,8 +329,10 @@ pub fn markdown(results: &[ChannelResult]) -> String {
         }
         let _ = writeln!(
             s,
-            "\nObjective ({}): {:.6e}\n",
-            r.fit.method, r.fit.objective
+            "\nObjective ({}): {:.6e}; {}.\n",
+            r.fit.method,
+            r.fit.objective,
+            quality_line(&r.fit)
         );
     }
     s
@@ -346,9 +371,9 @@ pub fn table(results: &[ChannelResult]) -> String {
             );
         }
         for row in coefficient_rows(r) {
-            let value = row
-                .value
-                .map_or("off".to_string(), |x| format!("{x:.5e} {}", row.unit));
+            let value = row.value.map_or(absent(r, row.term).to_string(), |x| {
+                format!("{x:.5e} {}", row.unit)
+            });
             let report = row
                 .report
                 .as_ref()
@@ -364,8 +389,10 @@ pub fn table(results: &[ChannelResult]) -> String {
         }
         let _ = writeln!(
             s,
-            "  objective ({}): {:.6e}\n",
-            r.fit.method, r.fit.objective
+            "  objective ({}): {:.6e}\n  {}\n",
+            r.fit.method,
+            r.fit.objective,
+            quality_line(&r.fit)
         );
     }
     s

@@ -46,6 +46,9 @@ struct JsonChannel<'a> {
 struct JsonWhite {
     #[serde(rename = "N")]
     n: f64,
+    /// The unit of N: the rate unit per sqrt(Hz) (= rate unit x sqrt(s), the fit's N).
+    #[serde(rename = "N_unit")]
+    n_unit: String,
     f_low: f64,
     f_high: f64,
     rel_error: f64,
@@ -87,6 +90,7 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
             let rate = rate_unit(r);
             let white = read_white(p, &r.fit.coefficients, r.curve.dt_s).map(|w| JsonWhite {
                 n: w.n(),
+                n_unit: format!("{rate}/sqrt(Hz)"),
                 f_low: w.lo_hz,
                 f_high: w.hi_hz,
                 rel_error: w.rel_error / 2.0,

@@ -140,6 +140,11 @@ fn methods_table(report: &Report) -> String {
             let reference = ea.mean.abs().max(eb.mean.abs());
             let exponent = RowScale::new(reference, reference, None).exponent;
             let show = |e: &allan_core::report::Entry| {
+                if !e.estimable {
+                    return allan_core::report::Verdict::NotEstimable
+                        .as_str()
+                        .to_string();
+                }
                 let unresolved = e.resolved.iter().filter(|r| !**r).count();
                 if unresolved == e.resolved.len() {
                     return "not resolved".to_string();
@@ -157,7 +162,9 @@ fn methods_table(report: &Report) -> String {
                 }
                 text
             };
-            let z = match (ea.uncertainty, eb.uncertainty) {
+            // The difference in combined standard uncertainties (not the 68 % half-widths).
+            let standard = |e: &allan_core::report::Entry| e.budget.map(|b| b.combined);
+            let z = match (standard(ea), standard(eb)) {
                 (Some(ua), Some(ub)) if both && ua.hypot(ub) > 0.0 => {
                     // No "-0.0": a difference that rounds to zero is zero.
                     let z = (eb.mean - ea.mean) / ua.hypot(ub);

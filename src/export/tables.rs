@@ -182,11 +182,12 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
             let Some(any) = chans.iter().find_map(|&c| find(r, c, term, r.methods[0])) else {
                 continue;
             };
-            // One scale for the row (Markdown): that of its largest measured value.
+            // One scale for the row (Markdown): its largest mean reads 0.1 to 999 in it.
             let measured = chans
                 .iter()
                 .flat_map(|&c| r.methods.iter().filter_map(move |&m| find(r, c, term, m)))
-                .flat_map(|e| e.per_run.iter().chain([&e.mean]))
+                .map(|e| e.mean)
+                .filter(|v| v.is_finite())
                 .fold(0.0f64, |a, v| a.max(v.abs()));
             let exponent = RowScale::new(measured, measured, None).exponent;
             let unit = if style.rounded() {
@@ -217,7 +218,8 @@ fn cell(e: &Entry, style: Style, exponent: i32) -> String {
         return Verdict::NotEstimable.as_str().into();
     }
     let unresolved = e.resolved.iter().filter(|&&r| !r).count();
-    if unresolved == e.resolved.len() {
+    // A limit judged on the measured deviation minimum has a verdict whatever the fit.
+    if unresolved == e.resolved.len() && e.judged.is_none() {
         return "not resolved".into();
     }
     let sc = RowScale::with_exponent(exponent, e.mean, e.uncertainty);
@@ -264,9 +266,12 @@ fn cell(e: &Entry, style: Style, exponent: i32) -> String {
             style.number(l)
         };
         match e.judged {
+            Some(j) if !j.is_finite() => cell.push_str(&format!(
+                " (limit {limit} of the Allan deviation's minimum: no minimum measured, not judged)"
+            )),
             Some(j) => {
                 let j = if style.rounded() {
-                    sc.format_short(j)
+                    RowScale::with_exponent(exponent, j, None).format(j)
                 } else {
                     style.number(j)
                 };

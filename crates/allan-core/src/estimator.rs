@@ -119,11 +119,11 @@ impl Estimator {
         matches!(self, Self::Modified | Self::ModifiedTotal)
     }
 
-    /// `tau / (m dt)`: 0.75 for Theo1 and TheoBR (TheoH's Allan points have 1, see
-    /// [`crate::theo`]), 1 otherwise.
+    /// `tau / (m dt)`: 0.75 for Theo1, TheoBR and TheoH's Theo points (TheoH's Allan points
+    /// are computed as [`Estimator::Overlapping`], 1; see [`crate::theo`]), 1 otherwise.
     pub fn tau_ratio(self) -> f64 {
         match self {
-            Self::Theo1 | Self::TheoBr => 0.75,
+            Self::Theo1 | Self::TheoBr | Self::TheoH => 0.75,
             _ => 1.0,
         }
     }

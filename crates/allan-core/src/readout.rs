@@ -40,11 +40,12 @@ pub struct Readouts {
     pub n_at_1s: Option<f64>,
     /// The +1/2 line through the points where K dominates, at tau = 3 s.
     pub k_at_3s: Option<f64>,
-    /// The smallest deviation among the points within the bound, and its tau.
+    /// The smallest deviation among the points within the bound (not band-limited), as the
+    /// Allan deviation reads it (the estimator's value over its response to flicker), and
+    /// its tau.
     pub adev_min: Option<f64>,
     pub tau_adev_min_s: Option<f64>,
-    /// `adev_min / sqrt(2 ln 2 / pi)` (for OAVAR `adev_min / 0.664`), through the
-    /// estimator's response to flicker at that tau.
+    /// `adev_min / sqrt(2 ln 2 / pi)`, `adev_min / 0.664`.
     pub b_from_min: Option<f64>,
 }
 
@@ -54,16 +55,19 @@ pub fn log_standard_error(p: &AllanPoint) -> f64 {
 }
 
 /// The points at the short-tau end that lie below the fit by more than their standard
-/// error (a sensor's low-pass filter pulls them down): the leading run of such points,
-/// shortest tau first. They are left out of tangents and readings.
+/// error and the model's 5 % accuracy ([`crate::fit::MODEL_FLOOR`]; a sensor's low-pass
+/// filter pulls them down): the leading run of such points, shortest tau first. They are
+/// left out of tangents and readings.
 pub fn band_limited(curve: &AllanVariance, fit: &Fit) -> Vec<bool> {
     let mut order: Vec<usize> = (0..curve.points.len()).collect();
     order.sort_by(|&a, &b| curve.points[a].tau_s.total_cmp(&curve.points[b].tau_s));
     let mut out = vec![false; curve.points.len()];
     for i in order {
         let p = &curve.points[i];
+        // Below by more than the point's standard error and the model's own accuracy.
+        let margin = log_standard_error(p).hypot(crate::fit::MODEL_FLOOR);
         match fit.residuals.get(i).copied().flatten() {
-            Some(r) if r < -log_standard_error(p) => out[i] = true,
+            Some(r) if r < -margin => out[i] = true,
             _ => break,
         }
     }
@@ -143,20 +147,30 @@ fn line(curve: &AllanVariance, fit: &Fit, term: Term, max_error: f64) -> Option<
 
 /// The classic readings of `curve` beside `fit` ([`Readouts`]).
 pub fn readouts(curve: &AllanVariance, fit: &Fit, max_error: f64) -> Readouts {
+    // The deviation's minimum as the Allan deviation would read it: each point's variance
+    // over the estimator's response to flicker (1 for OAVAR; MDEV reads flicker 0.82 times
+    // lower), band-limited points left out.
+    let limited = band_limited(curve, fit);
+    let allan_var = |p: &AllanPoint| p.avar / p.response[Term::B.index()];
     let min = curve
         .points
         .iter()
-        .filter(|p| p.avar > 0.0 && p.avar.is_finite() && p.rel_error <= max_error)
-        .min_by(|a, b| a.avar.total_cmp(&b.avar));
+        .zip(&limited)
+        .filter(|(p, l)| {
+            !**l && p.avar > 0.0
+                && p.avar.is_finite()
+                && p.rel_error <= max_error
+                && p.response[Term::B.index()] > 0.0
+        })
+        .map(|(p, _)| p)
+        .min_by(|a, b| allan_var(a).total_cmp(&allan_var(b)));
     // sigma(1 s) on the -1/2 line is N; sigma(3 s) on the +1/2 line is K sqrt(3 / 3) = K.
     Readouts {
         n_at_1s: line(curve, fit, Term::N, max_error),
         k_at_3s: line(curve, fit, Term::K, max_error),
-        adev_min: min.map(AllanPoint::adev),
+        adev_min: min.map(|p| allan_var(p).sqrt()),
         tau_adev_min_s: min.map(|p| p.tau_s),
-        b_from_min: min
-            .filter(|p| p.response[Term::B.index()] > 0.0)
-            .map(|p| (p.avar / (Term::B.weight() * p.response[Term::B.index()])).sqrt()),
+        b_from_min: min.map(|p| (allan_var(p) / Term::B.weight()).sqrt()),
     }
 }
 

@@ -26,28 +26,34 @@ fn filtered_run(n: f64, b: f64, cutoff_hz: f64, len: usize, seed: u64) -> Vec<f6
         .collect()
 }
 
+/// The octave curve of `inc` (100 Hz increments) and its MPO fit on QNBK.
+fn curve_and_fit(inc: Vec<f64>, grid: TauGrid) -> (crate::AllanVariance, crate::Fit) {
+    let series = Series::new(inc, 0.01, SampleKind::Increments).unwrap();
+    let curve = analyze(
+        &series,
+        &AnalysisOptions {
+            grid,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let fit = fit_curve(
+        &curve,
+        &FitOptions {
+            terms: "QNBK".parse::<TermSet>().unwrap(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    (curve, fit)
+}
+
 #[test]
 fn a_band_limited_sensor_gives_no_false_tangent() {
     let (n, b) = (2e-3, 2e-4);
     for seed in 0..3 {
         let inc = filtered_run(n, b, 5.0, 1 << 20, 40 + seed);
-        let series = Series::new(inc, 0.01, SampleKind::Increments).unwrap();
-        let curve = analyze(
-            &series,
-            &AnalysisOptions {
-                grid: TauGrid::PerDecade(10),
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        let fit = fit_curve(
-            &curve,
-            &FitOptions {
-                terms: "QNBK".parse::<TermSet>().unwrap(),
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let (curve, fit) = curve_and_fit(inc, TauGrid::PerDecade(10));
         let limited = band_limited(&curve, &fit);
         assert!(
             limited[0],
@@ -109,16 +115,7 @@ fn the_spectrum_reads_white_noise_where_it_is_flat() {
     let mut errors = Vec::new();
     for seed in 0..3 {
         let inc = filtered_run(n, b, 5.0, 1 << 20, 60 + seed);
-        let series = Series::new(inc.clone(), dt, SampleKind::Increments).unwrap();
-        let curve = analyze(&series, &AnalysisOptions::default()).unwrap();
-        let fit = fit_curve(
-            &curve,
-            &FitOptions {
-                terms: "QNBK".parse::<TermSet>().unwrap(),
-                ..Default::default()
-            },
-        )
-        .unwrap();
+        let (_, fit) = curve_and_fit(inc.clone(), TauGrid::Octave);
         let rate: Vec<f64> = inc.iter().map(|x| x / dt).collect();
         let psd = welch(&rate, dt, segment_for(rate.len())).unwrap();
         let w = read_white(&psd, &fit.coefficients, dt).unwrap();
@@ -135,4 +132,36 @@ fn the_spectrum_reads_white_noise_where_it_is_flat() {
             100.0 * e
         );
     }
+}
+
+#[test]
+fn band_limited_points_can_be_left_out_of_the_fit() {
+    let (n, b) = (2e-3, 2e-4);
+    let inc = filtered_run(n, b, 5.0, 1 << 20, 80);
+    let series = Series::new(inc, 0.01, SampleKind::Increments).unwrap();
+    let curve = analyze(&series, &AnalysisOptions::default()).unwrap();
+    let options = FitOptions {
+        terms: "QNBK".parse::<TermSet>().unwrap(),
+        ..Default::default()
+    };
+    let all = fit_curve(&curve, &options).unwrap();
+    let skipped = fit_curve(
+        &curve,
+        &FitOptions {
+            skip_band_limited: true,
+            ..options
+        },
+    )
+    .unwrap();
+    let limited = band_limited(&curve, &all);
+    assert!(limited[0] && all.used[0] && !skipped.used[0]);
+    for (i, &l) in limited.iter().enumerate() {
+        assert_eq!(skipped.used[i], all.used[i] && !l, "point {i}");
+    }
+    // Without the filtered points the fit no longer bends to them: its N is the truth's.
+    let n_skipped = skipped.coefficients.get(Term::N).unwrap();
+    assert!((n_skipped / n - 1.0).abs() < 0.03, "N {n_skipped}");
+    // Its Q no longer absorbs the filter's dip (a filter takes power away, Q adds it).
+    let q = |f: &crate::Fit| f.coefficients.get(Term::Q).unwrap_or(0.0);
+    assert!(q(&skipped) <= q(&all) + 1e-12);
 }

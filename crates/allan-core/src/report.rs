@@ -11,8 +11,8 @@ use crate::model::{Term, TermSet};
 use crate::unit::{BiasLimit, UnitSpec};
 use crate::units::{report_unit, to_report};
 
-pub use crate::mean::{Dominant, MeanUncertainty, coverage_factor};
 use crate::mean::spread;
+pub use crate::mean::{Dominant, MeanUncertainty, coverage_factor};
 
 /// What the report computes.
 #[derive(Debug, Clone, PartialEq)]
@@ -133,6 +133,10 @@ impl Entry {
     pub fn verdict(&self) -> Verdict {
         if !self.estimable {
             return Verdict::NotEstimable;
+        }
+        if self.limit.is_some() && self.judged.is_some_and(|j| !j.is_finite()) {
+            // A limit of the deviation minimum where a run has none: nothing is judged.
+            return Verdict::NotResolved;
         }
         match (self.pass, self.all_resolved()) {
             (Some(true), _) => Verdict::Pass,
@@ -330,9 +334,13 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
                         .enumerate()
                         .map(|(r, run)| {
                             let curve = curves[r][ci].borrow();
-                            let m = crate::readout::readouts(curve, &run[ci][mi].fit, options.fit.max_error)
-                                .adev_min
-                                .unwrap_or(f64::NAN);
+                            let m = crate::readout::readouts(
+                                curve,
+                                &run[ci][mi].fit,
+                                options.fit.max_error,
+                            )
+                            .adev_min
+                            .unwrap_or(f64::NAN);
                             to_report(&spec.unit, Term::B, m).value
                         })
                         .collect();

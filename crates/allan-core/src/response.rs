@@ -255,7 +255,9 @@ fn reflected_form(est: Estimator, m: usize) -> Form {
 fn exact_limit(est: Estimator) -> Option<(usize, &'static [Term])> {
     const CONTINUOUS: &[Term] = &[Term::N, Term::B, Term::K];
     match est {
-        Estimator::Modified => Some((256, CONTINUOUS)),
+        // Q and R too: white phase is an exact power law (1/m) and the ramp exactly 1, which
+        // the extrapolation keeps, and a combination of 3m samples is not built at m = L/3.
+        Estimator::Modified => Some((256, &Term::ALL)),
         Estimator::Theo1 | Estimator::TheoBr => Some((1 << 14, CONTINUOUS)),
         Estimator::ModifiedTotal | Estimator::HadamardTotal => Some((32, &Term::ALL)),
         _ => None,
@@ -283,8 +285,11 @@ pub fn response(est: Estimator, m: usize, n_phase: usize) -> [f64; 5] {
         return r;
     }
     // A response below 1e-9 is a term the estimator cancels (HTOT's removed line leaves
-    // the ramp in rounding only).
-    let r = compute(est, m, n_phase).map(|v| if v.abs() < 1e-9 { 0.0 } else { v });
+    // the ramp in rounding only); the Hadamard variances cancel it by construction.
+    let mut r = compute(est, m, n_phase).map(|v| if v.abs() < 1e-9 { 0.0 } else { v });
+    if est.difference_order() == 3 {
+        r[Term::R.index()] = 0.0;
+    }
     if let Ok(mut c) = cache.lock() {
         c.insert(key, r);
     }
@@ -300,7 +305,7 @@ fn compute(est: Estimator, m: usize, n_phase: usize) -> [f64; 5] {
         .filter(|t| !capped.contains(t))
         .collect();
     let mut r = form(est, m, n_phase).response(&exact);
-    let at = |f: usize| form(est, f, n_phase).response(capped);
+    let at = |f: usize| response(est, f, n_phase);
     let (r4, r2, r1) = (at(limit / 4), at(limit / 2), at(limit));
     for &t in capped {
         let i = t.index();
@@ -337,16 +342,25 @@ impl AllanVariance {
     /// the points): interpolated on log-log axes between the nearest points below and above
     /// (linearly where a response is 0), the nearest point's outside the curve.
     pub fn response_at(&self, tau_s: f64) -> [f64; 5] {
-        let below = self
-            .points
-            .iter()
-            .filter(|p| p.tau_s <= tau_s)
-            .max_by(|a, b| a.tau_s.total_cmp(&b.tau_s));
-        let above = self
-            .points
-            .iter()
-            .filter(|p| p.tau_s >= tau_s)
-            .min_by(|a, b| a.tau_s.total_cmp(&b.tau_s));
+        let pts = &self.points;
+        let sorted = pts.windows(2).all(|w| w[0].tau_s <= w[1].tau_s);
+        // The nearest points below and above (the grids are ascending; any other order is
+        // searched through).
+        let (below, above) = if sorted {
+            let k = pts.partition_point(|p| p.tau_s <= tau_s);
+            let below = k.checked_sub(1).map(|i| &pts[i]);
+            let above = pts[k.saturating_sub(1)..].iter().find(|p| p.tau_s >= tau_s);
+            (below, above)
+        } else {
+            (
+                pts.iter()
+                    .filter(|p| p.tau_s <= tau_s)
+                    .max_by(|a, b| a.tau_s.total_cmp(&b.tau_s)),
+                pts.iter()
+                    .filter(|p| p.tau_s >= tau_s)
+                    .min_by(|a, b| a.tau_s.total_cmp(&b.tau_s)),
+            )
+        };
         match (below, above) {
             (Some(a), Some(b)) if b.tau_s > a.tau_s => {
                 let f = (tau_s / a.tau_s).ln() / (b.tau_s / a.tau_s).ln();

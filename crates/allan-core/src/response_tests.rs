@@ -169,3 +169,17 @@ fn extrapolated_responses_match_exact_sums() {
         assert!((e - g).abs() <= 1e-4 * e.abs(), "totvar {t}: {g} vs {e}");
     }
 }
+
+#[test]
+fn modified_variance_tends_to_its_known_ratios() {
+    // Far beyond the exact sums (m = 2^20): white phase 1/m, white rate 1/2, flicker 0.674
+    // and random walk 0.825 of the Allan variance (SP 1065's Mod sigma / sigma ratios), the
+    // ramp the same.
+    let m = 1 << 20;
+    let r = response(Estimator::Modified, m, 0);
+    let want = [1.0 / m as f64, 0.5, 0.6746, 0.8250, 1.0];
+    for t in Term::ALL {
+        let (g, w) = (r[t.index()], want[t.index()]);
+        assert!((g / w - 1.0).abs() < 2e-4, "{t}: {g} vs {w}");
+    }
+}

@@ -130,37 +130,14 @@ fn white_curve(n: f64) -> allan_core::AllanVariance {
 #[test]
 fn a_term_fitted_to_zero_is_not_resolved_and_never_passes() {
     use allan_core::report::{Verdict, report_from_curves};
-    use allan_core::unit::{ChannelSpec, UnitSpec};
     // White noise only: every fit puts all of it in N and sets B to zero exactly (any B > 0
     // would raise each objective above its zero minimum). B has a limit it would "pass".
-    let unit = UnitSpec {
-        path: "unit.toml".into(),
-        name: "white".into(),
-        dt_s: Some(0.01),
-        fallback_dt_s: None,
-        input: allan_core::SampleKind::Rate,
-        format: Default::default(),
-        text: Default::default(),
-        runs: vec!["a.csv".into(), "b.csv".into()],
-        channels: vec![ChannelSpec {
-            name: "gx".into(),
-            sensor: allan_core::units::SensorKind::Gyro,
-            column: "gx".into(),
-            scale: 1.0,
-            unit: "deg/s".parse().unwrap(),
-            limits: [None, Some(1.0), Some(1.0), None, None],
-            bias_limit: allan_core::unit::BiasLimit::Coefficient,
-        }],
-    };
+    let unit = white_unit(
+        [None, Some(1.0), Some(1.0), None, None],
+        allan_core::unit::BiasLimit::Coefficient,
+    );
     let curves = vec![vec![white_curve(1e-3)], vec![white_curve(1.1e-3)]];
-    let options = ReportOptions {
-        fit: allan_core::FitOptions {
-            terms: "NB".parse().unwrap(),
-            ..Default::default()
-        },
-        bootstrap: 0,
-        ..Default::default()
-    };
+    let options = nb_without_bootstrap();
     let r = report_from_curves(&unit, &curves, &options).unwrap();
     for method in [FitMethod::Mpo, FitMethod::Ls] {
         let e = |t| {
@@ -183,39 +160,17 @@ fn a_term_fitted_to_zero_is_not_resolved_and_never_passes() {
 #[test]
 fn a_limit_of_the_deviation_minimum_is_judged_against_the_measured_minimum() {
     use allan_core::report::{Verdict, report_from_curves};
-    use allan_core::unit::{BiasLimit, ChannelSpec, UnitSpec};
+    use allan_core::unit::BiasLimit;
     // White noise only: B fits to zero (not resolved), but the deviation's minimum is
     // measured: its last point within the bound, sqrt(N^2 / tau).
     let curves = vec![vec![white_curve(1e-3)], vec![white_curve(1.1e-3)]];
     let limit_deg_h = |tight: bool| if tight { 0.1 } else { 100.0 };
     for tight in [false, true] {
-        let unit = UnitSpec {
-            path: "unit.toml".into(),
-            name: "white".into(),
-            dt_s: Some(0.01),
-            fallback_dt_s: None,
-            input: allan_core::SampleKind::Rate,
-            format: Default::default(),
-            text: Default::default(),
-            runs: vec!["a.csv".into(), "b.csv".into()],
-            channels: vec![ChannelSpec {
-                name: "gx".into(),
-                sensor: allan_core::units::SensorKind::Gyro,
-                column: "gx".into(),
-                scale: 1.0,
-                unit: "deg/s".parse().unwrap(),
-                limits: [None, None, Some(limit_deg_h(tight)), None, None],
-                bias_limit: BiasLimit::DeviationMinimum,
-            }],
-        };
-        let options = ReportOptions {
-            fit: allan_core::FitOptions {
-                terms: "NB".parse().unwrap(),
-                ..Default::default()
-            },
-            bootstrap: 0,
-            ..Default::default()
-        };
+        let unit = white_unit(
+            [None, None, Some(limit_deg_h(tight)), None, None],
+            BiasLimit::DeviationMinimum,
+        );
+        let options = nb_without_bootstrap();
         let r = report_from_curves(&unit, &curves, &options).unwrap();
         let b = r
             .entries
@@ -236,6 +191,49 @@ fn a_limit_of_the_deviation_minimum_is_judged_against_the_measured_minimum() {
         assert!((judged - want).abs() < 1e-9 * want, "{judged} vs {want}");
         assert_eq!(b.resolved, vec![false, false], "the fitted B is zero");
         let verdict = if tight { Verdict::Fail } else { Verdict::Pass };
-        assert_eq!(b.verdict(), verdict, "limit {} deg/h, minimum {want}", limit_deg_h(tight));
+        assert_eq!(
+            b.verdict(),
+            verdict,
+            "limit {} deg/h, minimum {want}",
+            limit_deg_h(tight)
+        );
+    }
+}
+
+/// A two-run unit of one gyro `gx` in deg/s with `limits`.
+fn white_unit(
+    limits: [Option<f64>; 5],
+    bias_limit: allan_core::unit::BiasLimit,
+) -> allan_core::unit::UnitSpec {
+    allan_core::unit::UnitSpec {
+        path: "unit.toml".into(),
+        name: "white".into(),
+        dt_s: Some(0.01),
+        fallback_dt_s: None,
+        input: allan_core::SampleKind::Rate,
+        format: Default::default(),
+        text: Default::default(),
+        runs: vec!["a.csv".into(), "b.csv".into()],
+        channels: vec![allan_core::unit::ChannelSpec {
+            name: "gx".into(),
+            sensor: allan_core::units::SensorKind::Gyro,
+            column: "gx".into(),
+            scale: 1.0,
+            unit: "deg/s".parse().unwrap(),
+            limits,
+            bias_limit,
+        }],
+    }
+}
+
+/// Fits of N and B without the bootstrap.
+fn nb_without_bootstrap() -> ReportOptions {
+    ReportOptions {
+        fit: allan_core::FitOptions {
+            terms: "NB".parse().unwrap(),
+            ..Default::default()
+        },
+        bootstrap: 0,
+        ..Default::default()
     }
 }

@@ -7,13 +7,15 @@ use super::types::{Fit, FitError, FitMethod, FitOptions};
 use crate::analysis::AllanVariance;
 use crate::model::{Coefficients, TermSet};
 
-/// Which points of `curve` a fit with `options` uses.
+/// Which points of `curve` a fit with `options` uses: those within the bound and the tau
+/// range with a positive variance, less the band-limited ones when `skip_band_limited`
+/// (found by a first fit on the others).
 pub fn fit_selection(curve: &AllanVariance, options: &FitOptions) -> Result<Vec<bool>, FitError> {
     options.validate()?;
     if !curve.points.is_empty() && curve.points.iter().all(|p| p.avar == 0.0) {
         return Err(FitError::Constant);
     }
-    Ok(curve
+    let used: Vec<bool> = curve
         .points
         .iter()
         .map(|p| {
@@ -24,7 +26,13 @@ pub fn fit_selection(curve: &AllanVariance, options: &FitOptions) -> Result<Vec<
                     .tau_range
                     .is_none_or(|(lo, hi)| p.tau_s >= lo && p.tau_s <= hi)
         })
-        .collect())
+        .collect();
+    if !options.skip_band_limited {
+        return Ok(used);
+    }
+    let first = fit_used(curve, options, used.clone())?;
+    let limited = crate::readout::band_limited(curve, &first);
+    Ok(used.iter().zip(&limited).map(|(&u, &l)| u && !l).collect())
 }
 
 /// The terms of `options` that the estimator of `curve` can estimate: those it responds to
@@ -46,7 +54,11 @@ pub fn estimable(curve: &AllanVariance, used: &[bool], terms: TermSet) -> TermSe
 /// `curve` that `options` selects. Terms the estimator cannot see are left out and listed
 /// in [`Fit::not_estimable`].
 pub fn fit_curve(curve: &AllanVariance, options: &FitOptions) -> Result<Fit, FitError> {
-    let used = fit_selection(curve, options)?;
+    fit_used(curve, options, fit_selection(curve, options)?)
+}
+
+/// The fit of the points `used` of `curve`.
+fn fit_used(curve: &AllanVariance, options: &FitOptions, used: Vec<bool>) -> Result<Fit, FitError> {
     let picked: Vec<&crate::analysis::AllanPoint> = curve
         .points
         .iter()

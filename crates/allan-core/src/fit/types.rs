@@ -61,6 +61,10 @@ pub struct FitOptions {
     pub max_error: f64,
     /// Optional tau range (s), inclusive.
     pub tau_range: Option<(f64, f64)>,
+    /// Leave out the band-limited points ([`crate::readout::band_limited`]: the leading
+    /// short-tau points below a first fit by more than their standard error, which a
+    /// sensor's low-pass filter pulls down) and fit again without them.
+    pub skip_band_limited: bool,
 }
 
 impl Default for FitOptions {
@@ -70,6 +74,7 @@ impl Default for FitOptions {
             terms: TermSet::ALL,
             max_error: 0.1,
             tau_range: None,
+            skip_band_limited: false,
         }
     }
 }
