@@ -166,7 +166,7 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
                 head(&mut h, format!("{} {}", m(0), s.run_name(run)), "This run's fitted value");
             }
             head(&mut h, "spread".into(), "Standard deviation between the runs");
-            head(&mut h, format!("{} mean", m(1)), "The other method's mean over the runs");
+            head(&mut h, format!("{} mean", m(1)), "The other method's mean over the runs (* not resolved in some runs, ! its fit misses its points)");
             head(&mut h, "limit".into(), "Datasheet limit (not more than), from the unit file");
             head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
         })
@@ -263,9 +263,15 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
     } else {
         sc.format(e.spread)
     }));
+    // The other method's mean, marked like the chosen one's: * some runs not resolved,
+    // ! its fit misses its points.
+    let miss = |o: &Entry| if o.misses_points() { " !" } else { "" };
     cells.push(match other {
-        Some(o) if o.all_resolved() => plain(sc.format(o.mean)),
-        Some(o) if o.resolved.iter().any(|r| *r) => plain(format!("{} *", sc.format(o.mean))),
+        Some(o) if !o.estimable => weak("not estimable"),
+        Some(o) if o.all_resolved() => plain(format!("{}{}", sc.format(o.mean), miss(o))),
+        Some(o) if o.resolved.iter().any(|r| *r) => {
+            plain(format!("{} *{}", sc.format(o.mean), miss(o)))
+        }
         Some(_) => weak("not resolved"),
         None => plain(""),
     });

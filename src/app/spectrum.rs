@@ -132,7 +132,7 @@ pub fn reading_lines(view: &Shown<'_>, fit: Option<&Coefficients>, method: &str)
     let level = r.level * view.k2;
     let n = r.n() * k;
     let mut lines = vec![format!(
-        "White level over {}–{} Hz ({} bins, where the {method} fit's N leads the other terms tenfold): S = {} ({u})²/Hz ± {:.1} % (statistical)",
+        "White level over {}–{} Hz ({} bins: where the {method} fit's N leads the other terms tenfold and the PSD is flat, 10 log bins a decade, less the fit's other terms): S = {} ({u})²/Hz ± {:.1} % (statistical)",
         number(r.lo_hz),
         number(r.hi_hz),
         r.bins,
