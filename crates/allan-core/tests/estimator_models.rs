@@ -152,3 +152,34 @@ fn a_hadamard_variance_does_not_estimate_a_ramp() {
     let r = fit.coefficients.get(Term::R).unwrap();
     assert!((r / 1e-5 - 1.0).abs() < 0.3, "R {r}");
 }
+
+#[test]
+fn a_fit_that_misses_its_points_is_marked() {
+    let run = &runs(&SHORT_END, 990)[0];
+    let curve = analyze(run, &AnalysisOptions::default()).unwrap();
+    let fit = |terms: &str| {
+        fit_curve(
+            &curve,
+            &FitOptions {
+                terms: terms.parse().unwrap(),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    // The three terms the run has: every used point within its interval and 5 %.
+    let good = fit("QNB");
+    assert!(!good.misses_points(), "misfit {}", good.misfit);
+    // White noise alone cannot follow the quantization at short tau nor the flicker floor.
+    let bad = fit("N");
+    assert!(bad.misses_points(), "misfit {}", bad.misfit);
+    let worst = curve
+        .points
+        .iter()
+        .zip(&bad.residuals)
+        .zip(&bad.used)
+        .filter(|(_, u)| **u)
+        .filter_map(|((_, r), _)| *r)
+        .fold(0.0f64, |a, r| a.max(r.abs()));
+    assert!(worst > 0.5, "the worst ln residual {worst}");
+}
