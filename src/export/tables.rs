@@ -68,6 +68,30 @@ pub fn settings_lines(options: &ReportOptions) -> Vec<String> {
 }
 
 /// The settings at the head of a file: `# ` comment lines in CSV, a paragraph in Markdown.
+/// Where the runs' sample interval came from, as a line for the head of the tables: given
+/// in the unit file, or each run's time column (else the unit's default), with the values.
+pub fn interval_line(r: &Report) -> String {
+    let mut values: Vec<String> = r.dt_s.iter().map(|dt| format!("{dt} s")).collect();
+    values.dedup();
+    let values = values.join(", ");
+    match (r.unit.dt_s, r.unit.fallback_dt_s) {
+        (Some(_), _) => format!("sample interval {values}, given in the unit file"),
+        (None, None) => format!("sample interval {values}, from each run's time column"),
+        (None, Some(d)) => {
+            format!("sample interval {values}, from each run's time column, else the default {d} s")
+        }
+    }
+}
+
+/// The settings lines and the runs' sample interval.
+fn head_lines(r: &Report, settings: &[String]) -> Vec<String> {
+    let mut lines = settings.to_vec();
+    if !lines.is_empty() {
+        lines.push(interval_line(r));
+    }
+    lines
+}
+
 fn settings_head(style: Style, settings: &[String]) -> String {
     match style {
         Style::Csv { .. } => settings.iter().map(|l| format!("# {l}\n")).collect(),
@@ -146,7 +170,7 @@ pub fn find(
 pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
     let mut s = String::new();
     if let Style::Csv { .. } = style {
-        s.push_str(&settings_head(style, settings));
+        s.push_str(&settings_head(style, &head_lines(r, settings)));
     }
     if style == Style::Markdown {
         s.push_str(&format!(
@@ -154,7 +178,7 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
             r.unit.name,
             r.unit.runs.len()
         ));
-        s.push_str(&settings_head(style, settings));
+        s.push_str(&settings_head(style, &head_lines(r, settings)));
     }
     for (sensor, title) in [
         (SensorKind::Accelerometer, "Accelerometers"),
@@ -378,5 +402,5 @@ pub fn long(r: &Report, style: Style, settings: &[String]) -> String {
             ]);
         }
     }
-    settings_head(style, settings) + &write_rows(style, &rows)
+    settings_head(style, &head_lines(r, settings)) + &write_rows(style, &rows)
 }

@@ -187,6 +187,8 @@ pub struct Report {
     pub terms: TermSet,
     /// `fits[run][channel][method]`, methods in the order of the options.
     pub fits: Vec<Vec<Vec<RunFit>>>,
+    /// Each run's sample interval (s), as its curves were analysed with.
+    pub dt_s: Vec<f64>,
     pub entries: Vec<Entry>,
 }
 
@@ -377,6 +379,10 @@ pub fn report_from_curves<C: Borrow<AllanVariance> + Sync>(
         methods: options.methods.clone(),
         terms: options.fit.terms,
         fits,
+        dt_s: curves
+            .iter()
+            .map(|run| run.first().map_or(f64::NAN, |c| c.borrow().dt_s))
+            .collect(),
         entries,
     })
 }
