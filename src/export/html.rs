@@ -12,8 +12,9 @@ use allan_core::report::Report;
 use allan_core::series::SampleKind;
 use sha2::{Digest, Sha256};
 
+use super::paper::paper;
 use super::rounding::RowScale;
-use super::tables::{Style, escape, find, paper};
+use super::tables::{Style, escape, find};
 use crate::figure::{
     FAMILY, FONT, Figure, FigureError, FigureOptions, Quantity, channel_panel, svg,
 };

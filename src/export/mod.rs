@@ -5,11 +5,13 @@
 mod atomic;
 pub mod curves;
 pub mod html;
+mod paper;
 pub mod rounding;
 pub mod spectrum;
 pub mod tables;
 pub mod vio;
 
 pub use atomic::{WriteError, write_atomic};
+pub use paper::paper;
 pub use rounding::RowScale;
-pub use tables::{Style, long, paper};
+pub use tables::{Style, long};
