@@ -56,14 +56,6 @@ impl ResultsPanel {
                 ui.set_min_height(LINE_H);
                 ui.strong(s.name());
                 match &s.report {
-                    Some((_, k)) if *k == key => {
-                        ui.label(
-                            RichText::new(
-                                "up to date · * not resolved in some runs (hover the value)",
-                            )
-                            .weak(),
-                        );
-                    }
                     _ if s.is_loading() => {
                         super::widgets::busy(ui);
                         let (done, all) = (s.curves_in(), s.runs() * s.channels());
@@ -71,6 +63,14 @@ impl ResultsPanel {
                             RichText::new(format!(
                                 "the table follows once every curve is analysed ({done} of {all})"
                             ))
+                            .weak(),
+                        );
+                    }
+                    Some((_, k)) if *k == key => {
+                        ui.label(
+                            RichText::new(
+                                "up to date · * not resolved in some runs (hover the value)",
+                            )
                             .weak(),
                         );
                     }
@@ -133,6 +133,9 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
         })
         .collect();
     ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Extend);
+    // The verdict beside the mean (read first), the runs last; wider than the panel, the
+    // table scrolls sideways.
+    egui::ScrollArea::horizontal().show(ui, |ui| {
     TableBuilder::new(ui)
         .striped(true)
         .resizable(true)
@@ -142,11 +145,12 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
         .column(Column::auto().at_least(150.0))
         .column(Column::auto().at_least(110.0))
         .column(Column::auto().at_least(110.0))
-        .columns(Column::auto().at_least(60.0), runs)
         .column(Column::auto().at_least(60.0))
+        .column(Column::auto().at_least(90.0))
         .column(Column::auto().at_least(70.0))
         .column(Column::auto().at_least(60.0))
-        .column(Column::remainder().at_least(90.0))
+        .columns(Column::auto().at_least(60.0), runs.saturating_sub(1))
+        .column(Column::remainder().at_least(60.0))
         .header(LINE_H, |mut h| {
             let head = |h: &mut egui_extras::TableRow<'_, '_>, text: String, tip: &str| {
                 h.col(|ui| {
@@ -162,23 +166,23 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
             } else {
                 head(&mut h, format!("{} mean", m(0)), "Mean over the runs (no bootstrap: Settings, bootstrap refits)");
             }
+            head(&mut h, "limit".into(), "Datasheet limit (not more than), from the unit file");
+            head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
+            head(&mut h, format!("{} mean", m(1)), "The other method's mean over the runs (* not resolved in some runs, ! its fit misses its points)");
+            head(&mut h, "spread".into(), "Standard deviation between the runs");
             for run in 0..runs {
                 head(&mut h, format!("{} {}", m(0), s.run_name(run)), "This run's fitted value");
             }
-            head(&mut h, "spread".into(), "Standard deviation between the runs");
-            head(&mut h, format!("{} mean", m(1)), "The other method's mean over the runs (* not resolved in some runs, ! its fit misses its points)");
-            head(&mut h, "limit".into(), "Datasheet limit (not more than), from the unit file");
-            head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
         })
         .body(|mut tb| {
             for (c, t, row) in &body {
                 tb.row(18.0, |mut ui_row| {
                     let name = RichText::new(&r.unit.channels[*c].name);
                     let term = RichText::new(format!("{} ({})", t.letter(), t.name()));
-                    let cells = match row {
+                    let cells = reorder(match row {
                         Row::Fitted { entry, other } => fitted_cells(entry, *other),
                         Row::Off { limit, unit } => off_cells(*limit, unit, runs),
-                    };
+                    });
                     for (text, tip) in [(name, None), (term, None)].into_iter().chain(cells) {
                         ui_row.col(|ui| {
                             let l = ui.label(text);
@@ -190,6 +194,21 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
                 });
             }
         });
+    });
+}
+
+/// The cells `[unit, mean, runs.., spread, other mean, limit, verdict]` in the table's
+/// order `[unit, mean, limit, verdict, other mean, spread, runs..]`.
+fn reorder(mut cells: Vec<Cell>) -> Vec<Cell> {
+    let tail = cells.split_off(cells.len().saturating_sub(4));
+    let runs = cells.split_off(cells.len().min(2));
+    let [spread, other, limit, verdict]: [Cell; 4] = match tail.try_into() {
+        Ok(t) => t,
+        Err(t) => return cells.into_iter().chain(runs).chain(t).collect(),
+    };
+    cells.extend([limit, verdict, other, spread]);
+    cells.extend(runs);
+    cells
 }
 
 /// A table cell: its text and tooltip.
@@ -208,7 +227,15 @@ fn weak(text: &str) -> Cell {
 fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
     // The row's scale puts its mean between 0.1 and 999 (plain units where it already
     // reads so); the runs, the spread and the limit (with its own digits) share it.
-    let sc = RowScale::new(e.mean, e.mean, e.uncertainty);
+    // A mean that is not a number or 0 (no run resolved) gives no scale: the other method's
+    // mean, else the largest run's, does.
+    let reference = [Some(e.mean), other.map(|o| o.mean)]
+        .into_iter()
+        .flatten()
+        .chain(e.per_run.iter().copied())
+        .find(|v| v.is_finite() && *v > 0.0)
+        .unwrap_or(0.0);
+    let sc = RowScale::new(reference, e.mean, e.uncertainty);
     let unresolved = e.resolved.iter().filter(|r| !**r).count();
     let none = unresolved == e.resolved.len();
     let mut cells = vec![plain(sc.unit(e.unit))];
@@ -277,7 +304,7 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>) -> Vec<Cell> {
     });
     cells.push(match (e.limit, e.judged) {
         (Some(l), Some(j)) => (
-            RichText::new(format!("{} (σ min)", sc.format_short(l))),
+            RichText::new(format!("{} (σ min {})", sc.format_short(l), sc.format(j))),
             Some(format!(
                 "The unit file gives this limit as the Allan deviation's minimum (B_definition = \"adev_min\"): the runs' measured minimum, {} on average, is judged against it, not the fitted B",
                 sc.format_short(j)
