@@ -366,7 +366,9 @@ impl AllanVariance {
                 let f = (tau_s / a.tau_s).ln() / (b.tau_s / a.tau_s).ln();
                 std::array::from_fn(|n| {
                     let (ra, rb) = (a.response[n], b.response[n]);
-                    if ra > 0.0 && rb > 0.0 {
+                    if ra == rb {
+                        ra
+                    } else if ra > 0.0 && rb > 0.0 {
                         (ra.ln() + f * (rb.ln() - ra.ln())).exp()
                     } else {
                         ra + f * (rb - ra)
