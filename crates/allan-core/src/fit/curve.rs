@@ -179,17 +179,6 @@ pub fn fit_points_with(
     Ok((coefficients, objective))
 }
 
-/// The objective of `method` for `coefficients` on the points (the Allan polynomial).
-pub fn objective(
-    method: FitMethod,
-    tau_s: &[f64],
-    avar: &[f64],
-    coefficients: &Coefficients,
-) -> f64 {
-    let model: Vec<f64> = tau_s.iter().map(|&t| coefficients.model(t)).collect();
-    objective_of_models(method, avar, &model)
-}
-
 /// The objective of `method` for the model values `model_k` at the points `avar_k`.
 fn objective_of_models(method: FitMethod, avar: &[f64], model: &[f64]) -> f64 {
     let pts = avar.iter().zip(model);

@@ -23,6 +23,5 @@ mod types;
 pub use bootstrap::{coefficient_quantile, coefficient_uncertainty};
 pub use curve::{
     MODEL_FLOOR, estimable, fit_curve, fit_points, fit_points_with, fit_selection, log_residual,
-    objective,
 };
 pub use types::{Fit, FitError, FitMethod, FitOptions};
