@@ -9,11 +9,10 @@
 //! QNBK within the bound 0.1. Prints the mean relative error of each coefficient over the
 //! seeds and its spread between them.
 
-use allan_core::fit::fit_points;
+use allan_core::fit::fit_as_allan;
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{
     AnalysisOptions, Estimator, FitOptions, SampleKind, Series, Term, TermSet, analyze, fit_curve,
-    fit_selection,
 };
 
 const TERMS: [Term; 4] = [Term::Q, Term::N, Term::B, Term::K];
@@ -50,15 +49,7 @@ fn main() {
             )
             .unwrap();
             let own = fit_curve(&curve, &fit).unwrap().coefficients;
-            let used = fit_selection(&curve, &fit).unwrap();
-            let (tau, avar): (Vec<f64>, Vec<f64>) = curve
-                .points
-                .iter()
-                .zip(&used)
-                .filter(|(_, u)| **u)
-                .map(|(p, _)| (p.tau_s, p.avar))
-                .unzip();
-            let allan = fit_points(&tau, &avar, fit.method, fit.terms).unwrap().0;
+            let allan = fit_as_allan(&curve, &fit).unwrap();
             for (t, &term) in TERMS.iter().enumerate() {
                 let truth = spec.get(term);
                 let rel = |c: Option<f64>| c.unwrap_or(f64::NAN) / truth - 1.0;

@@ -3,11 +3,10 @@
 //! overlapping Allan variance does on the same seeds; fitted with the Allan polynomial
 //! (before issue 21) the modified and Theo estimators miss them by tens of per cent.
 
-use allan_core::fit::fit_points;
+use allan_core::fit::fit_as_allan;
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{
     AnalysisOptions, Estimator, FitOptions, SampleKind, Series, Term, TermSet, analyze, fit_curve,
-    fit_selection,
 };
 
 /// Two gyro-like runs at 100 Hz, 2^18 samples (44 min; the fits reach about 50 s): Q N B
@@ -49,15 +48,7 @@ fn errors(
         };
         let curve = analyze(series, &options).unwrap();
         let c = fit_curve(&curve, &fit).unwrap().coefficients;
-        let used = fit_selection(&curve, &fit).unwrap();
-        let (tau, avar): (Vec<f64>, Vec<f64>) = curve
-            .points
-            .iter()
-            .zip(&used)
-            .filter(|(_, u)| **u)
-            .map(|(p, _)| (p.tau_s, p.avar))
-            .unzip();
-        let a = fit_points(&tau, &avar, fit.method, fit.terms).unwrap().0;
+        let a = fit_as_allan(&curve, &fit).unwrap();
         for (i, t) in terms.iter().enumerate() {
             let truth = spec.get(t);
             own[i] += (c.get(t).unwrap() / truth - 1.0) / runs.len() as f64;

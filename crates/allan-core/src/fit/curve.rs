@@ -122,6 +122,21 @@ fn misfit(curve: &AllanVariance, residuals: &[Option<f64>], used: &[bool]) -> f6
         .fold(0.0, f64::max)
 }
 
+/// The points `options` selects fitted with the overlapping Allan variance's polynomial
+/// whatever the curve's estimator: what every estimator was fitted with before its own model
+/// ([`crate::response`]), kept to compare against.
+pub fn fit_as_allan(curve: &AllanVariance, options: &FitOptions) -> Result<Coefficients, FitError> {
+    let used = fit_selection(curve, options)?;
+    let (tau, avar): (Vec<f64>, Vec<f64>) = curve
+        .points
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| **u)
+        .map(|(p, _)| (p.tau_s, p.avar))
+        .unzip();
+    Ok(fit_points(&tau, &avar, options.method, options.terms)?.0)
+}
+
 /// `ln sigma^2 - ln p^2`, when both are positive.
 pub fn log_residual(avar: f64, model: f64) -> Option<f64> {
     (avar > 0.0 && model > 0.0 && avar.is_finite() && model.is_finite())

@@ -22,6 +22,7 @@ mod types;
 
 pub use bootstrap::{coefficient_quantile, coefficient_uncertainty};
 pub use curve::{
-    MODEL_FLOOR, estimable, fit_curve, fit_points, fit_points_with, fit_selection, log_residual,
+    MODEL_FLOOR, estimable, fit_as_allan, fit_curve, fit_points, fit_points_with, fit_selection,
+    log_residual,
 };
 pub use types::{Fit, FitError, FitMethod, FitOptions};
