@@ -11,7 +11,7 @@ use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::unit::{ChannelSpec, UnitSpec};
 use allan_core::{AnalysisOptions, SampleKind, Series, TauGrid, analyze};
 use allan_studio::app::{Command, CurveId, Model, Settings, Studio};
-use allan_worker::{ChannelRun, Envelope, LoadedRun, LoadedUnit, Output, Slot};
+use allan_worker::{ChannelRun, Envelope, LoadedRun, LoadedUnit, WorkerError};
 use criterion::{Criterion, criterion_group, criterion_main};
 use egui_kittest::Harness;
 
@@ -114,16 +114,15 @@ fn bench(c: &mut Criterion) {
         h.step();
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
-    let job = h.state_mut().model.jobs.submit(Slot::Load(999), |ctx| {
-        while !ctx.cancelled() {
-            ctx.progress("reading (bench)", 0.5);
-            std::thread::sleep(std::time::Duration::from_millis(2));
-        }
-        Ok(Output::Fits(Vec::new()))
-    });
     h.state_mut()
         .model
-        .track_open(job, vec!["running.csv".into()]);
+        .run_open(vec!["running.csv".into()], |ctx| {
+            while !ctx.cancelled() {
+                ctx.progress("reading (bench)", 0.5);
+                std::thread::sleep(std::time::Duration::from_millis(2));
+            }
+            Err(WorkerError::Cancelled)
+        });
     h.step();
     assert!(h.state().model.busy());
     assert_eq!(

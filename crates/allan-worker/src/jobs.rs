@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use allan_core::fit::coefficient_uncertainty;
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
-use allan_core::load::bag::topics;
-use allan_core::load::{Progress, TextOptions, preview};
+use allan_core::load::bag::{TopicInfo, topics};
+use allan_core::load::{Preview, Progress, TextOptions, preview};
 use allan_core::report::{REPORT_SEED, analyze_channel, load_run};
 use allan_core::spectrum::{Psd, segment_for, welch};
 use allan_core::unit::{UnitSpec, read_unit};
@@ -20,7 +20,7 @@ use crate::envelope::Envelope;
 fn channel_spectrum(rate: &[f64], dt_s: f64) -> Result<Psd, String> {
     welch(rate, dt_s, segment_for(rate.len())).map_err(|e| e.to_string())
 }
-use crate::output::{ChannelRun, FitOf, LoadedRun, LoadedUnit, Output};
+use crate::output::{ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, Uncertainties};
 use crate::worker::{Context, WorkerError};
 
 fn job_error(e: impl std::fmt::Display) -> WorkerError {
@@ -31,7 +31,7 @@ fn job_error(e: impl std::fmt::Display) -> WorkerError {
 pub fn open_spec(
     spec: UnitSpec,
     analysis: AnalysisOptions,
-) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+) -> impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static {
     move |ctx| analyse(ctx, spec, &analysis)
 }
 
@@ -58,25 +58,20 @@ fn each_file<T>(
 pub fn preview_files(
     paths: Vec<PathBuf>,
     text: TextOptions,
-) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+) -> impl FnOnce(&Context) -> Result<PerFile<Preview>, WorkerError> + Send + 'static {
     move |ctx| {
         let read = |p: &PathBuf| preview(p, &text).map_err(|e| e.to_string());
-        Ok(Output::Previews(each_file(ctx, &paths, "previewing", read)))
+        Ok(each_file(ctx, &paths, "previewing", read))
     }
 }
 
 /// The topics of each ROS bag of `paths` (one pass over each).
 pub fn bag_topics(
     paths: Vec<PathBuf>,
-) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+) -> impl FnOnce(&Context) -> Result<PerFile<Vec<TopicInfo>>, WorkerError> + Send + 'static {
     move |ctx| {
         let read = |p: &PathBuf| topics(p).map_err(|e| e.to_string());
-        Ok(Output::Topics(each_file(
-            ctx,
-            &paths,
-            "listing the topics",
-            read,
-        )))
+        Ok(each_file(ctx, &paths, "listing the topics", read))
     }
 }
 
@@ -84,7 +79,7 @@ pub fn bag_topics(
 pub fn open_unit(
     path: PathBuf,
     analysis: AnalysisOptions,
-) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+) -> impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static {
     move |ctx| {
         ctx.progress("reading the unit file", 0.0);
         let spec = read_unit(&path)?;
@@ -94,8 +89,8 @@ pub fn open_unit(
 
 /// The loaders' progress hook for run `run` of `runs`: reading takes the first 80 % of a
 /// run's share of the job, analysing the rest.
-fn read_progress(
-    ctx: &Context,
+fn read_progress<P>(
+    ctx: &Context<P>,
     stage: String,
     run: usize,
     runs: usize,
@@ -112,11 +107,11 @@ fn read_progress(
 
 /// Loads and analyses every run of `spec`, with progress per run.
 fn analyse(
-    ctx: &Context,
+    ctx: &Context<OpenPart>,
     spec: UnitSpec,
     analysis: &AnalysisOptions,
-) -> Result<Output, WorkerError> {
-    ctx.partial(Output::Started(Box::new(spec.clone())));
+) -> Result<LoadedUnit, WorkerError> {
+    ctx.partial(OpenPart::Started(Box::new(spec.clone())));
     let runs = spec.runs.len();
     let name = |run: usize| {
         spec.runs[run]
@@ -168,7 +163,7 @@ fn analyse(
                     envelope,
                     spectrum: Arc::default(),
                 };
-                ctx.partial(Output::Channel {
+                ctx.partial(OpenPart::Channel {
                     run,
                     channel,
                     data: data.clone(),
@@ -197,7 +192,7 @@ fn analyse(
         next = loaded?;
     }
     ctx.progress("done", 1.0);
-    Ok(Output::Unit(Box::new(LoadedUnit { spec, runs: out })))
+    Ok(LoadedUnit { spec, runs: out })
 }
 
 /// Fits `curve` by each of `methods` with `options` (the method field is replaced).
@@ -205,13 +200,12 @@ pub fn fit(
     curve: Arc<AllanVariance>,
     options: FitOptions,
     methods: Vec<FitMethod>,
-) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+) -> impl FnOnce(&Context) -> Result<Vec<Fit>, WorkerError> + Send + 'static {
     move |_ctx| {
         methods
             .iter()
             .map(|&method| fit_curve(&curve, &FitOptions { method, ..options }))
             .collect::<Result<Vec<Fit>, _>>()
-            .map(Output::Fits)
             .map_err(job_error)
     }
 }
@@ -224,7 +218,7 @@ pub fn bootstrap(
     wanted: Vec<Bootstrap>,
     options: FitOptions,
     replicates: usize,
-) -> impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static {
+) -> impl FnOnce(&Context) -> Result<Uncertainties, WorkerError> + Send + 'static {
     use rayon::prelude::*;
     use std::sync::atomic::{AtomicUsize, Ordering};
     move |ctx| {
@@ -247,9 +241,7 @@ pub fn bootstrap(
                 Ok::<(FitOf, _), WorkerError>((b.of, u))
             })
             .collect();
-        Ok(Output::Uncertainties(
-            results.into_iter().collect::<Result<_, _>>()?,
-        ))
+        results.into_iter().collect::<Result<_, _>>()
     }
 }
 

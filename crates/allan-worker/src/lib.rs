@@ -2,10 +2,11 @@
 //! them run on a rayon pool, away from the UI thread.
 //!
 //! A job reports progress (a stage and a fraction) and can be cancelled: dropping its
-//! [`JobHandle`] cancels it. Results, typed errors and progress come back as [`Event`]s
-//! over a bounded channel; a wake-up callback (the GUI sets it to `request_repaint`) is
-//! called after each event. A job that fails or panics becomes an [`Event::Failed`], never
-//! a hung or crashed caller. A newer job submitted in the same [`Slot`] supersedes the
+//! [`JobHandle`] cancels it. Each job has a typed result (`Result<T, WorkerError>`), which
+//! the caller turns into its own message type at submission; messages and progress come
+//! back as [`Event`]s over a bounded channel; a wake-up callback (the GUI sets it to
+//! `request_repaint`) is called after each event. A job that fails or panics ends with its
+//! error (a panic is [`WorkerError::Panic`]), never a hung or crashed caller. A newer job submitted in the same [`Slot`] supersedes the
 //! older one: the older is cancelled and its result, if it still comes, is dropped.
 //!
 //! Nothing here knows about egui.
@@ -16,5 +17,5 @@ mod output;
 mod worker;
 
 pub use envelope::Envelope;
-pub use output::{ChannelRun, FitOf, LoadedRun, LoadedUnit, Output};
-pub use worker::{Context, Event, JobHandle, JobId, Slot, Worker, WorkerError};
+pub use output::{ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, Uncertainties};
+pub use worker::{Context, Event, JobHandle, JobId, NoParts, Slot, Worker, WorkerError};

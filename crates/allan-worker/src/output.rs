@@ -1,11 +1,10 @@
-//! What the jobs give back: an analysed unit, the fits of a curve, a report.
+//! What the jobs give back: an analysed unit (and its parts as they come), the fits of a
+//! curve, the bootstrap uncertainties of a table.
 
 use std::sync::{Arc, OnceLock};
 
 use allan_core::AllanVariance;
-use allan_core::fit::{Fit, FitMethod};
-use allan_core::load::Preview;
-use allan_core::load::bag::TopicInfo;
+use allan_core::fit::FitMethod;
 use allan_core::spectrum::Psd;
 use allan_core::unit::UnitSpec;
 
@@ -14,29 +13,25 @@ use crate::envelope::Envelope;
 /// One fit of a unit's curves: (run, channel, method).
 pub type FitOf = (usize, usize, FitMethod);
 
-/// A job's result.
+/// A part of an open job's result handed back ahead of the rest.
 #[derive(Debug)]
-pub enum Output {
-    Unit(Box<LoadedUnit>),
-    /// The fits of one curve, one per method asked, in that order.
-    Fits(Vec<Fit>),
-    /// Bootstrap standard uncertainties (fit units) per (run, channel, method).
-    Uncertainties(Vec<(FitOf, [Option<f64>; 5])>),
-    /// One preview per file (the import dialog's), or why the file cannot be read.
-    Previews(Vec<Result<Preview, String>>),
-    /// The topics of each bag (the bag dialog's), or why it cannot be read.
-    Topics(Vec<Result<Vec<TopicInfo>, String>>),
-    /// A file written by an export job.
-    Written(std::path::PathBuf),
-    /// Partial result of an open job: the unit read, its runs not yet analysed.
+pub enum OpenPart {
+    /// The unit read, its runs not yet analysed.
     Started(Box<UnitSpec>),
-    /// Partial result of an open job: one channel of one run analysed.
+    /// One channel of one run analysed.
     Channel {
         run: usize,
         channel: usize,
         data: ChannelRun,
     },
 }
+
+/// What a bootstrap job gives back: the standard uncertainties (fit units) of the five
+/// terms per (run, channel, method).
+pub type Uncertainties = Vec<(FitOf, [Option<f64>; 5])>;
+
+/// One file's result of a job over several files, or why that file cannot be read.
+pub type PerFile<T> = Vec<Result<T, String>>;
 
 /// One channel of one run: its variance curve, its samples for drawing, and the Welch PSD
 /// of its rate (physical unit^2 / Hz, one-sided), filled in once computed: it follows the

@@ -1,4 +1,5 @@
-//! The job runner: a rayon pool, a bounded event channel, cancel flags and slots.
+//! The job runner: a rayon pool, a bounded event channel of the caller's messages, cancel
+//! flags and slots.
 
 use std::any::Any;
 use std::collections::HashMap;
@@ -6,8 +7,6 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
 use std::sync::{Arc, Mutex, PoisonError};
-
-use crate::output::Output;
 
 /// Identifies a job; ids increase in submission order.
 pub type JobId = u64;
@@ -103,9 +102,11 @@ impl From<allan_core::report::ReportError> for WorkerError {
     }
 }
 
-/// What comes back from the worker.
+/// What comes back from the worker. `M` is the caller's message type: each job's
+/// result (and its parts) reach the caller as the `M` it asked for at submission, so
+/// a result can never be taken for another job's.
 #[derive(Debug)]
-pub enum Event {
+pub enum Event<M> {
     /// A job started a stage or moved on in it (`fraction` in 0..=1). Progress events are
     /// dropped rather than block a job when the channel is full.
     Progress {
@@ -115,28 +116,19 @@ pub enum Event {
     },
     /// A part of the result ahead of the rest (an opened unit's channels as each is
     /// analysed); the job goes on. Never dropped.
-    Partial { job: JobId, output: Output },
-    Done {
-        job: JobId,
-        slot: Slot,
-        output: Output,
-    },
-    Failed {
-        job: JobId,
-        slot: Slot,
-        error: WorkerError,
-    },
+    Partial { job: JobId, message: M },
+    /// The job ended with a result or an error (a panic is [`WorkerError::Panic`]).
+    Done { job: JobId, slot: Slot, message: M },
     /// The job stopped because its handle was dropped or a newer job took its slot.
     Cancelled { job: JobId, slot: Slot },
 }
 
-impl Event {
+impl<M> Event<M> {
     pub fn job(&self) -> JobId {
         match self {
             Self::Progress { job, .. }
             | Self::Partial { job, .. }
             | Self::Done { job, .. }
-            | Self::Failed { job, .. }
             | Self::Cancelled { job, .. } => *job,
         }
     }
@@ -144,15 +136,19 @@ impl Event {
 
 type Wake = Arc<dyn Fn() + Send + Sync>;
 
-/// What a running job sees: its cancel flag and a way to report progress.
-pub struct Context {
-    job: JobId,
+/// The parts of a job that hands none back: no value of it exists.
+#[derive(Debug)]
+pub enum NoParts {}
+
+/// What a running job sees: its cancel flag, a way to report progress, and (for a job
+/// with parts `P`) a way to hand parts of its result back early.
+pub struct Context<P = NoParts> {
     cancel: Arc<AtomicBool>,
-    tx: SyncSender<Event>,
-    wake: Arc<Mutex<Option<Wake>>>,
+    progress: Box<dyn Fn(&str, f32) + Send + Sync>,
+    partial: Box<dyn Fn(P) + Send + Sync>,
 }
 
-impl Context {
+impl<P> Context<P> {
     /// Whether the job should stop.
     pub fn cancelled(&self) -> bool {
         self.cancel.load(Ordering::Relaxed)
@@ -165,31 +161,15 @@ impl Context {
 
     /// Hands back a part of the result now (waiting for room in the channel); nothing
     /// once the job is cancelled.
-    pub fn partial(&self, output: Output) {
-        if !self.cancelled()
-            && self
-                .tx
-                .send(Event::Partial {
-                    job: self.job,
-                    output,
-                })
-                .is_ok()
-        {
-            wake(&self.wake);
+    pub fn partial(&self, part: P) {
+        if !self.cancelled() {
+            (self.partial)(part);
         }
     }
 
     /// Reports `stage` at `fraction` (0..=1); dropped if the channel is full.
     pub fn progress(&self, stage: &str, fraction: f32) {
-        let e = Event::Progress {
-            job: self.job,
-            stage: stage.to_owned(),
-            fraction: fraction.clamp(0.0, 1.0),
-        };
-        match self.tx.try_send(e) {
-            Ok(()) => wake(&self.wake),
-            Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {}
-        }
+        (self.progress)(stage, fraction.clamp(0.0, 1.0));
     }
 }
 
@@ -222,17 +202,18 @@ impl Drop for JobHandle {
 /// The newest job of each slot and its cancel flag.
 type Slots = Arc<Mutex<HashMap<Slot, (JobId, Arc<AtomicBool>)>>>;
 
-/// Runs jobs on its own rayon pool and hands back their events.
-pub struct Worker {
+/// Runs jobs on its own rayon pool and hands back their events, with results as the
+/// caller's messages `M`.
+pub struct Worker<M> {
     pool: Arc<rayon::ThreadPool>,
-    tx: SyncSender<Event>,
-    rx: Receiver<Event>,
+    tx: SyncSender<Event<M>>,
+    rx: Receiver<Event<M>>,
     wake: Arc<Mutex<Option<Wake>>>,
     slots: Slots,
     next: JobId,
 }
 
-impl Worker {
+impl<M: Send + 'static> Worker<M> {
     /// A worker with `threads` threads (0: one per core) and room for `capacity` events.
     pub fn new(threads: usize, capacity: usize) -> Self {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -256,11 +237,25 @@ impl Worker {
         *self.wake.lock().unwrap_or_else(PoisonError::into_inner) = Some(Arc::new(f));
     }
 
-    /// Starts `job` in `slot`, superseding the slot's older job.
-    pub fn submit(
+    /// Starts `job` in `slot`, superseding the slot's older job; its result comes back as
+    /// the message `done` makes of it.
+    pub fn submit<T: 'static>(
         &mut self,
         slot: Slot,
-        job: impl FnOnce(&Context) -> Result<Output, WorkerError> + Send + 'static,
+        job: impl FnOnce(&Context) -> Result<T, WorkerError> + Send + 'static,
+        done: impl FnOnce(Result<T, WorkerError>) -> M + Send + 'static,
+    ) -> JobHandle {
+        self.submit_in_parts(slot, job, |never: NoParts| match never {}, done)
+    }
+
+    /// As [`Worker::submit`], for a job that hands back parts of its result as it goes:
+    /// each comes back as the message `part` makes of it.
+    pub fn submit_in_parts<T: 'static, P: 'static>(
+        &mut self,
+        slot: Slot,
+        job: impl FnOnce(&Context<P>) -> Result<T, WorkerError> + Send + 'static,
+        part: impl Fn(P) -> M + Send + Sync + 'static,
+        done: impl FnOnce(Result<T, WorkerError>) -> M + Send + 'static,
     ) -> JobHandle {
         let id = self.next;
         self.next += 1;
@@ -273,13 +268,34 @@ impl Worker {
         {
             old.store(true, Ordering::Relaxed);
         }
-        let ctx = Context {
-            job: id,
-            cancel: cancel.clone(),
-            tx: self.tx.clone(),
-            wake: self.wake.clone(),
+        let (tx, wake_fn) = (self.tx.clone(), self.wake.clone());
+        let progress = move |stage: &str, fraction: f32| {
+            let e = Event::Progress {
+                job: id,
+                stage: stage.to_owned(),
+                fraction,
+            };
+            match tx.try_send(e) {
+                Ok(()) => wake(&wake_fn),
+                Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {}
+            }
         };
-        let slots = self.slots.clone();
+        let (tx, wake_fn) = (self.tx.clone(), self.wake.clone());
+        let partial = move |p: P| {
+            let e = Event::Partial {
+                job: id,
+                message: part(p),
+            };
+            if tx.send(e).is_ok() {
+                wake(&wake_fn);
+            }
+        };
+        let ctx = Context {
+            cancel: cancel.clone(),
+            progress: Box::new(progress),
+            partial: Box::new(partial),
+        };
+        let (slots, tx, wake_fn) = (self.slots.clone(), self.tx.clone(), self.wake.clone());
         self.pool.spawn(move || {
             let result = if ctx.cancelled() {
                 None
@@ -298,41 +314,35 @@ impl Worker {
             if !newest {
                 return;
             }
+            let result = match result {
+                _ if ctx.cancelled() => None,
+                None | Some(Ok(Err(WorkerError::Cancelled))) => None,
+                Some(Ok(r)) => Some(r),
+                Some(Err(panic)) => Some(Err(WorkerError::Panic(panic_message(panic.as_ref())))),
+            };
             let event = match result {
-                _ if ctx.cancelled() => Event::Cancelled { job: id, slot },
                 None => Event::Cancelled { job: id, slot },
-                Some(Ok(Ok(output))) => Event::Done {
+                Some(r) => Event::Done {
                     job: id,
                     slot,
-                    output,
-                },
-                Some(Ok(Err(WorkerError::Cancelled))) => Event::Cancelled { job: id, slot },
-                Some(Ok(Err(error))) => Event::Failed {
-                    job: id,
-                    slot,
-                    error,
-                },
-                Some(Err(panic)) => Event::Failed {
-                    job: id,
-                    slot,
-                    error: WorkerError::Panic(panic_message(panic.as_ref())),
+                    message: done(r),
                 },
             };
             // The receiver gone means the app is closing: nothing to tell.
-            if ctx.tx.send(event).is_ok() {
-                wake(&ctx.wake);
+            if tx.send(event).is_ok() {
+                wake(&wake_fn);
             }
         });
         JobHandle { id, cancel }
     }
 
     /// The next event that has arrived, without waiting.
-    pub fn try_next(&self) -> Option<Event> {
+    pub fn try_next(&self) -> Option<Event<M>> {
         self.rx.try_recv().ok()
     }
 
     /// The next event, waiting at most `timeout` (for tests and the command line).
-    pub fn wait(&self, timeout: std::time::Duration) -> Option<Event> {
+    pub fn wait(&self, timeout: std::time::Duration) -> Option<Event<M>> {
         self.rx.recv_timeout(timeout).ok()
     }
 }

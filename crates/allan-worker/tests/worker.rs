@@ -5,16 +5,39 @@ use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::Duration;
 
+use allan_core::fit::Fit;
 use allan_core::fit::{FitMethod, FitOptions, fit_curve};
 use allan_core::report::{analyze_run, load_run};
 use allan_core::unit::read_unit;
 use allan_core::{AnalysisOptions, TermSet};
 use allan_worker::jobs::{fit, open_spec, open_unit};
-use allan_worker::{Event, Output, Slot, Worker, WorkerError};
+use allan_worker::{Event, LoadedUnit, OpenPart, Slot, WorkerError};
+
+/// The tests' messages: each job's typed result.
+#[derive(Debug)]
+enum Msg {
+    Unit(Result<LoadedUnit, WorkerError>),
+    Part(OpenPart),
+    Fits(Result<Vec<Fit>, WorkerError>),
+    Nothing(Result<(), WorkerError>),
+}
+
+type Worker = allan_worker::Worker<Msg>;
+
+/// Submits an open job whose parts and result come back as `Msg`s.
+fn open(
+    w: &mut Worker,
+    slot: Slot,
+    job: impl FnOnce(&allan_worker::Context<OpenPart>) -> Result<LoadedUnit, WorkerError>
+    + Send
+    + 'static,
+) -> allan_worker::JobHandle {
+    w.submit_in_parts(slot, job, Msg::Part, Msg::Unit)
+}
 
 const WAIT: Duration = Duration::from_secs(60);
 
-fn next(w: &Worker) -> Event {
+fn next(w: &Worker) -> Event<Msg> {
     loop {
         match w.wait(WAIT).expect("an event within a minute") {
             Event::Progress { .. } | Event::Partial { .. } => {}
@@ -30,10 +53,14 @@ fn sample_unit() -> PathBuf {
 /// A job that holds the only thread until told to go.
 fn blocker(w: &mut Worker, slot: Slot) -> (mpsc::Sender<()>, allan_worker::JobHandle) {
     let (go, wait) = mpsc::channel::<()>();
-    let h = w.submit(slot, move |_| {
-        let _ = wait.recv_timeout(WAIT);
-        Ok(Output::Fits(Vec::new()))
-    });
+    let h = w.submit(
+        slot,
+        move |_| {
+            let _ = wait.recv_timeout(WAIT);
+            Ok(())
+        },
+        Msg::Nothing,
+    );
     (go, h)
 }
 
@@ -42,7 +69,8 @@ fn dropping_a_handle_cancels_its_job() {
     let mut w = Worker::new(1, 64);
     let (go, first) = blocker(&mut w, Slot::Load(1));
     // Queued behind the blocker, then dropped before it starts: it never runs.
-    let queued = w.submit(
+    let queued = open(
+        &mut w,
         Slot::Load(2),
         open_unit(sample_unit(), AnalysisOptions::default()),
     );
@@ -53,13 +81,17 @@ fn dropping_a_handle_cancels_its_job() {
     assert!(matches!(next(&w), Event::Cancelled { job, .. } if job == queued_id));
     // A running job that watches its flag stops when its handle goes.
     let (started, is_started) = mpsc::channel::<()>();
-    let running = w.submit(Slot::Load(3), move |ctx| {
-        started.send(()).unwrap();
-        while !ctx.cancelled() {
-            std::thread::sleep(Duration::from_millis(1));
-        }
-        Err(WorkerError::job("stopped"))
-    });
+    let running = w.submit(
+        Slot::Load(3),
+        move |ctx| {
+            started.send(()).unwrap();
+            while !ctx.cancelled() {
+                std::thread::sleep(Duration::from_millis(1));
+            }
+            Err(WorkerError::job("stopped"))
+        },
+        Msg::Nothing,
+    );
     let id = running.id;
     is_started.recv_timeout(WAIT).unwrap();
     drop(running);
@@ -69,7 +101,8 @@ fn dropping_a_handle_cancels_its_job() {
 #[test]
 fn a_real_load_is_cancelled_mid_way() {
     let mut w = Worker::new(1, 1024);
-    let h = w.submit(
+    let h = open(
+        &mut w,
         Slot::Load(1),
         open_unit(sample_unit(), AnalysisOptions::default()),
     );
@@ -79,7 +112,7 @@ fn a_real_load_is_cancelled_mid_way() {
             Event::Progress { stage, .. } if stage.starts_with("reading run1") => break,
             Event::Progress { .. }
             | Event::Partial {
-                output: Output::Started(_),
+                message: Msg::Part(OpenPart::Started(_)),
                 ..
             } => {}
             e => panic!("finished before it was cancelled: {e:?}"),
@@ -116,10 +149,14 @@ fn errors_and_panics_come_back_as_events() {
             })
             .to_vec(),
     };
-    let _h = w.submit(Slot::Load(1), open_spec(spec, AnalysisOptions::default()));
+    let _h = open(
+        &mut w,
+        Slot::Load(1),
+        open_spec(spec, AnalysisOptions::default()),
+    );
     match next(&w) {
-        Event::Failed {
-            error: WorkerError::Job { message: m, file },
+        Event::Done {
+            message: Msg::Unit(Err(WorkerError::Job { message: m, file })),
             ..
         } => {
             assert!(
@@ -133,13 +170,14 @@ fn errors_and_panics_come_back_as_events() {
         }
         e => panic!("{e:?}"),
     }
-    let _h = w.submit(
+    let _h = open(
+        &mut w,
         Slot::Load(2),
         open_unit(dir.path().join("missing.toml"), AnalysisOptions::default()),
     );
     match next(&w) {
-        Event::Failed {
-            error: WorkerError::Job { message: m, file },
+        Event::Done {
+            message: Msg::Unit(Err(WorkerError::Job { message: m, file })),
             ..
         } => {
             assert!(m.contains("missing.toml"), "{m}");
@@ -150,17 +188,27 @@ fn errors_and_panics_come_back_as_events() {
         }
         e => panic!("{e:?}"),
     }
-    let _h = w.submit(Slot::Load(3), |_| panic!("index out of range"));
+    let _h = w.submit(
+        Slot::Load(3),
+        |_| -> Result<(), WorkerError> { panic!("index out of range") },
+        Msg::Nothing,
+    );
     match next(&w) {
-        Event::Failed {
-            error: WorkerError::Panic(m),
+        Event::Done {
+            message: Msg::Nothing(Err(WorkerError::Panic(m))),
             ..
         } => assert_eq!(m, "index out of range"),
         e => panic!("{e:?}"),
     }
     // The worker goes on after a panic.
-    let _h = w.submit(Slot::Load(4), |_| Ok(Output::Fits(Vec::new())));
-    assert!(matches!(next(&w), Event::Done { .. }));
+    let _h = w.submit(Slot::Load(4), |_| Ok(()), Msg::Nothing);
+    assert!(matches!(
+        next(&w),
+        Event::Done {
+            message: Msg::Nothing(Ok(())),
+            ..
+        }
+    ));
 }
 
 #[test]
@@ -172,10 +220,14 @@ fn a_newer_job_supersedes_an_older_one_in_its_slot() {
     let older_id = older.id;
     // The newer job runs after the older one (one thread) and reports; the older one
     // finishes first but its result is dropped.
-    let newer = w.submit(slot.clone(), move |ctx| {
-        seen_tx.send(ctx.cancelled()).unwrap();
-        Ok(Output::Fits(Vec::new()))
-    });
+    let newer = w.submit(
+        slot.clone(),
+        move |ctx| {
+            seen_tx.send(ctx.cancelled()).unwrap();
+            Ok(())
+        },
+        Msg::Nothing,
+    );
     go.send(()).unwrap();
     match next(&w) {
         Event::Done { job, slot: s, .. } => {
@@ -196,7 +248,8 @@ fn a_newer_job_supersedes_an_older_one_in_its_slot() {
 #[test]
 fn jobs_give_the_engines_numbers() {
     let mut w = Worker::new(0, 1024);
-    let _h = w.submit(
+    let _h = open(
+        &mut w,
         Slot::Load(1),
         open_unit(sample_unit(), AnalysisOptions::default()),
     );
@@ -207,23 +260,23 @@ fn jobs_give_the_engines_numbers() {
         match w.wait(WAIT).expect("an event within a minute") {
             Event::Progress { .. } => {}
             Event::Partial {
-                output: Output::Started(spec),
+                message: Msg::Part(OpenPart::Started(spec)),
                 ..
             } => {
                 assert!(started.is_none() && arrived.is_empty());
                 started = Some(spec);
             }
             Event::Partial {
-                output: Output::Channel { run, channel, data },
+                message: Msg::Part(OpenPart::Channel { run, channel, data }),
                 ..
             } => {
                 assert!(started.is_some());
                 arrived.push((run, channel, data));
             }
             Event::Done {
-                output: Output::Unit(u),
+                message: Msg::Unit(u),
                 ..
-            } => break u,
+            } => break u.unwrap(),
             e => panic!("{e:?}"),
         }
     };
@@ -254,12 +307,13 @@ fn jobs_give_the_engines_numbers() {
     let _f = w.submit(
         Slot::Fit(1, 1, 5),
         fit(curve.clone(), options, vec![FitMethod::Mpo, FitMethod::Ls]),
+        Msg::Fits,
     );
     let fits = match next(&w) {
         Event::Done {
-            output: Output::Fits(f),
+            message: Msg::Fits(f),
             ..
-        } => f,
+        } => f.unwrap(),
         e => panic!("{e:?}"),
     };
     let ls = fit_curve(

@@ -9,7 +9,7 @@ use allan_core::AllanVariance;
 
 use crate::app::model::Model;
 use crate::app::model::command::CurveId;
-use crate::app::model::export_jobs::Render;
+use crate::app::model::jobs::Render;
 use crate::app::model::settings::{View, other_method};
 use crate::app::plot::drawn::panel;
 use crate::app::views::curves::{drawn_curves, plot_style, shown_ids};

@@ -1,7 +1,7 @@
 //! The window's exports, all on one path: what a file needs is gathered from the model on
 //! the UI thread ([`gather`]: owned copies, shared curves), turned into bytes and written
 //! atomically (never over an opened input) on the worker (`Model::export`), and reported
-//! back as `Command::Written`. Here: the report tables, the curve data, the spectrum, the
+//! back as `Message::Written`. Here: the report tables, the curve data, the spectrum, the
 //! session and unit files; `figures.rs` the figures and the HTML report; `vio_export.rs`
 //! the IMU config; `screenshot.rs` the window's own screenshot.
 
@@ -19,7 +19,7 @@ use allan_core::unit::to_toml;
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
-use crate::app::model::export_jobs::Render;
+use crate::app::model::jobs::Render;
 use crate::app::model::session::session_text;
 use crate::export::curves::{CurveRows, curves_csv};
 use crate::export::tables::settings_lines;

@@ -9,7 +9,7 @@ use allan_core::fit::FitOptions;
 use allan_core::units::{RateUnit, SensorKind};
 
 use crate::app::model::Model;
-use crate::app::model::export_jobs::Render;
+use crate::app::model::jobs::Render;
 use crate::export::vio::{AxisNoise, Coefficient, ImuNoise, axis_noise, config_text};
 
 /// Multiplies a coefficient of a rate in `unit` into SI (rad/s or m/s^2 based).

@@ -9,7 +9,7 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 
 use allan_core::fit::FitOptions;
 
-use crate::app::model::settings::{AnalysisSettings, PlotSettings, View};
+use crate::app::model::settings::{AnalysisSettings, PlotSettings, Settings, View};
 
 /// One curve: a run of a channel of an open source.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -99,11 +99,56 @@ pub enum Command {
     SaveSession(PathBuf),
     /// A message for the status line.
     Status(String),
-    /// A file was written (or not): the status line or the error panel says so.
-    Written {
-        path: PathBuf,
-        result: Result<(), String>,
-    },
+}
+
+/// What a changed setting asks of the model beyond keeping it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Effect {
+    Nothing,
+    /// Fit every curve again (the fit options changed).
+    Refit,
+    /// Build the tables again from the fits there are (the method or bootstrap changed).
+    Retable,
+    /// Analyse every source again (the estimator or tau grid changed).
+    Reanalyse,
+}
+
+impl Command {
+    /// Applies a command that changes settings only, and says what else the change asks
+    /// for (nothing when the value is the one set already); any other command is handed
+    /// back.
+    pub fn apply_to(self, settings: &mut Settings) -> Result<Effect, Self> {
+        fn set<T: PartialEq>(field: &mut T, value: T, effect: Effect) -> Effect {
+            if *field == value {
+                return Effect::Nothing;
+            }
+            *field = value;
+            effect
+        }
+        let s = settings;
+        Ok(match self {
+            Self::SetFit(f) => set(&mut s.fit, f, Effect::Refit),
+            // The drawn fits exist for every method; the table compares another pair.
+            Self::SetMethod(m) => set(&mut s.fit.method, m, Effect::Retable),
+            Self::SetBootstrap(n) => set(&mut s.bootstrap, n, Effect::Retable),
+            Self::SetAnalysis(a) => set(&mut s.analysis, a, Effect::Reanalyse),
+            Self::SetPlot(p) => set(&mut s.plot, p, Effect::Nothing),
+            Self::SetFileDefaults { dt_s, unit } => {
+                s.file_dt_s = dt_s;
+                s.file_unit = unit;
+                Effect::Nothing
+            }
+            Self::SetDecimalComma(on) => set(&mut s.decimal_comma, on, Effect::Nothing),
+            Self::SetView(v) => set(&mut s.view, v, Effect::Nothing),
+            Self::ToggleTheme => {
+                s.dark = !s.dark;
+                Effect::Nothing
+            }
+            Self::SetFigure(f) => set(&mut s.figure, f, Effect::Nothing),
+            Self::SetVio(v) => set(&mut s.vio, v, Effect::Nothing),
+            other => return Err(other),
+        })
+    }
 }
 
 /// A user action as the menus, buttons and keys offer it.

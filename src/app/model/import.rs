@@ -4,7 +4,11 @@
 
 use allan_core::load::{Preview, TextOptions};
 
+use allan_worker::{PerFile, WorkerError};
+
 use crate::app::model::import_spec::ImportSpec;
+use crate::app::model::jobs::PreviewJob;
+use crate::app::model::opening::open_error;
 
 /// Choices remembered (most recent first).
 const REMEMBERED: usize = 20;
@@ -66,6 +70,39 @@ pub fn request(
         reread: None,
     });
     (request, errors)
+}
+
+/// Previews back from the worker for the import dialog, under the id `id`: a re-read of
+/// the open request's files, or a new request (which takes the place of the open one);
+/// the errors for the error panel (each file that cannot be read, the files named).
+pub fn on_previews(
+    open: &mut Option<ImportRequest>,
+    id: u64,
+    job: PreviewJob,
+    result: Result<PerFile<Preview>, WorkerError>,
+    remembered: &[(String, ImportSpec)],
+) -> Vec<String> {
+    if let Some((request, text)) = job.reread {
+        // A re-read is of files previewed once already: one failing is the error.
+        let previews = result
+            .map_err(|e| e.to_string())
+            .and_then(|files| files.into_iter().collect());
+        if let Some(r) = open.as_mut().filter(|r| r.id == request) {
+            r.reread = Some(Reread { id, text, previews });
+        }
+        return Vec::new();
+    }
+    match result {
+        Ok(results) => {
+            let prefill = job.prefill.map(|p| *p);
+            let (new, errors) = request(id, results, job.replace, prefill, remembered);
+            if new.is_some() {
+                *open = new;
+            }
+            errors
+        }
+        Err(e) => vec![open_error(&job.paths, &e)],
+    }
 }
 
 /// Why `previews` cannot be runs of one unit (their columns differ), if they cannot.

@@ -7,32 +7,51 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use allan_core::AllanVariance;
-use allan_core::fit::{FitMethod, FitOptions};
-use allan_core::load::TextOptions;
-use allan_core::unit::UnitSpec;
-use allan_worker::{Event, JobHandle, JobId, Output, Slot, Worker, WorkerError, jobs};
+use allan_core::fit::{Fit, FitMethod, FitOptions};
+use allan_core::load::bag::TopicInfo;
+use allan_core::load::{Preview, TextOptions};
+use allan_worker::{
+    Context, Event, JobHandle, JobId, LoadedUnit, OpenPart, PerFile, Slot, Uncertainties, Worker,
+    WorkerError, jobs,
+};
 
 use crate::app::model::command::CurveId;
 use crate::app::model::import_spec::ImportSpec;
+use crate::app::model::opening::Opening;
 use crate::app::model::settings::Settings;
 use crate::app::model::source::BootstrapKey;
+use crate::app::model::source::Source;
 
-/// What an open job opens.
-pub enum Opening {
-    UnitFile(PathBuf),
-    /// Data files as the import dialog set them up.
-    Import(UnitSpec),
+/// The work that makes an exported file's bytes, run on the worker.
+pub type Render = Box<dyn FnOnce() -> Result<Vec<u8>, String> + Send>;
+
+/// An open job: the files, the source they re-analyse (its id is kept) and the import
+/// dialog's choices they were opened with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OpenJob {
+    pub paths: Vec<PathBuf>,
+    pub replace: Option<u64>,
+    pub import: Option<ImportSpec>,
 }
 
-/// What a running job is for.
+/// A preview job for the import dialog.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PreviewJob {
+    pub paths: Vec<PathBuf>,
+    pub replace: Option<u64>,
+    pub prefill: Option<Box<ImportSpec>>,
+    /// The dialog's request these previews re-read with a layout it chose.
+    pub reread: Option<(u64, TextOptions)>,
+}
+
+/// What a running job is for (the status line, the data panel's cancel buttons, and which
+/// jobs a closed source takes with it).
 #[derive(Debug, Clone, PartialEq)]
 pub enum JobKind {
-    /// Open files; `replace`: the source they re-analyse (its id is kept).
+    /// Open files; `replace`: the source they re-analyse.
     Open {
         paths: Vec<PathBuf>,
         replace: Option<u64>,
-        /// The import dialog's choices the files were opened with.
-        import: Option<ImportSpec>,
         /// The source that shows the channels as they arrive (a new unit's).
         shown_as: Option<u64>,
     },
@@ -40,9 +59,6 @@ pub enum JobKind {
     Preview {
         paths: Vec<PathBuf>,
         replace: Option<u64>,
-        prefill: Option<Box<ImportSpec>>,
-        /// The dialog's request these previews re-read with a layout it chose.
-        reread: Option<(u64, TextOptions)>,
     },
     /// The topics of ROS bags for the bag dialog.
     Topics {
@@ -52,7 +68,6 @@ pub enum JobKind {
     /// The bootstrap uncertainties of a unit's table.
     Bootstrap {
         source: u64,
-        key: BootstrapKey,
     },
     /// A file being exported.
     Export {
@@ -60,12 +75,26 @@ pub enum JobKind {
     },
 }
 
-/// What the worker handed back.
-pub enum Arrival {
-    /// A part of a running job's result.
-    Partial(JobId, JobKind, Output),
-    /// A finished job's result.
-    Done(JobKind, Result<Output, WorkerError>),
+/// What a job hands back, with its typed result: each job's result is made into its own
+/// variant when the job is submitted, so none can be taken for another's.
+#[derive(Debug)]
+pub enum Message {
+    /// A part of an open job's result (the unit read, or one channel analysed).
+    Part(Arc<OpenJob>, OpenPart),
+    Opened(Arc<OpenJob>, Result<LoadedUnit, WorkerError>),
+    Previewed(PreviewJob, Result<PerFile<Preview>, WorkerError>),
+    Topics(Vec<PathBuf>, Result<PerFile<Vec<TopicInfo>>, WorkerError>),
+    /// A curve's fits, one per method, in [`FitMethod::ALL`]'s order.
+    Fitted(CurveId, Result<Vec<Fit>, WorkerError>),
+    Bootstrapped(u64, BootstrapKey, Result<Uncertainties, WorkerError>),
+    Written(PathBuf, Result<(), WorkerError>),
+}
+
+/// A message from a job still tracked, with the source its open job shows the unit in.
+pub struct Arrival {
+    pub job: JobId,
+    pub shown_as: Option<u64>,
+    pub message: Message,
 }
 
 /// A job in flight, with its last progress.
@@ -78,7 +107,7 @@ pub struct Job {
 
 /// The worker and the jobs in flight, each with its last progress.
 pub struct Jobs {
-    worker: Worker,
+    worker: Worker<Message>,
     running: HashMap<JobId, Job>,
 }
 
@@ -128,7 +157,7 @@ impl Jobs {
     pub fn drop_source(&mut self, id: u64) {
         self.retain(|kind| match kind {
             JobKind::Fit(c) => c.source != id,
-            JobKind::Bootstrap { source, .. } => *source != id,
+            JobKind::Bootstrap { source } => *source != id,
             JobKind::Open {
                 replace, shown_as, ..
             } => *replace != Some(id) && *shown_as != Some(id),
@@ -140,34 +169,37 @@ impl Jobs {
     /// The next part of a result or finished job from the worker, noting progress on the
     /// way. One at a time: what the model does with one (e.g. showing an open job's unit
     /// in a source) holds for the next.
+    /// A job dropped here (cancelled, superseded) says nothing more.
     pub fn next(&mut self) -> Option<Arrival> {
         loop {
             let event = self.worker.try_next()?;
-            let id = event.job();
+            let job = event.job();
+            let shown_as = |j: &Job| match j.kind {
+                JobKind::Open { shown_as, .. } => shown_as,
+                _ => None,
+            };
             let arrival = match event {
                 Event::Progress {
                     stage, fraction, ..
                 } => {
-                    if let Some(j) = self.running.get_mut(&id) {
+                    if let Some(j) = self.running.get_mut(&job) {
                         j.stage = stage;
                         j.fraction = fraction;
                     }
                     None
                 }
-                Event::Partial { output, .. } => self
-                    .running
-                    .get(&id)
-                    .map(|j| Arrival::Partial(id, j.kind.clone(), output)),
-                Event::Done { output, .. } => self
-                    .running
-                    .remove(&id)
-                    .map(|j| Arrival::Done(j.kind, Ok(output))),
-                Event::Failed { error, .. } => self
-                    .running
-                    .remove(&id)
-                    .map(|j| Arrival::Done(j.kind, Err(error))),
+                Event::Partial { message, .. } => self.running.get(&job).map(|j| Arrival {
+                    job,
+                    shown_as: shown_as(j),
+                    message,
+                }),
+                Event::Done { message, .. } => self.running.remove(&job).map(|j| Arrival {
+                    job,
+                    shown_as: shown_as(&j),
+                    message,
+                }),
                 Event::Cancelled { .. } => {
-                    self.running.remove(&id);
+                    self.running.remove(&job);
                     None
                 }
             };
@@ -200,23 +232,10 @@ impl Jobs {
         self.running.values().any(|j| j.kind == JobKind::Fit(id))
     }
 
-    /// Submits a job of one's own (benchmarks, tests).
-    pub fn submit(
-        &mut self,
-        slot: Slot,
-        job: impl FnOnce(&allan_worker::Context) -> Result<Output, WorkerError> + Send + 'static,
-    ) -> JobHandle {
-        self.worker.submit(slot, job)
-    }
-
     /// Tracks a submitted job; an older job for the same thing is dropped, which cancels
     /// it (the worker has superseded it already).
-    pub fn track(&mut self, handle: JobHandle, kind: JobKind, stage: &str) {
-        let same = |a: &JobKind, b: &JobKind| match (a, b) {
-            (JobKind::Bootstrap { source: x, .. }, JobKind::Bootstrap { source: y, .. }) => x == y,
-            _ => a == b,
-        };
-        self.running.retain(|_, j| !same(&j.kind, &kind));
+    fn track(&mut self, handle: JobHandle, kind: JobKind, stage: &str) {
+        self.running.retain(|_, j| j.kind != kind);
         let job = Job {
             handle,
             kind,
@@ -228,14 +247,36 @@ impl Jobs {
 
     /// Opens a unit file, or imported data files, and analyses every run with the
     /// settings' estimator and grid.
-    pub fn open(&mut self, what: Opening, kind: JobKind, settings: &Settings) {
+    pub fn open(&mut self, what: Opening, open: OpenJob, settings: &Settings) {
+        let analysis = settings.analysis.options();
+        match what {
+            Opening::UnitFile(path) => self.run_open(open, jobs::open_unit(path, analysis)),
+            Opening::Import(spec) => self.run_open(open, jobs::open_spec(spec, analysis)),
+        }
+    }
+
+    /// Runs `job` as the open job `open` (its parts and result come back as `Part` and
+    /// `Opened`); public for the benchmarks.
+    pub fn run_open(
+        &mut self,
+        open: OpenJob,
+        job: impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static,
+    ) {
         static LOADS: AtomicU64 = AtomicU64::new(1);
         let slot = Slot::Load(LOADS.fetch_add(1, Ordering::Relaxed));
-        let analysis = settings.analysis.options();
-        let handle = match what {
-            Opening::UnitFile(path) => self.worker.submit(slot, jobs::open_unit(path, analysis)),
-            Opening::Import(spec) => self.worker.submit(slot, jobs::open_spec(spec, analysis)),
+        let kind = JobKind::Open {
+            paths: open.paths.clone(),
+            replace: open.replace,
+            shown_as: None,
         };
+        let open = Arc::new(open);
+        let part = open.clone();
+        let handle = self.worker.submit_in_parts(
+            slot,
+            job,
+            move |p| Message::Part(part.clone(), p),
+            move |r| Message::Opened(open, r),
+        );
         self.track(handle, kind, "queued");
     }
 
@@ -243,7 +284,13 @@ impl Jobs {
     pub fn topics(&mut self, paths: Vec<PathBuf>) {
         static LISTS: AtomicU64 = AtomicU64::new(1);
         let slot = Slot::Topics(LISTS.fetch_add(1, Ordering::Relaxed));
-        let handle = self.worker.submit(slot, jobs::bag_topics(paths.clone()));
+        let done = {
+            let paths = paths.clone();
+            move |r| Message::Topics(paths, r)
+        };
+        let handle = self
+            .worker
+            .submit(slot, jobs::bag_topics(paths.clone()), done);
         self.track(handle, JobKind::Topics { paths }, "queued");
     }
 
@@ -257,67 +304,91 @@ impl Jobs {
         static PREVIEWS: AtomicU64 = AtomicU64::new(1);
         let slot = Slot::Preview(PREVIEWS.fetch_add(1, Ordering::Relaxed));
         let text = prefill.as_ref().map(|p| p.text.clone()).unwrap_or_default();
-        let handle = self
-            .worker
-            .submit(slot, jobs::preview_files(paths.clone(), text));
-        let kind = JobKind::Preview {
+        let job = PreviewJob {
             paths,
             replace,
             prefill: prefill.map(Box::new),
             reread: None,
         };
-        self.track(handle, kind, "previewing");
+        self.run_preview(slot, job, text, "previewing");
     }
 
     /// Previews the files of the import dialog's request `request` again, read with
     /// `text` (a layout the user chose); a newer re-read supersedes this one.
     pub fn reread(&mut self, request: u64, paths: Vec<PathBuf>, text: TextOptions) {
-        let handle = self.worker.submit(
-            Slot::Reread,
-            jobs::preview_files(paths.clone(), text.clone()),
-        );
-        let kind = JobKind::Preview {
+        let job = PreviewJob {
             paths,
             replace: None,
             prefill: None,
-            reread: Some((request, text)),
+            reread: Some((request, text.clone())),
         };
-        self.track(handle, kind, "re-reading");
+        self.run_preview(Slot::Reread, job, text, "re-reading");
+    }
+
+    fn run_preview(&mut self, slot: Slot, job: PreviewJob, text: TextOptions, stage: &str) {
+        let kind = JobKind::Preview {
+            paths: job.paths.clone(),
+            replace: job.replace,
+        };
+        let read = jobs::preview_files(job.paths.clone(), text);
+        let handle = self
+            .worker
+            .submit(slot, read, move |r| Message::Previewed(job, r));
+        self.track(handle, kind, stage);
     }
 
     /// Fits one curve by every method (the drawn one can then change without a re-fit).
     pub fn fit(&mut self, id: CurveId, curve: Arc<AllanVariance>, options: FitOptions) {
         let job = jobs::fit(curve, options, FitMethod::ALL.to_vec());
+        let slot = Slot::Fit(id.source, id.run, id.channel);
         let handle = self
             .worker
-            .submit(Slot::Fit(id.source, id.run, id.channel), job);
+            .submit(slot, job, move |r| Message::Fitted(id, r));
         self.track(handle, JobKind::Fit(id), "fitting");
+    }
+
+    /// Fits every curve of `s`, or (`missing`) those that have no fit and none running.
+    pub fn fit_source(&mut self, s: &Source, options: FitOptions, missing: bool) {
+        for run in 0..s.runs() {
+            for channel in 0..s.channels() {
+                let id = CurveId {
+                    source: s.id,
+                    channel,
+                    run,
+                };
+                let wanted =
+                    !missing || !(s.fits.contains_key(&(run, channel)) || self.fitting(id));
+                if let Some(curve) = s.curve(run, channel)
+                    && wanted
+                {
+                    self.fit(id, curve.clone(), options);
+                }
+            }
+        }
     }
 
     /// The bootstrap uncertainties of the fits `wanted` (run, channel, method) of a source's
     /// curves; a newer job for the source supersedes this one.
     pub fn bootstrap(&mut self, source: u64, wanted: Vec<jobs::Bootstrap>, key: BootstrapKey) {
         let job = jobs::bootstrap(wanted, key.fit, key.replicates);
-        let handle = self.worker.submit(Slot::Bootstrap(source), job);
-        self.track(handle, JobKind::Bootstrap { source, key }, "bootstrap");
+        let done = move |r| Message::Bootstrapped(source, key, r);
+        let handle = self.worker.submit(Slot::Bootstrap(source), job, done);
+        self.track(handle, JobKind::Bootstrap { source }, "bootstrap");
     }
-}
 
-/// The file names of `paths`, for messages.
-pub fn names(paths: &[PathBuf]) -> String {
-    paths
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-/// The error panel's line for files that could not be opened: load errors name their file
-/// already; others get the files named here.
-pub fn open_error(paths: &[PathBuf], e: &allan_worker::WorkerError) -> String {
-    match e.file() {
-        // The message names its file.
-        Some(_) => format!("Could not open: {e}"),
-        None => format!("Could not open {}: {e}", names(paths)),
+    /// Writes a file on the worker (`write` renders it and writes it atomically).
+    pub fn export(
+        &mut self,
+        path: PathBuf,
+        write: impl FnOnce() -> Result<(), WorkerError> + Send + 'static,
+    ) {
+        static EXPORTS: AtomicU64 = AtomicU64::new(1);
+        let slot = Slot::Export(EXPORTS.fetch_add(1, Ordering::Relaxed));
+        let done = {
+            let path = path.clone();
+            move |r| Message::Written(path, r)
+        };
+        let handle = self.worker.submit(slot, move |_| write(), done);
+        self.track(handle, JobKind::Export { path }, "exporting");
     }
 }

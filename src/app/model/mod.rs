@@ -1,10 +1,12 @@
 //! The model: open sources, running jobs, errors, settings. It changes only in
-//! [`Model::apply`] (commands) and [`Model::poll`] (worker events); panels read it.
+//! [`Model::apply`] (commands) and [`Model::poll`] (worker events), both here, with the
+//! whole of `Model`'s `impl`; panels read it. The files beside this one hold what these
+//! call on: the jobs (`jobs`), what opening files asks for (`opening`), a source and its
+//! table (`source`, `table`), the dialogs' requests (`import`, `bags`), settings and
+//! sessions.
 
-pub(crate) mod arrival;
 pub(crate) mod bags;
 pub mod command;
-pub(crate) mod export_jobs;
 pub(crate) mod import;
 pub(crate) mod import_carry;
 pub mod import_spec;
@@ -18,13 +20,16 @@ pub(crate) mod table;
 
 use std::path::{Path, PathBuf};
 
-use allan_worker::{JobHandle, Output, WorkerError};
+use std::sync::Arc;
+
+use allan_worker::{Context, JobId, LoadedUnit, OpenPart, WorkerError};
 
 use crate::app::model::bags::BagRequest;
-use crate::app::model::command::{Command, CurveId};
+use crate::app::model::command::{Command, CurveId, Effect};
 use crate::app::model::import::ImportRequest;
 use crate::app::model::import_spec::ImportSpec;
-use crate::app::model::jobs::{Arrival, JobKind, Jobs, open_error};
+use crate::app::model::jobs::{Arrival, JobKind, Jobs, Message, OpenJob, Render};
+use crate::app::model::opening::{names, open_error};
 use crate::app::model::settings::Settings;
 use crate::app::model::source::{MethodFits, ReportKey, Source};
 
@@ -43,7 +48,7 @@ pub struct Model {
     pub import: Option<ImportRequest>,
     /// Bags waiting for the bag dialog's choice of topic.
     pub bag: Option<BagRequest>,
-    pub(super) next_source: u64,
+    next_source: u64,
 }
 
 impl Model {
@@ -82,7 +87,7 @@ impl Model {
         self.sources.iter().find(|s| s.id == id)
     }
 
-    pub(super) fn source_mut(&mut self, id: u64) -> Option<&mut Source> {
+    fn source_mut(&mut self, id: u64) -> Option<&mut Source> {
         self.sources.iter_mut().find(|s| s.id == id)
     }
 
@@ -93,32 +98,13 @@ impl Model {
 
     /// Rebuilds the tables of every source (or of `only`) whose curves are all fitted
     /// (`table::assemble`).
-    pub(super) fn rebuild_reports(&mut self, only: Option<u64>) {
+    fn rebuild_reports(&mut self, only: Option<u64>) {
         for s in &mut self.sources {
             if only.is_none_or(|o| o == s.id) {
                 let fitting = self.jobs.fitting_source(s.id);
                 table::assemble(s, fitting, &mut self.jobs, &self.settings);
             }
         }
-    }
-
-    /// The shortest and longest tau of the curves shown (else of every curve open).
-    pub fn tau_extent(&self) -> Option<(f64, f64)> {
-        let extent = |shown_only: bool| {
-            self.sources
-                .iter()
-                .flat_map(|s| {
-                    let all =
-                        (0..s.channels()).flat_map(move |c| (0..s.runs()).map(move |r| (c, r)));
-                    all.filter(move |&(c, r)| !shown_only || s.visible[c][r])
-                        .filter_map(move |(c, r)| s.curve(r, c))
-                })
-                .flat_map(|c| c.points.iter().map(|p| p.tau_s))
-                .fold(None, |acc: Option<(f64, f64)>, t| {
-                    Some(acc.map_or((t, t), |(lo, hi)| (lo.min(t), hi.max(t))))
-                })
-        };
-        extent(true).or_else(|| extent(false))
     }
 
     /// Every file opened (exports never overwrite them).
@@ -128,106 +114,77 @@ impl Model {
 
     /// Drains the worker's events into the model.
     pub fn poll(&mut self) {
-        while let Some(arrival) = self.jobs.next() {
-            match arrival {
-                Arrival::Partial(job, kind, output) => self.on_partial(job, kind, output),
-                Arrival::Done(kind, result) => self.on_result(kind, result),
-            }
+        while let Some(Arrival {
+            job,
+            shown_as,
+            message,
+        }) = self.jobs.next()
+        {
+            self.on_message(job, shown_as, message);
         }
     }
 
-    fn on_result(&mut self, kind: JobKind, result: Result<Output, WorkerError>) {
-        match (kind, result) {
-            (
-                JobKind::Open {
-                    paths,
-                    replace,
-                    import,
-                    shown_as,
-                },
-                Ok(Output::Unit(unit)),
-            ) => {
-                self.add_source(paths, *unit, replace.or(shown_as), import);
+    /// A job's part or result (`shown_as`: the source an open job shows its unit in).
+    fn on_message(&mut self, job: JobId, shown_as: Option<u64>, message: Message) {
+        match message {
+            Message::Part(open, part) => self.on_part(job, &open, shown_as, part),
+            Message::Opened(open, Ok(unit)) => {
+                let open = Arc::unwrap_or_clone(open);
+                self.add_source(open.paths, unit, open.replace.or(shown_as), open.import);
             }
-            (
-                JobKind::Preview {
-                    reread: Some((request, text)),
-                    ..
-                },
-                result,
-            ) => {
-                self.next_source += 1;
-                let previews = match result {
-                    Ok(Output::Previews(results)) => results.into_iter().collect(),
-                    Ok(_) => Err("internal error: not previews".into()),
-                    Err(e) => Err(e.to_string()),
-                };
-                if let Some(r) = self.import.as_mut().filter(|r| r.id == request) {
-                    r.reread = Some(import::Reread {
-                        id: self.next_source,
-                        text,
-                        previews,
-                    });
-                }
-            }
-            (
-                JobKind::Preview {
-                    replace, prefill, ..
-                },
-                Ok(Output::Previews(results)),
-            ) => {
-                self.next_source += 1;
-                let remembered = &self.settings.imports;
-                let prefill = prefill.map(|p| *p);
-                let (request, errors) =
-                    import::request(self.next_source, results, replace, prefill, remembered);
-                self.errors.extend(errors);
-                self.import = request.or(self.import.take());
-            }
-            (JobKind::Topics { paths }, Ok(Output::Topics(lists))) => {
-                self.next_source += 1;
-                self.bag = bags::request(self.next_source, paths, lists, &mut self.errors)
-                    .or(self.bag.take());
-            }
-            (
-                JobKind::Open {
-                    paths, shown_as, ..
-                },
-                Err(e),
-            ) => {
+            Message::Opened(open, Err(e)) => {
                 // A bad file: the error panel says why; the channels shown as they arrived
                 // go (never a part shown as the whole); what was open stays as it was.
-                self.errors.push(open_error(&paths, &e));
+                self.errors.push(open_error(&open.paths, &e));
                 if let Some(id) = shown_as {
                     self.apply(Command::Close(id));
                 }
             }
-            (JobKind::Preview { paths, .. } | JobKind::Topics { paths }, Err(e)) => {
+            Message::Previewed(job, result) => {
+                self.next_source += 1;
+                let remembered = &self.settings.imports;
+                let errors = import::on_previews(
+                    &mut self.import,
+                    self.next_source,
+                    job,
+                    result,
+                    remembered,
+                );
+                self.errors.extend(errors);
+            }
+            Message::Topics(paths, Ok(lists)) => {
+                self.next_source += 1;
+                self.bag = bags::request(self.next_source, paths, lists, &mut self.errors)
+                    .or(self.bag.take());
+            }
+            Message::Topics(paths, Err(e)) => {
                 self.errors.push(open_error(&paths, &e));
             }
-            (JobKind::Export { path }, result) => {
-                self.written(&path, result.map(|_| ()).map_err(|e| e.to_string()));
+            Message::Written(path, result) => {
+                self.written(&path, result.map_err(|e| e.to_string()));
             }
-            (JobKind::Fit(c), result) => {
+            Message::Fitted(c, result) => {
                 if let Some(s) = self.source_mut(c.source) {
+                    let fits = result.map(MethodFits::from_fits);
                     s.fits
-                        .insert((c.run, c.channel), MethodFits::from_output(result));
+                        .insert((c.run, c.channel), fits.map_err(|e| e.to_string()));
                 }
                 // The table's values as soon as the unit's last fit is in.
                 self.rebuild_reports(Some(c.source));
             }
-            (JobKind::Bootstrap { source, key }, result) => {
+            Message::Bootstrapped(source, key, result) => {
                 if let Some(s) = self.sources.iter_mut().find(|s| s.id == source) {
                     table::on_uncertainties(s, key, result, &mut self.jobs, &self.settings);
                 }
             }
-            (kind, Ok(_)) => self
-                .errors
-                .push(format!("internal error: unexpected result for {kind:?}")),
         }
     }
 
     pub fn apply(&mut self, command: Command) {
+        let command = match command.apply_to(&mut self.settings) {
+            Ok(effect) => return self.follow(effect),
+            Err(command) => command,
+        };
         match command {
             Command::Open(paths) => self.open(paths),
             Command::Close(id) => {
@@ -237,46 +194,6 @@ impl Model {
                     self.selected = None;
                 }
             }
-            Command::SetFit(f) => {
-                if f != self.settings.fit {
-                    self.settings.fit = f;
-                    self.refit(None);
-                }
-            }
-            Command::SetMethod(m) => {
-                if m != self.settings.fit.method {
-                    self.settings.fit.method = m;
-                    // The drawn fits exist for every method; the table compares another pair.
-                    self.rebuild_reports(None);
-                }
-            }
-            Command::SetBootstrap(n) => {
-                if n != self.settings.bootstrap {
-                    self.settings.bootstrap = n;
-                    self.rebuild_reports(None);
-                }
-            }
-            Command::SetAnalysis(a) => {
-                if a != self.settings.analysis {
-                    self.settings.analysis = a;
-                    let all: Vec<(u64, Vec<PathBuf>, Option<ImportSpec>)> = self
-                        .sources
-                        .iter()
-                        .map(|s| (s.id, s.opened.clone(), s.import.clone()))
-                        .collect();
-                    for (id, opened, import) in all {
-                        self.submit_open(opened, Some(id), import);
-                    }
-                }
-            }
-            Command::SetPlot(p) => self.settings.plot = p,
-            Command::SetFileDefaults { dt_s, unit } => {
-                self.settings.file_dt_s = dt_s;
-                self.settings.file_unit = unit;
-            }
-            Command::SetDecimalComma(on) => self.settings.decimal_comma = on,
-            Command::SetView(v) => self.settings.view = v,
-            Command::ToggleTheme => self.settings.dark = !self.settings.dark,
             Command::SetVisible(changes) => {
                 for (c, on) in changes {
                     if let Some(s) = self.source_mut(c.source) {
@@ -294,7 +211,7 @@ impl Model {
                     if let Some(s) = shown_as {
                         self.apply(Command::Close(s));
                     }
-                    self.status = format!("cancelled: {}", crate::app::model::jobs::names(&paths));
+                    self.status = format!("cancelled: {}", names(&paths));
                 }
             }
             Command::DismissError(i) => {
@@ -302,7 +219,6 @@ impl Model {
                     self.errors.remove(i);
                 }
             }
-            Command::Written { path, result } => self.written(&path, result),
             Command::Status(s) => self.status = s,
             Command::Import { spec, replace } => {
                 if let Some(first) = self
@@ -326,19 +242,24 @@ impl Model {
             } => self.jobs.reread(request, files, text),
             Command::EditImport(id) => {
                 if let Some(spec) = self.source(id).and_then(|s| s.import.clone()) {
-                    self.request_import(&spec.files.clone(), Some(id), Some(spec));
+                    self.jobs.preview(spec.files.clone(), Some(id), Some(spec));
                 }
             }
-            Command::SetFigure(f) => self.settings.figure = f,
-            Command::SetVio(v) => self.settings.vio = v,
             Command::OpenBags { paths, topic } => {
                 self.bag = None;
-                self.open_bags(paths, Some(topic));
+                let replace = self.opened_as(&paths);
+                let open = OpenJob {
+                    replace,
+                    import: None,
+                    paths,
+                };
+                let bags = opening::bags(&open.paths, Some(topic));
+                self.jobs.open(bags, open, &self.settings);
             }
             Command::CancelBags => self.bag = None,
             // Taken by the window before the model sees them: every export is gathered
             // there and written on the worker (`crate::app::export`), the writes come back
-            // as `Written`; a file dialog is the window's.
+            // as `Message::Written`; a file dialog is the window's.
             Command::ExportTable { .. }
             | Command::ExportCurves(_)
             | Command::ExportSpectrum(_)
@@ -348,10 +269,210 @@ impl Model {
             | Command::ExportReport(_)
             | Command::ExportImuConfig(_)
             | Command::ChooseUnitFile(_) => {}
+            // Applied to the settings above.
+            Command::SetFit(_)
+            | Command::SetMethod(_)
+            | Command::SetBootstrap(_)
+            | Command::SetAnalysis(_)
+            | Command::SetPlot(_)
+            | Command::SetFileDefaults { .. }
+            | Command::SetDecimalComma(_)
+            | Command::SetView(_)
+            | Command::ToggleTheme
+            | Command::SetFigure(_)
+            | Command::SetVio(_) => {}
         }
     }
 
-    pub(super) fn written(&mut self, path: &Path, result: Result<(), String>) {
+    /// Does what a changed setting asks for.
+    fn follow(&mut self, effect: Effect) {
+        match effect {
+            Effect::Nothing => {}
+            Effect::Refit => self.refit(None),
+            Effect::Retable => self.rebuild_reports(None),
+            Effect::Reanalyse => {
+                let all: Vec<(u64, Vec<PathBuf>, Option<ImportSpec>)> = self
+                    .sources
+                    .iter()
+                    .map(|s| (s.id, s.opened.clone(), s.import.clone()))
+                    .collect();
+                for (id, opened, import) in all {
+                    self.submit_open(opened, Some(id), import);
+                }
+            }
+        }
+    }
+
+    /// Opens files: each unit file as a unit, a session file with its settings and
+    /// sources, the data files through the import dialog (as the runs of one unit; a
+    /// file that cannot be read is listed, the others stay), bags through the bag dialog.
+    fn open(&mut self, paths: Vec<PathBuf>) {
+        let sorted = opening::sort(paths);
+        for p in sorted.units {
+            self.submit_open(vec![p], None, None);
+        }
+        for p in sorted.sessions {
+            match session::read_session(&p) {
+                Ok(session) => {
+                    session.settings.apply_to(&mut self.settings);
+                    for s in session.sources {
+                        self.submit_open(s.files, None, s.import);
+                    }
+                }
+                Err(e) => self.errors.push(e),
+            }
+        }
+        if !sorted.data.is_empty() {
+            self.jobs.preview(sorted.data, None, None);
+        }
+        if !sorted.bags.is_empty() {
+            self.jobs.topics(sorted.bags);
+        }
+    }
+
+    /// The source that has `paths` open (opening them again re-analyses it in place).
+    fn opened_as(&self, paths: &[PathBuf]) -> Option<u64> {
+        self.sources
+            .iter()
+            .find(|s| s.opened == paths)
+            .map(|s| s.id)
+    }
+
+    /// Opens a unit file, bags, or imported files (`import`); files already open are
+    /// re-analysed in their place.
+    fn submit_open(
+        &mut self,
+        paths: Vec<PathBuf>,
+        replace: Option<u64>,
+        import: Option<ImportSpec>,
+    ) {
+        match opening::of(&paths, import.as_ref()) {
+            Ok(what) => {
+                let replace = replace.or_else(|| self.opened_as(&paths));
+                let open = OpenJob {
+                    paths,
+                    replace,
+                    import,
+                };
+                self.jobs.open(what, open, &self.settings);
+            }
+            Err(e) => self.errors.push(e),
+        }
+    }
+
+    /// A part of a running open job's result. Only a new unit is shown in parts (as soon
+    /// as it is read, each channel drawn and fitted as it is analysed): a re-analysis
+    /// replaces what is shown when it is complete.
+    fn on_part(&mut self, job: JobId, open: &OpenJob, shown_as: Option<u64>, part: OpenPart) {
+        if open.replace.is_some() {
+            return;
+        }
+        match (shown_as, part) {
+            (None, OpenPart::Started(spec)) => {
+                let id = self.take_source_id();
+                let (channels, runs) = (spec.channels.len(), spec.runs.len());
+                let visible = Source::first_shown(channels, runs);
+                self.select_first(id, channels, runs);
+                let (paths, import) = (open.paths.clone(), open.import.clone());
+                self.sources
+                    .push(Source::loading(id, paths, *spec, visible, import));
+                self.jobs.show_in(job, id);
+            }
+            (Some(id), OpenPart::Channel { run, channel, data }) => {
+                let curve = data.curve.clone();
+                if let Some(s) = self.source_mut(id) {
+                    s.arrived(run, channel, data);
+                    let cid = CurveId {
+                        source: id,
+                        channel,
+                        run,
+                    };
+                    self.jobs.fit(cid, curve, self.settings.fit);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    /// Adds an analysed unit (as a finished open job does) and fits it; `replace` puts it
+    /// in the place of that source, keeping its id and what was shown (and, for the unit
+    /// shown while it arrived, the fits and table it has already).
+    pub fn add_source(
+        &mut self,
+        opened: Vec<PathBuf>,
+        unit: LoadedUnit,
+        replace: Option<u64>,
+        import: Option<ImportSpec>,
+    ) {
+        let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
+        let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
+        let id = match old {
+            Some(i) => self.sources[i].id,
+            None => self.take_source_id(),
+        };
+        // What was shown stays; else the first channel of the first unit is shown.
+        let visible = match old {
+            Some(i) if self.sources[i].visible.len() == channels => self.sources[i].visible.clone(),
+            _ => Source::first_shown(channels, runs),
+        };
+        self.settings.note_recent(&opened);
+        self.select_first(id, channels, runs);
+        let mut source = Source::new(id, opened, unit, visible, import);
+        // The fits made while the channels arrived are of these very curves.
+        let arrived = old.is_some_and(|i| self.sources[i].is_loading());
+        if arrived && let Some(i) = old {
+            source.take_arrived(&mut self.sources[i]);
+        }
+        match old {
+            Some(i) => self.sources[i] = source,
+            None => self.sources.push(source),
+        }
+        if arrived {
+            if let Some(s) = self.sources.iter().find(|s| s.id == id) {
+                self.jobs.fit_source(s, self.settings.fit, true);
+            }
+            self.rebuild_reports(Some(id));
+        } else {
+            self.refit(Some(id));
+        }
+    }
+
+    fn take_source_id(&mut self) -> u64 {
+        self.next_source += 1;
+        self.next_source - 1
+    }
+
+    /// Chooses the first curve of source `id` when none is chosen.
+    fn select_first(&mut self, id: u64, channels: usize, runs: usize) {
+        if self.selected.is_none() && channels > 0 && runs > 0 {
+            self.selected = Some(CurveId {
+                source: id,
+                channel: 0,
+                run: 0,
+            });
+        }
+    }
+
+    /// Renders on the worker and writes the bytes to `path` atomically (never over an
+    /// opened input): what a file needs is gathered from the model on the UI thread
+    /// (`crate::app::export`), the slow part runs as a job, and the result comes back as
+    /// `Message::Written`; an error in gathering is reported at once.
+    pub fn export(&mut self, path: PathBuf, render: Result<Render, String>) {
+        let render = match render {
+            Ok(r) => r,
+            Err(e) => return self.written(&path, Err(e)),
+        };
+        let (target, inputs) = (path.clone(), self.inputs());
+        self.jobs.export(path, move || {
+            let bytes = render().map_err(WorkerError::job)?;
+            crate::export::write_atomic(&target, &bytes, &inputs).map_err(|e| WorkerError::Job {
+                message: e.to_string(),
+                file: Some(target.clone()),
+            })
+        });
+    }
+
+    fn written(&mut self, path: &Path, result: Result<(), String>) {
         match result {
             Ok(()) => self.status = format!("wrote {}", path.display()),
             Err(e) => self
@@ -360,37 +481,28 @@ impl Model {
         }
     }
 
-    /// Tracks a job started elsewhere (its progress is drawn).
-    pub fn track_open(&mut self, handle: JobHandle, paths: Vec<PathBuf>) {
-        let kind = JobKind::Open {
+    /// Runs `job` as the opening of `paths` (the benchmarks' own open job).
+    pub fn run_open(
+        &mut self,
+        paths: Vec<PathBuf>,
+        job: impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static,
+    ) {
+        let open = OpenJob {
             paths,
             replace: None,
             import: None,
-            shown_as: None,
         };
-        self.jobs.track(handle, kind, "queued");
+        self.jobs.run_open(open, job);
     }
 
     /// Re-fits every curve of `only` (or of every source) and rebuilds their tables.
-    pub(super) fn refit(&mut self, only: Option<u64>) {
-        let options = self.settings.fit;
+    fn refit(&mut self, only: Option<u64>) {
         for s in self
             .sources
             .iter()
             .filter(|s| only.is_none_or(|o| o == s.id))
         {
-            for run in 0..s.runs() {
-                for channel in 0..s.channels() {
-                    let id = CurveId {
-                        source: s.id,
-                        channel,
-                        run,
-                    };
-                    if let Some(curve) = s.curve(run, channel) {
-                        self.jobs.fit(id, curve.clone(), options);
-                    }
-                }
-            }
+            self.jobs.fit_source(s, self.settings.fit, false);
         }
         self.rebuild_reports(only);
     }

@@ -1,115 +1,110 @@
-//! Opening files in the model: unit files, sessions, data files (through the import
-//! dialog), ROS bags (through the bag dialog); files already open are re-analysed in their
-//! place.
+//! What opening files asks for, without the model: paths sorted by what they are (unit
+//! files, sessions, ROS bags, data files for the import dialog), the open job a set of
+//! files needs, and the error panel's words for files that could not be opened.
 
 use std::path::PathBuf;
 
 use allan_core::load::bag::is_bag;
-use allan_core::unit::imu_unit;
+use allan_core::unit::{UnitSpec, imu_unit};
 
-use crate::app::model::Model;
 use crate::app::model::import_spec::ImportSpec;
-use crate::app::model::jobs::{JobKind, Opening, names};
-use crate::app::model::session;
 
-impl Model {
-    /// Opens files: each unit file (`.toml`) as a unit, a session file (`.json`) with its
-    /// settings and sources, the data files through the import dialog (as the runs of one
-    /// unit; a file that cannot be read is listed, the others stay).
-    pub fn open(&mut self, paths: Vec<PathBuf>) {
-        let mut data = Vec::new();
-        let mut bags = Vec::new();
-        for p in paths
-            .into_iter()
-            .map(|p| std::path::absolute(&p).unwrap_or(p))
-        {
-            match p.extension().and_then(|e| e.to_str()) {
-                Some(e) if e.eq_ignore_ascii_case("toml") => self.submit_open(vec![p], None, None),
-                Some(e) if e.eq_ignore_ascii_case("json") => match session::read_session(&p) {
-                    Ok(session) => {
-                        session.settings.apply_to(&mut self.settings);
-                        for s in session.sources {
-                            self.submit_open(s.files, None, s.import);
-                        }
-                    }
-                    Err(e) => self.errors.push(e),
-                },
-                _ if is_bag(&p) => bags.push(p),
-                _ => data.push(p),
-            }
-        }
-        if !data.is_empty() {
-            self.request_import(&data, None, None);
-        }
-        if !bags.is_empty() {
-            self.jobs.topics(bags);
+/// What an open job opens.
+pub enum Opening {
+    UnitFile(PathBuf),
+    /// Data files as the import dialog set them up (or ROS bags as an IMU unit).
+    Import(UnitSpec),
+}
+
+/// Paths to open, sorted by what they are (absolute paths).
+#[derive(Debug, Default, PartialEq)]
+pub struct Sorted {
+    /// Unit files (`.toml`): each opened as a unit.
+    pub units: Vec<PathBuf>,
+    /// Session files (`.json`): their settings and sources.
+    pub sessions: Vec<PathBuf>,
+    /// ROS bags: the runs of one IMU unit, through the bag dialog.
+    pub bags: Vec<PathBuf>,
+    /// Anything else: the runs of one unit, through the import dialog.
+    pub data: Vec<PathBuf>,
+}
+
+/// Sorts `paths` by their extension (a ROS 2 bag folder by its `metadata.yaml`).
+pub fn sort(paths: Vec<PathBuf>) -> Sorted {
+    let mut out = Sorted::default();
+    for p in paths
+        .into_iter()
+        .map(|p| std::path::absolute(&p).unwrap_or(p))
+    {
+        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or_default();
+        match ext {
+            e if e.eq_ignore_ascii_case("toml") => out.units.push(p),
+            e if e.eq_ignore_ascii_case("json") => out.sessions.push(p),
+            _ if is_bag(&p) => out.bags.push(p),
+            _ => out.data.push(p),
         }
     }
+    out
+}
 
-    /// Opens ROS bags as the runs of one IMU unit (six channels of `topic`, else of each
-    /// bag's only Imu topic); bags already open are re-analysed in their place.
-    pub(super) fn open_bags(&mut self, paths: Vec<PathBuf>, topic: Option<String>) {
-        let replace = self
-            .sources
-            .iter()
-            .find(|s| s.opened == paths)
-            .map(|s| s.id);
-        let unit = imu_unit(&paths, topic);
-        let kind = JobKind::Open {
-            paths,
-            replace,
-            import: None,
-            shown_as: None,
-        };
-        self.jobs.open(Opening::Import(unit), kind, &self.settings);
+/// ROS bags as the runs of one IMU unit: six channels of `topic`, else of each bag's
+/// only Imu topic.
+pub fn bags(paths: &[PathBuf], topic: Option<String>) -> Opening {
+    Opening::Import(imu_unit(paths, topic))
+}
+
+/// The open job for `paths`: imported as `import` says, else bags as an IMU unit (a
+/// session lists them as they were opened: they have no unit file), else a unit file.
+pub fn of(paths: &[PathBuf], import: Option<&ImportSpec>) -> Result<Opening, String> {
+    match import {
+        Some(spec) => spec
+            .unit()
+            .map(Opening::Import)
+            .map_err(|e| format!("Could not open {}: {e}", names(paths))),
+        None if !paths.is_empty() && paths.iter().all(|p| is_bag(p)) => Ok(bags(paths, None)),
+        None => paths
+            .first()
+            .map(|p| Opening::UnitFile(p.clone()))
+            .ok_or_else(|| "Could not open: no file given".to_owned()),
     }
+}
 
-    /// Previews data files for the import dialog (on the worker); unreadable ones go to
-    /// the error panel when the previews come back.
-    pub(super) fn request_import(
-        &mut self,
-        files: &[PathBuf],
-        replace: Option<u64>,
-        prefill: Option<ImportSpec>,
-    ) {
-        self.jobs.preview(files.to_vec(), replace, prefill);
+/// The file names of `paths`, for messages.
+pub fn names(paths: &[PathBuf]) -> String {
+    paths
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The error panel's line for files that could not be opened: load errors name their file
+/// already; others get the files named here.
+pub fn open_error(paths: &[PathBuf], e: &allan_worker::WorkerError) -> String {
+    match e.file() {
+        // The message names its file.
+        Some(_) => format!("Could not open: {e}"),
+        None => format!("Could not open {}: {e}", names(paths)),
     }
+}
 
-    /// Opens a unit file (no import) or imported files; files already open are
-    /// re-analysed in their place.
-    pub(super) fn submit_open(
-        &mut self,
-        paths: Vec<PathBuf>,
-        replace: Option<u64>,
-        import: Option<ImportSpec>,
-    ) {
-        // Bags have no unit file (a session lists them as they were opened).
-        if import.is_none() && !paths.is_empty() && paths.iter().all(|p| is_bag(p)) {
-            return self.open_bags(paths, None);
-        }
-        let replace = replace.or_else(|| {
-            self.sources
-                .iter()
-                .find(|s| s.opened == paths)
-                .map(|s| s.id)
-        });
-        let opening = match &import {
-            Some(spec) => match spec.unit() {
-                Ok(u) => Opening::Import(u),
-                Err(e) => {
-                    return self
-                        .errors
-                        .push(format!("Could not open {}: {e}", names(&paths)));
-                }
-            },
-            None => Opening::UnitFile(paths[0].clone()),
-        };
-        let kind = JobKind::Open {
-            paths,
-            replace,
-            import,
-            shown_as: None,
-        };
-        self.jobs.open(opening, kind, &self.settings);
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paths_are_sorted_by_what_they_are() {
+        let dir = tempfile::tempdir().unwrap();
+        let paths = ["u.TOML", "s.json", "run.bag", "a.csv", "b.bin"]
+            .map(|n| dir.path().join(n))
+            .to_vec();
+        let s = sort(paths.clone());
+        assert_eq!(s.units, vec![paths[0].clone()]);
+        assert_eq!(s.sessions, vec![paths[1].clone()]);
+        assert_eq!(s.bags, vec![paths[2].clone()]);
+        assert_eq!(s.data, vec![paths[3].clone(), paths[4].clone()]);
+        assert!(matches!(of(&paths[2..3], None), Ok(Opening::Import(_))));
+        assert!(matches!(of(&paths[..1], None), Ok(Opening::UnitFile(p)) if p == paths[0]));
+        assert!(of(&[], None).is_err());
     }
 }

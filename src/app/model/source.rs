@@ -13,7 +13,7 @@ use allan_core::report::Report;
 use allan_core::unit::UnitSpec;
 
 use allan_worker::FitOf;
-use allan_worker::{ChannelRun, LoadedUnit, Output, WorkerError};
+use allan_worker::{ChannelRun, LoadedUnit};
 
 /// The fits of one curve, one per method.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -24,15 +24,6 @@ pub struct MethodFits {
 }
 
 impl MethodFits {
-    /// The fits of a fit job, or why there are none.
-    pub fn from_output(result: Result<Output, WorkerError>) -> Result<Self, String> {
-        match result {
-            Ok(Output::Fits(f)) => Ok(Self::from_fits(f)),
-            Ok(_) => Err("internal error: not a fit".into()),
-            Err(e) => Err(e.to_string()),
-        }
-    }
-
     /// Sorts fits into their methods.
     pub fn from_fits(fits: Vec<Fit>) -> Self {
         let mut out = Self::default();
@@ -170,6 +161,15 @@ impl Source {
             arriving: Some(arriving),
             ..Self::new(id, opened, unit, visible, import)
         }
+    }
+
+    /// Takes what `shown` (the same unit, shown while its channels arrived) has made of
+    /// these very curves already: its fits, its table and its uncertainties.
+    pub fn take_arrived(&mut self, shown: &mut Source) {
+        self.fits = std::mem::take(&mut shown.fits);
+        self.report = shown.report.take();
+        self.provisional = shown.provisional;
+        self.uncertainties = std::mem::take(&mut shown.uncertainties);
     }
 
     /// Whether channels are still being analysed (the report waits for all of them).
@@ -317,4 +317,22 @@ impl Source {
             )),
         }
     }
+}
+
+/// The shortest and longest tau of the curves shown (else of every curve open).
+pub fn tau_extent(sources: &[Source]) -> Option<(f64, f64)> {
+    let extent = |shown_only: bool| {
+        sources
+            .iter()
+            .flat_map(|s| {
+                let all = (0..s.channels()).flat_map(move |c| (0..s.runs()).map(move |r| (c, r)));
+                all.filter(move |&(c, r)| !shown_only || s.visible[c][r])
+                    .filter_map(move |(c, r)| s.curve(r, c))
+            })
+            .flat_map(|c| c.points.iter().map(|p| p.tau_s))
+            .fold(None, |acc: Option<(f64, f64)>, t| {
+                Some(acc.map_or((t, t), |(lo, hi)| (lo.min(t), hi.max(t))))
+            })
+    };
+    extent(true).or_else(|| extent(false))
 }

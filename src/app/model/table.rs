@@ -8,8 +8,8 @@
 use std::collections::HashMap;
 
 use allan_core::report::{RunFit, report_from_fits};
+use allan_worker::WorkerError;
 use allan_worker::jobs::Bootstrap;
-use allan_worker::{Output, WorkerError};
 
 use crate::app::model::jobs::Jobs;
 use crate::app::model::settings::Settings;
@@ -104,7 +104,7 @@ pub fn assemble(s: &mut Source, fitting: bool, jobs: &mut Jobs, settings: &Setti
 pub fn on_uncertainties(
     s: &mut Source,
     key: BootstrapKey,
-    result: Result<Output, WorkerError>,
+    result: Result<allan_worker::Uncertainties, WorkerError>,
     jobs: &mut Jobs,
     settings: &Settings,
 ) {
@@ -112,11 +112,10 @@ pub fn on_uncertainties(
         return;
     }
     match result {
-        Ok(Output::Uncertainties(values)) => {
+        Ok(values) => {
             s.uncertainties.values.extend(values);
             assemble(s, false, jobs, settings);
         }
-        Ok(_) => {}
         Err(e) => {
             s.report = Some((Err(format!("bootstrap: {e}")), settings.report_key()));
             s.provisional = false;

@@ -84,7 +84,7 @@ impl FitPanel {
             .changed()
         {
             // Starts from the curves' own extent: ticking it leaves out no point.
-            let tau_range = limited.then(|| model.tau_extent().unwrap_or((1e-2, 1e4)));
+            let tau_range = limited.then(|| crate::app::model::source::tau_extent(&model.sources).unwrap_or((1e-2, 1e4)));
             out.push(Command::SetFit(FitOptions { tau_range, ..f }));
         }
         if let Some((lo, hi)) = f.tau_range {
