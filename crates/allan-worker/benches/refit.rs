@@ -5,18 +5,28 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
-use allan_core::fit::{FitMethod, FitOptions};
+use allan_core::fit::{Fit, FitMethod, FitOptions};
 use allan_core::{AnalysisOptions, TermSet};
 use allan_worker::jobs::{fit, open_unit};
-use allan_worker::{Event, Output, Slot, Worker};
+use allan_worker::{Event, LoadedUnit, Slot, WorkerError};
 use criterion::{Criterion, criterion_group, criterion_main};
 
-fn wait_done(w: &Worker) -> Output {
+/// The bench's messages: the unit opened, the fits of a curve.
+#[derive(Debug)]
+enum Msg {
+    Unit(Result<LoadedUnit, WorkerError>),
+    Fits(Result<Vec<Fit>, WorkerError>),
+    Part,
+}
+
+type Worker = allan_worker::Worker<Msg>;
+
+fn wait_done(w: &Worker) -> Msg {
     loop {
         match w.wait(Duration::from_secs(120)).expect("an event") {
-            Event::Done { output, .. } => return output,
-            Event::Progress { .. } => {}
-            e => panic!("{e:?}"),
+            Event::Done { message, .. } => return message,
+            Event::Progress { .. } | Event::Partial { .. } => {}
+            e @ Event::Cancelled { .. } => panic!("{e:?}"),
         }
     }
 }
@@ -24,9 +34,10 @@ fn wait_done(w: &Worker) -> Output {
 fn bench(c: &mut Criterion) {
     let unit = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../sample_data/bins/unit.toml");
     let mut w = Worker::new(0, 1024);
-    let _h = w.submit(Slot::Load(1), open_unit(unit, AnalysisOptions::default()));
-    let Output::Unit(u) = wait_done(&w) else {
-        panic!("not a unit")
+    let open = open_unit(unit, AnalysisOptions::default());
+    let _h = w.submit_in_parts(Slot::Load(1), open, |_| Msg::Part, Msg::Unit);
+    let Msg::Unit(Ok(u)) = wait_done(&w) else {
+        panic!("the sample unit did not open")
     };
     let curve = u.runs[0].channels[4].curve.clone();
     let options = FitOptions {
@@ -40,8 +51,12 @@ fn bench(c: &mut Criterion) {
                 let _h = w.submit(
                     Slot::Fit(1, 0, 4),
                     fit(curve.clone(), options, FitMethod::ALL.to_vec()),
+                    Msg::Fits,
                 );
-                wait_done(&w)
+                match wait_done(&w) {
+                    Msg::Fits(Ok(fits)) => fits,
+                    m => panic!("{m:?}"),
+                }
             });
         },
     );

@@ -1,6 +1,7 @@
 //! The jobs the GUI runs: open a unit file or imported data files (load, analyse every
 //! channel of every run, keep an envelope of the samples for drawing), re-fit one curve,
-//! and the bootstrap uncertainties of a report table whose fits are already made.
+//! the spectra of an opened unit, and the bootstrap uncertainties of a report table whose
+//! fits are already made.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -163,14 +164,17 @@ fn analyse(
                     envelope,
                     spectrum: Arc::default(),
                 };
+                // The spectra of rate and increment data are a job of their own, after
+                // the fits ([`spectra`]); an angle's rate is not kept, so its spectrum is
+                // made now.
+                if let Some(rate) = angle_rate {
+                    let _ = data.spectrum.set(channel_spectrum(&rate, dt_s));
+                }
                 ctx.partial(OpenPart::Channel {
                     run,
                     channel,
                     data: data.clone(),
                 });
-                let rate = angle_rate
-                    .unwrap_or_else(|| data.envelope.samples().iter().map(|&v| v as f64).collect());
-                let _ = data.spectrum.set(channel_spectrum(&rate, dt_s));
                 Ok(data)
             })
             .collect();
@@ -193,6 +197,29 @@ fn analyse(
     }
     ctx.progress("done", 1.0);
     Ok(LoadedUnit { spec, runs: out })
+}
+
+/// The Welch spectra of `channels` (each with its sample interval, s) not made yet, from
+/// the rate they draw (their envelopes' samples), in parallel; each is in its channel once
+/// made, so a view shows them as they come. Stops when cancelled.
+pub fn spectra(
+    channels: Vec<(ChannelRun, f64)>,
+) -> impl FnOnce(&Context) -> Result<(), WorkerError> + Send + 'static {
+    use rayon::prelude::*;
+    move |ctx| {
+        ctx.progress("spectra", 0.0);
+        channels
+            .par_iter()
+            .filter(|(c, _)| c.spectrum.get().is_none())
+            .try_for_each(|(c, dt_s)| {
+                if ctx.cancelled() {
+                    return Err(WorkerError::Cancelled);
+                }
+                let rate: Vec<f64> = c.envelope.samples().iter().map(|&v| f64::from(v)).collect();
+                let _ = c.spectrum.set(channel_spectrum(&rate, *dt_s));
+                Ok(())
+            })
+    }
 }
 
 /// Fits `curve` by each of `methods` with `options` (the method field is replaced).

@@ -34,8 +34,8 @@ pub type Uncertainties = Vec<(FitOf, [Option<f64>; 5])>;
 pub type PerFile<T> = Vec<Result<T, String>>;
 
 /// One channel of one run: its variance curve, its samples for drawing, and the Welch PSD
-/// of its rate (physical unit^2 / Hz, one-sided), filled in once computed: it follows the
-/// curve, so the curve is drawn first.
+/// of its rate (physical unit^2 / Hz, one-sided), filled in once computed: a job of its
+/// own after the fits ([`crate::jobs::spectra`]), so the curves and table come first.
 #[derive(Debug, Clone)]
 pub struct ChannelRun {
     pub curve: Arc<AllanVariance>,
@@ -65,6 +65,13 @@ pub struct LoadedUnit {
 }
 
 impl LoadedUnit {
+    /// Every channel of every run with its run's sample interval (s).
+    pub fn channels(&self) -> impl Iterator<Item = (&ChannelRun, f64)> {
+        self.runs
+            .iter()
+            .flat_map(|r| r.channels.iter().map(move |c| (c, r.dt_s)))
+    }
+
     /// `curves[run][channel]`, for the report (shared, not copied).
     pub fn curves(&self) -> Vec<Vec<Arc<AllanVariance>>> {
         self.runs

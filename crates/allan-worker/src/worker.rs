@@ -27,6 +27,8 @@ pub enum Slot {
     Fit(u64, usize, usize),
     /// The bootstrap uncertainties of a source's table.
     Bootstrap(u64),
+    /// The spectra of a source's channels.
+    Spectra(u64),
     /// A file the window exports (each its own).
     Export(u64),
 }
@@ -136,6 +138,9 @@ impl<M> Event<M> {
 
 type Wake = Arc<dyn Fn() + Send + Sync>;
 
+/// Sends a job's progress (stage, fraction) to the caller.
+type ProgressSink = Box<dyn Fn(&str, f32) + Send + Sync>;
+
 /// The parts of a job that hands none back: no value of it exists.
 #[derive(Debug)]
 pub enum NoParts {}
@@ -144,7 +149,7 @@ pub enum NoParts {}
 /// with parts `P`) a way to hand parts of its result back early.
 pub struct Context<P = NoParts> {
     cancel: Arc<AtomicBool>,
-    progress: Box<dyn Fn(&str, f32) + Send + Sync>,
+    progress: ProgressSink,
     partial: Box<dyn Fn(P) + Send + Sync>,
 }
 

@@ -8,9 +8,10 @@ use std::time::Duration;
 use allan_core::fit::Fit;
 use allan_core::fit::{FitMethod, FitOptions, fit_curve};
 use allan_core::report::{analyze_run, load_run};
+use allan_core::spectrum::{segment_for, welch};
 use allan_core::unit::read_unit;
 use allan_core::{AnalysisOptions, TermSet};
-use allan_worker::jobs::{fit, open_spec, open_unit};
+use allan_worker::jobs::{fit, open_spec, open_unit, spectra};
 use allan_worker::{Event, LoadedUnit, OpenPart, Slot, WorkerError};
 
 /// The tests' messages: each job's typed result.
@@ -20,6 +21,45 @@ enum Msg {
     Part(OpenPart),
     Fits(Result<Vec<Fit>, WorkerError>),
     Nothing(Result<(), WorkerError>),
+}
+
+/// A unit's spectra, made after its curves, equal Welch's on the rate the channel draws.
+#[test]
+fn spectra_follow_the_curves() {
+    let mut w = Worker::new(0, 1024);
+    let _h = open(
+        &mut w,
+        Slot::Load(1),
+        open_unit(sample_unit(), AnalysisOptions::default()),
+    );
+    let unit = loop {
+        if let Event::Done {
+            message: Msg::Unit(u),
+            ..
+        } = next(&w)
+        {
+            break u.unwrap();
+        }
+    };
+    // Increments: no spectrum comes with the curves.
+    assert!(unit.channels().all(|(c, _)| c.spectrum().is_none()));
+    let channels: Vec<_> = unit.channels().map(|(c, dt)| (c.clone(), dt)).collect();
+    let _s = w.submit(Slot::Spectra(1), spectra(channels), Msg::Nothing);
+    assert!(matches!(
+        next(&w),
+        Event::Done {
+            message: Msg::Nothing(Ok(())),
+            ..
+        }
+    ));
+    let (c, dt_s) = unit.channels().nth(9).unwrap();
+    let rate: Vec<f64> = c.envelope.samples().iter().map(|&v| f64::from(v)).collect();
+    let direct = welch(&rate, dt_s, segment_for(rate.len())).unwrap();
+    assert_eq!(c.spectrum().unwrap().as_ref().unwrap(), &direct);
+    assert!(
+        unit.channels()
+            .all(|(c, _)| c.spectrum().is_some_and(|p| p.is_ok()))
+    );
 }
 
 type Worker = allan_worker::Worker<Msg>;

@@ -115,18 +115,17 @@ pub enum Effect {
 
 impl Command {
     /// Applies a command that changes settings only, and says what else the change asks
-    /// for (nothing when the value is the one set already); any other command is handed
-    /// back.
-    pub fn apply_to(self, settings: &mut Settings) -> Result<Effect, Self> {
-        fn set<T: PartialEq>(field: &mut T, value: T, effect: Effect) -> Effect {
-            if *field == value {
+    /// for (nothing when the value is the one set already); `None` for any other command.
+    pub fn apply_to(&self, settings: &mut Settings) -> Option<Effect> {
+        fn set<T: PartialEq + Clone>(field: &mut T, value: &T, effect: Effect) -> Effect {
+            if field == value {
                 return Effect::Nothing;
             }
-            *field = value;
+            *field = value.clone();
             effect
         }
         let s = settings;
-        Ok(match self {
+        Some(match self {
             Self::SetFit(f) => set(&mut s.fit, f, Effect::Refit),
             // The drawn fits exist for every method; the table compares another pair.
             Self::SetMethod(m) => set(&mut s.fit.method, m, Effect::Retable),
@@ -134,8 +133,8 @@ impl Command {
             Self::SetAnalysis(a) => set(&mut s.analysis, a, Effect::Reanalyse),
             Self::SetPlot(p) => set(&mut s.plot, p, Effect::Nothing),
             Self::SetFileDefaults { dt_s, unit } => {
-                s.file_dt_s = dt_s;
-                s.file_unit = unit;
+                s.file_dt_s = *dt_s;
+                s.file_unit = *unit;
                 Effect::Nothing
             }
             Self::SetDecimalComma(on) => set(&mut s.decimal_comma, on, Effect::Nothing),
@@ -146,7 +145,7 @@ impl Command {
             }
             Self::SetFigure(f) => set(&mut s.figure, f, Effect::Nothing),
             Self::SetVio(v) => set(&mut s.vio, v, Effect::Nothing),
-            other => return Err(other),
+            _ => return None,
         })
     }
 }

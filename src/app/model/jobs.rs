@@ -46,7 +46,7 @@ pub struct PreviewJob {
 
 /// What a running job is for (the status line, the data panel's cancel buttons, and which
 /// jobs a closed source takes with it).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum JobKind {
     /// Open files; `replace`: the source they re-analyse.
     Open {
@@ -69,6 +69,10 @@ pub enum JobKind {
     Bootstrap {
         source: u64,
     },
+    /// The spectra of a unit's channels.
+    Spectra {
+        source: u64,
+    },
     /// A file being exported.
     Export {
         path: PathBuf,
@@ -87,6 +91,8 @@ pub enum Message {
     /// A curve's fits, one per method, in [`FitMethod::ALL`]'s order.
     Fitted(CurveId, Result<Vec<Fit>, WorkerError>),
     Bootstrapped(u64, BootstrapKey, Result<Uncertainties, WorkerError>),
+    /// A unit's spectra are in its channels (each with its own error, if any).
+    Spectra(u64, Result<(), WorkerError>),
     Written(PathBuf, Result<(), WorkerError>),
 }
 
@@ -157,7 +163,7 @@ impl Jobs {
     pub fn drop_source(&mut self, id: u64) {
         self.retain(|kind| match kind {
             JobKind::Fit(c) => c.source != id,
-            JobKind::Bootstrap { source } => *source != id,
+            JobKind::Bootstrap { source } | JobKind::Spectra { source } => *source != id,
             JobKind::Open {
                 replace, shown_as, ..
             } => *replace != Some(id) && *shown_as != Some(id),
@@ -374,6 +380,24 @@ impl Jobs {
         let done = move |r| Message::Bootstrapped(source, key, r);
         let handle = self.worker.submit(Slot::Bootstrap(source), job, done);
         self.track(handle, JobKind::Bootstrap { source }, "bootstrap");
+    }
+
+    /// The spectra of source `source`'s channels, after the jobs asked for so far; none
+    /// if one runs already.
+    pub fn spectra(&mut self, source: u64, unit: &LoadedUnit) {
+        if self
+            .running
+            .values()
+            .any(|j| j.kind == JobKind::Spectra { source })
+        {
+            return;
+        }
+        let channels = unit.channels().map(|(c, dt_s)| (c.clone(), dt_s)).collect();
+        let done = move |r| Message::Spectra(source, r);
+        let handle = self
+            .worker
+            .submit(Slot::Spectra(source), jobs::spectra(channels), done);
+        self.track(handle, JobKind::Spectra { source }, "spectra");
     }
 
     /// Writes a file on the worker (`write` renders it and writes it atomically).

@@ -97,12 +97,17 @@ impl Model {
     }
 
     /// Rebuilds the tables of every source (or of `only`) whose curves are all fitted
-    /// (`table::assemble`).
+    /// (`table::assemble`); once a table is there (and its bootstrap asked for), the
+    /// spectra its unit still lacks.
     fn rebuild_reports(&mut self, only: Option<u64>) {
         for s in &mut self.sources {
             if only.is_none_or(|o| o == s.id) {
                 let fitting = self.jobs.fitting_source(s.id);
                 table::assemble(s, fitting, &mut self.jobs, &self.settings);
+                let lacking = s.unit.channels().any(|(c, _)| c.spectrum().is_none());
+                if s.report.is_some() && !s.is_loading() && lacking {
+                    self.jobs.spectra(s.id, &s.unit);
+                }
             }
         }
     }
@@ -172,6 +177,11 @@ impl Model {
                 // The table's values as soon as the unit's last fit is in.
                 self.rebuild_reports(Some(c.source));
             }
+            Message::Spectra(_, Ok(())) => {}
+            Message::Spectra(source, Err(e)) => {
+                let name = self.source(source).map(Source::name).unwrap_or_default();
+                self.errors.push(format!("Spectra of {name}: {e}"));
+            }
             Message::Bootstrapped(source, key, result) => {
                 if let Some(s) = self.sources.iter_mut().find(|s| s.id == source) {
                     table::on_uncertainties(s, key, result, &mut self.jobs, &self.settings);
@@ -181,10 +191,9 @@ impl Model {
     }
 
     pub fn apply(&mut self, command: Command) {
-        let command = match command.apply_to(&mut self.settings) {
-            Ok(effect) => return self.follow(effect),
-            Err(command) => command,
-        };
+        if let Some(effect) = command.apply_to(&mut self.settings) {
+            return self.follow(effect);
+        }
         match command {
             Command::Open(paths) => self.open(paths),
             Command::Close(id) => {

@@ -17,7 +17,7 @@ pub enum Opening {
 }
 
 /// Paths to open, sorted by what they are (absolute paths).
-#[derive(Debug, Default, PartialEq)]
+#[derive(Debug, Default, PartialEq, Eq)]
 pub struct Sorted {
     /// Unit files (`.toml`): each opened as a unit.
     pub units: Vec<PathBuf>,

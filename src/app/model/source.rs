@@ -165,7 +165,7 @@ impl Source {
 
     /// Takes what `shown` (the same unit, shown while its channels arrived) has made of
     /// these very curves already: its fits, its table and its uncertainties.
-    pub fn take_arrived(&mut self, shown: &mut Source) {
+    pub fn take_arrived(&mut self, shown: &mut Self) {
         self.fits = std::mem::take(&mut shown.fits);
         self.report = shown.report.take();
         self.provisional = shown.provisional;

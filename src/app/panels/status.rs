@@ -52,7 +52,10 @@ impl StatusBar {
             let loads = count(|k| {
                 matches!(
                     k,
-                    JobKind::Open { .. } | JobKind::Preview { .. } | JobKind::Topics { .. }
+                    JobKind::Open { .. }
+                        | JobKind::Preview { .. }
+                        | JobKind::Topics { .. }
+                        | JobKind::Spectra { .. }
                 )
             });
             let exports = count(|k| matches!(k, JobKind::Export { .. }));
