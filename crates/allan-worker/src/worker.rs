@@ -5,7 +5,7 @@ use std::any::Any;
 use std::collections::HashMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, SyncSender, TrySendError, sync_channel};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 use std::sync::{Arc, Mutex, PoisonError};
 
 /// Identifies a job; ids increase in submission order.
@@ -110,7 +110,10 @@ impl From<allan_core::report::ReportError> for WorkerError {
 #[derive(Debug)]
 pub enum Event<M> {
     /// A job started a stage or moved on in it (`fraction` in 0..=1). Progress events are
-    /// dropped rather than block a job when the channel is full.
+    /// dropped rather than block a job when the channel is full, and do not call the
+    /// wake-up callback: a loader reports many, and a window redrawn for each took the
+    /// cores from the analysis. A caller that shows progress draws it on its own clock
+    /// (the window's busy indicator repaints at 10 Hz while a job runs).
     Progress {
         job: JobId,
         stage: String,
@@ -273,17 +276,15 @@ impl<M: Send + 'static> Worker<M> {
         {
             old.store(true, Ordering::Relaxed);
         }
-        let (tx, wake_fn) = (self.tx.clone(), self.wake.clone());
+        let tx = self.tx.clone();
         let progress = move |stage: &str, fraction: f32| {
             let e = Event::Progress {
                 job: id,
                 stage: stage.to_owned(),
                 fraction,
             };
-            match tx.try_send(e) {
-                Ok(()) => wake(&wake_fn),
-                Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {}
-            }
+            // Dropped when the channel is full; never a wake-up (see `Event::Progress`).
+            let _ = tx.try_send(e);
         };
         let (tx, wake_fn) = (self.tx.clone(), self.wake.clone());
         let partial = move |p: P| {

@@ -67,13 +67,14 @@ impl Screenshot {
             });
         }
         // Frames keep coming until the shot is taken: at once when it is due, else at
-        // 20 Hz (the worker's news wakes the window anyway; drawing every frame would take
-        // the cores from the analysis under a software renderer).
+        // 10 Hz, as the busy indicator draws them (the worker's results wake the window
+        // anyway; drawing more frames takes the cores from the analysis under a software
+        // renderer).
         if self.window_png.is_some() {
             if ready {
                 ctx.request_repaint();
             } else {
-                ctx.request_repaint_after(std::time::Duration::from_millis(50));
+                ctx.request_repaint_after(std::time::Duration::from_millis(100));
             }
         }
     }
