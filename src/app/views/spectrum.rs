@@ -48,7 +48,7 @@ fn selected(model: &Model) -> Result<Selected<'_>, String> {
         .channel_run(id.run, id.channel)
         .ok_or("This run of the channel is still being analysed.")?;
     let psd = match ch.spectrum() {
-        None => return Err("Computing the spectrum…".into()),
+        None => return Err("Computing the spectrum (after the fits and the table)…".into()),
         Some(Err(e)) => return Err(format!("No spectrum: {e}")),
         Some(Ok(p)) => p,
     };
