@@ -7,6 +7,7 @@ use allan_core::confidence::ONE_SIGMA;
 use allan_core::load::{
     BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load, sample_interval,
 };
+use allan_core::preprocess::preprocess;
 use allan_core::units::RateUnit;
 use allan_core::{
     AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, TermSet,
@@ -17,6 +18,7 @@ use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 
 use super::output::{self, ChannelResult};
+use super::preprocess_args::{PreprocessArgs, summary};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -108,6 +110,8 @@ pub struct AnalyzeArgs {
     /// Write there instead of stdout.
     #[arg(long, short)]
     pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub preprocess: PreprocessArgs,
     /// Input files (CSV with a header row, one column per channel; binary; ROS bags).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
@@ -175,6 +179,7 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
         grid: a.taus.clone(),
         confidence: Some(a.confidence),
     };
+    let steps = a.preprocess.steps();
     let mut results = Vec::new();
     for path in &a.files {
         let file = path.display().to_string();
@@ -205,16 +210,25 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
             } else {
                 a.unit.clone()
             };
-            let rate = with_rate
-                .then(|| {
-                    allan_core::Series::new(col.values.clone(), dt, input)
-                        .and_then(|s| s.with_scale(scale))
-                        .map(|s| s.rate())
-                })
-                .transpose()
-                .with_context(where_)?;
-            let curve =
-                analyze_samples(col.values, dt, input, scale, &options).with_context(where_)?;
+            let rate_of = |values: Vec<f64>| {
+                allan_core::Series::new(values, dt, input)
+                    .and_then(|s| s.with_scale(scale))
+                    .map(|s| s.rate())
+                    .with_context(where_)
+            };
+            // Preprocessed: the rate after the steps, analysed as a rate.
+            let (rate, curve, preprocess) = if steps.is_empty() {
+                let rate = with_rate.then(|| rate_of(col.values.clone())).transpose()?;
+                let curve = analyze_samples(col.values, dt, input, scale, &options);
+                (rate, curve.with_context(where_)?, None)
+            } else {
+                let (rate, dt_out, log) =
+                    preprocess(rate_of(col.values)?, dt, &steps).with_context(where_)?;
+                eprintln!("allan-studio: {}: {}", where_(), summary(&log));
+                let kept = with_rate.then(|| rate.clone());
+                let curve = analyze_samples(rate, dt_out, SampleKind::Rate, 1.0, &options);
+                (kept, curve.with_context(where_)?, Some(log))
+            };
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
             let used = fit.used.iter().filter(|u| **u).count();
             if !fit.not_estimable.is_empty() {
@@ -233,6 +247,14 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
                     fit.misfit
                 );
             }
+            if preprocess.as_ref().is_some_and(|l| l.detrend.is_some())
+                && fit.terms.contains(allan_core::Term::R)
+            {
+                eprintln!(
+                    "allan-studio: note: {}: the drift removed is what R would show; R reads only what is left",
+                    where_()
+                );
+            }
             if used < fit.terms.len() {
                 eprintln!(
                     "allan-studio: warning: {}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
@@ -243,12 +265,14 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
             Ok(ChannelResult {
                 file: file.clone(),
                 name: col.name,
-                samples,
+                // The samples analysed (the preprocessing log has those read).
+                samples: preprocess.as_ref().map_or(samples, |l| l.samples_out),
                 curve,
                 fit,
                 unit,
                 max_error: fit_options.max_error,
                 rate,
+                preprocess,
             })
         };
         let done: Vec<anyhow::Result<ChannelResult>> =

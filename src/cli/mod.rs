@@ -5,6 +5,7 @@ mod args;
 mod imu_config;
 mod output;
 mod plan;
+mod preprocess_args;
 mod readout_json;
 mod report;
 mod sample_unit;

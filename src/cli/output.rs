@@ -19,8 +19,10 @@ pub struct ChannelResult {
     pub unit: Option<RateUnit>,
     /// The fit's reliability bound (the readings take the points within it).
     pub max_error: f64,
-    /// The rate samples (unit/s), kept only for the spectrum.
+    /// The rate samples (unit/s, after preprocessing), kept only for the spectrum.
     pub rate: Option<Vec<f64>>,
+    /// What preprocessing did (none asked: `None`).
+    pub preprocess: Option<allan_core::preprocess::PreprocessLog>,
 }
 
 const GENERIC_RATE: &str = "u/s";
@@ -60,6 +62,9 @@ struct JsonChannel<'a> {
     readouts: super::readout_json::JsonReadouts,
     /// The tangent read-off per fitted term (an upper bound; null where no point qualifies).
     tangents: std::collections::BTreeMap<String, Option<f64>>,
+    /// What preprocessing did (only when asked for).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    preprocess: Option<super::preprocess_args::JsonPreprocess>,
 }
 
 #[derive(Serialize)]
@@ -144,6 +149,7 @@ pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
                 },
                 readouts: super::readout_json::readouts(&r.curve, &r.fit, r.max_error),
                 tangents: super::readout_json::tangents(&r.curve, &r.fit, r.max_error),
+                preprocess: r.preprocess.as_ref().map(Into::into),
             }
         })
         .collect();
@@ -205,7 +211,8 @@ fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
 }
 
 pub fn csv(results: &[ChannelResult]) -> String {
-    let mut s = String::from(
+    let mut s = super::preprocess_args::comment_lines(results, "# ");
+    s.push_str(
         "file,name,tau_s,avar,adev,terms,rel_error,alpha,edf,ci_low,ci_high,fit_used,residual,averaged\n",
     );
     for r in results {
@@ -291,6 +298,13 @@ pub fn markdown(results: &[ChannelResult]) -> String {
     let mut s = String::new();
     for r in results {
         let _ = writeln!(s, "## {}\n", header(r));
+        if let Some(l) = &r.preprocess {
+            let _ = writeln!(
+                s,
+                "Preprocessing: {}.\n",
+                super::preprocess_args::summary(l)
+            );
+        }
         s.push_str("| tau (s) | sigma^2 | sigma | terms | rel. error | sigma low | sigma high | used | ln residual |\n");
         s.push_str("|---:|---:|---:|---:|---:|---:|---:|:---:|---:|\n");
         for (i, p) in r.curve.points.iter().enumerate() {
@@ -342,6 +356,9 @@ pub fn table(results: &[ChannelResult]) -> String {
     let mut s = String::new();
     for r in results {
         let _ = writeln!(s, "{}", header(r));
+        if let Some(l) = &r.preprocess {
+            let _ = writeln!(s, "preprocessing: {}", super::preprocess_args::summary(l));
+        }
         let _ = writeln!(
             s,
             "{:>12} {:>13} {:>13} {:>9} {:>8} {:>13} {:>13} {:>4} {:>9}",

@@ -13,4 +13,5 @@ mod cli_report;
 mod commands;
 mod figures;
 mod imu_config;
+mod preprocess;
 mod sample_unit;

@@ -23,6 +23,7 @@ pub mod model;
 pub mod noise_id;
 mod phase;
 pub mod plan;
+pub mod preprocess;
 pub mod readout;
 mod reduce;
 pub mod report;

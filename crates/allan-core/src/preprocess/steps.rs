@@ -1,0 +1,188 @@
+//! The preprocessing steps, each on a rate series (see the module's documentation).
+
+use super::{Detrend, Outliers, PreprocessError};
+
+/// `rate` without its first `start` and last `end` samples; at least 2 must stay.
+pub fn trim(mut rate: Vec<f64>, start: usize, end: usize) -> Result<Vec<f64>, PreprocessError> {
+    let samples = rate.len();
+    let trimmed = start.saturating_add(end);
+    if samples < trimmed.saturating_add(2) {
+        return Err(PreprocessError::TrimTooLong { trimmed, samples });
+    }
+    rate.truncate(samples - end);
+    rate.drain(..start);
+    Ok(rate)
+}
+
+/// Replaces the outliers of `rate` by their window's median and returns their indices.
+///
+/// The run is cut into `samples / window` windows of (nearly) equal length, each at least
+/// `o.window` long. In each, a sample `x` is an outlier when
+/// `|x - median| > o.factor * 1.4826 * MAD`, MAD the median of `|x - median|` (Hampel's
+/// identifier; 1.4826 MAD is the standard deviation of normal noise). Where the MAD is 0
+/// (a quantised rate whose codes are mostly one value), the window's standard deviation
+/// stands in for `1.4826 MAD`: a robust scale of 0 would take every other code for a
+/// spike.
+pub fn outliers(rate: &mut [f64], o: Outliers) -> Vec<usize> {
+    let n = rate.len();
+    let windows = (n / o.window).max(1);
+    let mut found = Vec::new();
+    let mut scratch = Vec::with_capacity(2 * o.window);
+    for w in 0..windows {
+        let (lo, hi) = (w * n / windows, (w + 1) * n / windows);
+        let block = &mut rate[lo..hi];
+        let Some(median) = median(block.iter().copied(), &mut scratch) else {
+            continue;
+        };
+        let mad = median_of_abs_dev(block, median, &mut scratch);
+        let scale = if mad > 0.0 {
+            1.4826 * mad
+        } else {
+            std_dev(block)
+        };
+        if scale.is_nan() || scale <= 0.0 {
+            continue;
+        }
+        let limit = o.factor * scale;
+        for (i, x) in block.iter_mut().enumerate() {
+            if (*x - median).abs() > limit {
+                *x = median;
+                found.push(lo + i);
+            }
+        }
+    }
+    found
+}
+
+/// The median of `values` (the upper one of the two middle values of an even count),
+/// `None` for none or a NaN among them.
+fn median(values: impl Iterator<Item = f64>, scratch: &mut Vec<f64>) -> Option<f64> {
+    scratch.clear();
+    scratch.extend(values);
+    if scratch.is_empty() || scratch.iter().any(|v| v.is_nan()) {
+        return None;
+    }
+    let mid = scratch.len() / 2;
+    let (_, m, _) = scratch.select_nth_unstable_by(mid, f64::total_cmp);
+    Some(*m)
+}
+
+fn median_of_abs_dev(block: &[f64], center: f64, scratch: &mut Vec<f64>) -> f64 {
+    median(block.iter().map(|x| (x - center).abs()), scratch).unwrap_or(0.0)
+}
+
+fn std_dev(block: &[f64]) -> f64 {
+    let n = block.len() as f64;
+    let mean = block.iter().sum::<f64>() / n;
+    (block.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt()
+}
+
+/// Removes from `rate` (interval `dt_s`) its least-squares polynomial of time of the
+/// degree `kind` gives, and returns that polynomial's coefficients `c[k]` of `t^k`, t in s
+/// from the first sample (so `c[1]` is the drift in unit/s per s).
+///
+/// The fit is made in `x = (i - c) / h`, the sample index centred and scaled to [-1, 1],
+/// where the normal equations are well conditioned (odd sums of x vanish), then expanded
+/// into powers of t.
+pub fn detrend(rate: &mut [f64], dt_s: f64, kind: Detrend) -> Result<Vec<f64>, PreprocessError> {
+    let n = rate.len();
+    let degree = kind.degree();
+    if n < degree + 2 {
+        return Err(PreprocessError::DetrendTooShort {
+            kind,
+            needed: degree + 2,
+            samples: n,
+        });
+    }
+    let c = (n - 1) as f64 / 2.0;
+    let h = c.max(1.0);
+    let x = |i: usize| (i as f64 - c) / h;
+    // Sums of x^k (k = 0..4) and of x^k r (k = 0..2).
+    let (mut sx, mut sr) = ([0.0f64; 5], [0.0f64; 3]);
+    for (i, &r) in rate.iter().enumerate() {
+        let xi = x(i);
+        let mut p = 1.0;
+        for k in 0..5 {
+            sx[k] += p;
+            if k < 3 {
+                sr[k] += p * r;
+            }
+            p *= xi;
+        }
+    }
+    let a = match kind {
+        Detrend::Linear => solve(&[[sx[0], sx[1]], [sx[1], sx[2]]], [sr[0], sr[1]]).to_vec(),
+        Detrend::Quadratic => solve(
+            &[
+                [sx[0], sx[1], sx[2]],
+                [sx[1], sx[2], sx[3]],
+                [sx[2], sx[3], sx[4]],
+            ],
+            [sr[0], sr[1], sr[2]],
+        )
+        .to_vec(),
+    };
+    for (i, r) in rate.iter_mut().enumerate() {
+        let xi = x(i);
+        *r -= a.iter().rev().fold(0.0, |acc, &ak| acc * xi + ak);
+    }
+    // x = alpha t + beta.
+    let (alpha, beta) = (1.0 / (dt_s * h), -c / h);
+    let a2 = a.get(2).copied().unwrap_or(0.0);
+    let mut out = vec![
+        a[0] + a[1] * beta + a2 * beta * beta,
+        a[1] * alpha + 2.0 * a2 * alpha * beta,
+    ];
+    if degree == 2 {
+        out.push(a2 * alpha * alpha);
+    }
+    Ok(out)
+}
+
+/// Solves the small symmetric positive definite system `m a = b` (Gaussian elimination
+/// with partial pivoting).
+fn solve<const K: usize>(m: &[[f64; K]; K], b: [f64; K]) -> [f64; K] {
+    let mut m = *m;
+    let mut b = b;
+    for col in 0..K {
+        let pivot = (col..K)
+            .max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))
+            .unwrap_or(col);
+        m.swap(col, pivot);
+        b.swap(col, pivot);
+        for row in col + 1..K {
+            let f = m[row][col] / m[col][col];
+            let pivot_row = m[col];
+            for (x, p) in m[row].iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * p;
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut a = [0.0; K];
+    for row in (0..K).rev() {
+        let s: f64 = (row + 1..K).map(|k| m[row][k] * a[k]).sum();
+        a[row] = (b[row] - s) / m[row][row];
+    }
+    a
+}
+
+/// The means of consecutive groups of `factor` samples of `rate` (a last partial group
+/// dropped); at least 2 groups must come out.
+pub fn average(rate: &[f64], factor: usize) -> Result<Vec<f64>, PreprocessError> {
+    if factor == 0 {
+        return Err(PreprocessError::AverageZero);
+    }
+    let groups = rate.len() / factor;
+    if groups < 2 {
+        return Err(PreprocessError::AverageTooLong {
+            factor,
+            samples: rate.len(),
+            groups,
+        });
+    }
+    Ok(rate
+        .chunks_exact(factor)
+        .map(|g| g.iter().sum::<f64>() / factor as f64)
+        .collect())
+}

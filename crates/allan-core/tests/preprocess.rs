@@ -1,0 +1,144 @@
+//! The preprocessing chain against a simulation's known truth: a clean run, and the same
+//! run (same seed) with what real recordings carry: a warm-up transient, spikes and a
+//! linear rate drift. After trimming, the outlier test and the drift removal, the fitted
+//! Q N B K are those of the clean run (trimmed alike); without them, they are not.
+
+use allan_core::preprocess::{Detrend, Outliers, Preprocess, Span, preprocess};
+use allan_core::sim::{NoiseSpec, simulate};
+use allan_core::{
+    AnalysisOptions, FitOptions, SampleKind, Series, Term, analyze, analyze_samples, fit_curve,
+};
+
+const DT: f64 = 0.01;
+const LEN: usize = 1 << 19; // 1.46 h at 100 Hz
+const SPEC: NoiseSpec = NoiseSpec {
+    q: 2e-5,
+    n: 1e-3,
+    b: 2e-4,
+    k: 2e-6,
+    r: 0.0,
+};
+const WARMUP_S: f64 = 120.0;
+const SPIKES: [usize; 8] = [
+    90_000, 150_001, 222_222, 300_000, 333_333, 400_004, 450_000, 500_000,
+];
+
+/// The fitted Q N B K of a rate series (u/s at `dt`).
+fn fitted(rate: Vec<f64>, dt: f64) -> [f64; 4] {
+    let opts = AnalysisOptions {
+        confidence: None,
+        ..Default::default()
+    };
+    let curve = analyze_samples(rate, dt, SampleKind::Rate, 1.0, &opts).unwrap();
+    let fit = fit_curve(&curve, &FitOptions::default()).unwrap();
+    [Term::Q, Term::N, Term::B, Term::K].map(|t| fit.coefficients.get(t).unwrap_or(0.0))
+}
+
+fn clean_rate() -> Vec<f64> {
+    let inc = simulate(&SPEC, DT, LEN, 2026);
+    Series::new(inc, DT, SampleKind::Increments).unwrap().rate()
+}
+
+/// The clean run with a warm-up (an exponential of 0.05 u/s decaying in 120 s), spikes of
+/// 2 u/s (about 200 times the white noise's standard deviation) and a drift of
+/// 1e-6 u/s per s.
+fn corrupted(clean: &[f64]) -> Vec<f64> {
+    let mut r: Vec<f64> = clean
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let t = i as f64 * DT;
+            x + 0.05 * (-t / WARMUP_S).exp() + 1e-6 * t
+        })
+        .collect();
+    for &i in &SPIKES {
+        r[i] += 2.0;
+    }
+    r
+}
+
+#[test]
+fn the_chain_gives_back_the_clean_runs_coefficients() {
+    let clean = clean_rate();
+    let dirty = corrupted(&clean);
+    let chain = Preprocess {
+        trim_start: Some(Span::Seconds(10.0 * WARMUP_S)),
+        outliers: Some(Outliers::new(6.0, 1000).unwrap()),
+        detrend: Some(Detrend::Linear),
+        ..Preprocess::default()
+    };
+    let trim_only = Preprocess {
+        trim_start: chain.trim_start,
+        ..Preprocess::default()
+    };
+    let (reference, _, _) = preprocess(clean.clone(), DT, &trim_only).unwrap();
+    let want = fitted(reference, DT);
+    let (fixed, dt, log) = preprocess(dirty.clone(), DT, &chain).unwrap();
+    let got = fitted(fixed, dt);
+    let raw = fitted(dirty, DT);
+    let truth = [SPEC.q, SPEC.n, SPEC.b, SPEC.k];
+    let names = ["Q", "N", "B", "K"];
+    for i in 0..4 {
+        eprintln!(
+            "{}: truth {:.4e}, clean run {:.4e}, after the chain {:.4e} ({:+.2} %), without it {:.4e} ({:+.1} %)",
+            names[i],
+            truth[i],
+            want[i],
+            got[i],
+            100.0 * (got[i] / want[i] - 1.0),
+            raw[i],
+            100.0 * (raw[i] / want[i] - 1.0)
+        );
+    }
+    // The spikes after the trimmed warm-up (the first lies in it) are found, every one,
+    // at their positions in the run as read.
+    let kept = (10.0 * WARMUP_S / DT) as usize;
+    let after: Vec<usize> = SPIKES.into_iter().filter(|&i| i >= kept).collect();
+    let o = log.outliers.unwrap();
+    assert_eq!(after.len(), SPIKES.len() - 1);
+    assert_eq!(o.positions, after, "{o:?}");
+    let c = log.detrend.unwrap().coefficients;
+    assert!(
+        (c[1] / 1e-6 - 1.0).abs() < 0.2,
+        "drift {:.3e} u/s per s",
+        c[1]
+    );
+    // Tolerances: the white terms to 1 %, B to 5 %, K to 30 % of the clean run's fit.
+    let tolerance = [0.01, 0.01, 0.05, 0.3];
+    for i in 0..4 {
+        let e = (got[i] / want[i] - 1.0).abs();
+        assert!(e < tolerance[i], "{} off by {:.2} %", names[i], 100.0 * e);
+    }
+    // Without the chain the drift and the spikes are read as noise.
+    let worst = (0..4)
+        .map(|i| (raw[i] / want[i] - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst > 0.5, "without the chain the fit is off by {worst}");
+}
+
+/// Averaging rate samples by k is the same curve as the raw run's at the taus it keeps:
+/// the overlapping Allan variance at m = k j of the raw run against m = j of the averaged.
+#[test]
+fn averaging_keeps_the_curve_at_its_taus() {
+    let clean = clean_rate();
+    let k = 4;
+    let p = Preprocess {
+        average: Some(k),
+        ..Preprocess::default()
+    };
+    let (avg, dt, _) = preprocess(clean.clone(), DT, &p).unwrap();
+    let opts = AnalysisOptions {
+        confidence: None,
+        ..Default::default()
+    };
+    let a = analyze(&Series::new(clean, DT, SampleKind::Rate).unwrap(), &opts).unwrap();
+    let b = analyze(&Series::new(avg, dt, SampleKind::Rate).unwrap(), &opts).unwrap();
+    for pb in &b.points {
+        let pa = a.points.iter().find(|p| p.m == pb.m * k).unwrap();
+        assert!((pa.tau_s - pb.tau_s).abs() < 1e-9 * pa.tau_s);
+        // Non-overlapping starts at multiples of k only: the averaged estimate uses a
+        // k-th of the raw overlaps, so agreement is statistical, within eq. (1) errors.
+        let e = (pb.avar / pa.avar - 1.0).abs();
+        assert!(e < 3.0 * pb.rel_error.max(0.01), "m {}: {e}", pb.m);
+    }
+}
