@@ -2,6 +2,7 @@
 
 mod analyze;
 mod args;
+mod dynamic;
 mod imu_config;
 mod output;
 mod plan;
@@ -55,6 +56,9 @@ pub enum Command {
     /// The Welch PSD of each channel's rate with the white level read where it is flat (the
     /// same options as analyze; --format json or csv).
     Spectrum(spectrum::SpectrumArgs),
+    /// Whether a run is stationary: the Allan deviation over a sliding window (a time x tau
+    /// map) and the run's two halves compared (the same options as analyze; json or csv).
+    Dynamic(dynamic::DynamicArgs),
     /// The topics of a ROS bag: type, messages, rate, duration.
     Topics(topics::TopicsArgs),
     /// The IMU noise block of a VIO config (Kalibr, `OpenVINS`, VINS, ORB-SLAM3) from the MPO
@@ -72,6 +76,7 @@ pub fn run(command: Command) -> anyhow::Result<()> {
         Command::Plan(args) => plan::run(&args),
         Command::Topics(args) => topics::run(&args),
         Command::Spectrum(args) => spectrum::run(&args),
+        Command::Dynamic(args) => dynamic::run(&args),
         Command::ImuConfig(args) => imu_config::run(&args),
     }
 }

@@ -40,6 +40,8 @@ struct JsonChannel<'a> {
     white_level: Option<JsonWhite>,
     /// The fit's own N, for comparison.
     fit_n: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    preprocess: Option<super::preprocess_args::JsonPreprocess>,
 }
 
 #[derive(Serialize)]
@@ -76,7 +78,8 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     super::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
-fn rate_unit(r: &ChannelResult) -> String {
+/// The channel's rate unit label (`u/s` without `--unit`).
+pub(super) fn rate_unit(r: &ChannelResult) -> String {
     r.unit
         .as_ref()
         .map_or("u/s".to_owned(), |u| u.label.clone())
@@ -107,6 +110,7 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
                 psd: &p.psd,
                 white_level: white,
                 fit_n: r.fit.coefficients.get(Term::N),
+                preprocess: r.preprocess.as_ref().map(Into::into),
             }
         })
         .collect();
@@ -116,7 +120,8 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
 }
 
 fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
-    let mut s = String::from("file,name,freq_hz,psd,sqrt_half_psd\n");
+    let mut s = super::preprocess_args::comment_lines(results, "# ");
+    s.push_str("file,name,freq_hz,psd,sqrt_half_psd\n");
     for (r, p) in results.iter().zip(spectra) {
         if let Some(w) = read_white(p, &r.fit.coefficients, r.curve.dt_s) {
             s.push_str(&format!(

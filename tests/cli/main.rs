@@ -11,6 +11,7 @@ mod cli_plan;
 mod cli_readouts;
 mod cli_report;
 mod commands;
+mod dynamic;
 mod figures;
 mod imu_config;
 mod preprocess;

@@ -12,6 +12,7 @@
 
 pub mod analysis;
 pub mod confidence;
+pub mod dynamic;
 pub mod edf;
 pub mod estimator;
 pub mod fit;

@@ -1,0 +1,107 @@
+//! The dynamic Allan deviation and the halves check on simulated runs whose truth is
+//! known: a stationary run, and the same run with a thermal warm-up at its start.
+
+use allan_core::AnalysisOptions;
+use allan_core::dynamic::{Halves, default_window, dynamic, halves};
+use allan_core::sim::{NoiseSpec, simulate};
+use allan_core::{SampleKind, Series, analyze_samples};
+
+const DT: f64 = 0.01;
+const LEN: usize = 1 << 18; // 44 min at 100 Hz
+
+fn run(seed: u64, warmup: bool) -> Vec<f64> {
+    let spec = NoiseSpec {
+        n: 1e-3,
+        b: 2e-4,
+        ..NoiseSpec::default()
+    };
+    let rate = Series::new(simulate(&spec, DT, LEN, seed), DT, SampleKind::Increments)
+        .unwrap()
+        .rate();
+    rate.iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r + if warmup {
+                0.05 * (-(i as f64) * DT / 120.0).exp()
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
+fn opts() -> AnalysisOptions {
+    AnalysisOptions {
+        confidence: None,
+        ..Default::default()
+    }
+}
+
+/// The sigma of window `w` at its longest tau.
+fn last_adev(w: &allan_core::dynamic::Window) -> f64 {
+    w.curve.points.last().unwrap().avar.sqrt()
+}
+
+#[test]
+fn each_window_is_its_slice_analysed() {
+    let rate = run(1, false);
+    let (window, step) = (10_000, 7_000);
+    let map = dynamic(&rate, DT, window, step, &opts()).unwrap();
+    assert_eq!(map.len(), (LEN - window) / step + 1);
+    for (k, w) in map.iter().enumerate() {
+        assert!((w.start_s - (k * step) as f64 * DT).abs() < 1e-9);
+        let s = k * step;
+        let direct = analyze_samples(
+            rate[s..s + window].to_vec(),
+            DT,
+            SampleKind::Rate,
+            1.0,
+            &opts(),
+        )
+        .unwrap();
+        assert_eq!(w.curve, direct);
+    }
+    assert_eq!(default_window(LEN), (LEN / 8, LEN / 32));
+    assert!(dynamic(&rate, DT, LEN + 1, 10, &opts()).is_err());
+    assert!(dynamic(&rate, DT, 100, 0, &opts()).is_err());
+}
+
+#[test]
+fn a_warm_up_shows_in_the_first_windows_and_the_halves() {
+    let (window, step) = default_window(LEN);
+    let warm = dynamic(&run(2, true), DT, window, step, &opts()).unwrap();
+    let calm = dynamic(&run(2, false), DT, window, step, &opts()).unwrap();
+    // The last half of the windows, long after the warm-up: their typical sigma.
+    let mut late: Vec<f64> = warm[warm.len() / 2..].iter().map(last_adev).collect();
+    late.sort_by(f64::total_cmp);
+    let typical = late[late.len() / 2];
+    let first = last_adev(&warm[0]);
+    eprintln!(
+        "sigma at the longest tau ({} s): first window {first:.3e}, the late windows' median {typical:.3e}, the same window without warm-up {:.3e}",
+        warm[0].curve.points.last().unwrap().tau_s,
+        last_adev(&calm[0])
+    );
+    assert!(first > 3.0 * typical, "the warm-up is not visible");
+    assert!(last_adev(&calm[0]) < 2.0 * typical);
+    // The halves: the warm-up run's first half is the noisier at long taus.
+    let h = halves(&run(2, true), DT, &AnalysisOptions::default()).unwrap();
+    let v = h.verdict();
+    eprintln!("warm-up run: {v}");
+    assert!(
+        h.differing().count() > 0 && v.contains("first half noisier"),
+        "{v}"
+    );
+    // Stationary runs agree: at most one of five seeds with a false alarm.
+    let alarms = (10..15)
+        .filter(|&seed| {
+            let h = halves(&run(seed, false), DT, &AnalysisOptions::default()).unwrap();
+            eprintln!("stationary run {seed}: {}", h.verdict());
+            h.differing().count() > 0
+        })
+        .count();
+    assert!(
+        alarms <= 1,
+        "{alarms} of 5 stationary runs said their halves differ"
+    );
+    assert_eq!(Halves::LIMIT, 3.0);
+}
