@@ -197,9 +197,6 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
-/// A busy indicator that turns ten times a second: egui's spinner repaints the whole window
-/// every frame, which takes the cores from the analysis where the drawing is done in
-/// software (a remote desktop, Xvfb).
 /// A one-line label that never widens its panel: cut to the width there is with "…", the
 /// whole text on hover (egui shows an elided label's text as its tooltip).
 pub fn elided(ui: &mut egui::Ui, text: impl Into<egui::WidgetText>) -> egui::Response {
@@ -212,6 +209,9 @@ pub fn hold_width(ui: &mut egui::Ui) {
     ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Truncate);
 }
 
+/// A busy indicator that turns ten times a second: egui's spinner repaints the whole window
+/// every frame, which takes the cores from the analysis where the drawing is done in
+/// software (a remote desktop, Xvfb).
 pub fn busy(ui: &mut egui::Ui) {
     const STEP_S: f64 = 0.1;
     let size = ui.spacing().interact_size.y * 0.7;

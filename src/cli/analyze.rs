@@ -18,7 +18,7 @@ use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 
 use super::output::{self, ChannelResult};
-use super::preprocess_args::{PreprocessArgs, summary};
+use super::preprocess_args::{PreprocessArgs, Preprocessed, summary};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -224,10 +224,17 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
             } else {
                 let (rate, dt_out, log) =
                     preprocess(rate_of(col.values)?, dt, &steps).with_context(where_)?;
-                eprintln!("allan-studio: {}: {}", where_(), summary(&log));
+                let done = Preprocessed {
+                    log,
+                    input,
+                    dt_in_s: dt,
+                    samples_read: samples,
+                    rate_unit: unit.as_ref().map_or("u/s".to_owned(), |u| u.label.clone()),
+                };
+                eprintln!("allan-studio: {}: {}", where_(), summary(&done));
                 let kept = with_rate.then(|| rate.clone());
                 let curve = analyze_samples(rate, dt_out, SampleKind::Rate, 1.0, &options);
-                (kept, curve.with_context(where_)?, Some(log))
+                (kept, curve.with_context(where_)?, Some(done))
             };
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
             let used = fit.used.iter().filter(|u| **u).count();
@@ -247,14 +254,6 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
                     fit.misfit
                 );
             }
-            if preprocess.as_ref().is_some_and(|l| l.detrend.is_some())
-                && fit.terms.contains(allan_core::Term::R)
-            {
-                eprintln!(
-                    "allan-studio: note: {}: the drift removed is what R would show; R reads only what is left",
-                    where_()
-                );
-            }
             if used < fit.terms.len() {
                 eprintln!(
                     "allan-studio: warning: {}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
@@ -266,7 +265,7 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
                 file: file.clone(),
                 name: col.name,
                 // The samples analysed (the preprocessing log has those read).
-                samples: preprocess.as_ref().map_or(samples, |l| l.samples_out),
+                samples: preprocess.as_ref().map_or(samples, |p| p.log.samples_out),
                 curve,
                 fit,
                 unit,

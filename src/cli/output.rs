@@ -22,7 +22,7 @@ pub struct ChannelResult {
     /// The rate samples (unit/s, after preprocessing), kept only for the spectrum.
     pub rate: Option<Vec<f64>>,
     /// What preprocessing did (none asked: `None`).
-    pub preprocess: Option<allan_core::preprocess::PreprocessLog>,
+    pub preprocess: Option<super::preprocess_args::Preprocessed>,
 }
 
 const GENERIC_RATE: &str = "u/s";

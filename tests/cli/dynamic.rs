@@ -26,7 +26,7 @@ fn dynamic_shows_a_warm_up_and_says_trim_it() {
     let path = dir.path().join("warm.csv");
     let text: String = std::iter::once("gx".to_owned())
         .chain(rate.iter().map(|r| format!("{r:e}")))
-        .map(|l| l + "\n")
+        .map(|l| format!("{l}\n"))
         .collect();
     std::fs::write(&path, text).unwrap();
     let file = path.to_str().unwrap();

@@ -71,6 +71,12 @@ fn analyze_preprocesses_logs_and_leaves_the_file_alone() {
     let ch = &json["channels"][0];
     let p = &ch["preprocess"];
     assert_eq!(p["samples_in"], 100_000);
+    assert_eq!(p["samples_read"], 100_000);
+    assert_eq!(
+        (p["input_in"].as_str(), p["dt_in"].as_f64()),
+        (Some("rate"), Some(0.01))
+    );
+    assert_eq!(p["detrend"]["coefficient_units"][1], "u/s per s");
     assert_eq!(p["trim_start_s"], 100.0);
     assert!(p.get("trim_end_s").is_none(), "only the steps applied");
     assert_eq!(p["outliers"]["count"], 3);

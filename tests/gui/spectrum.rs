@@ -117,3 +117,39 @@ fn planner_shows_the_plan_of_the_selected_run() {
     let n = required_samples(&fit.coefficients, &[(Term::B, 0.1)], &opts).unwrap();
     h.get_by_label_contains(&format!("Record at least {n} samples"));
 }
+
+/// A unit re-analysed (another tau grid) gets the spectra of its new curves: every channel
+/// of every run has one once the jobs are done, none is still asked for, and each is the
+/// very Welch PSD the first analysis gave (the samples did not change).
+#[test]
+fn a_reanalysed_unit_has_every_spectrum() {
+    use allan_studio::app::model::settings::{AnalysisSettings, GridDensity};
+    let mut h = harness();
+    let octave_points = h.state().model.sources[0].curve(0, 0).unwrap().points.len();
+    let first: Vec<allan_core::spectrum::Psd> = h.state().model.sources[0]
+        .unit
+        .channels()
+        .map(|(c, _)| c.spectrum().unwrap().clone().unwrap())
+        .collect();
+    let analysis = AnalysisSettings {
+        grid: GridDensity::Decade,
+        ..AnalysisSettings::default()
+    };
+    command(&mut h, Command::SetAnalysis(analysis));
+    let s = &h.state().model.sources[0];
+    // The decade grid: fewer points than the octave one.
+    assert!(s.curve(0, 0).unwrap().points.len() < octave_points);
+    let again: Vec<allan_core::spectrum::Psd> = s
+        .unit
+        .channels()
+        .map(|(c, _)| {
+            c.spectrum()
+                .expect("a spectrum after re-analysis")
+                .clone()
+                .unwrap()
+        })
+        .collect();
+    assert_eq!(again.len(), 16);
+    assert_eq!(again, first);
+    assert!(!h.state().model.busy());
+}

@@ -170,6 +170,9 @@ pub fn halves(rate: &[f64], dt_s: f64, options: &AnalysisOptions) -> Result<Halv
 
 /// `x` to three significant digits, in plain notation (a tau in a sentence).
 fn three_digits(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
     let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
     format!("{x:.decimals$}")
 }

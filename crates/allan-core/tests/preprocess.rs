@@ -133,12 +133,13 @@ fn averaging_keeps_the_curve_at_its_taus() {
     };
     let a = analyze(&Series::new(clean, DT, SampleKind::Rate).unwrap(), &opts).unwrap();
     let b = analyze(&Series::new(avg, dt, SampleKind::Rate).unwrap(), &opts).unwrap();
-    for pb in &b.points {
+    // The points within the fit's reliability bound (eq. (1) error <= 0.1).
+    for pb in b.points.iter().filter(|p| p.rel_error <= 0.1) {
         let pa = a.points.iter().find(|p| p.m == pb.m * k).unwrap();
         assert!((pa.tau_s - pb.tau_s).abs() < 1e-9 * pa.tau_s);
         // Non-overlapping starts at multiples of k only: the averaged estimate uses a
         // k-th of the raw overlaps, so agreement is statistical, within eq. (1) errors.
         let e = (pb.avar / pa.avar - 1.0).abs();
-        assert!(e < 3.0 * pb.rel_error.max(0.01), "m {}: {e}", pb.m);
+        assert!(e < 3.0 * pb.rel_error, "m {}: {e}", pb.m);
     }
 }

@@ -164,17 +164,17 @@ fn analyse(
                     envelope,
                     spectrum: Arc::default(),
                 };
-                // The spectra of rate and increment data are a job of their own, after
-                // the fits ([`spectra`]); an angle's rate is not kept, so its spectrum is
-                // made now.
-                if let Some(rate) = angle_rate {
-                    let _ = data.spectrum.set(channel_spectrum(&rate, dt_s));
-                }
                 ctx.partial(OpenPart::Channel {
                     run,
                     channel,
                     data: data.clone(),
                 });
+                // The spectra of rate and increment data are a job of their own, after
+                // the fits ([`spectra`]); an angle's rate is not kept, so its spectrum is
+                // made now, after its curve is handed back (the same cell).
+                if let Some(rate) = angle_rate {
+                    let _ = data.spectrum.set(channel_spectrum(&rate, dt_s));
+                }
                 Ok(data)
             })
             .collect();
@@ -208,6 +208,7 @@ pub fn spectra(
     use rayon::prelude::*;
     move |ctx| {
         ctx.progress("spectra", 0.0);
+        let done = std::sync::atomic::AtomicUsize::new(0);
         channels
             .par_iter()
             .filter(|(c, _)| c.spectrum.get().is_none())
@@ -217,6 +218,8 @@ pub fn spectra(
                 }
                 let rate: Vec<f64> = c.envelope.samples().iter().map(|&v| f64::from(v)).collect();
                 let _ = c.spectrum.set(channel_spectrum(&rate, *dt_s));
+                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                ctx.progress("spectra", n as f32 / channels.len() as f32);
                 Ok(())
             })
     }

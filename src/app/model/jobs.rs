@@ -159,6 +159,11 @@ impl Jobs {
         self.running.retain(|_, j| keep(&j.kind));
     }
 
+    /// Drops (and so cancels) the spectra job of source `id` (its unit is replaced).
+    pub fn drop_spectra(&mut self, id: u64) {
+        self.retain(|kind| *kind != JobKind::Spectra { source: id });
+    }
+
     /// Drops (and so cancels) every job of source `id`.
     pub fn drop_source(&mut self, id: u64) {
         self.retain(|kind| match kind {
@@ -241,7 +246,14 @@ impl Jobs {
     /// Tracks a submitted job; an older job for the same thing is dropped, which cancels
     /// it (the worker has superseded it already).
     fn track(&mut self, handle: JobHandle, kind: JobKind, stage: &str) {
-        self.running.retain(|_, j| j.kind != kind);
+        // Only these share a slot with an older job of the same kind; opens, previews,
+        // topics and exports each have a slot of their own and run side by side.
+        if matches!(
+            kind,
+            JobKind::Fit(_) | JobKind::Bootstrap { .. } | JobKind::Spectra { .. }
+        ) {
+            self.running.retain(|_, j| j.kind != kind);
+        }
         let job = Job {
             handle,
             kind,
@@ -382,17 +394,23 @@ impl Jobs {
         self.track(handle, JobKind::Bootstrap { source }, "bootstrap");
     }
 
-    /// The spectra of source `source`'s channels, after the jobs asked for so far; none
-    /// if one runs already.
-    pub fn spectra(&mut self, source: u64, unit: &LoadedUnit) {
-        if self
+    /// The spectra `s` still lacks, once its table is there (after the jobs asked for so
+    /// far); none while a spectra job of it runs.
+    pub fn spectra(&mut self, s: &Source) {
+        let source = s.id;
+        let lacking = s.unit.channels().any(|(c, _)| c.spectrum().is_none());
+        let running = self
             .running
             .values()
-            .any(|j| j.kind == JobKind::Spectra { source })
-        {
+            .any(|j| j.kind == JobKind::Spectra { source });
+        if !lacking || running || s.report.is_none() || s.is_loading() {
             return;
         }
-        let channels = unit.channels().map(|(c, dt_s)| (c.clone(), dt_s)).collect();
+        let channels = s
+            .unit
+            .channels()
+            .map(|(c, dt_s)| (c.clone(), dt_s))
+            .collect();
         let done = move |r| Message::Spectra(source, r);
         let handle = self
             .worker

@@ -104,10 +104,7 @@ impl Model {
             if only.is_none_or(|o| o == s.id) {
                 let fitting = self.jobs.fitting_source(s.id);
                 table::assemble(s, fitting, &mut self.jobs, &self.settings);
-                let lacking = s.unit.channels().any(|(c, _)| c.spectrum().is_none());
-                if s.report.is_some() && !s.is_loading() && lacking {
-                    self.jobs.spectra(s.id, &s.unit);
-                }
+                self.jobs.spectra(s);
             }
         }
     }
@@ -177,10 +174,22 @@ impl Model {
                 // The table's values as soon as the unit's last fit is in.
                 self.rebuild_reports(Some(c.source));
             }
-            Message::Spectra(_, Ok(())) => {}
+            // A unit re-analysed while its old spectra were made may lack its own.
+            Message::Spectra(source, Ok(())) => {
+                if let Some(s) = self.sources.iter().find(|s| s.id == source) {
+                    self.jobs.spectra(s);
+                }
+            }
             Message::Spectra(source, Err(e)) => {
-                let name = self.source(source).map(Source::name).unwrap_or_default();
-                self.errors.push(format!("Spectra of {name}: {e}"));
+                // Each channel left without its spectrum says why (never asked again).
+                if let Some(s) = self.source(source) {
+                    let why = format!("the spectra job failed: {e}");
+                    for (c, _) in s.unit.channels() {
+                        let _ = c.spectrum.set(Err(why.clone()));
+                    }
+                    let name = s.name().to_owned();
+                    self.errors.push(format!("Spectra of {name}: {e}"));
+                }
             }
             Message::Bootstrapped(source, key, result) => {
                 if let Some(s) = self.sources.iter_mut().find(|s| s.id == source) {
@@ -317,9 +326,7 @@ impl Model {
     /// file that cannot be read is listed, the others stay), bags through the bag dialog.
     fn open(&mut self, paths: Vec<PathBuf>) {
         let sorted = opening::sort(paths);
-        for p in sorted.units {
-            self.submit_open(vec![p], None, None);
-        }
+        // Sessions first: the unit files opened with them take their settings.
         for p in sorted.sessions {
             match session::read_session(&p) {
                 Ok(session) => {
@@ -330,6 +337,9 @@ impl Model {
                 }
                 Err(e) => self.errors.push(e),
             }
+        }
+        for p in sorted.units {
+            self.submit_open(vec![p], None, None);
         }
         if !sorted.data.is_empty() {
             self.jobs.preview(sorted.data, None, None);
@@ -432,6 +442,8 @@ impl Model {
         if arrived && let Some(i) = old {
             source.take_arrived(&mut self.sources[i]);
         }
+        // The old unit's spectra are of curves no longer shown.
+        self.jobs.drop_spectra(id);
         match old {
             Some(i) => self.sources[i] = source,
             None => self.sources.push(source),

@@ -52,14 +52,12 @@ impl StatusBar {
             let loads = count(|k| {
                 matches!(
                     k,
-                    JobKind::Open { .. }
-                        | JobKind::Preview { .. }
-                        | JobKind::Topics { .. }
-                        | JobKind::Spectra { .. }
+                    JobKind::Open { .. } | JobKind::Preview { .. } | JobKind::Topics { .. }
                 )
             });
             let exports = count(|k| matches!(k, JobKind::Export { .. }));
-            let fits = model.jobs.len() - loads - exports;
+            let spectra = count(|k| matches!(k, JobKind::Spectra { .. }));
+            let fits = model.jobs.len() - loads - exports - spectra;
             // Fixed width, so nothing beside it moves when jobs come and go.
             ui.allocate_ui(egui::vec2(190.0, 18.0), |ui| {
                 ui.horizontal(|ui| {
@@ -74,6 +72,9 @@ impl StatusBar {
                         }
                         if fits > 0 {
                             parts.push(plural(fits, "fit", "fits"));
+                        }
+                        if spectra > 0 {
+                            parts.push("spectra".to_owned());
                         }
                         if exports > 0 {
                             parts.push(plural(exports, "export", "exports"));

@@ -20,9 +20,11 @@ pub fn trim(mut rate: Vec<f64>, start: usize, end: usize) -> Result<Vec<f64>, Pr
 /// `o.window` long. In each, a sample `x` is an outlier when
 /// `|x - median| > o.factor * 1.4826 * MAD`, MAD the median of `|x - median|` (Hampel's
 /// identifier; 1.4826 MAD is the standard deviation of normal noise). Where the MAD is 0
-/// (a quantised rate whose codes are mostly one value), the window's standard deviation
-/// stands in for `1.4826 MAD`: a robust scale of 0 would take every other code for a
-/// spike.
+/// (a quantised rate whose codes are mostly one value), `1.2533 x` the mean absolute
+/// deviation from the median stands in for it (the same standard deviation for normal
+/// noise; a spike of size A raises it by only A / window, so a burst of spikes cannot hide
+/// itself as it would in the standard deviation), but never less than one quantum (the
+/// smallest nonzero deviation): a code one step from the usual one is not a spike.
 pub fn outliers(rate: &mut [f64], o: Outliers) -> Vec<usize> {
     let n = rate.len();
     let windows = (n / o.window).max(1);
@@ -38,7 +40,7 @@ pub fn outliers(rate: &mut [f64], o: Outliers) -> Vec<usize> {
         let scale = if mad > 0.0 {
             1.4826 * mad
         } else {
-            std_dev(block)
+            quantised_scale(block, median)
         };
         if scale.is_nan() || scale <= 0.0 {
             continue;
@@ -71,10 +73,19 @@ fn median_of_abs_dev(block: &[f64], center: f64, scratch: &mut Vec<f64>) -> f64 
     median(block.iter().map(|x| (x - center).abs()), scratch).unwrap_or(0.0)
 }
 
-fn std_dev(block: &[f64]) -> f64 {
-    let n = block.len() as f64;
-    let mean = block.iter().sum::<f64>() / n;
-    (block.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0)).sqrt()
+/// The scale of a window whose MAD is 0: `1.2533 x` the mean absolute deviation from the
+/// median, at least the smallest nonzero deviation (one quantum); 0 for a constant window.
+fn quantised_scale(block: &[f64], median: f64) -> f64 {
+    let deviations = block.iter().map(|x| (x - median).abs());
+    let mean = deviations.clone().sum::<f64>() / block.len() as f64;
+    let quantum = deviations
+        .filter(|&d| d > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    if quantum.is_finite() {
+        (1.2533 * mean).max(quantum)
+    } else {
+        0.0
+    }
 }
 
 /// Removes from `rate` (interval `dt_s`) its least-squares polynomial of time of the

@@ -75,8 +75,32 @@ fn outliers_are_the_spikes_put_in_and_take_their_windows_median() {
 }
 
 #[test]
+fn a_quantised_rate_keeps_its_codes_and_loses_a_burst_of_spikes() {
+    // Mostly one code, one step off in 1 % of the samples (MAD 0), and a burst of 30
+    // spikes of 100 codes in one window: every spike found, no ordinary code.
+    let mut rate: Vec<f64> = (0..5000)
+        .map(|i| if i % 100 == 37 { 1.0 } else { 0.0 })
+        .collect();
+    let burst: Vec<usize> = (2000..2030).collect();
+    for &i in &burst {
+        rate[i] = 100.0;
+    }
+    let found = outliers(&mut rate, Outliers::new(6.0, 1000).unwrap());
+    assert_eq!(found, burst);
+    assert_eq!(rate.iter().filter(|&&v| v == 1.0).count(), 50);
+    // A single spike in a window of 20 (fewer samples than 36 = 6^2).
+    let mut short = vec![0.0; 20];
+    short[7] = 1.0;
+    short[11] = 50.0;
+    assert_eq!(
+        outliers(&mut short, Outliers::new(6.0, 20).unwrap()),
+        vec![11]
+    );
+}
+
+#[test]
 fn a_quantised_rate_keeps_its_codes_and_loses_its_spike() {
-    // Mostly one code (MAD 0): the standard deviation is the scale.
+    // Mostly one code (MAD 0), a fifth of the samples one step off.
     let mut rate: Vec<f64> = (0..5000)
         .map(|i| match i % 10 {
             3 => 1.0,
