@@ -229,7 +229,7 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
                     input,
                     dt_in_s: dt,
                     samples_read: samples,
-                    rate_unit: unit.as_ref().map_or("u/s".to_owned(), |u| u.label.clone()),
+                    rate_unit: output::rate_label(unit.as_ref()),
                 };
                 eprintln!("allan-studio: {}: {}", where_(), summary(&done));
                 let kept = with_rate.then(|| rate.clone());

@@ -11,7 +11,6 @@ use serde::Serialize;
 
 use super::analyze::{AnalyzeArgs, Format, analyze_files};
 use super::output::ChannelResult;
-use super::spectrum::rate_unit;
 
 #[derive(Debug, Args)]
 pub struct DynamicArgs {
@@ -24,11 +23,6 @@ pub struct DynamicArgs {
     pub step: Option<Span>,
     #[command(flatten)]
     pub analyze: AnalyzeArgs,
-}
-
-#[derive(Serialize)]
-struct JsonDoc<'a> {
-    channels: Vec<JsonChannel<'a>>,
 }
 
 #[derive(Serialize)]
@@ -130,7 +124,7 @@ fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
                 file: &r.file,
                 name: &r.name,
                 dt,
-                rate_unit: rate_unit(r),
+                rate_unit: super::output::rate_label(r.unit.as_ref()),
                 window_s: m.window as f64 * dt,
                 step_s: m.step as f64 * dt,
                 windows: m
@@ -153,9 +147,7 @@ fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    let mut s = serde_json::to_string_pretty(&JsonDoc { channels })?;
-    s.push('\n');
-    Ok(s)
+    super::output::channels_json(channels)
 }
 
 fn csv(results: &[ChannelResult], maps: &[Map]) -> String {

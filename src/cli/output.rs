@@ -27,13 +27,21 @@ pub struct ChannelResult {
 
 const GENERIC_RATE: &str = "u/s";
 
-fn rate_label(unit: Option<&RateUnit>) -> String {
+/// The rate unit's label (`u/s` without `--unit`).
+pub(super) fn rate_label(unit: Option<&RateUnit>) -> String {
     unit.map_or(GENERIC_RATE.to_owned(), |u| u.label.clone())
 }
 
-#[derive(Serialize)]
-struct JsonDoc<'a> {
-    channels: Vec<JsonChannel<'a>>,
+/// `{"channels": [...]}`, pretty, with a final newline: the JSON of `analyze`, `spectrum`
+/// and `dynamic`.
+pub(super) fn channels_json<T: Serialize>(channels: Vec<T>) -> anyhow::Result<String> {
+    #[derive(Serialize)]
+    struct JsonDoc<T> {
+        channels: Vec<T>,
+    }
+    let mut s = serde_json::to_string_pretty(&JsonDoc { channels })?;
+    s.push('\n');
+    Ok(s)
 }
 
 #[derive(Serialize)]
@@ -153,9 +161,7 @@ pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    let mut s = serde_json::to_string_pretty(&JsonDoc { channels })?;
-    s.push('\n');
-    Ok(s)
+    channels_json(channels)
 }
 
 /// A coefficient that has no value: switched off, or not estimable with the estimator.

@@ -19,11 +19,6 @@ pub struct SpectrumArgs {
 }
 
 #[derive(Serialize)]
-struct JsonDoc<'a> {
-    channels: Vec<JsonChannel<'a>>,
-}
-
-#[derive(Serialize)]
 struct JsonChannel<'a> {
     file: &'a str,
     name: &'a str,
@@ -78,19 +73,12 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     super::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
-/// The channel's rate unit label (`u/s` without `--unit`).
-pub(super) fn rate_unit(r: &ChannelResult) -> String {
-    r.unit
-        .as_ref()
-        .map_or("u/s".to_owned(), |u| u.label.clone())
-}
-
 fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
     let channels = results
         .iter()
         .zip(spectra)
         .map(|(r, p)| {
-            let rate = rate_unit(r);
+            let rate = super::output::rate_label(r.unit.as_ref());
             let white = read_white(p, &r.fit.coefficients, r.curve.dt_s).map(|w| JsonWhite {
                 n: w.n(),
                 n_unit: format!("{rate}/sqrt(Hz)"),
@@ -114,9 +102,7 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    let mut s = serde_json::to_string_pretty(&JsonDoc { channels })?;
-    s.push('\n');
-    Ok(s)
+    super::output::channels_json(channels)
 }
 
 fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
@@ -129,7 +115,7 @@ fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
                 r.file,
                 r.name,
                 w.n(),
-                rate_unit(r),
+                super::output::rate_label(r.unit.as_ref()),
                 w.lo_hz,
                 w.hi_hz
             ));
