@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The window at the three sizes it is reviewed at (1000x700, 1400x900, 1920x1080) on one
-# unit: Curves (with the results table under it), Compare and Spectrum, each size from a fresh
+# unit: Curves (with the results table under it), Compare, Raw and Spectrum, each size from a fresh
 # settings folder. Needs xvfb, xdotool and imagemagick.
 # Usage: scripts/sizes.sh OUT_DIR UNIT LABEL [LOAD_SECONDS]
 set -euo pipefail
@@ -36,6 +36,8 @@ for size in 1000x700 1400x900 1920x1080; do
   shot curves
   xdotool mousemove 415 43 click 1 # Compare
   shot compare
+  xdotool mousemove 478 43 click 1 # Raw
+  shot raw
   xdotool mousemove 542 43 click 1 # Spectrum
   shot spectrum
   kill $app 2> /dev/null || true
