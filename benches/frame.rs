@@ -72,6 +72,8 @@ fn unit() -> LoadedUnit {
             format: Default::default(),
             text: Default::default(),
             runs: (0..RUNS).map(|r| format!("run{r}.csv").into()).collect(),
+            preprocess: Default::default(),
+            run_preprocess: Vec::new(),
             channels: (0..CHANNELS)
                 .map(|c| ChannelSpec {
                     name: format!("G{c}"),

@@ -7,11 +7,10 @@ use allan_core::confidence::ONE_SIGMA;
 use allan_core::load::{
     BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load, sample_interval,
 };
-use allan_core::preprocess::preprocess;
+use allan_core::prepare::{ChannelSamples, analyze_channel_samples};
 use allan_core::units::RateUnit;
 use allan_core::{
-    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, TermSet,
-    analyze_samples, fit_curve,
+    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, TermSet, fit_curve,
 };
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
@@ -154,7 +153,9 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
         decimal_comma: a.decimal_comma.then_some(true),
         header: a.no_header.then_some(false),
         time_column: a.time_column.clone(),
-        ignore_gaps: a.ignore_gaps,
+        temperature_column: a.preprocess.temperature_column.clone(),
+        // Gaps split or filled are read on over.
+        ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
         max_line_bytes: a.max_line_bytes,
     };
     if !(a.confidence > 0.0 && a.confidence < 1.0) {
@@ -190,6 +191,13 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
             eprintln!("allan-studio: {file}: {note}");
         }
         let (dt, _) = sample_interval(a.dt, &table, None)?;
+        let allan_core::load::Table {
+            columns,
+            gaps,
+            temperature,
+            ..
+        } = table;
+        let (gaps, temperature) = (&gaps, temperature.as_ref());
         // A bag's IMU gives rates in SI units, whatever --input and --unit say.
         let (input, scale) = if bag {
             (SampleKind::Rate, 1.0)
@@ -210,32 +218,33 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
             } else {
                 a.unit.clone()
             };
-            let rate_of = |values: Vec<f64>| {
-                allan_core::Series::new(values, dt, input)
-                    .and_then(|s| s.with_scale(scale))
-                    .map(|s| s.rate())
-                    .with_context(where_)
-            };
             // Preprocessed: the rate after the steps, analysed as a rate.
-            let (rate, curve, preprocess) = if steps.is_empty() {
-                let rate = with_rate.then(|| rate_of(col.values.clone())).transpose()?;
-                let curve = analyze_samples(col.values, dt, input, scale, &options);
-                (rate, curve.with_context(where_)?, None)
-            } else {
-                let (rate, dt_out, log) =
-                    preprocess(rate_of(col.values)?, dt, &steps).with_context(where_)?;
-                let done = Preprocessed {
-                    log,
-                    input,
-                    dt_in_s: dt,
-                    samples_read: samples,
-                    rate_unit: output::rate_label(unit.as_ref()),
-                };
-                eprintln!("allan-studio: {}: {}", where_(), summary(&done));
-                let kept = with_rate.then(|| rate.clone());
-                let curve = analyze_samples(rate, dt_out, SampleKind::Rate, 1.0, &options);
-                (kept, curve.with_context(where_)?, Some(done))
+            let channel = ChannelSamples {
+                values: col.values,
+                dt_s: dt,
+                kind: input,
+                scale,
+                gaps,
+                temperature,
             };
+            let (curve, rate) = analyze_channel_samples(channel, &steps, &options, with_rate)
+                .with_context(where_)?;
+            if with_rate && rate.is_none() {
+                bail!(
+                    "{}: a run split at its gaps is not one series: give --gaps fill for this",
+                    where_()
+                );
+            }
+            let preprocess = curve.preprocess.clone().map(|log| Preprocessed {
+                log,
+                input,
+                dt_in_s: dt,
+                samples_read: samples,
+                rate_unit: output::rate_label(unit.as_ref()),
+            });
+            if let Some(done) = &preprocess {
+                eprintln!("allan-studio: {}: {}", where_(), summary(done));
+            }
             let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
             let used = fit.used.iter().filter(|u| **u).count();
             if !fit.not_estimable.is_empty() {
@@ -265,7 +274,10 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
                 file: file.clone(),
                 name: col.name,
                 // The samples analysed (the preprocessing log has those read).
-                samples: preprocess.as_ref().map_or(samples, |p| p.log.samples_out),
+                samples: preprocess
+                    .as_ref()
+                    .filter(|p| p.log.changes_samples())
+                    .map_or(samples, |p| p.log.samples_out),
                 curve,
                 fit,
                 unit,
@@ -275,7 +287,7 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
             })
         };
         let done: Vec<anyhow::Result<ChannelResult>> =
-            table.columns.into_par_iter().map(channel).collect();
+            columns.into_par_iter().map(channel).collect();
         for r in done {
             results.push(r?);
         }

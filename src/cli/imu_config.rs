@@ -9,7 +9,8 @@ use allan_core::confidence::ONE_SIGMA;
 use allan_core::fit::FitOptions;
 use allan_core::load::bag::CHANNELS;
 use allan_core::load::{TextOptions, load, sample_interval};
-use allan_core::{AnalysisOptions, SampleKind, analyze_samples};
+use allan_core::prepare::{ChannelSamples, analyze_channel_samples};
+use allan_core::{AnalysisOptions, SampleKind};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
@@ -53,6 +54,8 @@ pub struct ImuConfigArgs {
     /// Read on over gaps (dropped messages) in the stamps.
     #[arg(long)]
     ignore_gaps: bool,
+    #[command(flatten)]
+    preprocess: super::preprocess_args::PreprocessArgs,
     /// Write there (atomically) instead of stdout.
     #[arg(long, short)]
     output: Option<PathBuf>,
@@ -65,9 +68,11 @@ fn recording(
 ) -> anyhow::Result<([AxisNoise; 6], f64, Option<String>)> {
     let format = super::args::input_format(path, a.topic.as_deref(), None)?;
     let text = TextOptions {
-        ignore_gaps: a.ignore_gaps,
+        ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
+        temperature_column: a.preprocess.temperature_column.clone(),
         ..Default::default()
     };
+    let steps = a.preprocess.steps();
     let columns: Vec<String> = CHANNELS.iter().map(|c| c.to_string()).collect();
     let table = load(path, &format, &text, &columns, None)?;
     for note in &table.notes {
@@ -81,13 +86,41 @@ fn recording(
     };
     let fit = FitOptions::default();
     // The six axes in parallel (each one's fit and bootstrap alone); results in order.
-    let axes: Vec<AxisNoise> = table
-        .columns
+    let allan_core::load::Table {
+        columns,
+        gaps,
+        temperature,
+        ..
+    } = table;
+    let axes: Vec<AxisNoise> = columns
         .into_par_iter()
         .map(|c| {
             let name = c.name.clone();
-            analyze_samples(c.values, dt_s, SampleKind::Rate, 1.0, &analysis)
+            let samples = ChannelSamples {
+                values: c.values,
+                dt_s,
+                kind: SampleKind::Rate,
+                scale: 1.0,
+                gaps: &gaps,
+                temperature: temperature.as_ref(),
+            };
+            analyze_channel_samples(samples, &steps, &analysis, false)
+                .map(|(curve, _)| curve)
                 .map_err(anyhow::Error::from)
+                .inspect(|curve| {
+                    if let Some(log) = &curve.preprocess {
+                        let unit = if name.starts_with("gyro") {
+                            "rad/s"
+                        } else {
+                            "m/s^2"
+                        };
+                        eprintln!(
+                            "allan-studio: {}: {name}: {}",
+                            path.display(),
+                            crate::export::preprocess::line(log, unit)
+                        );
+                    }
+                })
                 .and_then(|curve| axis_noise(&curve, &fit, a.bootstrap).map_err(anyhow::Error::msg))
                 .with_context(|| format!("{}: {name}", path.display()))
         })

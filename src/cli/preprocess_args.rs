@@ -1,10 +1,14 @@
 //! The preprocessing flags (`--trim-start`, `--trim-end`, `--outliers`, `--detrend`,
-//! `--average`) shared by the subcommands that analyse runs, and the `preprocess` block of
+//! `--average`, `--gaps`, `--temperature-column`, `--temp-comp`) shared by the subcommands that analyse runs, and the `preprocess` block of
 //! their JSON: what was done to each channel ([`allan_core::preprocess`]).
 
 use allan_core::SampleKind;
-use allan_core::preprocess::{Detrend, Outliers, Preprocess, PreprocessLog, Span};
+use allan_core::preprocess::{
+    Detrend, GapMode, Outliers, Preprocess, PreprocessLog, Span, TempComp,
+};
 use clap::Args;
+
+use crate::export::preprocess::{DRIFT_NOTE, drift_units, line, plain, temperature_unit};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Default, Args)]
@@ -28,9 +32,38 @@ pub struct PreprocessArgs {
     /// Average groups of N samples (the sample interval becomes N dt).
     #[arg(long)]
     pub average: Option<usize>,
+    /// Gaps in the time column: split (the segments' variance sums pooled, no difference
+    /// across a gap) or fill (linear interpolation, the count stated). Reads on over gaps.
+    #[arg(long, value_parser = super::args::parse_from_str::<GapMode>)]
+    pub gaps: Option<GapMode>,
+    /// The temperature column, by name or 1-based number (default: one named temp,
+    /// temperature, `T_degC`, ...): its correlation with the rate and the rate's slope on it
+    /// are reported.
+    #[arg(long)]
+    pub temperature_column: Option<String>,
+    /// Compensate the rate for temperature: linear, rate - k (T - T0) with k the fitted
+    /// slope and T0 the mean temperature (both reported).
+    #[arg(long, value_parser = super::args::parse_from_str::<TempComp>)]
+    pub temp_comp: Option<TempComp>,
 }
 
 impl PreprocessArgs {
+    /// The flags over a unit file's steps: each given flag replaces the unit's and each
+    /// run's own; the temperature column named replaces the unit's.
+    pub fn apply_to(&self, unit: &mut allan_core::unit::UnitSpec) {
+        let flags = self.steps();
+        unit.preprocess = unit.preprocess.overridden_by(&flags);
+        for run in &mut unit.run_preprocess {
+            *run = run.overridden_by(&flags);
+        }
+        if self.temperature_column.is_some() {
+            unit.text.temperature_column = self.temperature_column.clone();
+        }
+        if self.gaps.is_some() {
+            unit.text.ignore_gaps = true;
+        }
+    }
+
     pub fn steps(&self) -> Preprocess {
         Preprocess {
             trim_start: self.trim_start,
@@ -38,6 +71,8 @@ impl PreprocessArgs {
             outliers: self.outliers,
             detrend: self.detrend,
             average: self.average,
+            gaps: self.gaps,
+            temp_comp: self.temp_comp,
         }
     }
 }
@@ -55,9 +90,6 @@ pub struct Preprocessed {
     /// The rate unit's label (`u/s` without `--unit`).
     pub rate_unit: String,
 }
-
-/// Says where R stands once a linear drift is removed.
-pub const DRIFT_NOTE: &str = "the drift removed is what R would show; R reads only what is left";
 
 /// `preprocess` in a channel's JSON: what the file gave, and the steps applied (only
 /// those).
@@ -79,6 +111,33 @@ pub struct JsonPreprocess {
     detrend: Option<JsonDetrend>,
     #[serde(skip_serializing_if = "Option::is_none")]
     average: Option<JsonAverage>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gaps: Option<JsonGaps>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    temperature: Option<JsonTemperature>,
+}
+
+#[derive(Debug, Serialize)]
+struct JsonGaps {
+    mode: String,
+    count: usize,
+    missing: usize,
+    filled: usize,
+    segments: usize,
+    dropped: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct JsonTemperature {
+    column: String,
+    mean: f64,
+    min: f64,
+    max: f64,
+    correlation: Option<f64>,
+    /// Rate unit per unit of the column.
+    slope: Option<f64>,
+    slope_unit: String,
+    compensated: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -102,17 +161,6 @@ struct JsonAverage {
     factor: usize,
     dt: f64,
     dropped: usize,
-}
-
-/// The units of the drift's coefficients `c[k]`: the rate unit per s^k.
-fn drift_units(rate_unit: &str, n: usize) -> Vec<String> {
-    (0..n)
-        .map(|k| match k {
-            0 => rate_unit.to_owned(),
-            1 => format!("{rate_unit} per s"),
-            k => format!("{rate_unit} per s^{k}"),
-        })
-        .collect()
 }
 
 impl From<&Preprocessed> for JsonPreprocess {
@@ -141,72 +189,39 @@ impl From<&Preprocessed> for JsonPreprocess {
                 dt: a.dt_s,
                 dropped: a.dropped,
             }),
+            gaps: l.gaps.map(|g| JsonGaps {
+                mode: g.mode.to_string(),
+                count: g.count,
+                missing: g.missing,
+                filled: g.filled,
+                segments: g.segments,
+                dropped: g.dropped,
+            }),
+            temperature: l.temperature.as_ref().map(|t| JsonTemperature {
+                column: t.column.clone(),
+                mean: t.mean,
+                min: t.min,
+                max: t.max,
+                correlation: t.correlation,
+                slope: t.slope,
+                slope_unit: format!("{} per {}", p.rate_unit, temperature_unit(t)),
+                compensated: t.compensated,
+            }),
         }
     }
 }
 
-/// `x` in plain notation to nine significant digits at most (`0.3`, not
-/// `0.30000000000000004`).
-fn plain(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let decimals = (8 - x.abs().log10().floor() as i32).clamp(0, 17) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_owned()
-    } else {
-        s
-    }
-}
-
 /// One line saying what was done, for stderr, the text and Markdown headers and the `#`
-/// lines of CSV.
+/// lines of CSV: the steps, then what was analysed (nothing but the temperature surveyed:
+/// the run as read).
 pub fn summary(p: &Preprocessed) -> String {
     let l = &p.log;
-    let mut parts = Vec::new();
-    if let Some(s) = l.trim_start_s {
-        parts.push(format!("first {} s trimmed", plain(s)));
-    }
-    if let Some(s) = l.trim_end_s {
-        parts.push(format!("last {} s trimmed", plain(s)));
-    }
-    if let Some(o) = &l.outliers {
-        let first: Vec<String> = o.positions.iter().take(5).map(usize::to_string).collect();
-        let at = if first.is_empty() {
-            String::new()
-        } else {
-            let more = if o.count > 5 { ", ..." } else { "" };
-            format!(" (samples {}{more})", first.join(", "))
-        };
-        parts.push(format!("{} outliers replaced{at}", o.count));
-    }
-    if let Some(d) = &l.detrend {
-        let units = drift_units(&p.rate_unit, d.coefficients.len());
-        let c: Vec<String> = d
-            .coefficients
-            .iter()
-            .zip(&units)
-            .enumerate()
-            .map(|(k, (c, u))| format!("c{k} = {c:.6e} {u}"))
-            .collect();
-        parts.push(format!(
-            "{} drift removed ({}, t from the first sample kept; {DRIFT_NOTE})",
-            d.kind,
-            c.join(", ")
-        ));
-    }
-    if let Some(a) = l.average {
-        parts.push(format!(
-            "averaged by {} (dt {} s, {} samples dropped)",
-            a.factor,
-            plain(a.dt_s),
-            a.dropped
-        ));
+    let steps = line(l, &p.rate_unit);
+    if !l.changes_samples() {
+        return steps;
     }
     format!(
-        "{}; {} of {} samples analysed, as a rate ({} at dt {} s read)",
-        parts.join("; "),
+        "{steps}; {} samples analysed, as a rate ({} samples of {} at dt {} s read)",
         l.samples_out,
         p.samples_read,
         p.input.as_str(),

@@ -79,10 +79,15 @@ pub struct ReportArgs {
     /// Write there (atomically) instead of stdout.
     #[arg(long, short)]
     output: Option<PathBuf>,
+    /// Preprocessing over the unit file's `[preprocess]` (each flag given replaces the
+    /// unit's and each run's own).
+    #[command(flatten)]
+    preprocess: super::preprocess_args::PreprocessArgs,
 }
 
 pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
-    let unit = read_unit(&a.unit)?;
+    let mut unit = read_unit(&a.unit)?;
+    a.preprocess.apply_to(&mut unit);
     let options = ReportOptions {
         analysis: AnalysisOptions {
             grid: a.taus.clone(),
@@ -98,7 +103,8 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
     };
     let curves = analyze_unit(&unit, &options.analysis)?;
     let report = report_from_curves(&unit, &curves, &options)?;
-    let settings = settings_lines(&options);
+    let mut settings = settings_lines(&options);
+    settings.extend(crate::export::preprocess::unit_lines(&unit, &curves));
     let figure = FigureOptions {
         width_mm: a.width_mm,
         height_mm: a.height_mm,

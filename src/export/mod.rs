@@ -6,6 +6,7 @@ mod atomic;
 pub mod curves;
 pub mod html;
 mod paper;
+pub mod preprocess;
 pub mod rounding;
 pub mod spectrum;
 pub mod tables;

@@ -35,6 +35,7 @@ fn curve() -> AllanVariance {
         kind: SampleKind::Rate,
         confidence: Some(0.6827),
         points,
+        preprocess: None,
     }
 }
 

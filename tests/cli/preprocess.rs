@@ -2,7 +2,7 @@
 //! engine's on the preprocessed rate, the input file is not touched, and bad parameters
 //! fail with a clear error.
 
-use allan_core::preprocess::{Detrend, Outliers, Preprocess, Span, preprocess};
+use allan_core::preprocess::{Detrend, Outliers, Prepared, Preprocess, Run, Span, preprocess};
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{AnalysisOptions, SampleKind, analyze_samples};
 use sha2::{Digest, Sha256};
@@ -98,7 +98,12 @@ fn analyze_preprocesses_logs_and_leaves_the_file_alone() {
         average: Some(2),
         ..Preprocess::default()
     };
-    let (r, dt, _) = preprocess(rate, DT, &steps).unwrap();
+    let Prepared {
+        rate: r,
+        dt_s: dt,
+        log: _,
+        ..
+    } = preprocess(Run::plain(rate, DT), &steps).unwrap();
     let want = analyze_samples(r, dt, SampleKind::Rate, 1.0, &AnalysisOptions::default()).unwrap();
     let avar: Vec<f64> = serde_json::from_value(ch["avar"].clone()).unwrap();
     // To the last bits serde_json's float reading keeps (it may round off by one unit).

@@ -42,7 +42,8 @@ fn spectrum_csv_is_the_runs_own_psd() {
     let s = &h.state().model.sources[0];
     let spec = &s.unit.spec;
     assert_eq!(spec.input, SampleKind::Increments);
-    let (columns, dt) = load_run(spec, 0, None).unwrap();
+    let run = load_run(spec, 0, None).unwrap();
+    let (columns, dt) = (run.columns, run.dt_s);
     let scale = spec.channels[FOG1].scale;
     let rate: Vec<f64> = columns[FOG1].iter().map(|v| v * scale / dt).collect();
     let want = welch(&rate, dt, segment_for(rate.len())).unwrap();

@@ -39,6 +39,10 @@ pub enum AnalysisError {
     Grid(#[from] GridError),
     #[error("the confidence level {0} must lie strictly between 0 and 1")]
     Level(f64),
+    #[error(
+        "the {0} estimator cannot be pooled over a run split at its gaps: choose one of the Allan family (oavar, avar, mvar, ohvar, hvar) or fill the gaps"
+    )]
+    Segments(&'static str),
     #[error("Theo1 needs an even averaging factor of at least 10, not m = {0}")]
     Theo1Factor(usize),
     #[error(
@@ -97,6 +101,8 @@ pub struct AllanVariance {
     pub kind: SampleKind,
     pub confidence: Option<f64>,
     pub points: Vec<AllanPoint>,
+    /// What was done to the samples before (none: the run as read).
+    pub preprocess: Option<crate::preprocess::PreprocessLog>,
 }
 
 /// The variance curve of raw `samples` (as loaded) with interval `dt_s`, kind and scale
@@ -206,6 +212,7 @@ pub(crate) fn from_phase(
         kind,
         confidence: options.confidence,
         points,
+        preprocess: None,
     })
 }
 

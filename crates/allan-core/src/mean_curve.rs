@@ -88,6 +88,7 @@ pub fn mean_curve(runs: &[&AllanVariance]) -> Result<AllanVariance, MeanCurveErr
         kind: first.kind,
         confidence: Some(level),
         points,
+        preprocess: None,
     })
 }
 

@@ -4,15 +4,17 @@
 
 use std::borrow::Borrow;
 
-use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
+use crate::analysis::{AllanVariance, AnalysisOptions};
 use crate::fit::{Fit, FitError, FitMethod, FitOptions, coefficient_uncertainty, fit_curve};
-use crate::load::{LoadError, Progress, load, sample_interval};
 use crate::model::{Term, TermSet};
 use crate::unit::{BiasLimit, UnitSpec};
 use crate::units::{report_unit, to_report};
 
 use crate::mean::spread;
 pub use crate::mean::{Dominant, MeanUncertainty, coverage_factor};
+pub use crate::prepare::{
+    ReportError, RunSamples, analyze_channel, analyze_run, analyze_unit, load_run,
+};
 
 /// What the report computes.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,25 +36,6 @@ impl Default for ReportOptions {
             bootstrap: 40,
         }
     }
-}
-
-/// Why a report failed; each names the run file and channel where that applies.
-#[derive(Debug, thiserror::Error)]
-pub enum ReportError {
-    #[error(transparent)]
-    Load(#[from] LoadError),
-    #[error("{run}: channel '{channel}': {source}")]
-    Analysis {
-        run: String,
-        channel: String,
-        source: AnalysisError,
-    },
-    #[error("{run}: channel '{channel}': {source}")]
-    Fit {
-        run: String,
-        channel: String,
-        source: FitError,
-    },
 }
 
 /// One characteristic of one channel by one method.
@@ -198,84 +181,6 @@ pub struct Report {
 /// Analyses every run of `unit` and builds its report.
 pub fn build_report(unit: &UnitSpec, options: &ReportOptions) -> Result<Report, ReportError> {
     report_from_curves(unit, &analyze_unit(unit, &options.analysis)?, options)
-}
-
-/// The variance curves of every run of `unit`, `curves[run][channel]`.
-/// Each run is analysed while the next one loads (the load's serial reading then overlaps
-/// the analysis), so at most two runs' samples are held at once.
-pub fn analyze_unit(
-    unit: &UnitSpec,
-    analysis: &AnalysisOptions,
-) -> Result<Vec<Vec<AllanVariance>>, ReportError> {
-    let runs = unit.runs.len();
-    let mut curves = Vec::with_capacity(runs);
-    let mut next = (runs > 0).then(|| load_run(unit, 0, None)).transpose()?;
-    for run in 0..runs {
-        let (columns, dt_s) = next.take().expect("loaded above");
-        let (analysed, loaded) = crate::util::par_join(
-            || analyze_run(unit, run, columns, dt_s, analysis),
-            || {
-                (run + 1 < runs)
-                    .then(|| load_run(unit, run + 1, None))
-                    .transpose()
-            },
-        );
-        curves.push(analysed?);
-        next = loaded?;
-    }
-    Ok(curves)
-}
-
-/// The channels of run `run` of `unit` (in the unit's channel order) and its sample
-/// interval (by [`sample_interval`]: the unit's, else the file's time column, else the
-/// unit's fallback).
-pub fn load_run(
-    unit: &UnitSpec,
-    run: usize,
-    progress: Option<&Progress>,
-) -> Result<(Vec<Vec<f64>>, f64), ReportError> {
-    let columns: Vec<String> = unit.channels.iter().map(|c| c.column.clone()).collect();
-    let path = &unit.runs[run];
-    let table = load(path, &unit.format, &unit.text, &columns, progress)?;
-    let (dt_s, _) = sample_interval(unit.dt_s, &table, unit.fallback_dt_s)?;
-    Ok((table.columns.into_iter().map(|c| c.values).collect(), dt_s))
-}
-
-/// The variance curve of each channel of run `run` (raw samples as loaded, in the unit's
-/// channel order), analysed in parallel.
-pub fn analyze_run(
-    unit: &UnitSpec,
-    run: usize,
-    columns: Vec<Vec<f64>>,
-    dt_s: f64,
-    analysis: &AnalysisOptions,
-) -> Result<Vec<AllanVariance>, ReportError> {
-    let jobs: Vec<(usize, Vec<f64>)> = columns.into_iter().enumerate().collect();
-    crate::util::par_map_into(jobs, |(channel, values)| {
-        analyze_channel(unit, run, channel, values, dt_s, analysis)
-    })
-    .into_iter()
-    .collect()
-}
-
-/// The variance curve of channel `channel` of run `run` from its raw samples as loaded
-/// (the unit's input kind and the channel's scale factor applied).
-pub fn analyze_channel(
-    unit: &UnitSpec,
-    run: usize,
-    channel: usize,
-    values: Vec<f64>,
-    dt_s: f64,
-    analysis: &AnalysisOptions,
-) -> Result<AllanVariance, ReportError> {
-    let spec = &unit.channels[channel];
-    analyze_samples(values, dt_s, unit.input, spec.scale, analysis).map_err(|source| {
-        ReportError::Analysis {
-            run: unit.runs[run].display().to_string(),
-            channel: spec.name.clone(),
-            source,
-        }
-    })
 }
 
 /// The report of `unit` from its analysed curves, `curves[run][channel]`: each fitted by

@@ -76,7 +76,7 @@ fn time_column_checks() {
     assert_eq!(
         err(&p),
         format!(
-            "{}: line 5: a gap in the time: 0.5 s after 0.2 s, where the sample interval is 0.1 s (ignore gaps to read on)",
+            "{}: line 5: a gap in the time: 0.5 s after 0.2 s, where the sample interval is 0.1 s (split or fill the gaps, or ignore them, to read on)",
             p.display()
         )
     );

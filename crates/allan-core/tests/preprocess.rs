@@ -3,11 +3,14 @@
 //! linear rate drift. After trimming, the outlier test and the drift removal, the fitted
 //! Q N B K are those of the clean run (trimmed alike); without them, they are not.
 
-use allan_core::preprocess::{Detrend, Outliers, Preprocess, Span, preprocess};
-use allan_core::sim::{NoiseSpec, simulate};
-use allan_core::{
-    AnalysisOptions, FitOptions, SampleKind, Series, Term, analyze, analyze_samples, fit_curve,
+use allan_core::load::Gap;
+use allan_core::preprocess::{
+    Detrend, GapMode, Outliers, Prepared, Preprocess, Run, Segments, Span, TempComp, preprocess,
+    rate_gaps,
 };
+use allan_core::segments::analyze_segments;
+use allan_core::sim::{NoiseSpec, simulate};
+use allan_core::{AnalysisOptions, FitOptions, SampleKind, Series, Term, analyze, fit_curve};
 
 const DT: f64 = 0.01;
 const LEN: usize = 1 << 19; // 1.46 h at 100 Hz
@@ -25,13 +28,36 @@ const SPIKES: [usize; 8] = [
 
 /// The fitted Q N B K of a rate series (u/s at `dt`).
 fn fitted(rate: Vec<f64>, dt: f64) -> [f64; 4] {
+    fitted_segments(rate, &Segments::whole(), dt)
+}
+
+/// The fitted Q N B K of a rate series in segments (pooled, [`analyze_segments`]).
+fn fitted_segments(rate: Vec<f64>, segments: &Segments, dt: f64) -> [f64; 4] {
     let opts = AnalysisOptions {
         confidence: None,
         ..Default::default()
     };
-    let curve = analyze_samples(rate, dt, SampleKind::Rate, 1.0, &opts).unwrap();
+    let curve = analyze_segments(rate, segments, dt, &opts).unwrap();
     let fit = fit_curve(&curve, &FitOptions::default()).unwrap();
     [Term::Q, Term::N, Term::B, Term::K].map(|t| fit.coefficients.get(t).unwrap_or(0.0))
+}
+
+/// `got` against `want` term by term, printed; the largest relative error.
+fn compare(label: &str, got: &[f64; 4], want: &[f64; 4], tolerance: &[f64; 4]) -> f64 {
+    let mut worst = 0.0f64;
+    for (i, name) in ["Q", "N", "B", "K"].iter().enumerate() {
+        let e = got[i] / want[i] - 1.0;
+        eprintln!(
+            "{label}: {name} {:.4e} vs clean {:.4e} ({:+.2} %)",
+            got[i],
+            want[i],
+            100.0 * e
+        );
+        if e.abs() >= tolerance[i] {
+            worst = worst.max(e.abs());
+        }
+    }
+    worst
 }
 
 fn clean_rate() -> Vec<f64> {
@@ -71,9 +97,16 @@ fn the_chain_gives_back_the_clean_runs_coefficients() {
         trim_start: chain.trim_start,
         ..Preprocess::default()
     };
-    let (reference, _, _) = preprocess(clean.clone(), DT, &trim_only).unwrap();
+    let Prepared {
+        rate: reference, ..
+    } = preprocess(Run::plain(clean.clone(), DT), &trim_only).unwrap();
     let want = fitted(reference, DT);
-    let (fixed, dt, log) = preprocess(dirty.clone(), DT, &chain).unwrap();
+    let Prepared {
+        rate: fixed,
+        dt_s: dt,
+        log,
+        ..
+    } = preprocess(Run::plain(dirty.clone(), DT), &chain).unwrap();
     let got = fitted(fixed, dt);
     let raw = fitted(dirty, DT);
     let truth = [SPEC.q, SPEC.n, SPEC.b, SPEC.k];
@@ -126,7 +159,11 @@ fn averaging_keeps_the_curve_at_its_taus() {
         average: Some(k),
         ..Preprocess::default()
     };
-    let (avg, dt, _) = preprocess(clean.clone(), DT, &p).unwrap();
+    let Prepared {
+        rate: avg,
+        dt_s: dt,
+        ..
+    } = preprocess(Run::plain(clean.clone(), DT), &p).unwrap();
     let opts = AnalysisOptions {
         confidence: None,
         ..Default::default()
@@ -142,4 +179,87 @@ fn averaging_keeps_the_curve_at_its_taus() {
         let e = (pb.avar / pa.avar - 1.0).abs();
         assert!(e < 3.0 * pb.rel_error, "m {}: {e}", pb.m);
     }
+}
+
+/// The same run with a temperature term (25 degC +- 1.5 degC over a 20-minute cycle, the
+/// rate 2e-3 u/s per degC) and a gap of 30 s lost at 66.7 min, besides the warm-up, spikes
+/// and drift: trimmed, split at the gap (or filled), cleared of spikes, compensated for
+/// temperature and detrended, Q N B K are the clean run's (trimmed alike, no gap); without
+/// the chain (the gap read on over) they are not. (A gap halfway through leaves no segment
+/// long enough for the longest tau: K then rests on shorter ones; README gives the figure.)
+#[test]
+fn the_chain_with_a_temperature_term_and_a_gap() {
+    for mode in [GapMode::Split, GapMode::Fill] {
+        chain_with_a_temperature_term_and_a_gap(mode);
+    }
+}
+
+fn chain_with_a_temperature_term_and_a_gap(mode: GapMode) {
+    let clean = clean_rate();
+    let temp: Vec<f64> = (0..LEN)
+        .map(|i| 25.0 + 1.5 * (i as f64 * DT * std::f64::consts::TAU / 1200.0).sin())
+        .collect();
+    let mut dirty = corrupted(&clean);
+    for (r, t) in dirty.iter_mut().zip(&temp) {
+        *r += 2e-3 * (t - 25.0);
+    }
+    let (gap_at, lost) = (400_000, 3_000);
+    let cut = |v: &[f64]| -> Vec<f64> { [&v[..gap_at], &v[gap_at + lost..]].concat() };
+    let run = Run {
+        rate: cut(&dirty),
+        dt_s: DT,
+        gaps: rate_gaps(
+            &[Gap {
+                row: gap_at,
+                missing: lost,
+            }],
+            SampleKind::Rate,
+        ),
+        temperature: Some(("T_degC".into(), cut(&temp))),
+    };
+    let chain = Preprocess {
+        trim_start: Some(Span::Seconds(10.0 * WARMUP_S)),
+        gaps: Some(mode),
+        outliers: Some(Outliers::new(6.0, 1000).unwrap()),
+        temp_comp: Some(TempComp::Linear),
+        detrend: Some(Detrend::Linear),
+        ..Preprocess::default()
+    };
+    let raw_rate = run.rate.clone();
+    let out = preprocess(run, &chain).unwrap();
+    let t = out.log.temperature.clone().unwrap();
+    let g = out.log.gaps.unwrap();
+    let segments = if mode == GapMode::Split { 2 } else { 1 };
+    assert_eq!((g.count, g.missing, g.segments), (1, lost, segments));
+    assert!(
+        (t.slope.unwrap() / 2e-3 - 1.0).abs() < 0.02,
+        "slope {:?}",
+        t.slope
+    );
+    let Prepared {
+        rate: reference, ..
+    } = preprocess(
+        Run::plain(clean, DT),
+        &Preprocess {
+            trim_start: chain.trim_start,
+            ..Preprocess::default()
+        },
+    )
+    .unwrap();
+    let want = fitted(reference, DT);
+    let got = fitted_segments(out.rate, &out.segments, out.dt_s);
+    let raw = fitted(raw_rate, DT);
+    let tolerance = [0.01, 0.01, 0.05, 0.3];
+    let worst = compare(
+        &format!("after the chain ({mode})"),
+        &got,
+        &want,
+        &tolerance,
+    );
+    assert_eq!(worst, 0.0, "a term beyond its tolerance by {worst}");
+    let without = compare("without it", &raw, &want, &[0.0; 4]);
+    assert!(
+        without > 0.5,
+        "without the chain the fit is off by {without}"
+    );
 }

@@ -124,6 +124,7 @@ fn white_curve(n: f64) -> allan_core::AllanVariance {
         kind: allan_core::SampleKind::Rate,
         confidence: None,
         points,
+        preprocess: None,
     }
 }
 
@@ -214,6 +215,8 @@ fn white_unit(
         format: Default::default(),
         text: Default::default(),
         runs: vec!["a.csv".into(), "b.csv".into()],
+        preprocess: Default::default(),
+        run_preprocess: Vec::new(),
         channels: vec![allan_core::unit::ChannelSpec {
             name: "gx".into(),
             sensor: allan_core::units::SensorKind::Gyro,

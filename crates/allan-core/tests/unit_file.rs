@@ -166,3 +166,58 @@ fn a_written_unit_reads_back_the_same() {
     let same = parse_unit(&text, &d.path().join("unit2.toml")).unwrap();
     assert_eq!(same.channels, original.channels);
 }
+
+/// A unit's `[preprocess]`, a run's own steps and the temperature column read as the
+/// CLI's flags do, and are written back as read.
+#[test]
+fn preprocessing_steps_read_and_write_back() {
+    use allan_core::preprocess::{Detrend, GapMode, Outliers, Span, TempComp};
+    let d = dir_with_runs();
+    let text = EXAMPLE
+        .replacen(
+            r#"runs = ["run1.csv", "run2.csv"]"#,
+            r#"runs = ["run1.csv", { file = "run2.csv", preprocess = { trim_start = "5000samples", detrend = "quadratic" } }]
+temperature_column = "T_degC"
+
+[preprocess]
+trim_start = "10min"
+outliers = "mad:6"
+detrend = "linear"
+average = 2
+gaps = "split"
+temp_comp = "linear""#,
+            1,
+        );
+    assert_ne!(text, EXAMPLE);
+    let u = parse_unit(&text, &d.path().join("unit.toml")).unwrap();
+    assert_eq!(u.preprocess.trim_start, Some(Span::Seconds(600.0)));
+    assert_eq!(
+        u.preprocess.outliers,
+        Some(Outliers::new(6.0, 1000).unwrap())
+    );
+    assert_eq!(u.preprocess.gaps, Some(GapMode::Split));
+    assert_eq!(u.preprocess.temp_comp, Some(TempComp::Linear));
+    assert_eq!(u.text.temperature_column.as_deref(), Some("T_degC"));
+    // Gaps split are read on over.
+    assert!(u.text.ignore_gaps);
+    // Run 2's own steps over the unit's, the rest the unit's.
+    let second = u.steps(1);
+    assert_eq!(second.trim_start, Some(Span::Samples(5000)));
+    assert_eq!(second.detrend, Some(Detrend::Quadratic));
+    assert_eq!(second.average, Some(2));
+    assert_eq!(u.steps(0), u.preprocess);
+    let written = allan_core::unit::to_toml(&u, d.path()).unwrap();
+    let again = parse_unit(&written, &d.path().join("again.toml")).unwrap();
+    assert_eq!(again.preprocess, u.preprocess, "{written}");
+    assert_eq!(again.run_preprocess, u.run_preprocess, "{written}");
+    assert_eq!(again.text, u.text);
+    // A step that does not read names its key and the run.
+    let bad = text.replacen(r#"detrend = "quadratic""#, r#"detrend = "cubic""#, 1);
+    let e = parse_unit(&bad, &d.path().join("unit.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("run 'run2.csv': preprocess: detrend = \"cubic\""),
+        "{e}"
+    );
+}

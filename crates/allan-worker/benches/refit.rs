@@ -13,6 +13,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 /// The bench's messages: the unit opened, the fits of a curve.
 #[derive(Debug)]
+#[allow(clippy::large_enum_variant, reason = "a benchmark's few messages")]
 enum Msg {
     Unit(Result<LoadedUnit, WorkerError>),
     Fits(Result<Vec<Fit>, WorkerError>),

@@ -130,7 +130,9 @@ fn analyse(
         load_run(&spec, run, Some(&progress)).map_err(WorkerError::from)
     };
     // Each channel is handed back as soon as it is analysed (the window draws it then).
-    let analyse_run = |run: usize, columns: Vec<Vec<f64>>, dt_s: f64| {
+    let analyse_run = |run: usize, mut samples: allan_core::report::RunSamples| {
+        let columns = std::mem::take(&mut samples.columns);
+        let dt_s = samples.dt_s;
         ctx.progress(
             &format!("analysing {} ({}/{runs})", name(run), run + 1),
             (run as f32 + 0.8) / runs as f32,
@@ -158,7 +160,7 @@ fn analyse(
                         .map(|w| (w[1] - w[0]) * c.scale / dt_s)
                         .collect()
                 });
-                let curve = analyze_channel(&spec, run, channel, values, dt_s, analysis)?;
+                let curve = analyze_channel(&spec, run, channel, values, &samples, analysis)?;
                 let data = ChannelRun {
                     curve: Arc::new(curve),
                     envelope,
@@ -187,9 +189,9 @@ fn analyse(
     // Each run is analysed while the next one loads (as the report does).
     let mut next = (runs > 0).then(|| load(0)).transpose()?;
     for run in 0..runs {
-        let (columns, dt_s) = next.take().expect("loaded above");
+        let samples = next.take().expect("loaded above");
         let (analysed, loaded) = rayon::join(
-            || analyse_run(run, columns, dt_s),
+            || analyse_run(run, samples),
             || (run + 1 < runs).then(|| load(run + 1)).transpose(),
         );
         out.push(analysed?);

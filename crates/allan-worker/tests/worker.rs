@@ -16,6 +16,10 @@ use allan_worker::{Event, LoadedUnit, OpenPart, Slot, WorkerError};
 
 /// The tests' messages: each job's typed result.
 #[derive(Debug)]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "a test's messages, a few per test"
+)]
 enum Msg {
     Unit(Result<LoadedUnit, WorkerError>),
     Part(OpenPart),
@@ -177,6 +181,8 @@ fn errors_and_panics_come_back_as_events() {
         format: Default::default(),
         text: Default::default(),
         runs: vec![bad.clone()],
+        preprocess: Default::default(),
+        run_preprocess: Vec::new(),
         channels: ["gx", "gy"]
             .map(|c| allan_core::unit::ChannelSpec {
                 name: c.into(),
@@ -333,9 +339,12 @@ fn jobs_give_the_engines_numbers() {
         assert!(std::sync::Arc::ptr_eq(&data.curve, &done.curve));
     }
     let spec = read_unit(&sample_unit()).unwrap();
-    let (cols, dt) = load_run(&spec, 1, None).unwrap();
-    assert_eq!(unit.runs[1].channels[5].envelope.len(), cols[5].len());
-    let direct = analyze_run(&spec, 1, cols, dt, &AnalysisOptions::default()).unwrap();
+    let samples = load_run(&spec, 1, None).unwrap();
+    assert_eq!(
+        unit.runs[1].channels[5].envelope.len(),
+        samples.columns[5].len()
+    );
+    let direct = analyze_run(&spec, 1, samples, &AnalysisOptions::default()).unwrap();
     for (c, d) in unit.runs[1].channels.iter().zip(&direct) {
         assert_eq!(*c.curve, *d);
     }

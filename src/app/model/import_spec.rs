@@ -127,6 +127,8 @@ impl ImportSpec {
             format: Default::default(),
             text: self.text.clone(),
             runs: self.files.clone(),
+            preprocess: Default::default(),
+            run_preprocess: Vec::new(),
             channels: used
                 .iter()
                 .map(|c| ChannelSpec {

@@ -269,7 +269,7 @@ impl Jobs {
         let analysis = settings.analysis.options();
         match what {
             Opening::UnitFile(path) => self.run_open(open, jobs::open_unit(path, analysis)),
-            Opening::Import(spec) => self.run_open(open, jobs::open_spec(spec, analysis)),
+            Opening::Import(spec) => self.run_open(open, jobs::open_spec(*spec, analysis)),
         }
     }
 

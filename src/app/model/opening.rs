@@ -13,7 +13,7 @@ use crate::app::model::import_spec::ImportSpec;
 pub enum Opening {
     UnitFile(PathBuf),
     /// Data files as the import dialog set them up (or ROS bags as an IMU unit).
-    Import(UnitSpec),
+    Import(Box<UnitSpec>),
 }
 
 /// Paths to open, sorted by what they are (absolute paths).
@@ -50,7 +50,7 @@ pub fn sort(paths: Vec<PathBuf>) -> Sorted {
 /// ROS bags as the runs of one IMU unit: six channels of `topic`, else of each bag's
 /// only Imu topic.
 pub fn bags(paths: &[PathBuf], topic: Option<String>) -> Opening {
-    Opening::Import(imu_unit(paths, topic))
+    Opening::Import(Box::new(imu_unit(paths, topic)))
 }
 
 /// The open job for `paths`: imported as `import` says, else bags as an IMU unit (a
@@ -59,7 +59,7 @@ pub fn of(paths: &[PathBuf], import: Option<&ImportSpec>) -> Result<Opening, Str
     match import {
         Some(spec) => spec
             .unit()
-            .map(Opening::Import)
+            .map(|s| Opening::Import(Box::new(s)))
             .map_err(|e| format!("Could not open {}: {e}", names(paths))),
         None if !paths.is_empty() && paths.iter().all(|p| is_bag(p)) => Ok(bags(paths, None)),
         None => paths

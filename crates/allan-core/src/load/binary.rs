@@ -239,5 +239,7 @@ pub(super) fn read(
         time_jitter: None,
         notes: Vec::new(),
         topic: None,
+        gaps: Vec::new(),
+        temperature: None,
     })
 }

@@ -22,7 +22,8 @@ pub use binary::{BinaryFormat, SampleType};
 pub use preview::{ColumnSurvey, PREVIEW_ROWS, Preview, preview};
 pub use time::{TimeSurvey, survey_times};
 pub use types::{
-    Column, Delimiter, DtSource, LoadError, Progress, Table, TextOptions, sample_interval,
+    Column, Delimiter, DtSource, Gap, LoadError, Progress, Table, TextOptions, gaps_of,
+    sample_interval,
 };
 
 /// How to read a file.

@@ -34,6 +34,8 @@ pub struct Preview {
     /// Every column of the file, the time column included.
     pub names: Vec<String>,
     pub time_column: Option<String>,
+    /// The temperature column (named like one, or asked for), left out of `columns`.
+    pub temperature_column: Option<String>,
     /// The first data rows, field by field as split.
     pub first_rows: Vec<Vec<String>>,
     /// Data rows in the file.
@@ -100,6 +102,7 @@ pub fn preview(path: &Path, opts: &TextOptions) -> Result<Preview, LoadError> {
             .as_ref()
             .and_then(|_| survey_times(&times, &time_lines)),
         time_column: table.time_column,
+        temperature_column: table.temperature.map(|c| c.name),
         first_rows,
         rows,
         columns,

@@ -8,9 +8,10 @@ use super::memory::{ROOM_EVERY, check_room};
 use super::parallel::{Rest, parse_parallel};
 use super::rows::{RowParser, Sink, next_line, parse_number, split};
 use super::stream::open;
-use super::time::{TIME_NAMES, check};
+use super::time::{TEMPERATURE_NAMES, TIME_NAMES, check};
 use super::types::{
-    Column, Delimiter, LoadError, MAX_LINE_BYTES, Progress, Table, TextOptions, no_column, select,
+    Column, Delimiter, LoadError, MAX_LINE_BYTES, Progress, Table, TextOptions, gaps_of, no_column,
+    select,
 };
 
 /// Plain files at least this large are parsed on all threads.
@@ -91,6 +92,9 @@ pub(super) fn read(
         })?;
         table.dt_s = timing.map(|t| t.0);
         table.time_jitter = timing.map(|t| t.1);
+        if let Some((dt_s, _)) = timing {
+            table.gaps = gaps_of(&times, dt_s);
+        }
     }
     Ok(table)
 }
@@ -167,20 +171,35 @@ pub(super) fn read_rows(
             .position(|h| TIME_NAMES.iter().any(|n| n.eq_ignore_ascii_case(h))),
         None => None,
     };
+    // The temperature: the column asked for, else one named like it that is not asked for
+    // as a channel.
+    let temperature_index = match &opts.temperature_column {
+        Some(t) => {
+            Some(select(&header, std::slice::from_ref(t)).map_err(no_column(path, &header))?[0])
+        }
+        None if has_header => header.iter().position(|h| {
+            TEMPERATURE_NAMES
+                .iter()
+                .any(|n| n.eq_ignore_ascii_case(h.trim()))
+                && !columns.iter().any(|c| c == h)
+        }),
+        None => None,
+    };
+    let is_channel = |i: usize| Some(i) != time_index && Some(i) != temperature_index;
     let channel_header: Vec<String> = header
         .iter()
         .enumerate()
-        .filter(|(i, _)| Some(*i) != time_index)
+        .filter(|(i, _)| is_channel(*i))
         .map(|(_, h)| h.clone())
         .collect();
-    let chosen: Vec<usize> = {
+    let mut chosen: Vec<usize> = {
         let pick = select(&channel_header, columns).map_err(no_column(path, &channel_header))?;
         // Back to indices of the full row.
-        let full: Vec<usize> = (0..header.len())
-            .filter(|&i| Some(i) != time_index)
-            .collect();
+        let full: Vec<usize> = (0..header.len()).filter(|&i| is_channel(i)).collect();
         pick.into_iter().map(|i| full[i]).collect()
     };
+    // The temperature is read as one more column, taken apart below.
+    chosen.extend(temperature_index);
     let mut out: Vec<Column> = chosen
         .iter()
         .map(|&i| Column {
@@ -234,6 +253,7 @@ pub(super) fn read_rows(
     for (col, v) in out.iter_mut().zip(values) {
         col.values = v;
     }
+    let temperature = temperature_index.and_then(|_| out.pop());
     if out.first().is_none_or(|c| c.values.is_empty()) && times.is_empty() {
         return Err(LoadError::NoRows { path: pb() });
     }
@@ -246,6 +266,8 @@ pub(super) fn read_rows(
             time_jitter: None,
             notes: Vec::new(),
             topic: None,
+            gaps: Vec::new(),
+            temperature,
         },
         times,
         time_lines,

@@ -13,6 +13,20 @@ pub(super) const TIME_NAMES: [&str; 9] = [
     "seconds",
 ];
 
+/// Header names taken for a temperature column (compared without case).
+pub(super) const TEMPERATURE_NAMES: [&str; 10] = [
+    "temp",
+    "temperature",
+    "t_degc",
+    "temp_c",
+    "temp_degc",
+    "temperature_c",
+    "temperature_degc",
+    "temp(c)",
+    "temperature (degc)",
+    "imu_temp",
+];
+
 /// Interval and jitter of `times` (one per data row, read from `lines`). A step that is not
 /// positive is an error; so is a step over 1.5 intervals (a gap) unless `ignore_gaps`.
 /// Returns `(dt, jitter)` with `jitter = max |step - dt| / dt` over the regular steps.
@@ -42,7 +56,7 @@ pub(super) fn check(
         return Err((
             line,
             format!(
-                "a gap in the time: {} s after {} s, where the sample interval is {} s (ignore gaps to read on)",
+                "a gap in the time: {} s after {} s, where the sample interval is {} s (split or fill the gaps, or ignore them, to read on)",
                 times[i],
                 times[i - 1],
                 s.dt_s

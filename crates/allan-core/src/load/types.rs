@@ -25,8 +25,13 @@ pub struct TextOptions {
     /// The time column (name or 1-based number); `None` takes a column named like a time
     /// (t, time, `time_s`, timestamp, sec, ...) if there is one.
     pub time_column: Option<String>,
-    /// Read on over gaps in the time column instead of failing.
+    /// Read on over gaps in the time column instead of failing (each is listed in
+    /// [`Table::gaps`]).
     pub ignore_gaps: bool,
+    /// The temperature column (name or 1-based number); `None` takes a column named like
+    /// one (temp, temperature, `T_degC`, ...) if there is one and it is not asked for as a
+    /// channel.
+    pub temperature_column: Option<String>,
     /// Longest line read (bytes); `None`: [`MAX_LINE_BYTES`]. A longer one is an error: a
     /// line without an end is never buffered whole.
     pub max_line_bytes: Option<usize>,
@@ -66,6 +71,31 @@ pub struct Table {
     pub notes: Vec<String>,
     /// The bag topic read.
     pub topic: Option<String>,
+    /// Gaps in the time column, read on over (`ignore_gaps`), in row order.
+    pub gaps: Vec<Gap>,
+    /// The temperature column, when the file has one.
+    pub temperature: Option<Column>,
+}
+
+/// A gap in a time column: before data row `row` (0-based), `missing` samples are absent
+/// (the step over the interval, less one, rounded).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Gap {
+    pub row: usize,
+    pub missing: usize,
+}
+
+/// The gaps of `times` (one per row) at interval `dt_s`: steps over 1.5 intervals.
+pub fn gaps_of(times: &[f64], dt_s: f64) -> Vec<Gap> {
+    times
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[1] - w[0] > 1.5 * dt_s)
+        .map(|(i, w)| Gap {
+            row: i + 1,
+            missing: (((w[1] - w[0]) / dt_s).round() as usize).saturating_sub(1),
+        })
+        .collect()
 }
 
 /// Progress of a load: called with (bytes read, total bytes of the file), and a flag that
@@ -316,6 +346,8 @@ mod tests {
             time_jitter: None,
             notes: Vec::new(),
             topic: None,
+            gaps: Vec::new(),
+            temperature: None,
         }
     }
 

@@ -1,6 +1,7 @@
 //! The preprocessing steps, each on a rate series (see the module's documentation).
 
-use super::{Detrend, Outliers, PreprocessError};
+use super::gaps::Segments;
+use super::spec::{Detrend, Outliers, PreprocessError};
 
 /// `rate` without its first `start` and last `end` samples; at least 2 must stay.
 pub fn trim(mut rate: Vec<f64>, start: usize, end: usize) -> Result<Vec<f64>, PreprocessError> {
@@ -96,6 +97,17 @@ fn quantised_scale(block: &[f64], median: f64) -> f64 {
 /// where the normal equations are well conditioned (odd sums of x vanish), then expanded
 /// into powers of t.
 pub fn detrend(rate: &mut [f64], dt_s: f64, kind: Detrend) -> Result<Vec<f64>, PreprocessError> {
+    detrend_segments(rate, dt_s, kind, &Segments::whole())
+}
+
+/// [`detrend`] of a run split at its gaps: each sample at its own time (the gaps'
+/// missing samples counted), so the polynomial is that of the whole run's time.
+pub fn detrend_segments(
+    rate: &mut [f64],
+    dt_s: f64,
+    kind: Detrend,
+    segments: &Segments,
+) -> Result<Vec<f64>, PreprocessError> {
     let n = rate.len();
     let degree = kind.degree();
     if n < degree + 2 {
@@ -105,9 +117,11 @@ pub fn detrend(rate: &mut [f64], dt_s: f64, kind: Detrend) -> Result<Vec<f64>, P
             samples: n,
         });
     }
-    let c = (n - 1) as f64 / 2.0;
-    let h = c.max(1.0);
-    let x = |i: usize| (i as f64 - c) / h;
+    let pos = |i: usize| segments.position(i);
+    let (first, last) = (pos(0), pos(n - 1));
+    let c = (first + last) / 2.0;
+    let h = ((last - first) / 2.0).max(1.0);
+    let x = |i: usize| (pos(i) - c) / h;
     // Sums of x^k (k = 0..4) and of x^k r (k = 0..2).
     let (mut sx, mut sr) = ([0.0f64; 5], [0.0f64; 3]);
     for (i, &r) in rate.iter().enumerate() {

@@ -173,8 +173,14 @@ fn the_chain_logs_what_it_did_in_the_runs_own_positions() {
         outliers: Some(Outliers::new(6.0, 1000).unwrap()),
         detrend: Some(Detrend::Linear),
         average: Some(4),
+        ..Preprocess::default()
     };
-    let (out, dt_out, log) = preprocess(rate, dt, &p).unwrap();
+    let Prepared {
+        rate: out,
+        dt_s: dt_out,
+        log,
+        ..
+    } = preprocess(Run::plain(rate, dt), &p).unwrap();
     assert_eq!(log.samples_in, 50_000);
     assert_eq!(log.trim_start_s, Some(100.0));
     assert_eq!(log.trim_end_s, Some(10.0));

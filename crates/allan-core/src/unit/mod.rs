@@ -6,12 +6,14 @@ use std::path::{Path, PathBuf};
 
 use serde::Deserialize;
 
+mod steps;
 mod write;
 
 pub use write::{WriteUnitError, to_toml};
 
 use crate::load::{BinaryFormat, Delimiter, Format, TextOptions};
 use crate::model::Term;
+use crate::preprocess::Preprocess;
 use crate::series::SampleKind;
 use crate::units::{RateUnit, SensorKind};
 
@@ -32,6 +34,21 @@ pub struct UnitSpec {
     /// Run files, resolved against the TOML's folder.
     pub runs: Vec<PathBuf>,
     pub channels: Vec<ChannelSpec>,
+    /// The preprocessing of every run (`[preprocess]`).
+    pub preprocess: Preprocess,
+    /// Each run's own steps, over the unit's (empty where it has none; as long as `runs`
+    /// or empty).
+    pub run_preprocess: Vec<Preprocess>,
+}
+
+impl UnitSpec {
+    /// The steps applied to run `run`: the unit's, each replaced by the run's own.
+    pub fn steps(&self, run: usize) -> Preprocess {
+        match self.run_preprocess.get(run) {
+            Some(own) => self.preprocess.overridden_by(own),
+            None => self.preprocess.clone(),
+        }
+    }
 }
 
 /// One channel of the unit.
@@ -100,6 +117,7 @@ struct RawUnit {
     name: Option<String>,
     dt: Option<f64>,
     time_column: Option<String>,
+    temperature_column: Option<String>,
     #[serde(default)]
     ignore_gaps: bool,
     input: Option<String>,
@@ -109,7 +127,8 @@ struct RawUnit {
     binary: Option<String>,
     /// The `sensor_msgs/Imu` topic of bag runs.
     topic: Option<String>,
-    runs: Vec<String>,
+    runs: Vec<steps::RawRun>,
+    preprocess: Option<steps::RawSteps>,
     #[serde(rename = "channel")]
     channels: Vec<RawChannel>,
 }
@@ -179,7 +198,21 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
         _ => {}
     }
     let base = path.parent().unwrap_or(Path::new("."));
-    let runs: Vec<PathBuf> = raw.runs.iter().map(|r| base.join(r)).collect();
+    let runs: Vec<PathBuf> = raw.runs.iter().map(|r| base.join(r.file())).collect();
+    let preprocess = match &raw.preprocess {
+        Some(s) => s
+            .steps()
+            .map_err(|e| invalid(format!("[preprocess]: {e}")))?,
+        None => Preprocess::default(),
+    };
+    let run_preprocess: Vec<Preprocess> = raw
+        .runs
+        .iter()
+        .map(steps::RawRun::steps)
+        .collect::<Result<_, _>>()
+        .map_err(invalid)?;
+    // Gaps are read on over where they are split or filled.
+    let gap_mode = preprocess.gaps.is_some() || run_preprocess.iter().any(|p| p.gaps.is_some());
     #[cfg(feature = "bags")]
     let bags = raw.topic.is_some() || runs.iter().any(|r| crate::load::bag::is_bag(r));
     #[cfg(not(feature = "bags"))]
@@ -215,7 +248,7 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
         },
         None => Format::Text,
     };
-    for (r, resolved) in raw.runs.iter().zip(&runs) {
+    for (r, resolved) in raw.runs.iter().map(steps::RawRun::file).zip(&runs) {
         // A ROS 2 bag may be a folder.
         if !(resolved.is_file() || bags && resolved.is_dir()) {
             return Err(invalid(format!(
@@ -305,11 +338,14 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
             decimal_comma: raw.decimal_comma,
             header: raw.header,
             time_column: raw.time_column,
-            ignore_gaps: raw.ignore_gaps,
+            temperature_column: raw.temperature_column,
+            ignore_gaps: raw.ignore_gaps || gap_mode,
             max_line_bytes: None,
         },
         runs,
         channels,
+        preprocess,
+        run_preprocess,
     })
 }
 
@@ -361,5 +397,7 @@ pub fn imu_unit(runs: &[PathBuf], topic: Option<String>) -> UnitSpec {
         },
         runs: runs.to_vec(),
         channels,
+        preprocess: Preprocess::default(),
+        run_preprocess: Vec::new(),
     }
 }

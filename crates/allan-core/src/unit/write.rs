@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::UnitSpec;
+use super::steps::{RawRun, RawSteps};
 use crate::load::{Delimiter, Format};
 use crate::model::Term;
 use crate::series::SampleKind;
@@ -27,6 +28,8 @@ struct OutUnit {
     dt: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     time_column: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    temperature_column: Option<String>,
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     ignore_gaps: bool,
     input: &'static str,
@@ -40,7 +43,9 @@ struct OutUnit {
     binary: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     topic: Option<String>,
-    runs: Vec<String>,
+    runs: Vec<RawRun>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    preprocess: Option<RawSteps>,
     #[serde(rename = "channel")]
     channels: Vec<OutChannel>,
 }
@@ -87,6 +92,7 @@ pub fn to_toml(unit: &UnitSpec, base: &Path) -> Result<String, WriteUnitError> {
         name: unit.name.clone(),
         dt: unit.dt_s,
         time_column: unit.text.time_column.clone(),
+        temperature_column: unit.text.temperature_column.clone(),
         ignore_gaps: unit.text.ignore_gaps,
         input: match unit.input {
             SampleKind::Increments => "increments",
@@ -101,8 +107,19 @@ pub fn to_toml(unit: &UnitSpec, base: &Path) -> Result<String, WriteUnitError> {
         runs: unit
             .runs
             .iter()
-            .map(|r| relative(r, base))
-            .collect::<Result<_, _>>()?,
+            .enumerate()
+            .map(|(i, r)| {
+                let file = relative(r, base)?;
+                Ok(match unit.run_preprocess.get(i).and_then(RawSteps::of) {
+                    Some(steps) => RawRun::WithSteps {
+                        file,
+                        preprocess: Some(steps),
+                    },
+                    None => RawRun::File(file),
+                })
+            })
+            .collect::<Result<_, WriteUnitError>>()?,
+        preprocess: RawSteps::of(&unit.preprocess),
         channels: unit
             .channels
             .iter()

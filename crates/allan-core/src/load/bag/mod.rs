@@ -11,7 +11,7 @@ mod mcap_reader;
 use std::path::{Path, PathBuf};
 
 use super::time::{interval, survey_times};
-use super::types::{Column, LoadError, Table};
+use super::types::{Column, LoadError, Table, gaps_of};
 use containers::Topic;
 
 /// The channels of an IMU topic, in this order.
@@ -322,7 +322,7 @@ pub fn read(
     if let Some(&(m, step)) = s.gaps.first() {
         if !ignore_gaps {
             return Err(err(format!(
-                "message {m}: a gap of {:.3} ms in the {clock} where the interval is {:.3} ms ({} gaps, about {dropped} messages dropped; ignore gaps to read on)",
+                "message {m}: a gap of {:.3} ms in the {clock} where the interval is {:.3} ms ({} gaps, about {dropped} messages dropped; split or fill the gaps, or ignore them, to read on)",
                 step * 1e3,
                 s.dt_s * 1e3,
                 s.gaps.len()
@@ -388,5 +388,7 @@ pub fn read(
         time_jitter: Some(jitter),
         notes,
         topic: Some(name),
+        gaps: gaps_of(&times, dt_s),
+        temperature: None,
     })
 }

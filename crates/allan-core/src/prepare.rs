@@ -1,0 +1,204 @@
+//! One channel of one run from its samples as loaded to its variance curve, through the
+//! preprocessing steps asked for: the one path of the CLI, the report and the window.
+
+use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
+use crate::fit::FitError;
+use crate::load::{Column, Gap, LoadError, Progress, load, sample_interval};
+use crate::preprocess::{GapMode, Preprocess, PreprocessError, Run, preprocess};
+use crate::segments::analyze_segments;
+use crate::series::{SampleKind, Series};
+use crate::unit::UnitSpec;
+
+/// A channel's samples as loaded, with what the file says about the run.
+#[derive(Debug, Clone)]
+pub struct ChannelSamples<'a> {
+    pub values: Vec<f64>,
+    pub dt_s: f64,
+    pub kind: SampleKind,
+    /// Physical units per code.
+    pub scale: f64,
+    /// The gaps of the file's time column (read on over).
+    pub gaps: &'a [Gap],
+    /// The file's temperature column.
+    pub temperature: Option<&'a Column>,
+}
+
+/// Why a channel could not be analysed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PrepareError {
+    #[error(transparent)]
+    Preprocess(#[from] PreprocessError),
+    #[error(transparent)]
+    Analysis(#[from] AnalysisError),
+}
+
+/// A channel's variance curve after `steps` (its `preprocess` log set when a step was
+/// applied or the file has a temperature column), and with `keep_rate` the rate it was
+/// computed from (physical unit/s; a run split at gaps keeps none: its segments are not
+/// one series).
+pub fn analyze_channel_samples(
+    c: ChannelSamples<'_>,
+    steps: &Preprocess,
+    options: &AnalysisOptions,
+    keep_rate: bool,
+) -> Result<(AllanVariance, Option<Vec<f64>>), PrepareError> {
+    let rate_of = |values: Vec<f64>| -> Result<Vec<f64>, AnalysisError> {
+        Ok(Series::new(values, c.dt_s, c.kind)?
+            .with_scale(c.scale)?
+            .rate())
+    };
+    if steps.is_empty() {
+        // The run as read; a temperature column is surveyed beside it.
+        let rate = (keep_rate || c.temperature.is_some())
+            .then(|| rate_of(c.values.clone()))
+            .transpose()?;
+        let log = match (c.temperature, &rate) {
+            (Some(t), Some(r)) => {
+                let run = Run::new(r.clone(), c.dt_s, c.kind, c.gaps, Some(t));
+                Some(preprocess(run, steps)?.log)
+            }
+            _ => None,
+        };
+        let mut curve = analyze_samples(c.values, c.dt_s, c.kind, c.scale, options)?;
+        curve.preprocess = log;
+        return Ok((curve, rate.filter(|_| keep_rate)));
+    }
+    let run = Run::new(rate_of(c.values)?, c.dt_s, c.kind, c.gaps, c.temperature);
+    let prepared = preprocess(run, steps)?;
+    let split = steps.gaps == Some(GapMode::Split) && prepared.segments.starts.len() > 1;
+    let rate = (keep_rate && !split).then(|| prepared.rate.clone());
+    let mut curve = analyze_segments(prepared.rate, &prepared.segments, prepared.dt_s, options)?;
+    curve.preprocess = Some(prepared.log);
+    Ok((curve, rate))
+}
+
+/// Why a report failed; each names the run file and channel where that applies.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    #[error("{run}: channel '{channel}': {source}")]
+    Analysis {
+        run: String,
+        channel: String,
+        source: PrepareError,
+    },
+    #[error("{run}: channel '{channel}': {source}")]
+    Fit {
+        run: String,
+        channel: String,
+        source: FitError,
+    },
+}
+
+/// One run of a unit as loaded: each channel's samples (in the unit's channel order), the
+/// sample interval, and what the file says about the run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSamples {
+    pub columns: Vec<Vec<f64>>,
+    /// By [`sample_interval`]: the unit's, else the file's time column, else the unit's
+    /// fallback.
+    pub dt_s: f64,
+    pub gaps: Vec<Gap>,
+    pub temperature: Option<Column>,
+}
+
+/// The variance curves of every run of `unit`, `curves[run][channel]`.
+/// Each run is analysed while the next one loads (the load's serial reading then overlaps
+/// the analysis), so at most two runs' samples are held at once.
+pub fn analyze_unit(
+    unit: &UnitSpec,
+    analysis: &AnalysisOptions,
+) -> Result<Vec<Vec<AllanVariance>>, ReportError> {
+    let runs = unit.runs.len();
+    let mut curves = Vec::with_capacity(runs);
+    let mut next = (runs > 0).then(|| load_run(unit, 0, None)).transpose()?;
+    for run in 0..runs {
+        let samples = next.take().expect("loaded above");
+        let (analysed, loaded) = crate::util::par_join(
+            || analyze_run(unit, run, samples, analysis),
+            || {
+                (run + 1 < runs)
+                    .then(|| load_run(unit, run + 1, None))
+                    .transpose()
+            },
+        );
+        curves.push(analysed?);
+        next = loaded?;
+    }
+    Ok(curves)
+}
+
+/// Run `run` of `unit` as loaded.
+pub fn load_run(
+    unit: &UnitSpec,
+    run: usize,
+    progress: Option<&Progress>,
+) -> Result<RunSamples, ReportError> {
+    let columns: Vec<String> = unit.channels.iter().map(|c| c.column.clone()).collect();
+    let path = &unit.runs[run];
+    let table = load(path, &unit.format, &unit.text, &columns, progress)?;
+    let (dt_s, _) = sample_interval(unit.dt_s, &table, unit.fallback_dt_s)?;
+    Ok(RunSamples {
+        columns: table.columns.into_iter().map(|c| c.values).collect(),
+        dt_s,
+        gaps: table.gaps,
+        temperature: table.temperature,
+    })
+}
+
+/// The variance curve of each channel of run `run` of `unit`, analysed in parallel.
+pub fn analyze_run(
+    unit: &UnitSpec,
+    run: usize,
+    samples: RunSamples,
+    analysis: &AnalysisOptions,
+) -> Result<Vec<AllanVariance>, ReportError> {
+    let RunSamples {
+        columns,
+        dt_s,
+        gaps,
+        temperature,
+    } = samples;
+    let context = RunSamples {
+        columns: Vec::new(),
+        dt_s,
+        gaps,
+        temperature,
+    };
+    let jobs: Vec<(usize, Vec<f64>)> = columns.into_iter().enumerate().collect();
+    crate::util::par_map_into(jobs, |(channel, values)| {
+        analyze_channel(unit, run, channel, values, &context, analysis)
+    })
+    .into_iter()
+    .collect()
+}
+
+/// The variance curve of channel `channel` of run `run` from its samples as loaded (the
+/// unit's input kind, the channel's scale factor and the run's steps applied); `run_data`
+/// gives the interval, gaps and temperature (its columns are not used).
+pub fn analyze_channel(
+    unit: &UnitSpec,
+    run: usize,
+    channel: usize,
+    values: Vec<f64>,
+    run_data: &RunSamples,
+    analysis: &AnalysisOptions,
+) -> Result<AllanVariance, ReportError> {
+    let spec = &unit.channels[channel];
+    let samples = ChannelSamples {
+        values,
+        dt_s: run_data.dt_s,
+        kind: unit.input,
+        scale: spec.scale,
+        gaps: &run_data.gaps,
+        temperature: run_data.temperature.as_ref(),
+    };
+    analyze_channel_samples(samples, &unit.steps(run), analysis, false)
+        .map(|(curve, _)| curve)
+        .map_err(|source| ReportError::Analysis {
+            run: unit.runs[run].display().to_string(),
+            channel: spec.name.clone(),
+            source,
+        })
+}

@@ -1,0 +1,292 @@
+//! What the steps are asked to do: lengths, the outlier test, the drift, gaps and the
+//! temperature compensation, each read from and written as the text the CLI and the unit
+//! file use (`10min`, `mad:6`, `linear`, `split`).
+
+use std::fmt;
+use std::str::FromStr;
+
+/// How much of a run to cut at one end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Span {
+    /// A duration (s).
+    Seconds(f64),
+    /// A number of samples.
+    Samples(usize),
+}
+
+impl Span {
+    /// The number of samples at interval `dt_s` (a duration rounds to the nearest sample).
+    pub fn samples(self, dt_s: f64) -> usize {
+        match self {
+            Self::Seconds(s) => (s / dt_s).round() as usize,
+            Self::Samples(n) => n,
+        }
+    }
+}
+
+impl FromStr for Span {
+    type Err = PreprocessError;
+
+    /// `600s`, `10min`, `1.5h` or `5000samples` (a bare number has no unit and is refused:
+    /// seconds and samples are both plausible).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let t = s.trim();
+        let bad = || PreprocessError::Span(s.to_owned());
+        let split = t
+            .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == 'E'))
+            .ok_or_else(bad)?;
+        let (number, unit) = t.split_at(split);
+        let unit = unit.trim();
+        if unit == "samples" || unit == "sample" {
+            return number
+                .parse::<usize>()
+                .map(Self::Samples)
+                .map_err(|_| bad());
+        }
+        let seconds_per = match unit {
+            "s" | "sec" => 1.0,
+            "min" => 60.0,
+            "h" => 3600.0,
+            _ => return Err(bad()),
+        };
+        let v: f64 = number.parse().map_err(|_| bad())?;
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad());
+        }
+        Ok(Self::Seconds(v * seconds_per))
+    }
+}
+
+/// The outlier test's settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outliers {
+    /// How many robust standard deviations (1.4826 MAD) from the median make an outlier.
+    pub factor: f64,
+    /// Samples per window (the median and MAD are of each window).
+    pub window: usize,
+}
+
+impl Outliers {
+    /// The default window: 1000 samples (a few seconds at IMU rates).
+    pub const WINDOW: usize = 1000;
+
+    /// Checked settings: `factor > 0`, `window >= 3`.
+    pub fn new(factor: f64, window: usize) -> Result<Self, PreprocessError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(PreprocessError::Factor(factor));
+        }
+        if window < 3 {
+            return Err(PreprocessError::Window(window));
+        }
+        Ok(Self { factor, window })
+    }
+}
+
+impl FromStr for Outliers {
+    type Err = PreprocessError;
+
+    /// `mad:FACTOR` or `mad:FACTOR:WINDOW` (samples), e.g. `mad:6` or `mad:6:2000`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || PreprocessError::OutlierSpec(s.to_owned());
+        let mut parts = s.trim().split(':');
+        if parts.next() != Some("mad") {
+            return Err(bad());
+        }
+        let factor: f64 = parts.next().ok_or_else(bad)?.parse().map_err(|_| bad())?;
+        let window = match parts.next() {
+            Some(w) => w.parse().map_err(|_| bad())?,
+            None => Self::WINDOW,
+        };
+        if parts.next().is_some() {
+            return Err(bad());
+        }
+        Self::new(factor, window)
+    }
+}
+
+/// The polynomial of time a drift removal fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Detrend {
+    Linear,
+    Quadratic,
+}
+
+impl FromStr for Detrend {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "linear" => Ok(Self::Linear),
+            "quadratic" => Ok(Self::Quadratic),
+            _ => Err(format!("'{s}' is not a drift: give linear or quadratic")),
+        }
+    }
+}
+
+impl std::fmt::Display for Detrend {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Linear => "linear",
+            Self::Quadratic => "quadratic",
+        })
+    }
+}
+
+impl Detrend {
+    /// The polynomial's degree.
+    pub fn degree(self) -> usize {
+        match self {
+            Self::Linear => 1,
+            Self::Quadratic => 2,
+        }
+    }
+}
+
+impl fmt::Display for Span {
+    /// As it is read back: `600s`, `5000samples`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Seconds(s) => write!(f, "{s}s"),
+            Self::Samples(n) => write!(f, "{n}samples"),
+        }
+    }
+}
+
+impl fmt::Display for Outliers {
+    /// As it is read back: `mad:6:1000`.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "mad:{}:{}", self.factor, self.window)
+    }
+}
+
+/// What to do where the time column has a gap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GapMode {
+    /// Analyse the run's segments together: no difference spans a gap (the variance's
+    /// sums and counts of every segment pooled).
+    Split,
+    /// Fill each gap by linear interpolation (the count of samples made up is stated).
+    Fill,
+}
+
+impl FromStr for GapMode {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "split" => Ok(Self::Split),
+            "fill" => Ok(Self::Fill),
+            _ => Err(format!(
+                "'{s}' is not a way to treat gaps: give split or fill"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for GapMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Self::Split => "split",
+            Self::Fill => "fill",
+        })
+    }
+}
+
+/// A temperature compensation of the rate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TempComp {
+    /// `rate - k (T - T0)`, k the least-squares slope of the rate on T, T0 the mean T.
+    Linear,
+}
+
+impl FromStr for TempComp {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "linear" => Ok(Self::Linear),
+            _ => Err(format!(
+                "'{s}' is not a temperature compensation: give linear"
+            )),
+        }
+    }
+}
+
+impl fmt::Display for TempComp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("linear")
+    }
+}
+
+/// The steps asked for (none: the run as it was read).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Preprocess {
+    pub trim_start: Option<Span>,
+    pub trim_end: Option<Span>,
+    pub outliers: Option<Outliers>,
+    pub detrend: Option<Detrend>,
+    /// Averaging factor (>= 1; 1 changes nothing).
+    pub average: Option<usize>,
+    pub gaps: Option<GapMode>,
+    pub temp_comp: Option<TempComp>,
+}
+
+impl Preprocess {
+    /// Whether any step is asked for.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+
+    /// These steps, each replaced by `over`'s where it asks for one (a run's own steps
+    /// over its unit's).
+    pub fn overridden_by(&self, over: &Self) -> Self {
+        Self {
+            trim_start: over.trim_start.or(self.trim_start),
+            trim_end: over.trim_end.or(self.trim_end),
+            outliers: over.outliers.or(self.outliers),
+            detrend: over.detrend.or(self.detrend),
+            average: over.average.or(self.average),
+            gaps: over.gaps.or(self.gaps),
+            temp_comp: over.temp_comp.or(self.temp_comp),
+        }
+    }
+}
+
+/// Why preprocessing cannot go on.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PreprocessError {
+    #[error(
+        "'{0}' is not a length: give a time (600s, 10min, 1.5h) or a sample count (5000samples)"
+    )]
+    Span(String),
+    #[error("trimming {trimmed} of {samples} samples leaves fewer than 2")]
+    TrimTooLong { trimmed: usize, samples: usize },
+    #[error("'{0}' is not an outlier test: give mad:FACTOR or mad:FACTOR:WINDOW (e.g. mad:6)")]
+    OutlierSpec(String),
+    #[error("the outlier factor {0} must be a number > 0")]
+    Factor(f64),
+    #[error("the outlier window of {0} samples must hold at least 3")]
+    Window(usize),
+    #[error("the averaging factor must be at least 1")]
+    AverageZero,
+    #[error("averaging by {factor} leaves {groups} samples of {samples}: at least 2 are needed")]
+    AverageTooLong {
+        factor: usize,
+        samples: usize,
+        groups: usize,
+    },
+    #[error("{kind} drift removal needs at least {needed} samples, the run has {samples}")]
+    DetrendTooShort {
+        kind: Detrend,
+        needed: usize,
+        samples: usize,
+    },
+    #[error(
+        "temperature compensation needs a temperature column (one named temp, temperature, T_degC, ... or chosen)"
+    )]
+    NoTemperature,
+    #[error("the temperature column '{0}' does not vary: no slope can be fitted")]
+    ConstantTemperature(String),
+    #[error("{0} needs a run without gaps: give --gaps fill (split analyses the segments apart)")]
+    NeedsRegular(&'static str),
+}

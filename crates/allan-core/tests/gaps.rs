@@ -1,0 +1,294 @@
+//! Gaps split or filled, and the temperature column, against naive references: the
+//! gap-resistant variance is the clean run's differences that do not touch a gap, pooled;
+//! a filled gap holds the straight line between the means on its sides; the temperature slope is the
+//! naive regression's and its compensation takes the term out.
+
+use allan_core::load::Gap;
+use allan_core::preprocess::{
+    GapMode, Prepared, Preprocess, Run, Segments, TempComp, preprocess, rate_gaps,
+};
+use allan_core::segments::analyze_segments;
+use allan_core::{AnalysisOptions, Estimator, SampleKind, TauGrid};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+
+const DT: f64 = 0.01;
+
+/// White noise plus a random walk of the rate.
+fn rate(n: usize, seed: u64) -> Vec<f64> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut walk = 0.0;
+    (0..n)
+        .map(|_| {
+            let w: f64 = StandardNormal.sample(&mut rng);
+            let s: f64 = StandardNormal.sample(&mut rng);
+            walk += 0.01 * s;
+            w + walk
+        })
+        .collect()
+}
+
+/// The naive overlapping Allan variance at `m` of `rate`, from the differences of its
+/// cumulative angle whose span `[i, i + 2m]` (in samples) lies in one of `keep` (ranges of
+/// the clean run's samples): `sum (x[i+2m] - 2 x[i+m] + x[i])^2 / (2 tau^2 count)`.
+fn naive_oavar(rate: &[f64], keep: &[(usize, usize)], m: usize) -> Option<f64> {
+    let mut x = vec![0.0];
+    for r in rate {
+        x.push(x.last().unwrap() + r * DT);
+    }
+    let (mut sum, mut count) = (0.0, 0usize);
+    for &(a, b) in keep {
+        // Angle points a..=b belong to the samples a..b.
+        for i in a..=b {
+            if i + 2 * m > b {
+                break;
+            }
+            let d = x[i + 2 * m] - 2.0 * x[i + m] + x[i];
+            sum += d * d;
+            count += 1;
+        }
+    }
+    let tau = m as f64 * DT;
+    (count > 0).then(|| sum / (2.0 * tau * tau * count as f64))
+}
+
+/// A clean run with two stretches cut out: split at the gaps, each point is the naive
+/// variance of the clean run's differences that lie wholly before, between or after them.
+#[test]
+fn split_runs_pool_the_clean_runs_differences_that_span_no_gap() {
+    let clean = rate(30_000, 1);
+    let keep = [(0, 9_000), (9_700, 21_000), (21_013, 30_000)];
+    let gapped: Vec<f64> = keep
+        .iter()
+        .flat_map(|&(a, b)| clean[a..b].to_vec())
+        .collect();
+    // Rows: the gaps lie before the first sample of each later piece.
+    let gaps = [
+        Gap {
+            row: 9_000,
+            missing: 700,
+        },
+        Gap {
+            row: 9_000 + 11_300,
+            missing: 13,
+        },
+    ];
+    let run = Run {
+        rate: gapped,
+        dt_s: DT,
+        gaps: rate_gaps(&gaps, SampleKind::Rate),
+        temperature: None,
+    };
+    let split = Preprocess {
+        gaps: Some(GapMode::Split),
+        ..Preprocess::default()
+    };
+    let Prepared {
+        rate: r,
+        segments,
+        log,
+        ..
+    } = preprocess(run, &split).unwrap();
+    let g = log.gaps.unwrap();
+    assert_eq!((g.count, g.missing, g.segments), (2, 713, 3));
+    assert_eq!(segments.starts, vec![0, 9_000, 20_300]);
+    assert_eq!(segments.offsets, vec![0, 700, 713]);
+    let options = AnalysisOptions {
+        grid: TauGrid::List(vec![1, 2, 7, 64, 500, 4_000, 5_000]),
+        ..AnalysisOptions::default()
+    };
+    let curve = analyze_segments(r, &segments, DT, &options).unwrap();
+    assert_eq!(curve.intervals, 29_287);
+    // m = 5000 fits only the longest piece (11 300 samples).
+    assert_eq!(curve.points.len(), 7);
+    for p in &curve.points {
+        let want = naive_oavar(&clean, &keep, p.m).unwrap();
+        assert!(
+            (p.avar / want - 1.0).abs() < 1e-11,
+            "m = {}: {} vs naive {want}",
+            p.m,
+            p.avar
+        );
+        // Independent pieces: the EDF and eq. (1)'s 1/error^2 add.
+        assert!(p.edf.unwrap() > 0.0 && p.ci.is_some());
+    }
+    let p1 = &curve.points[0];
+    let inv: f64 = keep.iter().map(|(a, b)| 2.0 * ((b - a) as f64 - 1.0)).sum();
+    assert!((p1.rel_error - inv.powf(-0.5)).abs() < 1e-12);
+    // The total and Theo estimators are refused.
+    let total = AnalysisOptions {
+        estimator: Estimator::Total,
+        ..AnalysisOptions::default()
+    };
+    let whole = Segments {
+        starts: vec![0, 100],
+        offsets: vec![0, 5],
+    };
+    assert!(analyze_segments(rate(1000, 2), &whole, DT, &total).is_err());
+}
+
+/// A cumulative angle with a gap: its difference across the gap is left out when split,
+/// and spread over the gap's intervals when filled.
+#[test]
+fn an_angles_difference_across_a_gap_is_left_out_or_spread() {
+    let r = rate(5_000, 3);
+    // The angle at rows 0..=5000 less rows 2001..=2010 (10 samples lost).
+    let mut angle = vec![0.0];
+    for x in &r {
+        angle.push(angle.last().unwrap() + x * DT);
+    }
+    let rows: Vec<f64> = angle[..2001]
+        .iter()
+        .chain(&angle[2011..])
+        .copied()
+        .collect();
+    let rate_read: Vec<f64> = rows.windows(2).map(|w| (w[1] - w[0]) / DT).collect();
+    let gaps = rate_gaps(
+        &[Gap {
+            row: 2001,
+            missing: 10,
+        }],
+        SampleKind::Angle,
+    );
+    let run = |mode| {
+        preprocess(
+            Run {
+                rate: rate_read.clone(),
+                dt_s: DT,
+                gaps: gaps.clone(),
+                temperature: None,
+            },
+            &Preprocess {
+                gaps: Some(mode),
+                ..Preprocess::default()
+            },
+        )
+        .unwrap()
+    };
+    let split = run(GapMode::Split);
+    assert_eq!(split.log.gaps.unwrap().dropped, 1);
+    assert_eq!(split.rate.len(), rate_read.len() - 1);
+    assert_eq!(split.segments.starts, vec![0, 2000]);
+    let options = AnalysisOptions {
+        grid: TauGrid::List(vec![1, 3, 100]),
+        ..AnalysisOptions::default()
+    };
+    let curve = analyze_segments(split.rate, &split.segments, DT, &options).unwrap();
+    for p in &curve.points {
+        let want = naive_oavar(&r, &[(0, 2000), (2011, 5000)], p.m).unwrap();
+        assert!((p.avar / want - 1.0).abs() < 1e-9, "m = {}", p.m);
+    }
+    let fill = run(GapMode::Fill);
+    assert_eq!(fill.log.gaps.unwrap().filled, 10);
+    assert_eq!(fill.rate.len(), r.len());
+    // The angle across the gap becomes a straight line: 11 equal rate samples whose sum is
+    // the angle's change over the gap.
+    let across = (angle[2011] - angle[2000]) / DT;
+    for x in &fill.rate[2000..2011] {
+        assert!((x - across / 11.0).abs() < 1e-9);
+    }
+    // The rest as read (the angle's differences, to its rounding).
+    let off = fill.rate[..2000]
+        .iter()
+        .zip(&r[..2000])
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(off < 1e-9, "{off}");
+}
+
+/// A filled gap of a rate holds the straight line between the means of as many samples
+/// on each side as it lacks.
+#[test]
+fn a_filled_gap_is_the_line_between_its_sides() {
+    let r = rate(1_000, 4);
+    let run = Run {
+        rate: r.clone(),
+        dt_s: DT,
+        gaps: rate_gaps(
+            &[Gap {
+                row: 400,
+                missing: 4,
+            }],
+            SampleKind::Rate,
+        ),
+        temperature: Some(("temp".into(), (0..1000).map(|i| i as f64).collect())),
+    };
+    let p = Preprocess {
+        gaps: Some(GapMode::Fill),
+        ..Preprocess::default()
+    };
+    let out = preprocess(run, &p).unwrap();
+    assert_eq!(out.rate.len(), 1004);
+    let (a, b) = (
+        r[396..400].iter().sum::<f64>() / 4.0,
+        r[400..404].iter().sum::<f64>() / 4.0,
+    );
+    for j in 1..=4 {
+        let want = a + (b - a) * j as f64 / 5.0;
+        assert!((out.rate[399 + j] - want).abs() < 1e-12);
+    }
+    assert_eq!(out.rate[404], r[400]);
+    // The temperature is filled alike (its log sees 1004 values, 0..=999).
+    let t = out.log.temperature.unwrap();
+    assert_eq!((t.min, t.max), (0.0, 999.0));
+}
+
+/// A white rate with a temperature term `k (T - T0)`: the slope is the naive
+/// regression's, within 4 standard errors of k, and the compensation leaves the noise.
+#[test]
+fn the_temperature_slope_is_found_and_compensated() {
+    let n = 100_000;
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let noise: Vec<f64> = (0..n).map(|_| StandardNormal.sample(&mut rng)).collect();
+    let k = 0.3;
+    let temp: Vec<f64> = (0..n)
+        .map(|i| 25.0 + 2.0 * (i as f64 * DT * std::f64::consts::TAU / 300.0).sin())
+        .collect();
+    let t0 = temp.iter().sum::<f64>() / n as f64;
+    let with: Vec<f64> = noise
+        .iter()
+        .zip(&temp)
+        .map(|(x, t)| x + k * (t - t0))
+        .collect();
+    let run = Run {
+        rate: with.clone(),
+        dt_s: DT,
+        gaps: Vec::new(),
+        temperature: Some(("T_degC".into(), temp.clone())),
+    };
+    let comp = Preprocess {
+        temp_comp: Some(TempComp::Linear),
+        ..Preprocess::default()
+    };
+    let out = preprocess(run, &comp).unwrap();
+    let t = out.log.temperature.unwrap();
+    // The naive regression, in one pass over the deviations.
+    let mr = with.iter().sum::<f64>() / n as f64;
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (y, x) in with.iter().zip(&temp) {
+        sxy += (y - mr) * (x - t0);
+        sxx += (x - t0) * (x - t0);
+        syy += (y - mr) * (y - mr);
+    }
+    let slope = t.slope.unwrap();
+    assert!((slope / (sxy / sxx) - 1.0).abs() < 1e-12);
+    assert!((t.correlation.unwrap() - sxy / (sxx * syy).sqrt()).abs() < 1e-12);
+    assert!((t.mean - t0).abs() < 1e-12 && t.compensated);
+    // The slope's standard error: sigma / sqrt(sum (T - T0)^2), sigma = 1.
+    let se = 1.0 / sxx.sqrt();
+    assert!(
+        (slope - k).abs() < 4.0 * se,
+        "slope {slope} vs {k} (se {se})"
+    );
+    let left: f64 = out
+        .rate
+        .iter()
+        .zip(&noise)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    // What is left of the term: (slope - k) (T - T0), |T - T0| <= 2.
+    assert!(left <= 2.0 * 4.0 * se, "what is left of the term: {left}");
+    // A compensation without a temperature column is refused.
+    assert!(preprocess(Run::plain(noise, DT), &comp).is_err());
+}

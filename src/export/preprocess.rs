@@ -1,0 +1,167 @@
+//! What preprocessing did to a channel, as text: one line for stderr, the headers of the
+//! text and Markdown outputs, the `#` lines of CSV, the reports and the window's data
+//! panel; and the units of what it reports.
+
+use allan_core::preprocess::{GapMode, PreprocessLog, TemperatureLog};
+
+/// Says where R stands once a linear drift is removed.
+pub const DRIFT_NOTE: &str = "the drift removed is what R would show; R reads only what is left";
+
+/// The units of the drift's coefficients `c[k]`: the rate unit per s^k.
+pub fn drift_units(rate_unit: &str, n: usize) -> Vec<String> {
+    (0..n)
+        .map(|k| match k {
+            0 => rate_unit.to_owned(),
+            1 => format!("{rate_unit} per s"),
+            k => format!("{rate_unit} per s^{k}"),
+        })
+        .collect()
+}
+
+/// `x` in plain notation to nine significant digits at most (`0.3`, not
+/// `0.30000000000000004`).
+pub fn plain(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let decimals = (8 - x.abs().log10().floor() as i32).clamp(0, 17) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
+}
+
+/// The temperature column's unit: degC where its name says so (`T_degC`, `temp_c`),
+/// else the column's own.
+pub fn temperature_unit(t: &TemperatureLog) -> String {
+    let c = t.column.to_ascii_lowercase();
+    if c.contains("degc") || c.ends_with("_c") || c.ends_with("(c)") {
+        "degC".to_owned()
+    } else {
+        format!("unit of '{}'", t.column)
+    }
+}
+
+/// What the temperature column says: its range, the correlation, the slope, and whether
+/// it was compensated.
+fn temperature_text(t: &TemperatureLog, rate_unit: &str) -> String {
+    let unit = temperature_unit(t);
+    let slope = match (t.correlation, t.slope) {
+        (Some(r), Some(k)) => format!("correlation {r:.3}, slope {k:.4e} {rate_unit} per {unit}"),
+        _ => "constant: no slope".to_owned(),
+    };
+    format!(
+        "temperature '{}' {:.2} to {:.2} (mean {:.2}), {slope}{}",
+        t.column,
+        t.min,
+        t.max,
+        t.mean,
+        if t.compensated {
+            "; compensated: rate - k (T - mean)"
+        } else {
+            ""
+        }
+    )
+}
+
+/// What was done, step by step (an empty list for nothing), the rate in `rate_unit`.
+pub fn steps(l: &PreprocessLog, rate_unit: &str) -> Vec<String> {
+    let mut parts = Vec::new();
+    if let Some(s) = l.trim_start_s {
+        parts.push(format!("first {} s trimmed", plain(s)));
+    }
+    if let Some(s) = l.trim_end_s {
+        parts.push(format!("last {} s trimmed", plain(s)));
+    }
+    if let Some(g) = &l.gaps {
+        parts.push(match g.mode {
+            GapMode::Fill => format!(
+                "{} gaps filled ({} samples interpolated)",
+                g.count, g.filled
+            ),
+            GapMode::Split => format!(
+                "{} gaps ({} samples missing): {} segments pooled{}",
+                g.count,
+                g.missing,
+                g.segments,
+                if g.dropped > 0 {
+                    format!(", {} differences across a gap left out", g.dropped)
+                } else {
+                    String::new()
+                }
+            ),
+        });
+    }
+    if let Some(o) = &l.outliers {
+        let first: Vec<String> = o.positions.iter().take(5).map(usize::to_string).collect();
+        let at = if first.is_empty() {
+            String::new()
+        } else {
+            let more = if o.count > 5 { ", ..." } else { "" };
+            format!(" (samples {}{more})", first.join(", "))
+        };
+        parts.push(format!("{} outliers replaced{at}", o.count));
+    }
+    if let Some(t) = &l.temperature {
+        parts.push(temperature_text(t, rate_unit));
+    }
+    if let Some(d) = &l.detrend {
+        let units = drift_units(rate_unit, d.coefficients.len());
+        let c: Vec<String> = d
+            .coefficients
+            .iter()
+            .zip(&units)
+            .enumerate()
+            .map(|(k, (c, u))| format!("c{k} = {c:.6e} {u}"))
+            .collect();
+        parts.push(format!(
+            "{} drift removed ({}, t from the first sample kept; {DRIFT_NOTE})",
+            d.kind,
+            c.join(", ")
+        ));
+    }
+    if let Some(a) = l.average {
+        parts.push(format!(
+            "averaged by {} (dt {} s, {} samples dropped)",
+            a.factor,
+            plain(a.dt_s),
+            a.dropped
+        ));
+    }
+    parts
+}
+
+/// The steps in one line (`;` between them).
+pub fn line(l: &PreprocessLog, rate_unit: &str) -> String {
+    steps(l, rate_unit).join("; ")
+}
+
+/// A line per run and channel that was preprocessed, for the head of a unit's tables:
+/// `run a.csv, gx: first 1200 s trimmed; ...` (`curves[run][channel]`).
+pub fn unit_lines(
+    unit: &allan_core::unit::UnitSpec,
+    curves: &[Vec<impl std::borrow::Borrow<allan_core::AllanVariance>>],
+) -> Vec<String> {
+    let mut out = Vec::new();
+    for (run, row) in curves.iter().enumerate() {
+        let file = unit.runs.get(run).and_then(|p| p.file_name()).map_or_else(
+            || format!("run {}", run + 1),
+            |f| f.to_string_lossy().into_owned(),
+        );
+        for (channel, curve) in row.iter().enumerate() {
+            let Some(log) = &curve.borrow().preprocess else {
+                continue;
+            };
+            let Some(spec) = unit.channels.get(channel) else {
+                continue;
+            };
+            let text = line(log, &spec.unit.label);
+            if !text.is_empty() {
+                out.push(format!("preprocess {file}, {}: {text}", spec.name));
+            }
+        }
+    }
+    out
+}
