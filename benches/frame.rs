@@ -54,6 +54,7 @@ fn unit() -> LoadedUnit {
                     .unwrap();
                     assert_eq!(curve.points.len(), POINTS);
                     ChannelRun {
+                        stationarity: Default::default(),
                         curve: Arc::new(curve),
                         envelope: Arc::new(Envelope::new(&x, 1.0, dt)),
                         spectrum: Arc::default(),
@@ -92,7 +93,13 @@ fn unit() -> LoadedUnit {
 
 fn bench(c: &mut Criterion) {
     let mut model = Model::new(Settings::default());
-    model.add_source(vec!["bench.toml".into()], unit(), None, None);
+    model.add_source(
+        vec!["bench.toml".into()],
+        unit(),
+        None,
+        None,
+        Default::default(),
+    );
     let all = (0..CHANNELS)
         .flat_map(|channel| {
             (0..RUNS).map(move |run| {

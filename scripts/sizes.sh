@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The window at the three sizes it is reviewed at (1000x700, 1400x900, 1920x1080) on one
-# unit: Curves (with the results table under it), Compare, Raw and Spectrum, each size from a fresh
-# settings folder. Needs xvfb, xdotool and imagemagick.
+# unit: Curves (with the results table under it), Compare, Raw, Stationarity and Spectrum,
+# each size from a fresh settings folder. Needs xvfb, xdotool and imagemagick.
 # Usage: scripts/sizes.sh OUT_DIR UNIT LABEL [LOAD_SECONDS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,13 +32,17 @@ for size in 1000x700 1400x900 1920x1080; do
   sleep "$wait"
   shot() { xdotool mousemove $((w / 2)) $((h - 8)); sleep 1.5; import -window root -crop "${w}x${h}+0+0" "$out/$label-$1-$size.png"; }
   xdotool mousemove $((w / 2)) $((h - 8)) click 1 # focus (the status bar)
-  xdotool mousemove 344 43 click 1 # Curves (the tabs sit by the side panel)
+  # The tabs sit by the side panel (its default width at every size).
+  xdotool mousemove 344 43 click 1 # Curves
   shot curves
-  xdotool mousemove 415 43 click 1 # Compare
+  xdotool mousemove 414 43 click 1 # Compare
   shot compare
   xdotool mousemove 478 43 click 1 # Raw
   shot raw
-  xdotool mousemove 542 43 click 1 # Spectrum
+  xdotool mousemove 548 43 click 1 # Stationarity (computed when first shown)
+  sleep 4
+  shot stationarity
+  xdotool mousemove 633 43 click 1 # Spectrum
   shot spectrum
   kill $app 2> /dev/null || true
   wait $app 2> /dev/null || true

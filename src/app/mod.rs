@@ -98,6 +98,7 @@ impl eframe::App for AllanApp {
             .map(|s| SessionSource {
                 files: s.opened.clone(),
                 import: s.import.clone(),
+                steps: s.steps.clone(),
             })
             .collect();
         eframe::set_value(storage, SETTINGS_KEY, &settings);

@@ -17,6 +17,7 @@ use crate::app::model::settings::{PlotSettings, RunsDrawn, View};
 use crate::app::panels::data::DataPanel;
 use crate::app::panels::fit_panel::FitPanel;
 use crate::app::panels::menu::{MenuBar, SettingsWindow};
+use crate::app::panels::preprocess::PreprocessPanel;
 use crate::app::panels::results::ResultsPanel;
 use crate::app::panels::status::StatusBar;
 use crate::app::timing::Timing;
@@ -24,6 +25,7 @@ use crate::app::views::compare::CompareView;
 use crate::app::views::curves::CurvesView;
 use crate::app::views::raw::RawView;
 use crate::app::views::spectrum::SpectrumView;
+use crate::app::views::stationarity::StationarityView;
 
 pub struct Studio {
     pub model: Model,
@@ -31,10 +33,12 @@ pub struct Studio {
     settings_window: SettingsWindow,
     planner: PlannerWindow,
     data: DataPanel,
+    preprocess: PreprocessPanel,
     fit: FitPanel,
     curves: CurvesView,
     compare: CompareView,
     raw: RawView,
+    stationarity: StationarityView,
     spectrum: SpectrumView,
     results: ResultsPanel,
     status: StatusBar,
@@ -59,10 +63,12 @@ impl Studio {
             settings_window: SettingsWindow::default(),
             planner: PlannerWindow::default(),
             data: DataPanel::default(),
+            preprocess: PreprocessPanel::default(),
             fit: FitPanel,
             curves: CurvesView::default(),
             compare: CompareView::default(),
             raw: RawView,
+            stationarity: StationarityView,
             spectrum: SpectrumView,
             results: ResultsPanel::default(),
             status: StatusBar::default(),
@@ -134,6 +140,9 @@ impl Studio {
                     ui.separator();
                     ui.heading("Data");
                     commands.extend(self.data.ui(ui, model));
+                    ui.separator();
+                    ui.heading("Preprocessing");
+                    commands.extend(self.preprocess.ui(ui, model));
                 });
             });
         Panel::bottom("results")
@@ -150,6 +159,7 @@ impl Studio {
                     (UICommand::ViewCurves, View::Curves),
                     (UICommand::ViewCompare, View::Compare),
                     (UICommand::ViewRaw, View::Raw),
+                    (UICommand::ViewStationarity, View::Stationarity),
                     (UICommand::ViewSpectrum, View::Spectrum),
                 ] {
                     if ui
@@ -185,6 +195,7 @@ impl Studio {
                 View::Curves => self.curves.ui(ui, model),
                 View::Compare => self.compare.ui(ui, model),
                 View::Raw => self.raw.ui(ui, model),
+                View::Stationarity => self.stationarity.ui(ui, model),
                 View::Spectrum => self.spectrum.ui(ui, model),
             });
         });
@@ -325,6 +336,7 @@ impl Studio {
             UICommand::ViewCurves => out.push(Command::SetView(View::Curves)),
             UICommand::ViewCompare => out.push(Command::SetView(View::Compare)),
             UICommand::ViewRaw => out.push(Command::SetView(View::Raw)),
+            UICommand::ViewStationarity => out.push(Command::SetView(View::Stationarity)),
             UICommand::ViewSpectrum => out.push(Command::SetView(View::Spectrum)),
             UICommand::ExportSpectrum => {
                 self.browser.save(

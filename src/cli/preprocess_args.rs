@@ -51,16 +51,9 @@ impl PreprocessArgs {
     /// The flags over a unit file's steps: each given flag replaces the unit's and each
     /// run's own; the temperature column named replaces the unit's.
     pub fn apply_to(&self, unit: &mut allan_core::unit::UnitSpec) {
-        let flags = self.steps();
-        unit.preprocess = unit.preprocess.overridden_by(&flags);
-        for run in &mut unit.run_preprocess {
-            *run = run.overridden_by(&flags);
-        }
+        unit.set_steps_over(&self.steps());
         if self.temperature_column.is_some() {
             unit.text.temperature_column = self.temperature_column.clone();
-        }
-        if self.gaps.is_some() {
-            unit.text.ignore_gaps = true;
         }
     }
 

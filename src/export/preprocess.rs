@@ -21,10 +21,15 @@ pub fn drift_units(rate_unit: &str, n: usize) -> Vec<String> {
 /// `x` in plain notation to nine significant digits at most (`0.3`, not
 /// `0.30000000000000004`).
 pub fn plain(x: f64) -> String {
+    plain_digits(x, 9)
+}
+
+/// `x` in plain notation to `digits` significant digits at most.
+pub fn plain_digits(x: f64, digits: i32) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
-    let decimals = (8 - x.abs().log10().floor() as i32).clamp(0, 17) as usize;
+    let decimals = (digits - 1 - x.abs().log10().floor() as i32).clamp(0, 17) as usize;
     let s = format!("{x:.decimals$}");
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_owned()
@@ -46,7 +51,7 @@ pub fn temperature_unit(t: &TemperatureLog) -> String {
 
 /// What the temperature column says: its range, the correlation, the slope, and whether
 /// it was compensated.
-fn temperature_text(t: &TemperatureLog, rate_unit: &str) -> String {
+pub fn temperature_text(t: &TemperatureLog, rate_unit: &str) -> String {
     let unit = temperature_unit(t);
     let slope = match (t.correlation, t.slope) {
         (Some(r), Some(k)) => format!("correlation {r:.3}, slope {k:.4e} {rate_unit} per {unit}"),

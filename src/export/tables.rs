@@ -68,7 +68,12 @@ pub fn settings_lines(options: &ReportOptions) -> Vec<String> {
 /// Where the runs' sample interval came from, as a line for the head of the tables: given
 /// in the unit file, or each run's time column (else the unit's default), with the values.
 pub fn interval_line(r: &Report) -> String {
-    let mut values: Vec<String> = r.dt_s.iter().map(|dt| format!("{dt} s")).collect();
+    // To 12 digits: a median step of a time column carries its text's rounding.
+    let mut values: Vec<String> = r
+        .dt_s
+        .iter()
+        .map(|dt| format!("{} s", crate::export::preprocess::plain_digits(*dt, 12)))
+        .collect();
     values.dedup();
     let values = values.join(", ");
     match (r.unit.dt_s, r.unit.fallback_dt_s) {

@@ -11,6 +11,7 @@ mod import;
 mod import_dialog;
 mod layout;
 mod plot_tools;
+mod preprocess;
 mod results;
 mod session_props;
 mod spectrum;

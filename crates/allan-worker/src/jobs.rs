@@ -10,6 +10,7 @@ use allan_core::fit::coefficient_uncertainty;
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
 use allan_core::load::bag::{TopicInfo, topics};
 use allan_core::load::{Preview, Progress, TextOptions, preview};
+use allan_core::preprocess::Preprocess;
 use allan_core::report::{REPORT_SEED, analyze_channel, load_run};
 use allan_core::spectrum::{Psd, segment_for, welch};
 use allan_core::unit::{UnitSpec, read_unit};
@@ -77,13 +78,17 @@ pub fn bag_topics(
 }
 
 /// Opens the unit file `path` and analyses every run.
+/// `steps` are put over the unit file's own (each step given replaces the unit's and its
+/// runs': the window's preprocessing fields).
 pub fn open_unit(
     path: PathBuf,
     analysis: AnalysisOptions,
+    steps: Preprocess,
 ) -> impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static {
     move |ctx| {
         ctx.progress("reading the unit file", 0.0);
-        let spec = read_unit(&path)?;
+        let mut spec = read_unit(&path)?;
+        spec.set_steps_over(&steps);
         analyse(ctx, spec, &analysis)
     }
 }
@@ -165,6 +170,7 @@ fn analyse(
                     curve: Arc::new(curve),
                     envelope,
                     spectrum: Arc::default(),
+                    stationarity: Arc::default(),
                 };
                 ctx.partial(OpenPart::Channel {
                     run,
@@ -224,6 +230,48 @@ pub fn spectra(
                 ctx.progress("spectra", n as f32 / channels.len() as f32);
                 Ok(())
             })
+    }
+}
+
+/// The stationarity of `channel` (its rate as drawn: the envelope's samples; `dt_s` its
+/// interval): the dynamic deviation over the default window and the halves check, put in
+/// the channel. Cumulative (angle) samples are refused: their drawn f32 copy has lost the
+/// digits their differences need.
+pub fn stationarity(
+    channel: ChannelRun,
+    dt_s: f64,
+    kind: SampleKind,
+) -> impl FnOnce(&Context) -> Result<(), WorkerError> + Send + 'static {
+    move |ctx| {
+        if channel.stationarity.get().is_some() {
+            return Ok(());
+        }
+        ctx.progress("stationarity", 0.0);
+        let result = if kind == SampleKind::Angle {
+            Err("not drawn for cumulative (angle) samples: allan-studio dynamic computes it from the file".to_owned())
+        } else {
+            let rate: Vec<f64> = channel
+                .envelope
+                .samples()
+                .iter()
+                .map(|&v| f64::from(v))
+                .collect();
+            let (window, step) = allan_core::dynamic::default_window(rate.len());
+            let options = AnalysisOptions::default();
+            allan_core::dynamic::dynamic(&rate, dt_s, window, step, &options)
+                .and_then(|windows| {
+                    let halves = allan_core::dynamic::halves(&rate, dt_s, &options)?;
+                    Ok(crate::Stationarity {
+                        window_s: window as f64 * dt_s,
+                        step_s: step as f64 * dt_s,
+                        windows,
+                        halves,
+                    })
+                })
+                .map_err(|e| e.to_string())
+        };
+        let _ = channel.stationarity.set(result);
+        Ok(())
     }
 }
 

@@ -19,5 +19,7 @@ mod output;
 mod worker;
 
 pub use envelope::Envelope;
-pub use output::{ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, Uncertainties};
+pub use output::{
+    ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, Stationarity, Uncertainties,
+};
 pub use worker::{Context, Event, JobHandle, JobId, NoParts, Slot, Worker, WorkerError};

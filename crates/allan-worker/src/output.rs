@@ -41,6 +41,8 @@ pub struct ChannelRun {
     pub curve: Arc<AllanVariance>,
     pub envelope: Arc<Envelope>,
     pub spectrum: Arc<OnceLock<Result<Psd, String>>>,
+    /// The dynamic Allan deviation and the halves check, made when first looked at.
+    pub stationarity: Arc<OnceLock<Result<Stationarity, String>>>,
 }
 
 impl ChannelRun {
@@ -48,6 +50,16 @@ impl ChannelRun {
     pub fn spectrum(&self) -> Option<&Result<Psd, String>> {
         self.spectrum.get()
     }
+}
+
+/// Whether a run is stationary: the overlapping Allan deviation over a sliding window, and
+/// the run's halves compared ([`allan_core::dynamic`]), of the rate as read.
+#[derive(Debug, Clone)]
+pub struct Stationarity {
+    pub window_s: f64,
+    pub step_s: f64,
+    pub windows: Vec<allan_core::dynamic::Window>,
+    pub halves: allan_core::dynamic::Halves,
 }
 
 /// One run: its sample interval and its channels, in the unit's channel order.

@@ -29,6 +29,8 @@ pub enum Slot {
     Bootstrap(u64),
     /// The spectra of a source's channels.
     Spectra(u64),
+    /// The stationarity of the channel looked at: the newest only.
+    Stationarity,
     /// A file the window exports (each its own).
     Export(u64),
 }

@@ -34,7 +34,11 @@ fn spectra_follow_the_curves() {
     let _h = open(
         &mut w,
         Slot::Load(1),
-        open_unit(sample_unit(), AnalysisOptions::default()),
+        open_unit(
+            sample_unit(),
+            AnalysisOptions::default(),
+            Default::default(),
+        ),
     );
     let unit = loop {
         if let Event::Done {
@@ -116,7 +120,11 @@ fn dropping_a_handle_cancels_its_job() {
     let queued = open(
         &mut w,
         Slot::Load(2),
-        open_unit(sample_unit(), AnalysisOptions::default()),
+        open_unit(
+            sample_unit(),
+            AnalysisOptions::default(),
+            Default::default(),
+        ),
     );
     let queued_id = queued.id;
     drop(queued);
@@ -148,7 +156,11 @@ fn a_real_load_is_cancelled_mid_way() {
     let h = open(
         &mut w,
         Slot::Load(1),
-        open_unit(sample_unit(), AnalysisOptions::default()),
+        open_unit(
+            sample_unit(),
+            AnalysisOptions::default(),
+            Default::default(),
+        ),
     );
     // Cancel at the first progress report of the gzip reader.
     loop {
@@ -219,7 +231,11 @@ fn errors_and_panics_come_back_as_events() {
     let _h = open(
         &mut w,
         Slot::Load(2),
-        open_unit(dir.path().join("missing.toml"), AnalysisOptions::default()),
+        open_unit(
+            dir.path().join("missing.toml"),
+            AnalysisOptions::default(),
+            Default::default(),
+        ),
     );
     match next(&w) {
         Event::Done {
@@ -297,7 +313,11 @@ fn jobs_give_the_engines_numbers() {
     let _h = open(
         &mut w,
         Slot::Load(1),
-        open_unit(sample_unit(), AnalysisOptions::default()),
+        open_unit(
+            sample_unit(),
+            AnalysisOptions::default(),
+            Default::default(),
+        ),
     );
     // The unit's description first, then each channel of each run once, as it is done.
     let mut started = None;

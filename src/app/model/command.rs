@@ -50,6 +50,13 @@ pub enum Command {
     },
     /// Open the import dialog on a source's files and choices ("edit import").
     EditImport(u64),
+    /// Compute the stationarity of a curve's run (the stationarity view looks at it).
+    Stationarity(CurveId),
+    /// Analyse a source again with the window's preprocessing `steps` over its own.
+    SetSteps {
+        source: u64,
+        steps: allan_core::preprocess::StepsText,
+    },
     SetFit(FitOptions),
     SetMethod(FitMethod),
     SetAnalysis(AnalysisSettings),
@@ -168,6 +175,7 @@ pub enum UICommand {
     ViewCurves,
     ViewCompare,
     ViewRaw,
+    ViewStationarity,
     ViewSpectrum,
     ExportSpectrum,
     Planner,
@@ -239,6 +247,10 @@ impl UICommand {
                 "Raw",
                 "The selected channel's samples in time (min/max envelope)",
             ),
+            Self::ViewStationarity => (
+                "Stationarity",
+                "The selected channel's Allan deviation over a sliding window (time × τ map) and its two halves compared: a warm-up or a change of regime shows at a glance",
+            ),
             Self::ViewSpectrum => (
                 "Spectrum",
                 "The selected channel's rate PSD (Welch), with the white level read as a noise density",
@@ -294,6 +306,7 @@ impl UICommand {
             Self::ViewCurves => cmd(Key::F1),
             Self::ViewCompare => cmd(Key::F2),
             Self::ViewRaw => cmd(Key::F3),
+            Self::ViewStationarity => cmd(Key::F5),
             Self::ViewSpectrum => cmd(Key::F4),
             Self::ExportSpectrum => None,
             Self::Planner => None,

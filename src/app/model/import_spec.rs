@@ -318,6 +318,13 @@ pub fn format_limits(limits: &[Option<f64>; 5]) -> String {
 pub struct SessionSource {
     pub files: Vec<PathBuf>,
     pub import: Option<ImportSpec>,
+    /// The window's preprocessing (sessions of before have none).
+    #[serde(default, skip_serializing_if = "is_empty")]
+    pub steps: allan_core::preprocess::StepsText,
+}
+
+fn is_empty(s: &allan_core::preprocess::StepsText) -> bool {
+    *s == allan_core::preprocess::StepsText::default()
 }
 
 #[cfg(test)]

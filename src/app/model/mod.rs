@@ -32,6 +32,7 @@ use crate::app::model::jobs::{Arrival, JobKind, Jobs, Message, OpenJob, Render};
 use crate::app::model::opening::{names, open_error};
 use crate::app::model::settings::Settings;
 use crate::app::model::source::{MethodFits, ReportKey, Source};
+use allan_core::preprocess::{Preprocess, StepsText};
 
 /// Everything the window shows.
 pub struct Model {
@@ -132,7 +133,8 @@ impl Model {
             Message::Part(open, part) => self.on_part(job, &open, shown_as, part),
             Message::Opened(open, Ok(unit)) => {
                 let open = Arc::unwrap_or_clone(open);
-                self.add_source(open.paths, unit, open.replace.or(shown_as), open.import);
+                let replace = open.replace.or(shown_as);
+                self.add_source(open.paths, unit, replace, open.import, open.steps);
             }
             Message::Opened(open, Err(e)) => {
                 // A bad file: the error panel says why; the channels shown as they arrived
@@ -191,6 +193,11 @@ impl Model {
                     self.errors.push(format!("Spectra of {name}: {e}"));
                 }
             }
+            Message::Stationarity(_, Ok(())) => {}
+            Message::Stationarity(_, Err(e)) => {
+                self.errors
+                    .push(format!("Stationarity of the chosen run: {e}"));
+            }
             Message::Bootstrapped(source, key, result) => {
                 if let Some(s) = self.sources.iter_mut().find(|s| s.id == source) {
                     table::on_uncertainties(s, key, result, &mut self.jobs, &self.settings);
@@ -246,13 +253,25 @@ impl Model {
                 {
                     import::remember(&mut self.settings.imports, &first, &spec);
                 }
-                self.submit_open(spec.files.clone(), replace, Some(spec));
+                let steps = replace
+                    .and_then(|id| self.source(id))
+                    .map(|s| s.steps.clone())
+                    .unwrap_or_default();
+                self.submit_open(spec.files.clone(), replace, Some(spec), steps);
             }
             Command::CancelImport => self.import = None,
-            Command::Reopen(s) => match s.import {
-                Some(spec) => self.submit_open(s.files, None, Some(spec)),
-                None => self.apply(Command::Open(s.files)),
-            },
+            Command::Reopen(s) => self.submit_open(s.files, None, s.import, s.steps),
+            Command::Stationarity(id) => {
+                if let Some(i) = self.sources.iter().position(|s| s.id == id.source) {
+                    self.jobs.stationarity(&self.sources[i], id);
+                }
+            }
+            Command::SetSteps { source, steps } => {
+                if let Some(s) = self.source(source) {
+                    let (opened, import) = (s.opened.clone(), s.import.clone());
+                    self.submit_open(opened, Some(source), import, steps);
+                }
+            }
             Command::RereadImport {
                 request,
                 files,
@@ -270,9 +289,11 @@ impl Model {
                     replace,
                     import: None,
                     paths,
+                    steps: StepsText::default(),
                 };
                 let bags = opening::bags(&open.paths, Some(topic));
-                self.jobs.open(bags, open, &self.settings);
+                self.jobs
+                    .open(bags, open, Preprocess::default(), &self.settings);
             }
             Command::CancelBags => self.bag = None,
             // Taken by the window before the model sees them: every export is gathered
@@ -309,13 +330,13 @@ impl Model {
             Effect::Refit => self.refit(None),
             Effect::Retable => self.rebuild_reports(None),
             Effect::Reanalyse => {
-                let all: Vec<(u64, Vec<PathBuf>, Option<ImportSpec>)> = self
+                let all: Vec<(u64, Vec<PathBuf>, Option<ImportSpec>, StepsText)> = self
                     .sources
                     .iter()
-                    .map(|s| (s.id, s.opened.clone(), s.import.clone()))
+                    .map(|s| (s.id, s.opened.clone(), s.import.clone(), s.steps.clone()))
                     .collect();
-                for (id, opened, import) in all {
-                    self.submit_open(opened, Some(id), import);
+                for (id, opened, import, steps) in all {
+                    self.submit_open(opened, Some(id), import, steps);
                 }
             }
         }
@@ -332,14 +353,14 @@ impl Model {
                 Ok(session) => {
                     session.settings.apply_to(&mut self.settings);
                     for s in session.sources {
-                        self.submit_open(s.files, None, s.import);
+                        self.submit_open(s.files, None, s.import, s.steps);
                     }
                 }
                 Err(e) => self.errors.push(e),
             }
         }
         for p in sorted.units {
-            self.submit_open(vec![p], None, None);
+            self.submit_open(vec![p], None, None, StepsText::default());
         }
         if !sorted.data.is_empty() {
             self.jobs.preview(sorted.data, None, None);
@@ -357,14 +378,23 @@ impl Model {
             .map(|s| s.id)
     }
 
-    /// Opens a unit file, bags, or imported files (`import`); files already open are
-    /// re-analysed in their place.
+    /// Opens a unit file, bags, or imported files (`import`), with the window's `steps`
+    /// over their own preprocessing; files already open are re-analysed in their place.
     fn submit_open(
         &mut self,
         paths: Vec<PathBuf>,
         replace: Option<u64>,
         import: Option<ImportSpec>,
+        steps: StepsText,
     ) {
+        let parsed = match steps.steps() {
+            Ok(p) => p,
+            Err(e) => {
+                self.errors
+                    .push(format!("Preprocessing of {}: {e}", names(&paths)));
+                return;
+            }
+        };
         match opening::of(&paths, import.as_ref()) {
             Ok(what) => {
                 let replace = replace.or_else(|| self.opened_as(&paths));
@@ -372,8 +402,9 @@ impl Model {
                     paths,
                     replace,
                     import,
+                    steps,
                 };
-                self.jobs.open(what, open, &self.settings);
+                self.jobs.open(what, open, parsed, &self.settings);
             }
             Err(e) => self.errors.push(e),
         }
@@ -422,6 +453,7 @@ impl Model {
         unit: LoadedUnit,
         replace: Option<u64>,
         import: Option<ImportSpec>,
+        steps: StepsText,
     ) {
         let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
         let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
@@ -437,6 +469,7 @@ impl Model {
         self.settings.note_recent(&opened);
         self.select_first(id, channels, runs);
         let mut source = Source::new(id, opened, unit, visible, import);
+        source.steps = steps;
         // The fits made while the channels arrived are of these very curves.
         let arrived = old.is_some_and(|i| self.sources[i].is_loading());
         if arrived && let Some(i) = old {
@@ -512,6 +545,7 @@ impl Model {
             paths,
             replace: None,
             import: None,
+            steps: StepsText::default(),
         };
         self.jobs.run_open(open, job);
     }

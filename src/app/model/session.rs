@@ -78,6 +78,7 @@ pub fn session_text(
             let mut out = SessionSource {
                 files: s.opened.clone(),
                 import: s.import.clone(),
+                steps: s.steps.clone(),
             };
             map_paths(&mut out, |p| {
                 p.strip_prefix(&dir)

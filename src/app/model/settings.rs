@@ -194,6 +194,8 @@ pub enum View {
     Compare,
     /// The samples of the selected channel in time.
     Raw,
+    /// The selected channel's dynamic Allan deviation and halves check.
+    Stationarity,
     /// The Welch PSD of the selected channel's rate.
     Spectrum,
 }

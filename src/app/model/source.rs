@@ -103,6 +103,8 @@ pub struct Source {
     pub uncertainties: Uncertainties,
     /// How the data files were imported (none for a unit file).
     pub import: Option<crate::app::model::import_spec::ImportSpec>,
+    /// The window's preprocessing, over the unit's own (none typed: empty).
+    pub steps: allan_core::preprocess::StepsText,
     /// While the unit is being analysed: `arriving[run][channel]`, the channels done so far
     /// (`unit` then has the unit's description and no runs yet).
     arriving: Option<Vec<Vec<Option<ChannelRun>>>>,
@@ -138,6 +140,7 @@ impl Source {
             fits: HashMap::new(),
             report: None,
             provisional: false,
+            steps: allan_core::preprocess::StepsText::default(),
             uncertainties: Uncertainties::default(),
             import,
             arriving: None,

@@ -75,6 +75,7 @@ impl MenuBar {
                     UICommand::ViewCurves,
                     UICommand::ViewCompare,
                     UICommand::ViewRaw,
+                    UICommand::ViewStationarity,
                     UICommand::ViewSpectrum,
                     UICommand::ResetPlot,
                     UICommand::ToggleTheme,

@@ -4,5 +4,6 @@
 pub(crate) mod data;
 pub(crate) mod fit_panel;
 pub(crate) mod menu;
+pub(crate) mod preprocess;
 pub(crate) mod results;
 pub(crate) mod status;

@@ -1,4 +1,4 @@
-//! The views of the central panel: curves, compare, raw and spectrum. Each reads the
+//! The views of the central panel: curves, compare, raw, stationarity and spectrum. Each reads the
 //! model and gives back commands.
 
 pub(crate) mod compare;
@@ -7,3 +7,4 @@ pub(crate) mod legend;
 pub(crate) mod limits;
 pub(crate) mod raw;
 pub(crate) mod spectrum;
+pub(crate) mod stationarity;

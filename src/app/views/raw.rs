@@ -1,12 +1,15 @@
 //! The raw view: the chosen channel's samples in time as a min/max envelope decimated to
 //! the plot's width, so millions of samples draw fast; jumps and drift show before the
-//! variance is trusted.
+//! variance is trusted. The parts trimmed are shaded; a right-drag chooses the part kept
+//! (the unit is analysed again with it).
 
 use allan_core::SampleKind;
-use egui_plot::{Line, Plot};
+use egui::PointerButton;
+use egui_plot::{Line, Plot, PlotPoints, Polygon};
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
+use crate::app::panels::preprocess::with_kept_span;
 
 #[derive(Default)]
 pub struct RawView;
@@ -51,11 +54,34 @@ impl RawView {
             spec.name,
             s.run_name(id.run),
             env.len(),
-            env.dt_s,
+            crate::app::widgets::format_value(env.dt_s),
             env.duration_s() / 60.0,
         ));
+        let log = ch.curve.preprocess.as_ref();
+        let trimmed = (
+            log.and_then(|l| l.trim_start_s).unwrap_or(0.0),
+            log.and_then(|l| l.trim_end_s).unwrap_or(0.0),
+        );
+        let mut notes = Vec::new();
+        if trimmed != (0.0, 0.0) {
+            notes.push(format!(
+                "shaded: trimmed ({} s at the start, {} s at the end)",
+                crate::app::widgets::format_value(trimmed.0),
+                crate::app::widgets::format_value(trimmed.1)
+            ));
+        }
+        if let Some(t) = log.and_then(|l| l.temperature.as_ref()) {
+            notes.push(crate::export::preprocess::temperature_text(
+                t,
+                &spec.unit.label,
+            ));
+        }
+        notes.push("right-drag: choose the part of the run kept".to_owned());
+        crate::app::widgets::elided(ui, egui::RichText::new(notes.join(" · ")).weak());
         let width = ui.available_width().max(100.0) as usize;
-        Plot::new("raw")
+        let duration = env.duration_s();
+        let shade = ui.visuals().weak_text_color().gamma_multiply(0.35);
+        let response = Plot::new("raw")
             .x_axis_label("t (s)")
             .y_axis_label(axis)
             .include_x(0.0)
@@ -71,7 +97,40 @@ impl RawView {
                     (0.0, env.duration_s())
                 };
                 pui.line(Line::new("", env.points(t0, t1, width)).width(1.0));
+                let (y0, y1) = (b.min()[1], b.max()[1]);
+                for (a, z) in [(0.0, trimmed.0), (duration - trimmed.1, duration)] {
+                    if z > a {
+                        let corners = vec![[a, y0], [z, y0], [z, y1], [a, y1]];
+                        pui.polygon(
+                            Polygon::new("trimmed", PlotPoints::from(corners))
+                                .fill_color(shade)
+                                .allow_hover(false),
+                        );
+                    }
+                }
+                pui.pointer_coordinate()
             });
-        Vec::new()
+        // Right-drag: the part kept.
+        let r = &response.response;
+        let pointer = response.inner;
+        let drag_id = r.id.with("keep-drag");
+        if r.drag_started_by(PointerButton::Secondary)
+            && let Some(p) = pointer
+        {
+            ui.data_mut(|d| d.insert_temp(drag_id, p.x));
+        }
+        let mut out = Vec::new();
+        if r.drag_stopped_by(PointerButton::Secondary)
+            && let (Some(start), Some(p)) = (ui.data(|d| d.get_temp::<f64>(drag_id)), pointer)
+        {
+            let (a, b) = (start.min(p.x).max(0.0), start.max(p.x).min(duration));
+            if b - a > 0.01 * duration {
+                out.push(Command::SetSteps {
+                    source: s.id,
+                    steps: with_kept_span(&s.steps, a, b, duration),
+                });
+            }
+        }
+        out
     }
 }

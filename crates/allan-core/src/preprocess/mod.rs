@@ -37,11 +37,13 @@ mod steps;
 mod temperature;
 #[cfg(test)]
 mod tests;
+mod text;
 
 pub use gaps::{RateGap, Segments, rate_gaps};
 pub use log::{AverageLog, DetrendLog, GapLog, OutlierLog, PreprocessLog, TemperatureLog};
 pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, TempComp};
 pub use steps::{average, detrend, detrend_segments, outliers, trim};
+pub use text::StepsText;
 
 use crate::load::{Column, Gap};
 use crate::series::SampleKind;

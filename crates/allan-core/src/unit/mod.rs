@@ -42,6 +42,18 @@ pub struct UnitSpec {
 }
 
 impl UnitSpec {
+    /// `over`'s steps over the unit's and each run's own (each step given replaces
+    /// theirs): the CLI's flags, the window's fields.
+    pub fn set_steps_over(&mut self, over: &Preprocess) {
+        self.preprocess = self.preprocess.overridden_by(over);
+        for run in &mut self.run_preprocess {
+            *run = run.overridden_by(over);
+        }
+        if over.gaps.is_some() {
+            self.text.ignore_gaps = true;
+        }
+    }
+
     /// The steps applied to run `run`: the unit's, each replaced by the run's own.
     pub fn steps(&self, run: usize) -> Preprocess {
         match self.run_preprocess.get(run) {
@@ -128,7 +140,7 @@ struct RawUnit {
     /// The `sensor_msgs/Imu` topic of bag runs.
     topic: Option<String>,
     runs: Vec<steps::RawRun>,
-    preprocess: Option<steps::RawSteps>,
+    preprocess: Option<crate::preprocess::StepsText>,
     #[serde(rename = "channel")]
     channels: Vec<RawChannel>,
 }

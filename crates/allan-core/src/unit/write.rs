@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::UnitSpec;
-use super::steps::{RawRun, RawSteps};
+use super::steps::RawRun;
 use crate::load::{Delimiter, Format};
 use crate::model::Term;
+use crate::preprocess::StepsText as RawSteps;
 use crate::series::SampleKind;
 
 /// Why a unit could not be written.

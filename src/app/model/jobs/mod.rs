@@ -1,6 +1,8 @@
 //! The worker jobs the model submits (open, fit one curve, build a report table) and the
 //! jobs in flight with their progress.
 
+mod stationarity;
+
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -21,6 +23,7 @@ use crate::app::model::opening::Opening;
 use crate::app::model::settings::Settings;
 use crate::app::model::source::BootstrapKey;
 use crate::app::model::source::Source;
+use allan_core::preprocess::{Preprocess, StepsText};
 
 /// The work that makes an exported file's bytes, run on the worker.
 pub type Render = Box<dyn FnOnce() -> Result<Vec<u8>, String> + Send>;
@@ -32,6 +35,8 @@ pub struct OpenJob {
     pub paths: Vec<PathBuf>,
     pub replace: Option<u64>,
     pub import: Option<ImportSpec>,
+    /// The window's preprocessing, over the unit's own.
+    pub steps: StepsText,
 }
 
 /// A preview job for the import dialog.
@@ -77,6 +82,8 @@ pub enum JobKind {
     Export {
         path: PathBuf,
     },
+    /// The stationarity of one curve's run.
+    Stationarity(CurveId),
 }
 
 /// What a job hands back, with its typed result: each job's result is made into its own
@@ -93,6 +100,8 @@ pub enum Message {
     Bootstrapped(u64, BootstrapKey, Result<Uncertainties, WorkerError>),
     /// A unit's spectra are in its channels (each with its own error, if any).
     Spectra(u64, Result<(), WorkerError>),
+    /// A curve's stationarity is in its channel.
+    Stationarity(CurveId, Result<(), WorkerError>),
     Written(PathBuf, Result<(), WorkerError>),
 }
 
@@ -173,6 +182,7 @@ impl Jobs {
                 replace, shown_as, ..
             } => *replace != Some(id) && *shown_as != Some(id),
             JobKind::Preview { replace, .. } => *replace != Some(id),
+            JobKind::Stationarity(c) => c.source != id,
             JobKind::Topics { .. } | JobKind::Export { .. } => true,
         });
     }
@@ -264,12 +274,15 @@ impl Jobs {
     }
 
     /// Opens a unit file, or imported data files, and analyses every run with the
-    /// settings' estimator and grid.
-    pub fn open(&mut self, what: Opening, open: OpenJob, settings: &Settings) {
+    /// settings' estimator and grid, `steps` over the unit's own preprocessing.
+    pub fn open(&mut self, what: Opening, open: OpenJob, steps: Preprocess, settings: &Settings) {
         let analysis = settings.analysis.options();
         match what {
-            Opening::UnitFile(path) => self.run_open(open, jobs::open_unit(path, analysis)),
-            Opening::Import(spec) => self.run_open(open, jobs::open_spec(*spec, analysis)),
+            Opening::UnitFile(path) => self.run_open(open, jobs::open_unit(path, analysis, steps)),
+            Opening::Import(mut spec) => {
+                spec.set_steps_over(&steps);
+                self.run_open(open, jobs::open_spec(*spec, analysis));
+            }
         }
     }
 

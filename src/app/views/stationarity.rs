@@ -1,0 +1,188 @@
+//! The stationarity view: the chosen run's overlapping Allan deviation over a sliding window
+//! as a time × τ map, each cell coloured by its deviation over the median of the windows at
+//! that τ (a warm-up or a change of regime stands out in colour), and the run's two halves
+//! compared point by point with the verdict. Computed on the worker when first looked at.
+
+use egui::Color32;
+use egui_plot::{Plot, PlotPoints, Polygon};
+
+use crate::app::model::Model;
+use crate::app::model::command::Command;
+use crate::app::plot::axes::{decade_label, decade_marks_y};
+use allan_worker::Stationarity;
+
+/// Cells of a window's curve whose eq. (1) error passes this are left out (too few
+/// averages for a colour to mean anything).
+const MAX_ERROR: f64 = 0.25;
+/// The colour scale's end: this many times the median (and its inverse).
+const SCALE: f64 = 4.0;
+
+#[derive(Default)]
+pub struct StationarityView;
+
+impl StationarityView {
+    #[allow(
+        clippy::unused_self,
+        clippy::needless_pass_by_ref_mut,
+        reason = "one signature for every panel, stateless or not"
+    )]
+    pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
+        let Some(id) = model.selected else {
+            ui.label("Choose a run of a channel in the data panel.");
+            return Vec::new();
+        };
+        let Some(s) = model.source(id.source) else {
+            ui.label("The channel's unit was closed.");
+            return Vec::new();
+        };
+        let Some(ch) = s.channel_run(id.run, id.channel) else {
+            ui.label("This run of the channel is still being analysed.");
+            return Vec::new();
+        };
+        let spec = &s.unit.spec.channels[id.channel];
+        let Some(result) = ch.stationarity.get() else {
+            ui.horizontal(|ui| {
+                ui.spinner();
+                ui.label(format!(
+                    "{} {}: the Allan deviation over a sliding window is being computed…",
+                    spec.name,
+                    s.run_name(id.run)
+                ));
+            });
+            return vec![Command::Stationarity(id)];
+        };
+        let st = match result {
+            Ok(st) => st,
+            Err(e) => {
+                ui.colored_label(ui.visuals().warn_fg_color, format!("No map: {e}"));
+                return Vec::new();
+            }
+        };
+        let minutes = |s: f64| {
+            format!("{:.3}", s / 60.0)
+                .trim_end_matches('0')
+                .trim_end_matches('.')
+                .to_owned()
+        };
+        crate::app::widgets::elided(
+            ui,
+            format!(
+                "{} {} — windows of {} min moved by {} min, the rate as read ({}); colour: σ over the median of the windows at that τ",
+                spec.name,
+                s.run_name(id.run),
+                minutes(st.window_s),
+                minutes(st.step_s),
+                spec.unit
+            ),
+        );
+        let verdict = st.halves.verdict();
+        let differ = st.halves.differing().next().is_some();
+        let color = if differ {
+            ui.visuals().warn_fg_color
+        } else {
+            ui.visuals().text_color()
+        };
+        ui.add(
+            egui::Label::new(egui::RichText::new(format!("Halves: {verdict}")).color(color)).wrap(),
+        );
+        legend_ui(ui);
+        map_plot(ui, st);
+        Vec::new()
+    }
+}
+
+/// The colour of a deviation `ratio` times the median: blue below, white at 1, red above,
+/// saturated at [`SCALE`] (and its inverse).
+fn ratio_color(ratio: f64) -> Color32 {
+    let x = (ratio.log2() / SCALE.log2()).clamp(-1.0, 1.0) as f32;
+    let (r, g, b) = if x >= 0.0 {
+        (1.0, 1.0 - 0.85 * x, 1.0 - 0.9 * x)
+    } else {
+        (1.0 + 0.85 * x, 1.0 + 0.6 * x, 1.0)
+    };
+    Color32::from_rgb((255.0 * r) as u8, (255.0 * g) as u8, (255.0 * b) as u8)
+}
+
+/// The colour scale, as a strip with its values.
+fn legend_ui(ui: &mut egui::Ui) {
+    ui.horizontal(|ui| {
+        ui.label(egui::RichText::new(format!("1/{SCALE}×")).small());
+        let (rect, _) = ui.allocate_exact_size(egui::vec2(160.0, 10.0), egui::Sense::hover());
+        let steps = 32;
+        for k in 0..steps {
+            let f = k as f32 / (steps - 1) as f32;
+            let ratio = SCALE.powf(2.0 * f64::from(f) - 1.0);
+            let x0 = rect.left() + rect.width() * k as f32 / steps as f32;
+            let cell = egui::Rect::from_min_max(
+                egui::pos2(x0, rect.top()),
+                egui::pos2(x0 + rect.width() / steps as f32 + 0.5, rect.bottom()),
+            );
+            ui.painter().rect_filled(cell, 0.0, ratio_color(ratio));
+        }
+        ui.label(egui::RichText::new(format!("{SCALE}× the median at that τ (points with an eq. (1) error over {:.0} % left out)", 100.0 * MAX_ERROR)).small());
+    });
+}
+
+/// The map: a cell per window and τ, at the window's centre time, one step wide.
+fn map_plot(ui: &mut egui::Ui, st: &Stationarity) {
+    let Some(first) = st.windows.first() else {
+        return;
+    };
+    let taus: Vec<f64> = first.curve.points.iter().map(|p| p.tau_s).collect();
+    // The median deviation at each tau over the windows.
+    let medians: Vec<f64> = (0..taus.len())
+        .map(|k| {
+            let mut v: Vec<f64> = st
+                .windows
+                .iter()
+                .filter_map(|w| w.curve.points.get(k))
+                .filter(|p| p.rel_error <= MAX_ERROR)
+                .map(|p| p.adev())
+                .collect();
+            v.sort_by(f64::total_cmp);
+            v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+        })
+        .collect();
+    let half_height = |k: usize| {
+        let l = taus[k].log10();
+        let next = taus.get(k + 1).map_or(l + 0.15, |t| t.log10());
+        let prev = if k > 0 { taus[k - 1].log10() } else { l - 0.15 };
+        ((l - prev) / 2.0, (next - l) / 2.0)
+    };
+    Plot::new("stationarity")
+        .x_axis_label("t (s), window centre")
+        .y_axis_label("τ (s)")
+        .y_grid_spacer(decade_marks_y)
+        .y_axis_formatter(|m, _| decade_label(m))
+        .allow_scroll(false)
+        .allow_boxed_zoom(false)
+        .show(ui, |pui| {
+            crate::app::plot::axes::zoom_on_wheel(pui);
+            for w in &st.windows {
+                let centre = w.start_s + st.window_s / 2.0;
+                let (x0, x1) = (centre - st.step_s / 2.0, centre + st.step_s / 2.0);
+                for (k, p) in w.curve.points.iter().enumerate() {
+                    let Some(median) = medians.get(k).filter(|m| m.is_finite()) else {
+                        continue;
+                    };
+                    if p.rel_error > MAX_ERROR {
+                        continue;
+                    }
+                    let (below, above) = half_height(k);
+                    let l = p.tau_s.log10();
+                    let corners = vec![
+                        [x0, l - below],
+                        [x1, l - below],
+                        [x1, l + above],
+                        [x0, l + above],
+                    ];
+                    pui.polygon(
+                        Polygon::new("", PlotPoints::from(corners))
+                            .fill_color(ratio_color(p.adev() / median))
+                            .stroke(egui::Stroke::NONE)
+                            .allow_hover(false),
+                    );
+                }
+            }
+        });
+}
