@@ -14,6 +14,9 @@ use egui_kittest::kittest::Queryable;
 fn typed_steps_reanalyse_the_unit_as_the_engine_does() {
     let mut h = harness();
     let source = h.state().model.sources[0].id;
+    let as_read: Vec<allan_core::AllanVariance> = (0..8)
+        .map(|c| (**h.state().model.sources[0].curve(0, c).unwrap()).clone())
+        .collect();
     command(
         &mut h,
         Command::Select(CurveId {
@@ -32,7 +35,7 @@ fn typed_steps_reanalyse_the_unit_as_the_engine_does() {
     h.run_steps(2);
     settle(&mut h);
     let s = &h.state().model.sources[0];
-    assert_eq!(s.steps.trim_start.as_deref(), Some("100s"));
+    assert_eq!(s.steps.typed.trim_start.as_deref(), Some("100s"));
     assert_eq!(s.unit.spec.preprocess.trim_start, "100s".parse().ok());
     // Each run's curves are the engine's on the unit with the steps.
     for run in 0..s.runs() {
@@ -64,6 +67,21 @@ fn typed_steps_reanalyse_the_unit_as_the_engine_does() {
     std::fs::write(&path, &text).unwrap();
     let back = allan_studio::app::model::session::read_session(&path).unwrap();
     assert_eq!(back.sources[0].steps, s.steps, "{text}");
+    // Overlaid as read: the same runs beside, none of the steps, the first analysis's curves.
+    command(&mut h, Command::OverlayAsRead(source));
+    let m = &h.state().model;
+    assert_eq!(m.sources.len(), 2);
+    let beside = &m.sources[1];
+    assert!(beside.name().ends_with("(as read)"), "{}", beside.name());
+    assert!(beside.steps.as_read);
+    for (c, want) in as_read.iter().enumerate() {
+        assert_eq!(**beside.curve(0, c).unwrap(), *want);
+    }
+    // The preprocessed unit is still there, with its steps.
+    assert_eq!(
+        m.sources[0].unit.spec.preprocess.trim_start,
+        "100s".parse().ok()
+    );
 }
 
 #[test]

@@ -35,7 +35,7 @@ fn wait_done(w: &Worker) -> Msg {
 fn bench(c: &mut Criterion) {
     let unit = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../sample_data/bins/unit.toml");
     let mut w = Worker::new(0, 1024);
-    let open = open_unit(unit, AnalysisOptions::default(), Default::default());
+    let open = open_unit(unit, AnalysisOptions::default(), |_| {});
     let _h = w.submit_in_parts(Slot::Load(1), open, |_| Msg::Part, Msg::Unit);
     let Msg::Unit(Ok(u)) = wait_done(&w) else {
         panic!("the sample unit did not open")

@@ -10,7 +10,6 @@ use allan_core::fit::coefficient_uncertainty;
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
 use allan_core::load::bag::{TopicInfo, topics};
 use allan_core::load::{Preview, Progress, TextOptions, preview};
-use allan_core::preprocess::Preprocess;
 use allan_core::report::{REPORT_SEED, analyze_channel, load_run};
 use allan_core::spectrum::{Psd, segment_for, welch};
 use allan_core::unit::{UnitSpec, read_unit};
@@ -78,17 +77,17 @@ pub fn bag_topics(
 }
 
 /// Opens the unit file `path` and analyses every run.
-/// `steps` are put over the unit file's own (each step given replaces the unit's and its
-/// runs': the window's preprocessing fields).
+/// `adjust` changes the unit read before it is analysed (the window's preprocessing over
+/// the unit file's own).
 pub fn open_unit(
     path: PathBuf,
     analysis: AnalysisOptions,
-    steps: Preprocess,
+    adjust: impl FnOnce(&mut UnitSpec) + Send + 'static,
 ) -> impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static {
     move |ctx| {
         ctx.progress("reading the unit file", 0.0);
         let mut spec = read_unit(&path)?;
-        spec.set_steps_over(&steps);
+        adjust(&mut spec);
         analyse(ctx, spec, &analysis)
     }
 }

@@ -34,11 +34,7 @@ fn spectra_follow_the_curves() {
     let _h = open(
         &mut w,
         Slot::Load(1),
-        open_unit(
-            sample_unit(),
-            AnalysisOptions::default(),
-            Default::default(),
-        ),
+        open_unit(sample_unit(), AnalysisOptions::default(), |_| {}),
     );
     let unit = loop {
         if let Event::Done {
@@ -120,11 +116,7 @@ fn dropping_a_handle_cancels_its_job() {
     let queued = open(
         &mut w,
         Slot::Load(2),
-        open_unit(
-            sample_unit(),
-            AnalysisOptions::default(),
-            Default::default(),
-        ),
+        open_unit(sample_unit(), AnalysisOptions::default(), |_| {}),
     );
     let queued_id = queued.id;
     drop(queued);
@@ -156,11 +148,7 @@ fn a_real_load_is_cancelled_mid_way() {
     let h = open(
         &mut w,
         Slot::Load(1),
-        open_unit(
-            sample_unit(),
-            AnalysisOptions::default(),
-            Default::default(),
-        ),
+        open_unit(sample_unit(), AnalysisOptions::default(), |_| {}),
     );
     // Cancel at the first progress report of the gzip reader.
     loop {
@@ -234,7 +222,7 @@ fn errors_and_panics_come_back_as_events() {
         open_unit(
             dir.path().join("missing.toml"),
             AnalysisOptions::default(),
-            Default::default(),
+            |_| {},
         ),
     );
     match next(&w) {
@@ -313,11 +301,7 @@ fn jobs_give_the_engines_numbers() {
     let _h = open(
         &mut w,
         Slot::Load(1),
-        open_unit(
-            sample_unit(),
-            AnalysisOptions::default(),
-            Default::default(),
-        ),
+        open_unit(sample_unit(), AnalysisOptions::default(), |_| {}),
     );
     // The unit's description first, then each channel of each run once, as it is done.
     let mut started = None;

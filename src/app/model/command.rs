@@ -52,6 +52,9 @@ pub enum Command {
     EditImport(u64),
     /// Compute the stationarity of a curve's run (the stationarity view looks at it).
     Stationarity(CurveId),
+    /// Open a source's files again beside it with none of the unit file's steps (the
+    /// curves before and after preprocessing overlaid).
+    OverlayAsRead(u64),
     /// Analyse a source again with the window's preprocessing `steps` over its own.
     SetSteps {
         source: u64,

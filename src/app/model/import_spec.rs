@@ -319,12 +319,11 @@ pub struct SessionSource {
     pub files: Vec<PathBuf>,
     pub import: Option<ImportSpec>,
     /// The window's preprocessing (sessions of before have none).
-    #[serde(default, skip_serializing_if = "is_empty")]
-    pub steps: allan_core::preprocess::StepsText,
-}
-
-fn is_empty(s: &allan_core::preprocess::StepsText) -> bool {
-    *s == allan_core::preprocess::StepsText::default()
+    #[serde(
+        default,
+        skip_serializing_if = "crate::app::model::steps::WindowSteps::is_empty"
+    )]
+    pub steps: crate::app::model::steps::WindowSteps,
 }
 
 #[cfg(test)]

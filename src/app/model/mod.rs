@@ -16,6 +16,7 @@ pub mod rate;
 pub mod session;
 pub mod settings;
 pub mod source;
+pub mod steps;
 pub(crate) mod table;
 
 use std::path::{Path, PathBuf};
@@ -32,7 +33,7 @@ use crate::app::model::jobs::{Arrival, JobKind, Jobs, Message, OpenJob, Render};
 use crate::app::model::opening::{names, open_error};
 use crate::app::model::settings::Settings;
 use crate::app::model::source::{MethodFits, ReportKey, Source};
-use allan_core::preprocess::{Preprocess, StepsText};
+use crate::app::model::steps::WindowSteps;
 
 /// Everything the window shows.
 pub struct Model {
@@ -269,7 +270,21 @@ impl Model {
             Command::SetSteps { source, steps } => {
                 if let Some(s) = self.source(source) {
                     let (opened, import) = (s.opened.clone(), s.import.clone());
+                    let steps = WindowSteps {
+                        typed: steps,
+                        ..s.steps.clone()
+                    };
                     self.submit_open(opened, Some(source), import, steps);
+                }
+            }
+            Command::OverlayAsRead(source) => {
+                if let Some(s) = self.source(source) {
+                    let (opened, import) = (s.opened.clone(), s.import.clone());
+                    let steps = WindowSteps {
+                        as_read: true,
+                        ..WindowSteps::default()
+                    };
+                    self.submit_open(opened, None, import, steps);
                 }
             }
             Command::RereadImport {
@@ -284,16 +299,15 @@ impl Model {
             }
             Command::OpenBags { paths, topic } => {
                 self.bag = None;
-                let replace = self.opened_as(&paths);
+                let replace = self.opened_as(&paths, false);
                 let open = OpenJob {
                     replace,
                     import: None,
                     paths,
-                    steps: StepsText::default(),
+                    steps: WindowSteps::default(),
                 };
                 let bags = opening::bags(&open.paths, Some(topic));
-                self.jobs
-                    .open(bags, open, Preprocess::default(), &self.settings);
+                self.jobs.open(bags, open, |_| {}, &self.settings);
             }
             Command::CancelBags => self.bag = None,
             // Taken by the window before the model sees them: every export is gathered
@@ -330,7 +344,7 @@ impl Model {
             Effect::Refit => self.refit(None),
             Effect::Retable => self.rebuild_reports(None),
             Effect::Reanalyse => {
-                let all: Vec<(u64, Vec<PathBuf>, Option<ImportSpec>, StepsText)> = self
+                let all: Vec<(u64, Vec<PathBuf>, Option<ImportSpec>, WindowSteps)> = self
                     .sources
                     .iter()
                     .map(|s| (s.id, s.opened.clone(), s.import.clone(), s.steps.clone()))
@@ -360,7 +374,7 @@ impl Model {
             }
         }
         for p in sorted.units {
-            self.submit_open(vec![p], None, None, StepsText::default());
+            self.submit_open(vec![p], None, None, WindowSteps::default());
         }
         if !sorted.data.is_empty() {
             self.jobs.preview(sorted.data, None, None);
@@ -371,10 +385,10 @@ impl Model {
     }
 
     /// The source that has `paths` open (opening them again re-analyses it in place).
-    fn opened_as(&self, paths: &[PathBuf]) -> Option<u64> {
+    fn opened_as(&self, paths: &[PathBuf], as_read: bool) -> Option<u64> {
         self.sources
             .iter()
-            .find(|s| s.opened == paths)
+            .find(|s| s.opened == paths && s.steps.as_read == as_read)
             .map(|s| s.id)
     }
 
@@ -385,10 +399,10 @@ impl Model {
         paths: Vec<PathBuf>,
         replace: Option<u64>,
         import: Option<ImportSpec>,
-        steps: StepsText,
+        steps: WindowSteps,
     ) {
-        let parsed = match steps.steps() {
-            Ok(p) => p,
+        let adjust = match steps.adjuster() {
+            Ok(a) => a,
             Err(e) => {
                 self.errors
                     .push(format!("Preprocessing of {}: {e}", names(&paths)));
@@ -397,14 +411,15 @@ impl Model {
         };
         match opening::of(&paths, import.as_ref()) {
             Ok(what) => {
-                let replace = replace.or_else(|| self.opened_as(&paths));
+                // (A unit overlaid as read opens the same files beside it.)
+                let replace = replace.or_else(|| self.opened_as(&paths, steps.as_read));
                 let open = OpenJob {
                     paths,
                     replace,
                     import,
                     steps,
                 };
-                self.jobs.open(what, open, parsed, &self.settings);
+                self.jobs.open(what, open, adjust, &self.settings);
             }
             Err(e) => self.errors.push(e),
         }
@@ -453,7 +468,7 @@ impl Model {
         unit: LoadedUnit,
         replace: Option<u64>,
         import: Option<ImportSpec>,
-        steps: StepsText,
+        steps: WindowSteps,
     ) {
         let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
         let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
@@ -545,7 +560,7 @@ impl Model {
             paths,
             replace: None,
             import: None,
-            steps: StepsText::default(),
+            steps: WindowSteps::default(),
         };
         self.jobs.run_open(open, job);
     }

@@ -104,7 +104,7 @@ pub struct Source {
     /// How the data files were imported (none for a unit file).
     pub import: Option<crate::app::model::import_spec::ImportSpec>,
     /// The window's preprocessing, over the unit's own (none typed: empty).
-    pub steps: allan_core::preprocess::StepsText,
+    pub steps: crate::app::model::steps::WindowSteps,
     /// While the unit is being analysed: `arriving[run][channel]`, the channels done so far
     /// (`unit` then has the unit's description and no runs yet).
     arriving: Option<Vec<Vec<Option<ChannelRun>>>>,
@@ -140,7 +140,7 @@ impl Source {
             fits: HashMap::new(),
             report: None,
             provisional: false,
-            steps: allan_core::preprocess::StepsText::default(),
+            steps: crate::app::model::steps::WindowSteps::default(),
             uncertainties: Uncertainties::default(),
             import,
             arriving: None,

@@ -170,7 +170,7 @@ impl PreprocessPanel {
             }
             if ui
                 .add_enabled(
-                    s.steps != StepsText::default(),
+                    s.steps.typed != StepsText::default(),
                     egui::Button::new("unit's own"),
                 )
                 .on_hover_text("Drop the steps typed here: the unit file's own (if any) stay")
@@ -182,6 +182,16 @@ impl PreprocessPanel {
                 });
             }
         });
+        if ui
+            .add_enabled(
+                !s.steps.as_read && in_force != StepsText::default(),
+                egui::Button::new("overlay as read"),
+            )
+            .on_hover_text("Open the same runs beside this unit with none of its steps: the curves before and after preprocessing overlaid")
+            .clicked()
+        {
+            out.push(Command::OverlayAsRead(s.id));
+        }
         if let Err(e) = &parsed {
             ui.add(
                 egui::Label::new(egui::RichText::new(e).color(ui.visuals().warn_fg_color)).wrap(),

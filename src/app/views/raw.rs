@@ -127,7 +127,7 @@ impl RawView {
             if b - a > 0.01 * duration {
                 out.push(Command::SetSteps {
                     source: s.id,
-                    steps: with_kept_span(&s.steps, a, b, duration),
+                    steps: with_kept_span(&s.steps.typed, a, b, duration),
                 });
             }
         }

@@ -57,9 +57,21 @@ fn selected(model: &Model) -> Result<Selected<'_>, String> {
     let k = spec.unit.to_base / shown.to_base;
     let method = model.settings.fit.method;
     let coefficients = s.fit(id.run, id.channel, method).map(|f| f.coefficients);
-    let dt = ch.curve.dt_s;
+    // The spectrum is of the run as read, at its own interval (an averaged curve has
+    // another).
+    let dt = s.unit.runs.get(id.run).map_or(ch.curve.dt_s, |r| r.dt_s);
+    let as_read = if ch
+        .curve
+        .preprocess
+        .as_ref()
+        .is_some_and(|l| l.changes_samples())
+    {
+        " as read (not preprocessed)"
+    } else {
+        ""
+    };
     let title = format!(
-        "{} {} {} — Welch PSD of the rate, one-sided: {} segments of {} samples (Hann, half overlap), resolution {} Hz",
+        "{} {} {} — Welch PSD of the rate{as_read}, one-sided: {} segments of {} samples (Hann, half overlap), resolution {} Hz",
         s.name(),
         spec.name,
         s.run_name(id.run),

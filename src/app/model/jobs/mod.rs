@@ -23,7 +23,8 @@ use crate::app::model::opening::Opening;
 use crate::app::model::settings::Settings;
 use crate::app::model::source::BootstrapKey;
 use crate::app::model::source::Source;
-use allan_core::preprocess::{Preprocess, StepsText};
+use crate::app::model::steps::WindowSteps;
+use allan_core::unit::UnitSpec;
 
 /// The work that makes an exported file's bytes, run on the worker.
 pub type Render = Box<dyn FnOnce() -> Result<Vec<u8>, String> + Send>;
@@ -36,7 +37,7 @@ pub struct OpenJob {
     pub replace: Option<u64>,
     pub import: Option<ImportSpec>,
     /// The window's preprocessing, over the unit's own.
-    pub steps: StepsText,
+    pub steps: WindowSteps,
 }
 
 /// A preview job for the import dialog.
@@ -274,13 +275,20 @@ impl Jobs {
     }
 
     /// Opens a unit file, or imported data files, and analyses every run with the
-    /// settings' estimator and grid, `steps` over the unit's own preprocessing.
-    pub fn open(&mut self, what: Opening, open: OpenJob, steps: Preprocess, settings: &Settings) {
+    /// settings' estimator and grid, the unit changed by `adjust` first (the window's
+    /// preprocessing over the unit's own).
+    pub fn open(
+        &mut self,
+        what: Opening,
+        open: OpenJob,
+        adjust: impl FnOnce(&mut UnitSpec) + Send + 'static,
+        settings: &Settings,
+    ) {
         let analysis = settings.analysis.options();
         match what {
-            Opening::UnitFile(path) => self.run_open(open, jobs::open_unit(path, analysis, steps)),
+            Opening::UnitFile(path) => self.run_open(open, jobs::open_unit(path, analysis, adjust)),
             Opening::Import(mut spec) => {
-                spec.set_steps_over(&steps);
+                adjust(&mut spec);
                 self.run_open(open, jobs::open_spec(*spec, analysis));
             }
         }
