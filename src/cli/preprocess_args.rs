@@ -131,6 +131,8 @@ struct JsonTemperature {
     slope: Option<f64>,
     slope_unit: String,
     compensated: bool,
+    /// Whether the slope was fitted together with the drift.
+    joint: bool,
 }
 
 #[derive(Debug, Serialize)]
@@ -199,6 +201,7 @@ impl From<&Preprocessed> for JsonPreprocess {
                 slope: t.slope,
                 slope_unit: format!("{} per {}", p.rate_unit, temperature_unit(t)),
                 compensated: t.compensated,
+                joint: t.joint,
             }),
         }
     }

@@ -57,16 +57,17 @@ pub fn temperature_text(t: &TemperatureLog, rate_unit: &str) -> String {
         (Some(r), Some(k)) => format!("correlation {r:.3}, slope {k:.4e} {rate_unit} per {unit}"),
         _ => "constant: no slope".to_owned(),
     };
+    let unit_t = if unit == "degC" { " degC" } else { "" };
     format!(
-        "temperature '{}' {:.2} to {:.2} (mean {:.2}), {slope}{}",
+        "temperature '{}' {:.2} to {:.2}{unit_t} (mean {:.2}), {slope}{}",
         t.column,
         t.min,
         t.max,
         t.mean,
-        if t.compensated {
-            "; compensated: rate - k (T - mean)"
-        } else {
-            ""
+        match (t.compensated, t.joint) {
+            (true, true) => "; compensated: rate - k (T - mean), k fitted with the drift",
+            (true, false) => "; compensated: rate - k (T - mean)",
+            _ => "",
         }
     )
 }

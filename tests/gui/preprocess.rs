@@ -54,7 +54,10 @@ fn typed_steps_reanalyse_the_unit_as_the_engine_does() {
     }
     // The log in the panel, and the typed text kept.
     h.get_by_label_contains("first 100 s trimmed");
+    // (Not replaced by the unit's normalised text, "mad:6:1000", once in force.)
+    h.run_steps(3);
     assert!(h.get_all_by_value("100s").next().is_some());
+    assert!(h.get_all_by_value("mad:6").next().is_some());
     // A session keeps the steps.
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.json");
@@ -66,7 +69,11 @@ fn typed_steps_reanalyse_the_unit_as_the_engine_does() {
     .unwrap();
     std::fs::write(&path, &text).unwrap();
     let back = allan_studio::app::model::session::read_session(&path).unwrap();
-    assert_eq!(back.sources[0].steps, s.steps, "{text}");
+    assert_eq!(
+        back.sources[0].steps,
+        h.state().model.sources[0].steps,
+        "{text}"
+    );
     // Overlaid as read: the same runs beside, none of the steps, the first analysis's curves.
     command(&mut h, Command::OverlayAsRead(source));
     let m = &h.state().model;

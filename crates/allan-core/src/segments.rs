@@ -98,11 +98,9 @@ fn pooled(at: &[&AllanPoint], confidence: Option<f64>) -> Option<AllanPoint> {
             *r += weight(p) * q;
         }
     }
-    let edf = at
-        .iter()
-        .map(|p| p.edf)
-        .sum::<Option<f64>>()
-        .filter(|_| confidence.is_some());
+    // The segments whose EDF is known (a short one may have none).
+    let edf = Some(at.iter().filter_map(|p| p.edf).sum::<f64>())
+        .filter(|&e| e > 0.0 && confidence.is_some());
     let inverse: f64 = at.iter().map(|p| p.rel_error.powi(-2)).sum();
     Some(AllanPoint {
         m: main.m,

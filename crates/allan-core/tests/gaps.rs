@@ -5,7 +5,7 @@
 
 use allan_core::load::Gap;
 use allan_core::preprocess::{
-    GapMode, Prepared, Preprocess, Run, Segments, TempComp, preprocess, rate_gaps,
+    Detrend, GapMode, Prepared, Preprocess, Run, Segments, TempComp, preprocess, rate_gaps,
 };
 use allan_core::segments::analyze_segments;
 use allan_core::{AnalysisOptions, Estimator, SampleKind, TauGrid};
@@ -229,9 +229,12 @@ fn a_filled_gap_is_the_line_between_its_sides() {
         assert!((out.rate[399 + j] - want).abs() < 1e-12);
     }
     assert_eq!(out.rate[404], r[400]);
-    // The temperature is filled alike (its log sees 1004 values, 0..=999).
+    // The temperature is filled on the line between its sides: 399.2 .. 399.8 added to
+    // 0 ..= 999, as its mean says.
     let t = out.log.temperature.unwrap();
     assert_eq!((t.min, t.max), (0.0, 999.0));
+    let want = ((0..1000).sum::<i32>() as f64 + 399.2 + 399.4 + 399.6 + 399.8) / 1004.0;
+    assert!((t.mean - want).abs() < 1e-9, "{} vs {want}", t.mean);
 }
 
 /// A white rate with a temperature term `k (T - T0)`: the slope is the naive
@@ -291,4 +294,105 @@ fn the_temperature_slope_is_found_and_compensated() {
     assert!(left <= 2.0 * 4.0 * se, "what is left of the term: {left}");
     // A compensation without a temperature column is refused.
     assert!(preprocess(Run::plain(noise, DT), &comp).is_err());
+}
+
+/// A temperature that ramps with time while the rate drifts: fitted one after the other
+/// the slope would take the drift (or the drift the slope); fitted together both come
+/// back within 4 standard errors of the values put in.
+#[test]
+fn a_ramping_temperature_and_a_drift_are_told_apart() {
+    let n = 200_000;
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let (k, c1) = (0.02, 1e-4);
+    let temp: Vec<f64> = (0..n)
+        .map(|i| {
+            let t = i as f64 * DT;
+            25.0 + 2e-3 * t + 0.5 * (t * std::f64::consts::TAU / 250.0).sin()
+        })
+        .collect();
+    let t0 = temp.iter().sum::<f64>() / n as f64;
+    let rate: Vec<f64> = (0..n)
+        .map(|i| {
+            let w: f64 = StandardNormal.sample(&mut rng);
+            0.1 * w + c1 * i as f64 * DT + k * (temp[i] - t0)
+        })
+        .collect();
+    let run = Run {
+        rate,
+        dt_s: DT,
+        gaps: Vec::new(),
+        temperature: Some(("T_degC".into(), temp)),
+    };
+    let both = Preprocess {
+        temp_comp: Some(TempComp::Linear),
+        detrend: Some(Detrend::Linear),
+        ..Preprocess::default()
+    };
+    let out = preprocess(run, &both).unwrap();
+    let t = out.log.temperature.unwrap();
+    assert!(t.joint && t.compensated);
+    let slope = t.slope.unwrap();
+    let drift = out.log.detrend.unwrap().coefficients[1];
+    // Standard errors of a joint fit, bounded by the sine's share of T: 0.1 / sqrt(n
+    // 0.125) for k; the time span's for c1, inflated alike.
+    let se_k = 0.1 / (n as f64 * 0.125).sqrt();
+    assert!(
+        (slope - k).abs() < 4.0 * se_k,
+        "slope {slope} vs {k} (se {se_k})"
+    );
+    assert!((drift / c1 - 1.0).abs() < 0.02, "drift {drift} vs {c1}");
+    // What is left is the white noise: its mean and trend gone.
+    let m = out.rate.iter().sum::<f64>() / n as f64;
+    assert!(m.abs() < 1e-9);
+}
+
+/// An angle's gaps at the very end and back to back: no panic, the differences across
+/// them left out, no empty segment counted.
+#[test]
+fn angle_gaps_at_the_end_and_back_to_back_leave_no_empty_segment() {
+    let rate = rate(1_000, 9);
+    let gaps = rate_gaps(
+        &[
+            Gap {
+                row: 500,
+                missing: 3,
+            },
+            Gap {
+                row: 501,
+                missing: 2,
+            },
+            // Before the last row: its spanning difference is the run's last sample.
+            Gap {
+                row: 1_000,
+                missing: 7,
+            },
+        ],
+        SampleKind::Angle,
+    );
+    for mode in [GapMode::Split, GapMode::Fill] {
+        let out = preprocess(
+            Run {
+                rate: rate.clone(),
+                dt_s: DT,
+                gaps: gaps.clone(),
+                temperature: None,
+            },
+            &Preprocess {
+                gaps: Some(mode),
+                ..Preprocess::default()
+            },
+        )
+        .unwrap();
+        let g = out.log.gaps.unwrap();
+        assert_eq!(g.count, 3, "{mode}");
+        match mode {
+            GapMode::Split => {
+                // Samples 499, 500 and 999 span gaps: 997 kept, segments 0..499 and 499..
+                assert_eq!((g.dropped, out.rate.len()), (3, 997));
+                assert_eq!(out.segments.starts, vec![0, 499]);
+                assert_eq!(g.segments, 2);
+            }
+            GapMode::Fill => assert_eq!(out.rate.len(), 1_000 + 12),
+        }
+    }
 }

@@ -374,7 +374,13 @@ impl Model {
             }
         }
         for p in sorted.units {
-            self.submit_open(vec![p], None, None, WindowSteps::default());
+            // Opened again: analysed in its place, with the steps it had.
+            let steps = self
+                .opened_as(std::slice::from_ref(&p), false)
+                .and_then(|id| self.source(id))
+                .map(|s| s.steps.clone())
+                .unwrap_or_default();
+            self.submit_open(vec![p], None, None, steps);
         }
         if !sorted.data.is_empty() {
             self.jobs.preview(sorted.data, None, None);

@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use allan_core::preprocess::{Detrend, GapMode, StepsText};
+use allan_core::preprocess::{Detrend, GapMode, Preprocess, StepsText};
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
@@ -72,7 +72,8 @@ pub fn with_kept_span(
     keep_to_s: f64,
     duration_s: f64,
 ) -> StepsText {
-    let seconds = |s: f64| (s > 0.0).then(|| format!("{}s", (s * 1000.0).round() / 1000.0));
+    // "0s" where nothing is cut: it replaces a unit file's trim too.
+    let seconds = |s: f64| Some(format!("{}s", (s * 1000.0).round() / 1000.0));
     StepsText {
         trim_start: seconds(keep_from_s.max(0.0)),
         trim_end: seconds((duration_s - keep_to_s).max(0.0)),
@@ -83,6 +84,9 @@ pub fn with_kept_span(
 #[derive(Default)]
 pub struct PreprocessPanel {
     drafts: HashMap<u64, Draft>,
+    /// The steps applied and not yet in force (the unit is being analysed again): its
+    /// fields keep what was typed meanwhile, and after a failure.
+    pending: HashMap<u64, Preprocess>,
 }
 
 impl PreprocessPanel {
@@ -101,9 +105,19 @@ impl PreprocessPanel {
             .drafts
             .entry(s.id)
             .or_insert_with(|| Draft::of(&in_force));
-        // Steps applied elsewhere (the raw view) fill the fields, unless they were edited.
-        if draft.from != in_force && *draft == Draft::of(&draft.from) {
-            *draft = Draft::of(&in_force);
+        match self.pending.get(&s.id) {
+            // In force now: the fields stay as typed.
+            Some(p) if *p == s.unit.spec.preprocess => {
+                self.pending.remove(&s.id);
+                draft.from = in_force.clone();
+            }
+            Some(_) => {}
+            // Steps applied elsewhere (the raw view) fill the fields, unless edited.
+            None => {
+                if draft.from != in_force && *draft == Draft::of(&draft.from) {
+                    *draft = Draft::of(&in_force);
+                }
+            }
         }
         elided(ui, format!("{}: the steps in force", s.name()));
         egui::Grid::new(("steps", s.id))
@@ -122,7 +136,7 @@ impl PreprocessPanel {
                     .on_hover_text(tip);
                     ui.end_row();
                 };
-                field(ui, "trim start", &mut draft.trim_start, "e.g. 10min", "Drop the start of each run: a time (600s, 10min, 1.5h) or samples (5000samples). Shift-drag on the raw view to choose the part kept.");
+                field(ui, "trim start", &mut draft.trim_start, "e.g. 10min", "Drop the start of each run: a time (600s, 10min, 1.5h) or samples (5000samples). Right-drag on the raw view to choose the part kept.");
                 field(ui, "trim end", &mut draft.trim_end, "e.g. 600s", "Drop the end of each run, as trim start.");
                 field(ui, "outliers", &mut draft.outliers, "e.g. mad:6", "mad:FACTOR[:WINDOW]: a sample further than FACTOR × 1.4826 MAD from its window's median (WINDOW samples, default 1000) is replaced by that median.");
                 ui.add(egui::Label::new("drift").wrap_mode(egui::TextWrapMode::Extend));
@@ -166,7 +180,9 @@ impl PreprocessPanel {
                     source: s.id,
                     steps: p.clone(),
                 });
-                draft.from = p.clone();
+                if let Ok(steps) = p.steps() {
+                    self.pending.insert(s.id, steps);
+                }
             }
             if ui
                 .add_enabled(
@@ -230,7 +246,7 @@ fn log_ui(ui: &mut egui::Ui, model: &Model, id: crate::app::model::command::Curv
     {
         ui.label(
             egui::RichText::new(format!(
-                "{} samples analysed (of {} read), as a rate",
+                "{} samples analysed (of {} rate samples read), as a rate",
                 log.samples_out, log.samples_in
             ))
             .small(),
@@ -253,8 +269,13 @@ mod tests {
         assert_eq!(kept.trim_start.as_deref(), Some("120.25s"));
         assert_eq!(kept.trim_end.as_deref(), Some("600s"));
         assert_eq!(kept.outliers, steps.outliers);
-        // From the very start: no start trimmed.
-        assert_eq!(with_kept_span(&steps, 0.0, 3600.0, 3600.0).trim_start, None);
+        // From the very start: nothing trimmed there (over a unit file's trim too).
+        assert_eq!(
+            with_kept_span(&steps, 0.0, 3600.0, 3600.0)
+                .trim_start
+                .as_deref(),
+            Some("0s")
+        );
         let draft = Draft::of(&kept);
         assert_eq!(draft.steps().unwrap(), kept);
         let bad = Draft {

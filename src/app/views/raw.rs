@@ -87,6 +87,8 @@ impl RawView {
             .include_x(0.0)
             .include_x(env.duration_s())
             .allow_scroll(false)
+            // (The right button chooses the part kept, not a box to zoom to.)
+            .allow_boxed_zoom(false)
             .show(ui, |pui| {
                 crate::app::plot::axes::zoom_on_wheel(pui);
                 let b = pui.plot_bounds();
@@ -96,10 +98,17 @@ impl RawView {
                 } else {
                     (0.0, env.duration_s())
                 };
-                pui.line(Line::new("", env.points(t0, t1, width)).width(1.0));
-                let (y0, y1) = (b.min()[1], b.max()[1]);
+                let points = env.points(t0, t1, width);
+                // The shading spans the samples drawn (the plot's own bounds would grow
+                // with it, frame after frame).
+                let (y0, y1) = points
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                        (lo.min(p[1]), hi.max(p[1]))
+                    });
+                pui.line(Line::new("", points).width(1.0));
                 for (a, z) in [(0.0, trimmed.0), (duration - trimmed.1, duration)] {
-                    if z > a {
+                    if z > a && y1 >= y0 {
                         let corners = vec![[a, y0], [z, y0], [z, y1], [a, y1]];
                         pui.polygon(
                             Polygon::new("trimmed", PlotPoints::from(corners))

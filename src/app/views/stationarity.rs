@@ -64,16 +64,15 @@ impl StationarityView {
                 .trim_end_matches('.')
                 .to_owned()
         };
-        crate::app::widgets::elided(
-            ui,
-            format!(
-                "{} {} — windows of {} min moved by {} min, the rate as read ({}); colour: σ over the median of the windows at that τ",
-                spec.name,
-                s.run_name(id.run),
+        crate::app::widgets::elided(ui, format!("{} {}", spec.name, s.run_name(id.run)));
+        ui.add(
+            egui::Label::new(format!(
+                "Allan deviation over windows of {} min moved by {} min, of the rate as read ({}); colour: σ over the median of the windows at that τ",
                 minutes(st.window_s),
                 minutes(st.step_s),
                 spec.unit
-            ),
+            ))
+            .wrap(),
         );
         let verdict = st.halves.verdict();
         let differ = st.halves.differing().next().is_some();

@@ -177,12 +177,15 @@ pub(super) fn read_rows(
         Some(t) => {
             Some(select(&header, std::slice::from_ref(t)).map_err(no_column(path, &header))?[0])
         }
-        None if has_header => header.iter().position(|h| {
-            TEMPERATURE_NAMES
-                .iter()
-                .any(|n| n.eq_ignore_ascii_case(h.trim()))
-                && !columns.iter().any(|c| c == h)
-        }),
+        // (Not when channels are asked for by number: the numbers would move.)
+        None if has_header && !columns.iter().any(|c| c.parse::<usize>().is_ok()) => {
+            header.iter().position(|h| {
+                TEMPERATURE_NAMES
+                    .iter()
+                    .any(|n| n.eq_ignore_ascii_case(h.trim()))
+                    && !columns.iter().any(|c| c == h)
+            })
+        }
         None => None,
     };
     let is_channel = |i: usize| Some(i) != time_index && Some(i) != temperature_index;

@@ -28,7 +28,8 @@ pub fn rate_gaps(gaps: &[Gap], kind: SampleKind) -> Vec<RateGap> {
 }
 
 /// The gaps left when the first `start` and last `end` of `samples` rate samples are
-/// trimmed, in the trimmed run's positions (a gap needs a kept sample on each side).
+/// trimmed, in the trimmed run's positions: a gap needs a kept sample on each side, or for
+/// a cumulative angle its spanning sample kept (the last one, maybe).
 pub(super) fn trim_gaps(
     gaps: &[RateGap],
     start: usize,
@@ -36,26 +37,19 @@ pub(super) fn trim_gaps(
     samples: usize,
 ) -> Vec<RateGap> {
     gaps.iter()
-        .filter(|g| g.at > start && g.at + end < samples)
+        .filter(|g| {
+            g.at > start
+                && if g.spanning {
+                    g.at + end <= samples
+                } else {
+                    g.at + end < samples
+                }
+        })
         .map(|g| RateGap {
             at: g.at - start,
             ..*g
         })
         .collect()
-}
-
-/// Where the output of a gap step came from: from output index `from` on, the index in
-/// the trimmed input is the output's minus `shift` (the last entry at or before it).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub(super) struct Shifts(Vec<(usize, isize)>);
-
-impl Shifts {
-    /// The trimmed input's index of output sample `i`.
-    pub fn input_index(&self, i: usize) -> usize {
-        let k = self.0.partition_point(|&(from, _)| from <= i);
-        let shift = if k == 0 { 0 } else { self.0[k - 1].1 };
-        (i as isize - shift).max(0) as usize
-    }
 }
 
 /// The mean of `values` (0 for none).
@@ -77,7 +71,9 @@ fn filled(values: &[f64], gaps: &[RateGap], interpolate_spanning: bool) -> Vec<f
         let k = g.missing;
         if g.spanning {
             out.extend_from_slice(&values[next..g.at - 1]);
-            let (a, b) = (values[g.at - 1], values[g.at]);
+            // (The gap may end the run: its spanning sample is the last.)
+            let a = values[g.at - 1];
+            let b = values.get(g.at).copied().unwrap_or(a);
             for j in 0..=k {
                 out.push(if interpolate_spanning {
                     a + (b - a) * j as f64 / (k + 1) as f64
@@ -102,26 +98,17 @@ fn filled(values: &[f64], gaps: &[RateGap], interpolate_spanning: bool) -> Vec<f
     out
 }
 
-/// The rate (and temperature) with every gap filled, the samples made up, and where the
-/// output came from.
+/// The rate (and temperature) with every gap filled, and the samples made up.
 pub(super) fn fill(
     rate: &[f64],
     temperature: Option<&[f64]>,
     gaps: &[RateGap],
-) -> (Vec<f64>, Option<Vec<f64>>, usize, Shifts) {
-    let mut shifts = Vec::new();
-    let mut total = 0isize;
-    for g in gaps {
-        let first_new = g.at + total as usize - usize::from(g.spanning);
-        total += g.missing as isize;
-        shifts.push((first_new + g.missing + usize::from(g.spanning), total));
-    }
+) -> (Vec<f64>, Option<Vec<f64>>, usize) {
     let made: usize = gaps.iter().map(|g| g.missing).sum();
     (
         filled(rate, gaps, false),
         temperature.map(|t| filled(t, gaps, true)),
         made,
-        Shifts(shifts),
     )
 }
 
@@ -152,16 +139,15 @@ impl Segments {
 }
 
 /// The rate (and temperature) split at its gaps: a spanning sample is left out (its
-/// difference crosses the gap). Returns them, the segments, the samples left out, and where
-/// the output came from.
+/// difference crosses the gap). Returns them, the segments (none empty), and the samples
+/// left out.
 pub(super) fn split(
     rate: Vec<f64>,
     temperature: Option<Vec<f64>>,
     gaps: &[RateGap],
-) -> (Vec<f64>, Option<Vec<f64>>, Segments, usize, Shifts) {
+) -> (Vec<f64>, Option<Vec<f64>>, Segments, usize) {
     let mut segments = Segments::whole();
     let (mut removed, mut offset) = (0usize, 0usize);
-    let mut shifts = Vec::new();
     let mut drop = Vec::new();
     for g in gaps {
         offset += g.missing;
@@ -169,9 +155,19 @@ pub(super) fn split(
             drop.push(g.at - 1);
             removed += 1;
             offset += 1;
-            shifts.push((g.at - removed, -(removed as isize)));
         }
-        segments.starts.push(g.at - removed);
+        let begins = g.at - removed;
+        // A segment begins where a sample follows; one emptied by a spanning sample left
+        // out (back-to-back gaps, a gap ending the run) is merged into the next.
+        let kept = rate.len() - drop.len();
+        if begins >= kept || segments.starts.last() == Some(&begins) {
+            let merged = segments.starts.len() > 1 && segments.starts.last() == Some(&begins);
+            if merged && let Some(last) = segments.offsets.last_mut() {
+                *last = offset;
+            }
+            continue;
+        }
+        segments.starts.push(begins);
         segments.offsets.push(offset);
     }
     let keep = |values: Vec<f64>| -> Vec<f64> {
@@ -185,13 +181,7 @@ pub(super) fn split(
             .map(|(_, v)| v)
             .collect()
     };
-    (
-        keep(rate),
-        temperature.map(keep),
-        segments,
-        drop.len(),
-        Shifts(shifts),
-    )
+    (keep(rate), temperature.map(keep), segments, drop.len())
 }
 
 /// The means of consecutive groups of `factor` samples within each segment (each
@@ -215,8 +205,11 @@ pub(super) fn average_segments(
         if groups == 0 {
             continue;
         }
+        // Sample 0 of the new segment is the mean over the old positions start..start+f,
+        // so it lies at (start + offset) / f in new intervals.
+        let at = (start + segments.offsets[s]) / factor;
         next.starts.push(out.len());
-        next.offsets.push(segments.offsets[s] / factor);
+        next.offsets.push(at.saturating_sub(out.len()));
         out.extend(
             seg.chunks_exact(factor)
                 .map(|g| g.iter().sum::<f64>() / factor as f64),

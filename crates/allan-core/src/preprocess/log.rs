@@ -96,4 +96,6 @@ pub struct TemperatureLog {
     pub slope: Option<f64>,
     /// Whether `rate - k (T - T0)` was analysed (a linear compensation).
     pub compensated: bool,
+    /// Whether k was fitted together with the drift (then the slope is that joint fit's).
+    pub joint: bool,
 }

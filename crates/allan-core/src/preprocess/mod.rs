@@ -3,7 +3,8 @@
 //! temperature, a rate that is oversampled), each optional, explicit, applied in a fixed
 //! order and logged, on a copy of the samples (the input file is never touched).
 //!
-//! Order (as Stable32's Part, Remove Outliers, Remove Drift, Average):
+//! Order (as Stable32's Part, Remove Outliers, Remove Drift, Average; gaps and temperature
+//! between them, below):
 //!
 //! 1. **Trim** the start and/or the end, by time or by samples.
 //! 2. **Outliers**: a median-absolute-deviation test in windows of `window` samples side by
@@ -19,12 +20,13 @@
 //!
 //! Two more, where the file gives what they need:
 //!
-//! - **Gaps** in the time column (after the trim): filled by linear interpolation, or the
-//!   run split into its segments, whose variance sums are pooled so that no difference
-//!   spans a gap ([`crate::segments`]); a split run is averaged within each segment.
-//! - **Temperature** (after the outliers, before the drift): a temperature column's
-//!   correlation with the rate and the rate's slope on it are always logged; a linear
-//!   compensation `rate - k (T - T0)` is applied when asked for.
+//! - **Gaps** in the time column (after the outliers): filled on the line between the
+//!   means on each side, or the run split into its segments, whose variance sums are pooled
+//!   so that no difference spans a gap ([`crate::segments`]); a split run is averaged
+//!   within each segment.
+//! - **Temperature** (before the drift): a temperature column's correlation with the rate
+//!   and the rate's slope on it are always logged; a linear compensation `rate - k (T - T0)`
+//!   is applied when asked for, fitted together with the drift when both are asked for.
 //!
 //! Every step works on the rate (physical unit/s, as [`crate::Series::rate`] gives it),
 //! which is then analysed as [`crate::SampleKind::Rate`]: the Allan variance of the
@@ -42,7 +44,7 @@ mod text;
 pub use gaps::{RateGap, Segments, rate_gaps};
 pub use log::{AverageLog, DetrendLog, GapLog, OutlierLog, PreprocessLog, TemperatureLog};
 pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, TempComp};
-pub use steps::{average, detrend, detrend_segments, outliers, trim};
+pub use steps::{average, detrend, detrend_segments, detrend_with_temperature, outliers, trim};
 pub use text::StepsText;
 
 use crate::load::{Column, Gap};
@@ -130,14 +132,31 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
         log.trim_end_s = Some(end as f64 * dt_s);
     }
     let (column, mut temp) = match temperature {
-        Some((c, t)) if t.len() >= rate.len() + start => {
-            (Some(c), Some(t[start..start + rate.len()].to_vec()))
+        Some((c, t)) if t.len() == n => (Some(c), Some(t[start..start + rate.len()].to_vec())),
+        Some((c, t)) => {
+            return Err(PreprocessError::TemperatureLength {
+                column: c,
+                values: t.len(),
+                samples: n,
+            });
         }
-        _ => (None, None),
+        None => (None, None),
     };
+    // Outliers first, on the samples as read: a gap is filled from clean neighbours, and
+    // the positions are those of the run as read.
+    if let Some(o) = p.outliers {
+        let found = outliers(&mut rate, o);
+        log.outliers = Some(OutlierLog {
+            count: found.len(),
+            positions: found
+                .iter()
+                .take(OutlierLog::LISTED)
+                .map(|&i| i + start)
+                .collect(),
+        });
+    }
     let gaps = gaps::trim_gaps(&gaps, start, end, n);
     let mut segments = Segments::whole();
-    let mut shifts = gaps::Shifts::default();
     if let Some(mode) = p.gaps {
         let missing = gaps.iter().map(|g| g.missing).sum();
         let mut g = GapLog {
@@ -150,41 +169,46 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
         };
         match mode {
             GapMode::Fill => {
-                let (r, t, made, s) = gaps::fill(&rate, temp.as_deref(), &gaps);
-                (rate, temp, g.filled, shifts) = (r, t, made, s);
+                let (r, t, made) = gaps::fill(&rate, temp.as_deref(), &gaps);
+                (rate, temp, g.filled) = (r, t, made);
             }
             GapMode::Split => {
-                let (r, t, segs, dropped, s) = gaps::split(rate, temp, &gaps);
+                let (r, t, segs, dropped) = gaps::split(rate, temp, &gaps);
                 g.segments = segs.starts.len();
                 g.dropped = dropped;
-                (rate, temp, segments, shifts) = (r, t, segs, s);
+                (rate, temp, segments) = (r, t, segs);
             }
         }
         log.gaps = Some(g);
     }
-    if let Some(o) = p.outliers {
-        let found = outliers(&mut rate, o);
-        log.outliers = Some(OutlierLog {
-            count: found.len(),
-            positions: found
-                .iter()
-                .take(OutlierLog::LISTED)
-                .map(|&i| shifts.input_index(i) + start)
-                .collect(),
-        });
-    }
     match (&column, &temp) {
         (Some(c), Some(t)) => {
             let mut survey = temperature::survey(&rate, t, c);
-            if p.temp_comp.is_some() {
-                temperature::compensate(&mut rate, t, &mut survey)?;
+            match (p.temp_comp, p.detrend) {
+                // Both: fitted together (a temperature that ramps with time would
+                // otherwise be read as a drift, or a drift as a temperature slope).
+                (Some(_), Some(kind)) => {
+                    if survey.slope.is_none() {
+                        return Err(PreprocessError::ConstantTemperature(c.clone()));
+                    }
+                    let (coefficients, k) =
+                        detrend_with_temperature(&mut rate, dt_s, kind, &segments, t, survey.mean)?;
+                    survey.slope = Some(k);
+                    survey.compensated = true;
+                    survey.joint = true;
+                    log.detrend = Some(DetrendLog { kind, coefficients });
+                }
+                (Some(_), None) => temperature::compensate(&mut rate, t, &mut survey)?,
+                (None, _) => {}
             }
             log.temperature = Some(survey);
         }
         _ if p.temp_comp.is_some() => return Err(PreprocessError::NoTemperature),
         _ => {}
     }
-    if let Some(kind) = p.detrend {
+    if let Some(kind) = p.detrend
+        && log.detrend.is_none()
+    {
         let coefficients = detrend_segments(&mut rate, dt_s, kind, &segments)?;
         log.detrend = Some(DetrendLog { kind, coefficients });
     }

@@ -285,6 +285,12 @@ pub enum PreprocessError {
         "temperature compensation needs a temperature column (one named temp, temperature, T_degC, ... or chosen)"
     )]
     NoTemperature,
+    #[error("the temperature column '{column}' has {values} values for {samples} rate samples")]
+    TemperatureLength {
+        column: String,
+        values: usize,
+        samples: usize,
+    },
     #[error("the temperature column '{0}' does not vary: no slope can be fitted")]
     ConstantTemperature(String),
     #[error("{0} needs a run without gaps: give --gaps fill (split analyses the segments apart)")]

@@ -164,6 +164,87 @@ pub fn detrend_segments(
     Ok(out)
 }
 
+/// [`detrend_segments`] and the temperature slope fitted together: the least-squares
+/// `c0 + c1 t (+ c2 t^2) + k (T - T0)` of the rate, removed whole. Returns the polynomial's
+/// coefficients (as [`detrend`]'s) and k (rate unit per temperature unit). Fitted apart,
+/// a temperature that ramps with time would be read as a drift or a drift as a slope.
+pub fn detrend_with_temperature(
+    rate: &mut [f64],
+    dt_s: f64,
+    kind: Detrend,
+    segments: &Segments,
+    temperature: &[f64],
+    t0: f64,
+) -> Result<(Vec<f64>, f64), PreprocessError> {
+    let n = rate.len();
+    let degree = kind.degree();
+    if n < degree + 3 {
+        return Err(PreprocessError::DetrendTooShort {
+            kind,
+            needed: degree + 3,
+            samples: n,
+        });
+    }
+    let pos = |i: usize| segments.position(i);
+    let (first, last) = (pos(0), pos(n - 1));
+    let c = (first + last) / 2.0;
+    let h = ((last - first) / 2.0).max(1.0);
+    // The temperature scaled as the time is: about the mean, by its largest deviation.
+    let spread = temperature
+        .iter()
+        .map(|t| (t - t0).abs())
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    let basis = |i: usize| -> [f64; 4] {
+        let x = (pos(i) - c) / h;
+        let u = (temperature[i] - t0) / spread;
+        match degree {
+            1 => [1.0, x, u, 0.0],
+            _ => [1.0, x, x * x, u],
+        }
+    };
+    let k = degree + 2;
+    let mut m = [[0.0f64; 4]; 4];
+    let mut b = [0.0f64; 4];
+    for (i, &r) in rate.iter().enumerate() {
+        let f = basis(i);
+        for p in 0..k {
+            b[p] += f[p] * r;
+            for q in 0..k {
+                m[p][q] += f[p] * f[q];
+            }
+        }
+    }
+    let a: Vec<f64> = if k == 3 {
+        let m3 = [
+            [m[0][0], m[0][1], m[0][2]],
+            [m[1][0], m[1][1], m[1][2]],
+            [m[2][0], m[2][1], m[2][2]],
+        ];
+        solve(&m3, [b[0], b[1], b[2]]).to_vec()
+    } else {
+        solve(&m, b).to_vec()
+    };
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(PreprocessError::ConstantTemperature(String::new()));
+    }
+    for (i, r) in rate.iter_mut().enumerate() {
+        let f = basis(i);
+        *r -= (0..k).map(|p| a[p] * f[p]).sum::<f64>();
+    }
+    // x = alpha t + beta, as in [`detrend_segments`].
+    let (alpha, beta) = (1.0 / (dt_s * h), -c / h);
+    let a2 = if degree == 2 { a[2] } else { 0.0 };
+    let mut out = vec![
+        a[0] + a[1] * beta + a2 * beta * beta,
+        a[1] * alpha + 2.0 * a2 * alpha * beta,
+    ];
+    if degree == 2 {
+        out.push(a2 * alpha * alpha);
+    }
+    Ok((out, a[k - 1] / spread))
+}
+
 /// Solves the small symmetric positive definite system `m a = b` (Gaussian elimination
 /// with partial pivoting).
 fn solve<const K: usize>(m: &[[f64; K]; K], b: [f64; K]) -> [f64; K] {

@@ -31,6 +31,7 @@ pub(super) fn survey(rate: &[f64], t: &[f64], column: &str) -> TemperatureLog {
         correlation: (varies && srr > 0.0).then(|| srt / (stt * srr).sqrt()),
         slope: varies.then(|| srt / stt),
         compensated: false,
+        joint: false,
     }
 }
 
