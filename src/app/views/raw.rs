@@ -21,17 +21,12 @@ impl RawView {
         reason = "one signature for every panel, stateless or not"
     )]
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
-        let Some(id) = model.selected else {
-            ui.label("Choose a run of a channel in the data panel.");
-            return Vec::new();
-        };
-        let Some(s) = model.source(id.source) else {
-            ui.label("The channel's unit was closed.");
-            return Vec::new();
-        };
-        let Some(ch) = s.channel_run(id.run, id.channel) else {
-            ui.label("This run of the channel is still being analysed.");
-            return Vec::new();
+        let (id, s, ch) = match super::chosen(model) {
+            Ok(c) => c,
+            Err(why) => {
+                ui.label(why);
+                return Vec::new();
+            }
         };
         let spec = &s.unit.spec.channels[id.channel];
         let env = ch.envelope.clone();

@@ -38,15 +38,7 @@ pub struct Selected<'a> {
 }
 
 fn selected(model: &Model) -> Result<Selected<'_>, String> {
-    let id = model
-        .selected
-        .ok_or("Choose a run of a channel in the data panel.")?;
-    let s = model
-        .source(id.source)
-        .ok_or("The channel's unit was closed.")?;
-    let ch = s
-        .channel_run(id.run, id.channel)
-        .ok_or("This run of the channel is still being analysed.")?;
+    let (id, s, ch) = super::chosen(model)?;
     let psd = match ch.spectrum() {
         None => return Err("Computing the spectrum (after the fits and the table)…".into()),
         Some(Err(e)) => return Err(format!("No spectrum: {e}")),

@@ -27,17 +27,12 @@ impl StationarityView {
         reason = "one signature for every panel, stateless or not"
     )]
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
-        let Some(id) = model.selected else {
-            ui.label("Choose a run of a channel in the data panel.");
-            return Vec::new();
-        };
-        let Some(s) = model.source(id.source) else {
-            ui.label("The channel's unit was closed.");
-            return Vec::new();
-        };
-        let Some(ch) = s.channel_run(id.run, id.channel) else {
-            ui.label("This run of the channel is still being analysed.");
-            return Vec::new();
+        let (id, s, ch) = match super::chosen(model) {
+            Ok(c) => c,
+            Err(why) => {
+                ui.label(why);
+                return Vec::new();
+            }
         };
         let spec = &s.unit.spec.channels[id.channel];
         let Some(result) = ch.stationarity.get() else {
@@ -67,7 +62,7 @@ impl StationarityView {
         crate::app::widgets::elided(ui, format!("{} {}", spec.name, s.run_name(id.run)));
         ui.add(
             egui::Label::new(format!(
-                "Allan deviation over windows of {} min moved by {} min, of the rate as read ({}); colour: σ over the median of the windows at that τ",
+                "Allan deviation over windows of {} min moved by {} min, of the rate as read ({}; the parts trimmed shaded); colour: σ over the median of the windows at that τ",
                 minutes(st.window_s),
                 minutes(st.step_s),
                 spec.unit
@@ -85,7 +80,12 @@ impl StationarityView {
             egui::Label::new(egui::RichText::new(format!("Halves: {verdict}")).color(color)).wrap(),
         );
         legend_ui(ui);
-        map_plot(ui, st);
+        let log = ch.curve.preprocess.as_ref();
+        let trimmed = (
+            log.and_then(|l| l.trim_start_s).unwrap_or(0.0),
+            log.and_then(|l| l.trim_end_s).unwrap_or(0.0),
+        );
+        map_plot(ui, st, trimmed, ch.envelope.duration_s());
         Vec::new()
     }
 }
@@ -122,8 +122,10 @@ fn legend_ui(ui: &mut egui::Ui) {
     });
 }
 
-/// The map: a cell per window and τ, at the window's centre time, one step wide.
-fn map_plot(ui: &mut egui::Ui, st: &Stationarity) {
+/// The map: a cell per window and τ, at the window's centre time, one step wide; the
+/// parts of the run trimmed (`trimmed`: s at the start and the end of `duration_s`) shaded.
+fn map_plot(ui: &mut egui::Ui, st: &Stationarity, trimmed: (f64, f64), duration_s: f64) {
+    let shade = ui.visuals().extreme_bg_color.gamma_multiply(0.75);
     let Some(first) = st.windows.first() else {
         return;
     };
@@ -178,6 +180,25 @@ fn map_plot(ui: &mut egui::Ui, st: &Stationarity) {
                     pui.polygon(
                         Polygon::new("", PlotPoints::from(corners))
                             .fill_color(ratio_color(p.adev() / median))
+                            .stroke(egui::Stroke::NONE)
+                            .allow_hover(false),
+                    );
+                }
+            }
+            let (Some(lo), Some(hi)) = (taus.first(), taus.last()) else {
+                return;
+            };
+            // The cells' own extent: the shade adds nothing to the plot's bounds.
+            let (y0, y1) = (
+                lo.log10() - half_height(0).0,
+                hi.log10() + half_height(taus.len() - 1).1,
+            );
+            for (a, z) in [(0.0, trimmed.0), (duration_s - trimmed.1, duration_s)] {
+                if z > a {
+                    let corners = vec![[a, y0], [z, y0], [z, y1], [a, y1]];
+                    pui.polygon(
+                        Polygon::new("", PlotPoints::from(corners))
+                            .fill_color(shade)
                             .stroke(egui::Stroke::NONE)
                             .allow_hover(false),
                     );

@@ -117,11 +117,8 @@ pub fn detrend_segments(
             samples: n,
         });
     }
-    let pos = |i: usize| segments.position(i);
-    let (first, last) = (pos(0), pos(n - 1));
-    let c = (first + last) / 2.0;
-    let h = ((last - first) / 2.0).max(1.0);
-    let x = |i: usize| (pos(i) - c) / h;
+    let (c, h) = time_axis(n, segments);
+    let x = |i: usize| (segments.position(i) - c) / h;
     // Sums of x^k (k = 0..4) and of x^k r (k = 0..2).
     let (mut sx, mut sr) = ([0.0f64; 5], [0.0f64; 3]);
     for (i, &r) in rate.iter().enumerate() {
@@ -151,17 +148,8 @@ pub fn detrend_segments(
         let xi = x(i);
         *r -= a.iter().rev().fold(0.0, |acc, &ak| acc * xi + ak);
     }
-    // x = alpha t + beta.
-    let (alpha, beta) = (1.0 / (dt_s * h), -c / h);
     let a2 = a.get(2).copied().unwrap_or(0.0);
-    let mut out = vec![
-        a[0] + a[1] * beta + a2 * beta * beta,
-        a[1] * alpha + 2.0 * a2 * alpha * beta,
-    ];
-    if degree == 2 {
-        out.push(a2 * alpha * alpha);
-    }
-    Ok(out)
+    Ok(powers_of_t([a[0], a[1], a2], degree, dt_s, (c, h)))
 }
 
 /// [`detrend_segments`] and the temperature slope fitted together: the least-squares
@@ -185,10 +173,8 @@ pub fn detrend_with_temperature(
             samples: n,
         });
     }
+    let (c, h) = time_axis(n, segments);
     let pos = |i: usize| segments.position(i);
-    let (first, last) = (pos(0), pos(n - 1));
-    let c = (first + last) / 2.0;
-    let h = ((last - first) / 2.0).max(1.0);
     // The temperature scaled as the time is: about the mean, by its largest deviation.
     let spread = temperature
         .iter()
@@ -232,17 +218,32 @@ pub fn detrend_with_temperature(
         let f = basis(i);
         *r -= (0..k).map(|p| a[p] * f[p]).sum::<f64>();
     }
-    // x = alpha t + beta, as in [`detrend_segments`].
-    let (alpha, beta) = (1.0 / (dt_s * h), -c / h);
     let a2 = if degree == 2 { a[2] } else { 0.0 };
+    Ok((
+        powers_of_t([a[0], a[1], a2], degree, dt_s, (c, h)),
+        a[k - 1] / spread,
+    ))
+}
+
+/// The centre `c` and half-span `h` (in intervals) of the samples' times, so that
+/// `x = (position - c) / h` runs over [-1, 1].
+fn time_axis(n: usize, segments: &Segments) -> (f64, f64) {
+    let (first, last) = (segments.position(0), segments.position(n - 1));
+    ((first + last) / 2.0, ((last - first) / 2.0).max(1.0))
+}
+
+/// The polynomial `a0 + a1 x + a2 x^2` in `x = (t / dt - c) / h` as coefficients of
+/// powers of t (s): `x = alpha t + beta`, `alpha = 1 / (dt h)`, `beta = -c / h`.
+fn powers_of_t(a: [f64; 3], degree: usize, dt_s: f64, (c, h): (f64, f64)) -> Vec<f64> {
+    let (alpha, beta) = (1.0 / (dt_s * h), -c / h);
     let mut out = vec![
-        a[0] + a[1] * beta + a2 * beta * beta,
-        a[1] * alpha + 2.0 * a2 * alpha * beta,
+        a[0] + a[1] * beta + a[2] * beta * beta,
+        a[1] * alpha + 2.0 * a[2] * alpha * beta,
     ];
     if degree == 2 {
-        out.push(a2 * alpha * alpha);
+        out.push(a[2] * alpha * alpha);
     }
-    Ok((out, a[k - 1] / spread))
+    out
 }
 
 /// Solves the small symmetric positive definite system `m a = b` (Gaussian elimination
