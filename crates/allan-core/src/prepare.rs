@@ -49,15 +49,20 @@ pub fn analyze_channel_samples(
     };
     if steps.is_empty() {
         // The run as read; a temperature column is surveyed beside it.
-        let rate = (keep_rate || c.temperature.is_some())
+        let mut rate = (keep_rate || c.temperature.is_some())
             .then(|| rate_of(c.values.clone()))
             .transpose()?;
-        let log = match (c.temperature, &rate) {
+        // (No step: the survey hands the rate back unchanged, without a copy.)
+        let log = match (c.temperature, rate.take()) {
             (Some(t), Some(r)) => {
-                let run = Run::new(r.clone(), c.dt_s, c.kind, c.gaps, Some(t));
-                Some(preprocess(run, steps)?.log)
+                let surveyed = preprocess(Run::new(r, c.dt_s, c.kind, c.gaps, Some(t)), steps)?;
+                rate = Some(surveyed.rate);
+                Some(surveyed.log)
             }
-            _ => None,
+            (_, r) => {
+                rate = r;
+                None
+            }
         };
         let mut curve = analyze_samples(c.values, c.dt_s, c.kind, c.scale, options)?;
         curve.preprocess = log;
