@@ -291,7 +291,7 @@ fn header(r: &ChannelResult) -> String {
         r.name,
         r.samples,
         r.curve.kind,
-        r.curve.dt_s,
+        crate::export::preprocess::plain_digits(r.curve.dt_s, 12),
         r.curve.estimator,
         r.fit.method.as_str().to_uppercase(),
         r.fit.terms,

@@ -22,7 +22,8 @@ pub struct PreprocessArgs {
     pub trim_end: Option<Span>,
     /// Replace outliers of the rate by their window's median: mad:FACTOR[:WINDOW], a
     /// sample further than FACTOR x 1.4826 MAD from the median of its window of WINDOW
-    /// samples (default 1000), e.g. mad:6.
+    /// samples (default 1000), e.g. mad:6; ending in :split (mad:6:split) leaves each out
+    /// and splits the run there instead (no difference across it, as at a gap).
     #[arg(long, value_parser = super::args::parse_from_str::<Outliers>)]
     pub outliers: Option<Outliers>,
     /// Remove the least-squares linear or quadratic drift of the rate (a removed linear
@@ -140,6 +141,11 @@ struct JsonOutliers {
     count: usize,
     /// Sample indices in the run as read (0-based), the first 100.
     positions: Vec<usize>,
+    /// `replaced` (by the window's median) or `split` (left out, the run split there).
+    action: &'static str,
+    /// The segments analysed together after a split (a gap's boundaries included).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    segments: Option<usize>,
 }
 
 #[derive(Debug, Serialize)]
@@ -172,6 +178,12 @@ impl From<&Preprocessed> for JsonPreprocess {
             outliers: l.outliers.as_ref().map(|o| JsonOutliers {
                 count: o.count,
                 positions: o.positions.clone(),
+                action: if o.segments.is_some() {
+                    "split"
+                } else {
+                    "replaced"
+                },
+                segments: o.segments,
             }),
             detrend: l.detrend.as_ref().map(|d| JsonDetrend {
                 kind: d.kind.to_string(),

@@ -108,7 +108,14 @@ pub fn steps(l: &PreprocessLog, rate_unit: &str) -> Vec<String> {
             let more = if o.count > 5 { ", ..." } else { "" };
             format!(" (samples {}{more})", first.join(", "))
         };
-        parts.push(format!("{} outliers replaced{at}", o.count));
+        parts.push(match o.segments {
+            _ if o.count == 0 => "no outliers found".to_owned(),
+            Some(s) => format!(
+                "{} outliers left out{at}, the run split there into {s} segments",
+                o.count
+            ),
+            None => format!("{} outliers replaced{at}", o.count),
+        });
     }
     if let Some(t) = &l.temperature {
         parts.push(temperature_text(t, rate_unit));

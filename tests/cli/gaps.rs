@@ -247,3 +247,74 @@ unit = "deg/s"
         "{err}"
     );
 }
+
+/// Spikes in a run with a gap, split at with `--outliers mad:6:split`: the JSON names the
+/// action, the positions and the segments, the curve is the engine's on the same steps, and
+/// the total estimator is refused with the reason.
+#[test]
+fn a_run_split_at_its_spikes_through_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let (path, rate, temp) = write_run(dir.path(), "clean.csv", 5);
+    let spikes = [7_000, 45_000];
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let mut spiked = rate.clone();
+    for &i in &spikes {
+        // Row i of the samples is line i + 2 (after the header).
+        let f: Vec<&str> = lines[i + 1].split(',').collect();
+        spiked[i] = rate[i] + 0.5;
+        lines[i + 1] = format!("{},{:.9e},{}", f[0], spiked[i], f[2]);
+    }
+    let path = dir.path().join("spiked.csv");
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let before = hash(&path);
+    let file = path.to_str().unwrap();
+    let args = [
+        "analyze",
+        file,
+        "--input",
+        "rate",
+        "--gaps",
+        "split",
+        "--outliers",
+        "mad:6:split",
+    ];
+    let v = json(&[&args[..], &["--format", "json"]].concat());
+    let o = &v["channels"][0]["preprocess"]["outliers"];
+    assert_eq!(o["action"], "split");
+    assert_eq!(o["positions"], serde_json::json!(spikes));
+    // The gap and the two spikes: four segments.
+    assert_eq!(o["segments"], 4);
+    let read = Run {
+        rate: spiked,
+        dt_s: DT,
+        gaps: rate_gaps(
+            &[Gap {
+                row: GAP.0,
+                missing: GAP.1,
+            }],
+            SampleKind::Rate,
+        ),
+        temperature: Some(("temp".into(), temp)),
+    };
+    let steps = Preprocess {
+        gaps: Some(GapMode::Split),
+        outliers: Some("mad:6:split".parse().unwrap()),
+        ..Preprocess::default()
+    };
+    let p = preprocess(read, &steps).unwrap();
+    let want = analyze_segments(p.rate, &p.segments, p.dt_s, &AnalysisOptions::default()).unwrap();
+    let avar: Vec<f64> = serde_json::from_value(v["channels"][0]["avar"].clone()).unwrap();
+    assert_eq!(avar.len(), want.points.len());
+    for (a, w) in avar.iter().zip(&want.points) {
+        assert!((a / w.avar - 1.0).abs() < 1e-9, "{a} vs {}", w.avar);
+    }
+    let out = run(&[&args[..], &["--estimator", "totvar"]].concat());
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("spiked.csv") && err.contains("outliers"),
+        "{err}"
+    );
+    assert_eq!(hash(&path), before);
+}

@@ -40,7 +40,7 @@ pub enum AnalysisError {
     #[error("the confidence level {0} must lie strictly between 0 and 1")]
     Level(f64),
     #[error(
-        "the {0} estimator cannot be pooled over a run split at its gaps: choose one of the Allan family (oavar, avar, mvar, ohvar, hvar) or fill the gaps"
+        "the {0} estimator cannot be pooled over a run split (at its gaps or outliers): choose one of the Allan family (oavar, avar, mvar, ohvar, hvar), or fill the gaps and replace the outliers"
     )]
     Segments(&'static str),
     #[error("Theo1 needs an even averaging factor of at least 10, not m = {0}")]

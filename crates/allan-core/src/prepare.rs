@@ -4,7 +4,7 @@
 use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
 use crate::fit::FitError;
 use crate::load::{Column, Gap, LoadError, Progress, load, sample_interval};
-use crate::preprocess::{GapMode, Preprocess, PreprocessError, Run, preprocess};
+use crate::preprocess::{Preprocess, PreprocessError, Run, preprocess};
 use crate::segments::analyze_segments;
 use crate::series::{SampleKind, Series};
 use crate::unit::UnitSpec;
@@ -70,7 +70,7 @@ pub fn analyze_channel_samples(
     }
     let run = Run::new(rate_of(c.values)?, c.dt_s, c.kind, c.gaps, c.temperature);
     let prepared = preprocess(run, steps)?;
-    let split = steps.gaps == Some(GapMode::Split) && prepared.segments.starts.len() > 1;
+    let split = prepared.segments.starts.len() > 1;
     let rate = (keep_rate && !split).then(|| prepared.rate.clone());
     let mut curve = analyze_segments(prepared.rate, &prepared.segments, prepared.dt_s, options)?;
     curve.preprocess = Some(prepared.log);

@@ -138,7 +138,7 @@ impl PreprocessPanel {
                 };
                 field(ui, "trim start", &mut draft.trim_start, "e.g. 10min", "Drop the start of each run: a time (600s, 10min, 1.5h) or samples (5000samples). Right-drag on the raw view to choose the part kept.");
                 field(ui, "trim end", &mut draft.trim_end, "e.g. 600s", "Drop the end of each run, as trim start.");
-                field(ui, "outliers", &mut draft.outliers, "e.g. mad:6", "mad:FACTOR[:WINDOW]: a sample further than FACTOR × 1.4826 MAD from its window's median (WINDOW samples, default 1000) is replaced by that median.");
+                field(ui, "outliers", &mut draft.outliers, "e.g. mad:6", "mad:FACTOR[:WINDOW]: a sample further than FACTOR × 1.4826 MAD from its window's median (WINDOW samples, default 1000) is replaced by that median; mad:6:split leaves it out and splits the run there (no difference across it).");
                 ui.add(egui::Label::new("drift").wrap_mode(egui::TextWrapMode::Extend));
                 egui::ComboBox::from_id_salt(("drift", s.id))
                     .selected_text(draft.detrend.map_or("kept".to_owned(), |d| d.to_string()))

@@ -220,3 +220,71 @@ pub(super) fn average_segments(
     }
     (out, next, dropped)
 }
+
+/// The times (in intervals from the first sample) of the samples at `positions` (sorted)
+/// of a run whose `gaps` are still to be filled or split: each gap before a sample moves it
+/// on by the samples missing.
+pub(super) fn times(positions: &[usize], gaps: &[RateGap]) -> Vec<usize> {
+    let mut missing = 0;
+    let mut g = gaps.iter().peekable();
+    positions
+        .iter()
+        .map(|&i| {
+            while let Some(gap) = g.next_if(|gap| gap.at <= i) {
+                missing += gap.missing;
+            }
+            i + missing
+        })
+        .collect()
+}
+
+/// The rate (and temperature) of `segments` without the samples at `times` (sorted, in
+/// intervals as [`Segments::position`] gives them): a segment ends before each sample left
+/// out, so no difference spans it. Returns them and the new segments, whose times count
+/// from the first sample kept.
+pub(super) fn remove_at_times(
+    rate: Vec<f64>,
+    temperature: Option<Vec<f64>>,
+    segments: &Segments,
+    times: &[usize],
+) -> (Vec<f64>, Option<Vec<f64>>, Segments) {
+    let mut keep = vec![true; rate.len()];
+    let mut next = Segments {
+        starts: Vec::new(),
+        offsets: Vec::new(),
+    };
+    let (mut kept, mut previous) = (0usize, None::<usize>);
+    let mut out = times.iter().copied().peekable();
+    for (s, &start) in segments.starts.iter().enumerate() {
+        let end = segments.starts.get(s + 1).copied().unwrap_or(rate.len());
+        for (i, k) in keep.iter_mut().enumerate().take(end).skip(start) {
+            let time = i + segments.offsets[s];
+            while out.next_if(|&t| t < time).is_some() {}
+            if out.peek() == Some(&time) {
+                *k = false;
+                continue;
+            }
+            if previous.is_none_or(|p| time != p + 1) {
+                next.starts.push(kept);
+                next.offsets.push(time - kept);
+            }
+            previous = Some(time);
+            kept += 1;
+        }
+    }
+    if next.starts.is_empty() {
+        next = Segments::whole();
+    }
+    let origin = next.offsets[0];
+    for o in &mut next.offsets {
+        *o -= origin;
+    }
+    let filter = |values: Vec<f64>| -> Vec<f64> {
+        values
+            .into_iter()
+            .zip(&keep)
+            .filter_map(|(v, &k)| k.then_some(v))
+            .collect()
+    };
+    (filter(rate), temperature.map(filter), next)
+}

@@ -10,6 +10,9 @@ pub struct OutlierLog {
     /// The first [`OutlierLog::LISTED`] outliers, as sample indices of the run as read
     /// (0-based, before trimming).
     pub positions: Vec<usize>,
+    /// Where the run was split at them (each left out): the segments analysed together
+    /// then, a gap's boundaries included; `None` where they were replaced.
+    pub segments: Option<usize>,
 }
 
 impl OutlierLog {

@@ -11,7 +11,8 @@
 //!    side: a sample is an outlier when `|x - median| > factor * 1.4826 * MAD` (1.4826 MAD
 //!    estimates the standard deviation of normal noise; Hampel's identifier, as in
 //!    Pearson, "Outliers in process modeling and identification", IEEE TCST 10 (2002));
-//!    each is replaced by its window's median.
+//!    each is replaced by its window's median, or (`mad:6:split`) left out with the run
+//!    split there: no difference of the variance spans it, as at a gap.
 //! 3. **Drift**: the least-squares line or parabola of the rate against time is removed;
 //!    its coefficients are reported. A removed linear drift is what the R term (rate ramp)
 //!    would have shown: a fit of R after it reads only what is left.
@@ -44,7 +45,9 @@ mod text;
 pub use gaps::{RateGap, Segments, rate_gaps};
 pub use log::{AverageLog, DetrendLog, GapLog, OutlierLog, PreprocessLog, TemperatureLog};
 pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, TempComp};
-pub use steps::{average, detrend, detrend_segments, detrend_with_temperature, outliers, trim};
+pub use steps::{
+    average, detrend, detrend_segments, detrend_with_temperature, find_outliers, outliers, trim,
+};
 pub use text::StepsText;
 
 use crate::load::{Column, Gap};
@@ -143,9 +146,18 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
         None => (None, None),
     };
     // Outliers first, on the samples as read: a gap is filled from clean neighbours, and
-    // the positions are those of the run as read.
+    // the positions are those of the run as read. Where the run is split at them, they
+    // are left out once the gaps are dealt with (their times then known).
+    let mut split_at = Vec::new();
     if let Some(o) = p.outliers {
-        let found = outliers(&mut rate, o);
+        let found: Vec<usize> = if o.split {
+            find_outliers(&rate, o)
+                .into_iter()
+                .map(|(i, _)| i)
+                .collect()
+        } else {
+            outliers(&mut rate, o)
+        };
         log.outliers = Some(OutlierLog {
             count: found.len(),
             positions: found
@@ -153,9 +165,14 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
                 .take(OutlierLog::LISTED)
                 .map(|&i| i + start)
                 .collect(),
+            segments: None,
         });
+        if o.split {
+            split_at = found;
+        }
     }
     let gaps = gaps::trim_gaps(&gaps, start, end, n);
+    let split_times = gaps::times(&split_at, if p.gaps.is_some() { &gaps } else { &[] });
     let mut segments = Segments::whole();
     if let Some(mode) = p.gaps {
         let missing = gaps.iter().map(|g| g.missing).sum();
@@ -180,6 +197,17 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
             }
         }
         log.gaps = Some(g);
+    }
+    if let Some(o) = log
+        .outliers
+        .as_mut()
+        .filter(|_| p.outliers.is_some_and(|o| o.split))
+    {
+        if !split_times.is_empty() {
+            let (r, t, segs) = gaps::remove_at_times(rate, temp, &segments, &split_times);
+            (rate, temp, segments) = (r, t, segs);
+        }
+        o.segments = Some(segments.starts.len());
     }
     match (&column, &temp) {
         (Some(c), Some(t)) => {

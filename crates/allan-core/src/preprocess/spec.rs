@@ -64,6 +64,9 @@ pub struct Outliers {
     pub factor: f64,
     /// Samples per window (the median and MAD are of each window).
     pub window: usize,
+    /// Whether the run is split at each outlier (the sample left out, no difference
+    /// across it) instead of the outlier being replaced by its window's median.
+    pub split: bool,
 }
 
 impl Outliers {
@@ -78,29 +81,46 @@ impl Outliers {
         if window < 3 {
             return Err(PreprocessError::Window(window));
         }
-        Ok(Self { factor, window })
+        Ok(Self {
+            factor,
+            window,
+            split: false,
+        })
+    }
+
+    /// The same test, the run split at each outlier instead.
+    pub fn splitting(self) -> Self {
+        Self {
+            split: true,
+            ..self
+        }
     }
 }
 
 impl FromStr for Outliers {
     type Err = PreprocessError;
 
-    /// `mad:FACTOR` or `mad:FACTOR:WINDOW` (samples), e.g. `mad:6` or `mad:6:2000`.
+    /// `mad:FACTOR`, `mad:FACTOR:WINDOW` (samples), each optionally ending in `:split`
+    /// (the run split at each outlier), e.g. `mad:6`, `mad:6:2000`, `mad:6:split`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let bad = || PreprocessError::OutlierSpec(s.to_owned());
-        let mut parts = s.trim().split(':');
-        if parts.next() != Some("mad") {
-            return Err(bad());
+        let mut parts: Vec<&str> = s.trim().split(':').collect();
+        let split = parts.last() == Some(&"split");
+        if split {
+            parts.pop();
         }
-        let factor: f64 = parts.next().ok_or_else(bad)?.parse().map_err(|_| bad())?;
-        let window = match parts.next() {
+        let (factor, window) = match parts[..] {
+            ["mad", f] => (f, None),
+            ["mad", f, w] => (f, Some(w)),
+            _ => return Err(bad()),
+        };
+        let factor: f64 = factor.parse().map_err(|_| bad())?;
+        let window = match window {
             Some(w) => w.parse().map_err(|_| bad())?,
             None => Self::WINDOW,
         };
-        if parts.next().is_some() {
-            return Err(bad());
-        }
-        Self::new(factor, window)
+        let o = Self::new(factor, window)?;
+        Ok(if split { o.splitting() } else { o })
     }
 }
 
@@ -153,9 +173,13 @@ impl fmt::Display for Span {
 }
 
 impl fmt::Display for Outliers {
-    /// As it is read back: `mad:6:1000`.
+    /// As it is read back: `mad:6:1000`, `mad:6:1000:split`.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "mad:{}:{}", self.factor, self.window)
+        write!(f, "mad:{}:{}", self.factor, self.window)?;
+        if self.split {
+            f.write_str(":split")?;
+        }
+        Ok(())
     }
 }
 
@@ -261,7 +285,9 @@ pub enum PreprocessError {
     Span(String),
     #[error("trimming {trimmed} of {samples} samples leaves fewer than 2")]
     TrimTooLong { trimmed: usize, samples: usize },
-    #[error("'{0}' is not an outlier test: give mad:FACTOR or mad:FACTOR:WINDOW (e.g. mad:6)")]
+    #[error(
+        "'{0}' is not an outlier test: give mad:FACTOR or mad:FACTOR:WINDOW, optionally ending in :split (e.g. mad:6, mad:6:split)"
+    )]
     OutlierSpec(String),
     #[error("the outlier factor {0} must be a number > 0")]
     Factor(f64),

@@ -27,13 +27,25 @@ pub fn trim(mut rate: Vec<f64>, start: usize, end: usize) -> Result<Vec<f64>, Pr
 /// itself as it would in the standard deviation), but never less than one quantum (the
 /// smallest nonzero deviation): a code one step from the usual one is not a spike.
 pub fn outliers(rate: &mut [f64], o: Outliers) -> Vec<usize> {
+    find_outliers(rate, o)
+        .into_iter()
+        .map(|(i, median)| {
+            rate[i] = median;
+            i
+        })
+        .collect()
+}
+
+/// The outliers of `rate` as [`outliers`] finds them, each with its window's median; the
+/// rate is left as it is.
+pub fn find_outliers(rate: &[f64], o: Outliers) -> Vec<(usize, f64)> {
     let n = rate.len();
     let windows = (n / o.window).max(1);
     let mut found = Vec::new();
     let mut scratch = Vec::with_capacity(2 * o.window);
     for w in 0..windows {
         let (lo, hi) = (w * n / windows, (w + 1) * n / windows);
-        let block = &mut rate[lo..hi];
+        let block = &rate[lo..hi];
         let Some(median) = median(block.iter().copied(), &mut scratch) else {
             continue;
         };
@@ -47,12 +59,13 @@ pub fn outliers(rate: &mut [f64], o: Outliers) -> Vec<usize> {
             continue;
         }
         let limit = o.factor * scale;
-        for (i, x) in block.iter_mut().enumerate() {
-            if (*x - median).abs() > limit {
-                *x = median;
-                found.push(lo + i);
-            }
-        }
+        found.extend(
+            block
+                .iter()
+                .enumerate()
+                .filter(|(_, x)| (*x - median).abs() > limit)
+                .map(|(i, _)| (lo + i, median)),
+        );
     }
     found
 }

@@ -29,10 +29,26 @@ fn spans_read_with_their_unit() {
         "mad:4.5:200".parse::<Outliers>(),
         Ok(Outliers {
             factor: 4.5,
-            window: 200
+            window: 200,
+            split: false,
         })
     );
-    for bad in ["mad:0", "mad:-1", "mad:6:2", "sigma:6", "mad:6:100:1"] {
+    let split: Outliers = "mad:6:split".parse().unwrap();
+    assert!(split.split && split.window == Outliers::WINDOW);
+    assert_eq!(split.to_string().parse::<Outliers>(), Ok(split));
+    assert_eq!(
+        "mad:6:500:split".parse::<Outliers>(),
+        Ok(Outliers::new(6.0, 500).unwrap().splitting())
+    );
+    for bad in [
+        "mad:0",
+        "mad:-1",
+        "mad:6:2",
+        "sigma:6",
+        "mad:6:100:1",
+        "mad:split",
+        "mad:6:split:100",
+    ] {
         assert!(bad.parse::<Outliers>().is_err(), "{bad}");
     }
 }

@@ -1,6 +1,8 @@
 //! Readers for the public reference data in `shared/reference/allantools` (see its README).
 #![allow(dead_code)]
 
+pub mod pieces;
+
 use std::io::Read;
 use std::path::PathBuf;
 
