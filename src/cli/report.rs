@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use allan_core::report::{Report, ReportOptions, analyze_unit, report_from_curves};
+use allan_core::report::{Report, ReportOptions, analyze_unit_checked, report_from_curves};
 use allan_core::unit::read_unit;
 use allan_core::{AnalysisOptions, FitOptions, TauGrid, TermSet};
 use clap::{Args, ValueEnum};
@@ -101,10 +101,17 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
         bootstrap: a.bootstrap,
         ..Default::default()
     };
-    let curves = analyze_unit(&unit, &options.analysis)?;
+    let (curves, checks): (Vec<Vec<_>>, Vec<Vec<_>>) =
+        analyze_unit_checked(&unit, &options.analysis)?
+            .into_iter()
+            .map(|row| row.into_iter().unzip())
+            .unzip();
     let report = report_from_curves(&unit, &curves, &options)?;
     let mut settings = settings_lines(&options);
     settings.extend(crate::export::preprocess::unit_lines(&unit, &curves));
+    settings.extend(crate::export::preprocess::stationarity_lines(
+        &unit, &checks,
+    ));
     let figure = FigureOptions {
         width_mm: a.width_mm,
         height_mm: a.height_mm,

@@ -159,10 +159,7 @@ pub fn unit_lines(
 ) -> Vec<String> {
     let mut out = Vec::new();
     for (run, row) in curves.iter().enumerate() {
-        let file = unit.runs.get(run).and_then(|p| p.file_name()).map_or_else(
-            || format!("run {}", run + 1),
-            |f| f.to_string_lossy().into_owned(),
-        );
+        let file = run_file(unit, run);
         for (channel, curve) in row.iter().enumerate() {
             let Some(log) = &curve.borrow().preprocess else {
                 continue;
@@ -175,6 +172,56 @@ pub fn unit_lines(
                 out.push(format!("preprocess {file}, {}: {text}", spec.name));
             }
         }
+    }
+    out
+}
+
+/// The file name of run `run` of `unit` (`run N` where it has none).
+fn run_file(unit: &allan_core::unit::UnitSpec, run: usize) -> String {
+    unit.runs.get(run).and_then(|p| p.file_name()).map_or_else(
+        || format!("run {}", run + 1),
+        |f| f.to_string_lossy().into_owned(),
+    )
+}
+
+/// Whether the rate analysed (after its steps) is stationary, its two halves compared
+/// point by point (`checks[run][channel]`): a line for each run and channel whose halves
+/// differ or could not be compared, and one for all the others.
+pub fn stationarity_lines(
+    unit: &allan_core::unit::UnitSpec,
+    checks: &[Vec<allan_core::report::Stationarity>],
+) -> Vec<String> {
+    use allan_core::report::Stationarity;
+    let (mut out, mut agree, mut total) = (Vec::new(), 0, 0);
+    for (run, row) in checks.iter().enumerate() {
+        let file = run_file(unit, run);
+        for (check, spec) in row.iter().zip(&unit.channels) {
+            total += 1;
+            let text = match check {
+                Stationarity::Halves(h) if h.differing().next().is_none() => {
+                    agree += 1;
+                    continue;
+                }
+                Stationarity::Halves(h) => h.verdict(),
+                Stationarity::Failed(e) => format!("halves not compared: {e}"),
+                Stationarity::NotKept => continue,
+            };
+            out.push(format!("stationarity {file}, {}: {text}", spec.name));
+        }
+    }
+    if agree > 0 {
+        let which = if agree == total {
+            format!("every run's channels ({total} curves)")
+        } else {
+            match agree {
+                1 => "the other curve".to_owned(),
+                _ => format!("the other {agree} curves"),
+            }
+        };
+        out.push(format!(
+            "stationarity, {which}: the two halves agree at every tau (within {} standard errors)",
+            allan_core::dynamic::Halves::LIMIT
+        ));
     }
     out
 }

@@ -94,12 +94,16 @@ pub(super) fn head_lines(r: &Report, settings: &[String]) -> Vec<String> {
     lines
 }
 
-/// The settings at the head of a file: `# ` comment lines in CSV, a paragraph in Markdown.
+/// The settings at the head of a file: `# ` comment lines in CSV, a list in Markdown (one
+/// item per setting, run and channel: preprocessing and stationarity lines stay readable).
 pub(super) fn settings_head(style: Style, settings: &[String]) -> String {
     match style {
         Style::Csv { .. } => super::with_comments(settings, ""),
         Style::Markdown | Style::Html if settings.is_empty() => String::new(),
-        Style::Markdown => format!("Settings: {}.\n\n", settings.join("; ")),
+        Style::Markdown => {
+            let items: Vec<String> = settings.iter().map(|l| format!("- {l}\n")).collect();
+            format!("Settings:\n\n{}\n", items.concat())
+        }
         Style::Html => format!("<p>Settings: {}.</p>\n", escape(&settings.join("; "))),
     }
 }

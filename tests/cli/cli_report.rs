@@ -91,10 +91,11 @@ fn report_of_a_unit_in_every_layout() {
     let text = String::from_utf8(out.stdout).unwrap();
     // The settings first, as comment lines; then the table.
     let (head, csv): (Vec<&str>, Vec<&str>) = text.lines().partition(|l| l.starts_with("# "));
-    assert_eq!(head.len(), 5, "{text}");
+    assert_eq!(head.len(), 6, "{text}");
     assert!(head[2].contains("terms NB"), "{}", head[2]);
-    // Where the sample interval came from.
-    assert!(head[4].starts_with("# sample interval "), "{}", head[4]);
+    // The halves check, then where the sample interval came from.
+    assert!(head[4].starts_with("# stationarity, "), "{}", head[4]);
+    assert!(head[5].starts_with("# sample interval "), "{}", head[5]);
     let csv = format!("{}\n", csv.join("\n"));
     assert!(csv.starts_with(
         "unit;channel;kind;run;method;term;value;uncertainty;report_unit;limit;verdict;uncertainty_part;fit_misfit\n"

@@ -10,25 +10,33 @@ use crate::common::cli::{run, run_ok};
 const DT: f64 = 0.01;
 const LEN: usize = 1 << 17;
 
-#[test]
-fn dynamic_shows_a_warm_up_and_says_trim_it() {
+/// A simulated rate (N 1e-3, B 1e-4) of `LEN` samples, with a warm-up of 0.05 u/s that
+/// decays in 60 s where asked, written as a one-column CSV `gx`.
+fn write_rate(path: &std::path::Path, seed: u64, warm_up: bool) -> Vec<f64> {
     let spec = NoiseSpec {
         n: 1e-3,
         b: 1e-4,
         ..NoiseSpec::default()
     };
-    let rate: Vec<f64> = simulate(&spec, DT, LEN, 4)
+    let warm = if warm_up { 0.05 } else { 0.0 };
+    let rate: Vec<f64> = simulate(&spec, DT, LEN, seed)
         .iter()
         .enumerate()
-        .map(|(i, inc)| inc / DT + 0.05 * (-(i as f64) * DT / 60.0).exp())
+        .map(|(i, inc)| inc / DT + warm * (-(i as f64) * DT / 60.0).exp())
         .collect();
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("warm.csv");
     let text: String = std::iter::once("gx".to_owned())
         .chain(rate.iter().map(|r| format!("{r:e}")))
         .map(|l| format!("{l}\n"))
         .collect();
-    std::fs::write(&path, text).unwrap();
+    std::fs::write(path, text).unwrap();
+    rate
+}
+
+#[test]
+fn dynamic_shows_a_warm_up_and_says_trim_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("warm.csv");
+    let rate = write_rate(&path, 4, true);
     let file = path.to_str().unwrap();
     let out = run(&[
         "dynamic", file, "--dt", "0.01", "--input", "rate", "--window", "200s", "--step", "50s",
@@ -76,4 +84,40 @@ fn dynamic_shows_a_warm_up_and_says_trim_it() {
     let bad = run(&["dynamic", file, "--dt", "0.01", "--window", "1h"]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("does not fit in a run of 131072"));
+}
+
+/// The report names the run whose halves differ (a warm-up put in one of two runs) and
+/// says the other agrees; trimmed past the warm-up, both agree.
+#[test]
+fn the_report_says_which_runs_halves_differ() {
+    let dir = tempfile::tempdir().unwrap();
+    write_rate(&dir.path().join("warm.csv"), 5, true);
+    write_rate(&dir.path().join("calm.csv"), 6, false);
+    let unit = dir.path().join("unit.toml");
+    std::fs::write(
+        &unit,
+        "name = \"W\"\ninput = \"rate\"\ndt = 0.01\nruns = [\"warm.csv\", \"calm.csv\"]\n\n[[channel]]\nname = \"gx\"\nkind = \"gyro\"\ncolumn = \"gx\"\nunit = \"deg/s\"\n",
+    )
+    .unwrap();
+    let u = unit.to_str().unwrap();
+    let md = run_ok(&["report", u, "--bootstrap", "0"]);
+    let line = md
+        .lines()
+        .find(|l| l.starts_with("- stationarity warm.csv, gx: the two halves differ"))
+        .unwrap_or_else(|| panic!("{md}"));
+    assert!(
+        line.contains("(the first half noisier): a warm-up? trim the start"),
+        "{line}"
+    );
+    assert!(
+        md.contains("- stationarity, the other curve: the two halves agree at every tau"),
+        "{md}"
+    );
+    assert!(!md.contains("stationarity calm.csv"), "{md}");
+    // 10 min trimmed: 0.05 e^-10 u/s left, both agree.
+    let trimmed = run_ok(&["report", u, "--bootstrap", "0", "--trim-start", "10min"]);
+    assert!(
+        trimmed.contains("- stationarity, every run's channels (2 curves): the two halves agree"),
+        "{trimmed}"
+    );
 }

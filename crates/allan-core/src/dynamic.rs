@@ -6,6 +6,8 @@
 //! IEEE Trans. UFFC 56(3), 450-464 (2009); each window is analysed as a run of its own.
 
 use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
+use crate::preprocess::Segments;
+use crate::segments::analyze_segments;
 use crate::series::SampleKind;
 
 /// One window of the map: where it starts and its curve.
@@ -107,12 +109,15 @@ impl Halves {
             );
         };
         let first_noisier = d.iter().filter(|p| p.ratio > 1.0).count() * 2 > d.len();
+        let span = if d.len() == 1 {
+            format!("tau = {} s", three_digits(lo.tau_s))
+        } else {
+            format!("{} to {} s", three_digits(lo.tau_s), three_digits(hi.tau_s))
+        };
         format!(
-            "the two halves differ at {} of {} taus, {} to {} s ({} half noisier): {}",
+            "the two halves differ at {} of {} taus, {span} ({} half noisier): {}",
             d.len(),
             self.points.len(),
-            three_digits(lo.tau_s),
-            three_digits(hi.tau_s),
             if first_noisier {
                 "the first"
             } else {
@@ -130,19 +135,49 @@ impl Halves {
 /// The first and second halves of `rate` (unit/s at `dt_s`) analysed apart and compared
 /// at every tau they share.
 pub fn halves(rate: &[f64], dt_s: f64, options: &AnalysisOptions) -> Result<Halves, DynamicError> {
+    halves_of_segments(rate, &Segments::whole(), dt_s, options)
+}
+
+/// As [`halves`], for a rate split into `segments` (at gaps or outliers): each half keeps
+/// the boundaries that fall in it and is analysed gap-resistant
+/// ([`crate::segments::analyze_segments`]).
+pub fn halves_of_segments(
+    rate: &[f64],
+    segments: &Segments,
+    dt_s: f64,
+    options: &AnalysisOptions,
+) -> Result<Halves, DynamicError> {
     let half = rate.len() / 2;
     let opts = AnalysisOptions {
         confidence: options.confidence.or(Some(crate::confidence::ONE_SIGMA)),
         ..options.clone()
     };
+    let starts = |lo: usize, hi: usize| Segments {
+        starts: std::iter::once(0)
+            .chain(
+                segments
+                    .starts
+                    .iter()
+                    .filter(|&&s| s > lo && s < hi)
+                    .map(|s| s - lo),
+            )
+            .collect(),
+        offsets: vec![
+            0;
+            1 + segments
+                .starts
+                .iter()
+                .filter(|&&s| s > lo && s < hi)
+                .count()
+        ],
+    };
     let (a, b) = crate::util::par_join(
-        || analyze_samples(rate[..half].to_vec(), dt_s, SampleKind::Rate, 1.0, &opts),
+        || analyze_segments(rate[..half].to_vec(), &starts(0, half), dt_s, &opts),
         || {
-            analyze_samples(
+            analyze_segments(
                 rate[half..2 * half].to_vec(),
+                &starts(half, 2 * half),
                 dt_s,
-                SampleKind::Rate,
-                1.0,
                 &opts,
             )
         },
@@ -151,11 +186,11 @@ pub fn halves(rate: &[f64], dt_s: f64, options: &AnalysisOptions) -> Result<Halv
     let points = a
         .points
         .iter()
-        .zip(&b.points)
-        .filter_map(|(p, q)| {
+        .filter_map(|p| {
+            let q = b.points.iter().find(|q| q.m == p.m)?;
             let (ea, eb) = (p.edf?, q.edf?);
             let ratio = p.avar / q.avar;
-            (p.m == q.m && ratio.is_finite() && ratio > 0.0).then(|| HalvesPoint {
+            (ratio.is_finite() && ratio > 0.0).then(|| HalvesPoint {
                 tau_s: p.tau_s,
                 ratio,
                 z: ratio.ln() / (2.0 / ea + 2.0 / eb).sqrt(),
@@ -173,6 +208,8 @@ fn three_digits(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
-    let decimals = (2 - x.abs().log10().floor() as i32).max(0) as usize;
-    format!("{x:.decimals$}")
+    // The decade of x as rounded (0.0099999 is 0.0100, not 0.01000).
+    let rounded: f64 = format!("{x:.2e}").parse().unwrap_or(x);
+    let decimals = (2 - rounded.abs().log10().floor() as i32).max(0) as usize;
+    format!("{rounded:.decimals$}")
 }

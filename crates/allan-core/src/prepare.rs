@@ -2,9 +2,10 @@
 //! preprocessing steps asked for: the one path of the CLI, the report and the window.
 
 use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions, analyze_samples};
+use crate::dynamic::{DynamicError, Halves, halves_of_segments};
 use crate::fit::FitError;
 use crate::load::{Column, Gap, LoadError, Progress, load, sample_interval};
-use crate::preprocess::{Preprocess, PreprocessError, Run, preprocess};
+use crate::preprocess::{Preprocess, PreprocessError, Run, Segments, preprocess};
 use crate::segments::analyze_segments;
 use crate::series::{SampleKind, Series};
 use crate::unit::UnitSpec;
@@ -34,14 +35,27 @@ pub enum PrepareError {
 
 /// A channel's variance curve after `steps` (its `preprocess` log set when a step was
 /// applied or the file has a temperature column), and with `keep_rate` the rate it was
-/// computed from (physical unit/s; a run split at gaps keeps none: its segments are not
-/// one series).
+/// computed from (physical unit/s; a run split at gaps or outliers keeps none: its
+/// segments are not one series).
 pub fn analyze_channel_samples(
     c: ChannelSamples<'_>,
     steps: &Preprocess,
     options: &AnalysisOptions,
     keep_rate: bool,
 ) -> Result<(AllanVariance, Option<Vec<f64>>), PrepareError> {
+    let (curve, kept) = analyze_keeping(c, steps, options, keep_rate)?;
+    let rate = kept.and_then(|(rate, segments)| (segments.starts.len() == 1).then_some(rate));
+    Ok((curve, rate))
+}
+
+/// As [`analyze_channel_samples`], keeping with `keep` the rate and its segments.
+fn analyze_keeping(
+    c: ChannelSamples<'_>,
+    steps: &Preprocess,
+    options: &AnalysisOptions,
+    keep: bool,
+) -> Result<(AllanVariance, Option<(Vec<f64>, Segments)>), PrepareError> {
+    let keep_rate = keep;
     let rate_of = |values: Vec<f64>| -> Result<Vec<f64>, AnalysisError> {
         Ok(Series::new(values, c.dt_s, c.kind)?
             .with_scale(c.scale)?
@@ -66,15 +80,15 @@ pub fn analyze_channel_samples(
         };
         let mut curve = analyze_samples(c.values, c.dt_s, c.kind, c.scale, options)?;
         curve.preprocess = log;
-        return Ok((curve, rate.filter(|_| keep_rate)));
+        let kept = rate.filter(|_| keep_rate).map(|r| (r, Segments::whole()));
+        return Ok((curve, kept));
     }
     let run = Run::new(rate_of(c.values)?, c.dt_s, c.kind, c.gaps, c.temperature);
     let prepared = preprocess(run, steps)?;
-    let split = prepared.segments.starts.len() > 1;
-    let rate = (keep_rate && !split).then(|| prepared.rate.clone());
+    let kept = keep.then(|| (prepared.rate.clone(), prepared.segments.clone()));
     let mut curve = analyze_segments(prepared.rate, &prepared.segments, prepared.dt_s, options)?;
     curve.preprocess = Some(prepared.log);
-    Ok((curve, rate))
+    Ok((curve, kept))
 }
 
 /// Why a report failed; each names the run file and channel where that applies.
@@ -115,13 +129,55 @@ pub fn analyze_unit(
     unit: &UnitSpec,
     analysis: &AnalysisOptions,
 ) -> Result<Vec<Vec<AllanVariance>>, ReportError> {
+    Ok(analyze_unit_with(unit, analysis, false)?
+        .into_iter()
+        .map(|row| row.into_iter().map(|(curve, _)| curve).collect())
+        .collect())
+}
+
+/// Whether the rate a curve was computed from is stationary: its two halves compared
+/// ([`halves_of_segments`]: a run split at gaps or outliers keeps its boundaries in each
+/// half), or why that could not be done.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Stationarity {
+    Halves(Halves),
+    /// Too short for two halves with a common tau, or an estimator that cannot be pooled
+    /// over a split run.
+    Failed(DynamicError),
+    /// The analysis kept no rate to compare.
+    NotKept,
+}
+
+/// As [`analyze_unit`], with each curve's [`Stationarity`] (the halves of the rate after
+/// its steps, analysed as the unit is: about as much work again).
+pub fn analyze_unit_checked(
+    unit: &UnitSpec,
+    analysis: &AnalysisOptions,
+) -> Result<Vec<Vec<(AllanVariance, Stationarity)>>, ReportError> {
+    Ok(analyze_unit_with(unit, analysis, true)?
+        .into_iter()
+        .map(|row| {
+            row.into_iter()
+                .map(|(curve, check)| (curve, check.unwrap_or(Stationarity::NotKept)))
+                .collect()
+        })
+        .collect())
+}
+
+type Checked = (AllanVariance, Option<Stationarity>);
+
+fn analyze_unit_with(
+    unit: &UnitSpec,
+    analysis: &AnalysisOptions,
+    check: bool,
+) -> Result<Vec<Vec<Checked>>, ReportError> {
     let runs = unit.runs.len();
     let mut curves = Vec::with_capacity(runs);
     let mut next = (runs > 0).then(|| load_run(unit, 0, None)).transpose()?;
     for run in 0..runs {
         let samples = next.take().expect("loaded above");
         let (analysed, loaded) = crate::util::par_join(
-            || analyze_run(unit, run, samples, analysis),
+            || analyze_run_with(unit, run, samples, analysis, check),
             || {
                 (run + 1 < runs)
                     .then(|| load_run(unit, run + 1, None))
@@ -159,6 +215,19 @@ pub fn analyze_run(
     samples: RunSamples,
     analysis: &AnalysisOptions,
 ) -> Result<Vec<AllanVariance>, ReportError> {
+    Ok(analyze_run_with(unit, run, samples, analysis, false)?
+        .into_iter()
+        .map(|(curve, _)| curve)
+        .collect())
+}
+
+fn analyze_run_with(
+    unit: &UnitSpec,
+    run: usize,
+    samples: RunSamples,
+    analysis: &AnalysisOptions,
+    check: bool,
+) -> Result<Vec<Checked>, ReportError> {
     let RunSamples {
         columns,
         dt_s,
@@ -173,7 +242,7 @@ pub fn analyze_run(
     };
     let jobs: Vec<(usize, Vec<f64>)> = columns.into_iter().enumerate().collect();
     crate::util::par_map_into(jobs, |(channel, values)| {
-        analyze_channel(unit, run, channel, values, &context, analysis)
+        analyze_channel_with(unit, run, channel, values, &context, analysis, check)
     })
     .into_iter()
     .collect()
@@ -190,6 +259,18 @@ pub fn analyze_channel(
     run_data: &RunSamples,
     analysis: &AnalysisOptions,
 ) -> Result<AllanVariance, ReportError> {
+    analyze_channel_with(unit, run, channel, values, run_data, analysis, false).map(|(c, _)| c)
+}
+
+fn analyze_channel_with(
+    unit: &UnitSpec,
+    run: usize,
+    channel: usize,
+    values: Vec<f64>,
+    run_data: &RunSamples,
+    analysis: &AnalysisOptions,
+    check: bool,
+) -> Result<Checked, ReportError> {
     let spec = &unit.channels[channel];
     let samples = ChannelSamples {
         values,
@@ -199,8 +280,14 @@ pub fn analyze_channel(
         gaps: &run_data.gaps,
         temperature: run_data.temperature.as_ref(),
     };
-    analyze_channel_samples(samples, &unit.steps(run), analysis, false)
-        .map(|(curve, _)| curve)
+    analyze_keeping(samples, &unit.steps(run), analysis, check)
+        .map(|(curve, kept)| {
+            let stationarity = kept.map(|(rate, segments)| {
+                halves_of_segments(&rate, &segments, curve.dt_s, analysis)
+                    .map_or_else(Stationarity::Failed, Stationarity::Halves)
+            });
+            (curve, stationarity)
+        })
         .map_err(|source| ReportError::Analysis {
             run: unit.runs[run].display().to_string(),
             channel: spec.name.clone(),

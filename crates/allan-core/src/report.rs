@@ -13,7 +13,8 @@ use crate::units::{report_unit, to_report};
 use crate::mean::spread;
 pub use crate::mean::{Dominant, MeanUncertainty, coverage_factor};
 pub use crate::prepare::{
-    ReportError, RunSamples, analyze_channel, analyze_run, analyze_unit, load_run,
+    ReportError, RunSamples, Stationarity, analyze_channel, analyze_run, analyze_unit,
+    analyze_unit_checked, load_run,
 };
 
 /// What the report computes.

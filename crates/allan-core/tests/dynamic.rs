@@ -2,7 +2,8 @@
 //! known: a stationary run, and the same run with a thermal warm-up at its start.
 
 use allan_core::AnalysisOptions;
-use allan_core::dynamic::{Halves, default_window, dynamic, halves};
+use allan_core::dynamic::{Halves, default_window, dynamic, halves, halves_of_segments};
+use allan_core::preprocess::Segments;
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{SampleKind, Series, analyze_samples};
 
@@ -104,4 +105,30 @@ fn a_warm_up_shows_in_the_first_windows_and_the_halves() {
         "{alarms} of 5 stationary runs said their halves differ"
     );
     assert_eq!(Halves::LIMIT, 3.0);
+}
+
+/// A run split into segments (at gaps or outliers): each half keeps the boundaries that
+/// fall in it: stationary halves still agree,
+/// and a second half with twice the white noise is found the noisier at every short tau.
+#[test]
+fn the_halves_of_a_split_run_keep_their_segments() {
+    let rate = run(3, false);
+    let cut = Segments {
+        starts: vec![0, LEN / 4, LEN / 2 + 1000],
+        offsets: vec![0, 50, 80],
+    };
+    let calm = halves_of_segments(&rate, &cut, DT, &AnalysisOptions::default()).unwrap();
+    assert_eq!(calm.differing().count(), 0, "{}", calm.verdict());
+    let louder: Vec<f64> = rate
+        .iter()
+        .enumerate()
+        .map(|(i, r)| if i >= LEN / 2 { 2.0 * r } else { *r })
+        .collect();
+    let h = halves_of_segments(&louder, &cut, DT, &AnalysisOptions::default()).unwrap();
+    eprintln!("split run, second half doubled: {}", h.verdict());
+    assert!(h.verdict().contains("second half noisier"));
+    // sigma^2 ratio 1/4 where white noise dominates (the shortest taus).
+    let first = h.points[0];
+    assert!((first.ratio - 0.25).abs() < 0.01, "{}", first.ratio);
+    assert!(first.z < -Halves::LIMIT);
 }
