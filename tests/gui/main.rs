@@ -9,6 +9,7 @@ mod bag_window;
 mod cancel;
 mod import;
 mod import_dialog;
+mod import_steps;
 mod layout;
 mod plot_tools;
 mod preprocess;

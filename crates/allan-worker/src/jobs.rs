@@ -141,6 +141,10 @@ fn analyse(
             &format!("analysing {} ({}/{runs})", name(run), run + 1),
             (run as f32 + 0.8) / runs as f32,
         );
+        let temperature = samples
+            .temperature
+            .as_ref()
+            .map(|t| Arc::new((t.name.clone(), Envelope::new(&t.values, 1.0, dt_s))));
         use rayon::prelude::*;
         let channels: Vec<Result<ChannelRun, WorkerError>> = columns
             .into_par_iter()
@@ -170,6 +174,7 @@ fn analyse(
                     envelope,
                     spectrum: Arc::default(),
                     stationarity: Arc::default(),
+                    temperature: temperature.clone(),
                 };
                 ctx.partial(OpenPart::Channel {
                     run,

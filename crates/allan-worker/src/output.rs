@@ -43,6 +43,9 @@ pub struct ChannelRun {
     pub spectrum: Arc<OnceLock<Result<Psd, String>>>,
     /// The dynamic Allan deviation and the halves check, made when first looked at.
     pub stationarity: Arc<OnceLock<Result<Stationarity, String>>>,
+    /// The run's temperature column for drawing beside the rate (one for every channel of
+    /// the run), with its name.
+    pub temperature: Option<Arc<(String, Envelope)>>,
 }
 
 impl ChannelRun {

@@ -16,6 +16,7 @@ use crate::app::model::import::{ImportRequest, mismatch};
 use crate::app::model::import_carry::{carry, column_map};
 use crate::app::model::import_spec::{ImportSpec, format_limits, guess};
 use crate::app::model::settings::{Rate, Settings};
+use crate::app::panels::steps_form::StepsForm;
 
 /// The import being edited.
 struct Edit {
@@ -38,6 +39,10 @@ struct Edit {
     limits: Vec<String>,
     /// The first limits field that does not read.
     limits_problem: Option<String>,
+    /// The preprocessing steps as typed (in `spec` once they read).
+    steps: StepsForm,
+    /// The first step that does not read.
+    steps_problem: Option<String>,
 }
 
 #[derive(Default)]
@@ -114,6 +119,8 @@ impl Edit {
             rereading: false,
             reread_seen: req.reread.as_ref().map(|r| r.id),
             limits_problem: None,
+            steps: StepsForm::of(&spec.preprocess),
+            steps_problem: None,
             previews: req.previews.clone(),
             guessed,
             spec,
@@ -162,6 +169,37 @@ impl Edit {
         input_ui(ui, &mut self.spec.input);
         ui.separator();
         self.limits_problem = columns_ui(ui, &mut self.spec.columns, &mut self.limits);
+        ui.separator();
+        self.steps_ui(ui);
+    }
+
+    /// The preprocessing of every run, as the Preprocessing panel offers it once open.
+    fn steps_ui(&mut self, ui: &mut egui::Ui) {
+        let typed = self.steps.steps();
+        let header = match &typed {
+            Ok(s) if s.is_empty() => "Preprocessing: none (the runs as read)".to_owned(),
+            Ok(_) => "Preprocessing: steps set".to_owned(),
+            Err(_) => "Preprocessing: a step does not read".to_owned(),
+        };
+        egui::CollapsingHeader::new(header)
+            .id_salt("import-steps")
+            .default_open(true)
+            .show(ui, |ui| {
+                ui.label(
+                    egui::RichText::new(
+                        "Applied to every run in this order: trim, outliers, gaps, temperature, drift, average (as the CLI's flags).",
+                    )
+                    .weak(),
+                );
+                self.steps.ui(ui, "import");
+            });
+        match self.steps.steps() {
+            Ok(s) => {
+                self.spec.preprocess = s;
+                self.steps_problem = None;
+            }
+            Err(e) => self.steps_problem = Some(format!("preprocessing: {e}")),
+        }
     }
 
     /// What is wrong (else what will be analysed), Analyse, Save as unit file, Cancel.
@@ -172,6 +210,7 @@ impl Edit {
             .clone()
             .or_else(|| self.problem.clone())
             .or_else(|| self.limits_problem.clone())
+            .or_else(|| self.steps_problem.clone())
             .or_else(|| unit.as_ref().err().cloned());
         if self.rereading {
             ui.horizontal(|ui| {

@@ -55,10 +55,12 @@ pub enum Command {
     /// Open a source's files again beside it with none of the unit file's steps (the
     /// curves before and after preprocessing overlaid).
     OverlayAsRead(u64),
-    /// Analyse a source again with the window's preprocessing `steps` over its own.
+    /// Analyse a source again with the window's preprocessing: the steps `typed` over its
+    /// own, those `off` taken out of them.
     SetSteps {
         source: u64,
-        steps: allan_core::preprocess::StepsText,
+        typed: allan_core::preprocess::StepsText,
+        off: Vec<allan_core::preprocess::Step>,
     },
     SetFit(FitOptions),
     SetMethod(FitMethod),

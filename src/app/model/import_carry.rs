@@ -47,6 +47,7 @@ pub fn carry(
 ) -> ImportSpec {
     fresh.name = current.name.clone();
     fresh.text = current.text.clone();
+    fresh.preprocess = current.preprocess.clone();
     fresh.interval = match (current.interval, fresh.interval) {
         (Interval::Dt(dt), _) => Interval::Dt(dt),
         (Interval::SettingsDefault(dt), Interval::Missing) => Interval::SettingsDefault(dt),
@@ -115,6 +116,7 @@ mod tests {
             interval,
             input: SampleKind::Rate,
             columns: columns.iter().map(|c| column(c)).collect(),
+            preprocess: Default::default(),
         }
     }
 

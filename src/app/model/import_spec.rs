@@ -3,6 +3,7 @@
 //! datasheet limits. It converts to the engine's [`UnitSpec`] (so the dialog and a unit
 //! TOML are one model) and is guessed from the file's header and values.
 
+use allan_core::preprocess::StepsText;
 use std::path::PathBuf;
 
 use allan_core::load::{Preview, TextOptions};
@@ -74,6 +75,9 @@ pub struct ImportSpec {
     pub interval: Interval,
     pub input: SampleKind,
     pub columns: Vec<ImportColumn>,
+    /// The preprocessing steps of every run (a unit file's `[preprocess]`).
+    #[serde(default, skip_serializing_if = "StepsText::is_empty")]
+    pub preprocess: StepsText,
 }
 
 impl ImportSpec {
@@ -118,7 +122,11 @@ impl ImportSpec {
                 return Err(format!("the sample interval {dt} s must be > 0"));
             }
         };
-        Ok(UnitSpec {
+        let steps = self
+            .preprocess
+            .steps()
+            .map_err(|e| format!("preprocessing: {e}"))?;
+        let mut unit = UnitSpec {
             path: self.files[0].clone(),
             name: self.name.clone(),
             dt_s,
@@ -141,7 +149,9 @@ impl ImportSpec {
                     bias_limit: allan_core::unit::BiasLimit::Coefficient,
                 })
                 .collect(),
-        })
+        };
+        unit.set_steps_over(&steps);
+        Ok(unit)
     }
 
     /// The key its choices are remembered by: the columns of the files.
@@ -277,6 +287,7 @@ pub fn guess(files: Vec<PathBuf>, preview: &Preview, gyro_unit: Option<Rate>) ->
             SampleKind::Rate
         },
         columns,
+        preprocess: StepsText::default(),
     }
 }
 

@@ -267,11 +267,12 @@ impl Model {
                     self.jobs.stationarity(&self.sources[i], id);
                 }
             }
-            Command::SetSteps { source, steps } => {
+            Command::SetSteps { source, typed, off } => {
                 if let Some(s) = self.source(source) {
                     let (opened, import) = (s.opened.clone(), s.import.clone());
                     let steps = WindowSteps {
-                        typed: steps,
+                        typed,
+                        off,
                         ..s.steps.clone()
                     };
                     self.submit_open(opened, Some(source), import, steps);

@@ -7,3 +7,4 @@ pub(crate) mod menu;
 pub(crate) mod preprocess;
 pub(crate) mod results;
 pub(crate) mod status;
+pub(crate) mod steps_form;

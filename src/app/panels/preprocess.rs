@@ -5,63 +5,50 @@
 
 use std::collections::HashMap;
 
-use allan_core::preprocess::{Detrend, GapMode, Preprocess, StepsText};
+use allan_core::preprocess::{Preprocess, Step, StepsText};
+
+use crate::app::panels::steps_form::StepsForm;
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
 use crate::app::widgets::elided;
 
-/// The fields of one unit, as typed (kept while the unit is re-analysed).
+/// The fields of one unit, as typed (kept while the unit is re-analysed), and the steps
+/// they were filled from (the unit's, when they were).
 #[derive(Debug, Clone, Default, PartialEq)]
 struct Draft {
-    trim_start: String,
-    trim_end: String,
-    outliers: String,
-    detrend: Option<Detrend>,
-    average: String,
-    gaps: Option<GapMode>,
-    temp_comp: bool,
-    /// The steps these fields were filled from (the unit's, when they were).
+    form: StepsForm,
     from: StepsText,
 }
 
 impl Draft {
     fn of(s: &StepsText) -> Self {
-        let text = |v: &Option<String>| v.clone().unwrap_or_default();
         Self {
-            trim_start: text(&s.trim_start),
-            trim_end: text(&s.trim_end),
-            outliers: text(&s.outliers),
-            detrend: s.detrend.as_deref().and_then(|d| d.parse().ok()),
-            average: s.average.map(|a| a.to_string()).unwrap_or_default(),
-            gaps: s.gaps.as_deref().and_then(|g| g.parse().ok()),
-            temp_comp: s.temp_comp.is_some(),
+            form: StepsForm::of(s),
             from: s.clone(),
         }
     }
 
-    /// The steps typed, checked as a unit file's would be (the first that does not read).
-    fn steps(&self) -> Result<StepsText, String> {
-        let text = |v: &str| (!v.trim().is_empty()).then(|| v.trim().to_owned());
-        let average = match self.average.trim() {
-            "" => None,
-            a => Some(
-                a.parse::<usize>()
-                    .map_err(|_| format!("average = {a}: give a whole number of samples"))?,
-            ),
-        };
-        let s = StepsText {
-            trim_start: text(&self.trim_start),
-            trim_end: text(&self.trim_end),
-            outliers: text(&self.outliers),
-            detrend: self.detrend.map(|d| d.to_string()),
-            average,
-            gaps: self.gaps.map(|g| g.to_string()),
-            temp_comp: self.temp_comp.then(|| "linear".to_owned()),
-        };
-        s.steps()?;
-        Ok(s)
+    /// Whether the fields are as they were filled.
+    fn untouched(&self) -> bool {
+        self.form == StepsForm::of(&self.from)
     }
+}
+
+/// The steps the window asks for when `typed` is applied over steps `in_force`: those
+/// typed, and the unit file's taken out (`off`, those taken out before and the fields
+/// emptied now, less those typed again).
+pub fn window_steps(
+    typed: &StepsText,
+    in_force: &StepsText,
+    off_before: &[Step],
+) -> Result<(StepsText, Vec<Step>), String> {
+    let (now, was) = (typed.steps()?, in_force.steps()?);
+    let off = Step::ALL
+        .into_iter()
+        .filter(|&s| !now.has(s) && (off_before.contains(&s) || was.has(s)))
+        .collect();
+    Ok((typed.clone(), off))
 }
 
 /// `steps` with the run trimmed to the span `[keep_from_s, keep_to_s]` of a run
@@ -114,71 +101,29 @@ impl PreprocessPanel {
             Some(_) => {}
             // Steps applied elsewhere (the raw view) fill the fields, unless edited.
             None => {
-                if draft.from != in_force && *draft == Draft::of(&draft.from) {
+                if draft.from != in_force && draft.untouched() {
                     *draft = Draft::of(&in_force);
                 }
             }
         }
         elided(ui, format!("{}: the steps in force", s.name()));
-        egui::Grid::new(("steps", s.id))
-            .num_columns(2)
-            .min_col_width(86.0)
-            .spacing([6.0, 3.0])
-            .show(ui, |ui| {
-                let field = |ui: &mut egui::Ui, label: &str, v: &mut String, hint: &str, tip: &str| {
-                    let l = ui.add(egui::Label::new(label).wrap_mode(egui::TextWrapMode::Extend));
-                    ui.add(
-                        egui::TextEdit::singleline(v)
-                            .hint_text(hint)
-                            .desired_width(100.0),
-                    )
-                    .labelled_by(l.id)
-                    .on_hover_text(tip);
-                    ui.end_row();
-                };
-                field(ui, "trim start", &mut draft.trim_start, "e.g. 10min", "Drop the start of each run: a time (600s, 10min, 1.5h) or samples (5000samples). Right-drag on the raw view to choose the part kept.");
-                field(ui, "trim end", &mut draft.trim_end, "e.g. 600s", "Drop the end of each run, as trim start.");
-                field(ui, "outliers", &mut draft.outliers, "e.g. mad:6", "mad:FACTOR[:WINDOW]: a sample further than FACTOR × 1.4826 MAD from its window's median (WINDOW samples, default 1000) is replaced by that median; mad:6:split leaves it out and splits the run there (no difference across it).");
-                ui.add(egui::Label::new("drift").wrap_mode(egui::TextWrapMode::Extend));
-                egui::ComboBox::from_id_salt(("drift", s.id))
-                    .selected_text(draft.detrend.map_or("kept".to_owned(), |d| d.to_string()))
-                    .show_ui(ui, |ui| {
-                        ui.selectable_value(&mut draft.detrend, None, "kept");
-                        ui.selectable_value(&mut draft.detrend, Some(Detrend::Linear), "linear");
-                        ui.selectable_value(&mut draft.detrend, Some(Detrend::Quadratic), "quadratic");
-                    })
-                    .response
-                    .on_hover_text("Remove the least-squares line or parabola of the rate (a linear drift is what R would show: R then reads only what is left).");
-                ui.end_row();
-                field(ui, "average", &mut draft.average, "N samples", "Average groups of N samples: the interval becomes N dt.");
-                ui.add(egui::Label::new("gaps").wrap_mode(egui::TextWrapMode::Extend));
-                egui::ComboBox::from_id_salt(("gaps", s.id))
-                    .selected_text(draft.gaps.map_or("refused".to_owned(), |g| g.to_string()))
-                    .show_ui(ui, |ui| {
-                        ui.selectable_value(&mut draft.gaps, None, "refused");
-                        ui.selectable_value(&mut draft.gaps, Some(GapMode::Split), "split");
-                        ui.selectable_value(&mut draft.gaps, Some(GapMode::Fill), "fill");
-                    })
-                    .response
-                    .on_hover_text("Gaps in the time column: split (the segments' sums pooled, no difference across a gap) or fill (the line between the means on each side, counted). Refused: a gap is an error unless the unit ignores gaps.");
-                ui.end_row();
-                ui.add(egui::Label::new("temperature").wrap_mode(egui::TextWrapMode::Extend));
-                ui.checkbox(&mut draft.temp_comp, "compensate")
-                    .on_hover_text("rate − k (T − T0): k the fitted slope of the rate on the temperature column, T0 its mean (both logged).");
-                ui.end_row();
-            });
-        let parsed = draft.steps();
+        draft.form.ui(ui, s.id);
+        let parsed = draft
+            .form
+            .steps()
+            .and_then(|t| window_steps(&t, &in_force, &s.steps.off));
         ui.horizontal(|ui| {
-            let changed = parsed.as_ref().is_ok_and(|p| *p != in_force);
+            let changed = parsed.as_ref().is_ok_and(|(p, _)| *p != in_force);
             if ui
                 .add_enabled(changed, egui::Button::new("apply"))
                 .on_hover_text("Analyse the unit again with these steps")
                 .clicked()
-                && let Ok(p) = &parsed
+                && let Ok((p, off)) = &parsed
             {
                 out.push(Command::SetSteps {
                     source: s.id,
-                    steps: p.clone(),
+                    typed: p.clone(),
+                    off: off.clone(),
                 });
                 if let Ok(steps) = p.steps() {
                     self.pending.insert(s.id, steps);
@@ -186,15 +131,16 @@ impl PreprocessPanel {
             }
             if ui
                 .add_enabled(
-                    s.steps.typed != StepsText::default(),
+                    !s.steps.typed.is_empty() || !s.steps.off.is_empty(),
                     egui::Button::new("unit's own"),
                 )
-                .on_hover_text("Drop the steps typed here: the unit file's own (if any) stay")
+                .on_hover_text("Drop the steps typed here: the unit file's own (if any) are back")
                 .clicked()
             {
                 out.push(Command::SetSteps {
                     source: s.id,
-                    steps: StepsText::default(),
+                    typed: StepsText::default(),
+                    off: Vec::new(),
                 });
             }
         });
@@ -276,12 +222,43 @@ mod tests {
                 .as_deref(),
             Some("0s")
         );
-        let draft = Draft::of(&kept);
-        assert_eq!(draft.steps().unwrap(), kept);
-        let bad = Draft {
-            average: "two".into(),
-            ..draft
+        assert_eq!(StepsForm::of(&kept).steps().unwrap(), kept);
+    }
+
+    #[test]
+    fn a_field_emptied_takes_the_unit_files_step_out_until_typed_again() {
+        let in_force = StepsText {
+            trim_start: Some("300s".into()),
+            outliers: Some("mad:6".into()),
+            ..StepsText::default()
         };
-        assert!(bad.steps().unwrap_err().contains("average = two"));
+        let kept_outliers = StepsText {
+            outliers: Some("mad:6".into()),
+            ..StepsText::default()
+        };
+        let (typed, off) = window_steps(&kept_outliers, &in_force, &[]).unwrap();
+        assert_eq!(
+            (typed, off.clone()),
+            (kept_outliers.clone(), vec![Step::TrimStart])
+        );
+        // Later, with the trim gone: it stays out; the outliers emptied go out too; a trim
+        // typed again is no longer out.
+        let (_, off2) = window_steps(&StepsText::default(), &kept_outliers, &off).unwrap();
+        assert_eq!(off2, vec![Step::TrimStart, Step::Outliers]);
+        let trim = StepsText {
+            trim_start: Some("60s".into()),
+            ..StepsText::default()
+        };
+        let (_, off3) = window_steps(&trim, &StepsText::default(), &off2).unwrap();
+        assert_eq!(off3, vec![Step::Outliers]);
+        let bad = StepsText {
+            trim_end: Some("ten".into()),
+            ..StepsText::default()
+        };
+        assert!(
+            window_steps(&bad, &in_force, &[])
+                .unwrap_err()
+                .contains("trim_end")
+        );
     }
 }

@@ -4,6 +4,7 @@
 //! (the unit is analysed again with it).
 
 use allan_core::SampleKind;
+use allan_core::preprocess::Step;
 use egui::PointerButton;
 use egui_plot::{Line, Plot, PlotPoints, Polygon};
 
@@ -76,44 +77,49 @@ impl RawView {
         let width = ui.available_width().max(100.0) as usize;
         let duration = env.duration_s();
         let shade = ui.visuals().weak_text_color().gamma_multiply(0.35);
+        let trace = Trace {
+            width,
+            duration,
+            trimmed,
+            shade,
+        };
+        // The temperature below the rate, on the same time axis (zoomed and hovered
+        // together), a third of the height.
+        let temperature = ch.temperature.as_deref();
+        let below = temperature.map_or(0.0, |_| {
+            (ui.available_height() * 0.3).max(120.0) + ui.spacing().item_spacing.y
+        });
+        let time = egui::Id::unique(("raw-time", s.id));
         let response = Plot::new("raw")
             .x_axis_label("t (s)")
             .y_axis_label(axis)
+            .height((ui.available_height() - below).max(120.0))
+            // (The same axis width on both plots, so their times line up.)
+            .y_axis_min_width(AXIS_WIDTH)
+            .link_axis(time, [true, false])
+            .link_cursor(time, [true, false])
             .include_x(0.0)
-            .include_x(env.duration_s())
+            .include_x(duration)
             .allow_scroll(false)
             // (The right button chooses the part kept, not a box to zoom to.)
             .allow_boxed_zoom(false)
             .show(ui, |pui| {
-                crate::app::plot::axes::zoom_on_wheel(pui);
-                let b = pui.plot_bounds();
-                let (t0, t1) = (b.min()[0], b.max()[0]);
-                let (t0, t1) = if t1 > t0 {
-                    (t0, t1)
-                } else {
-                    (0.0, env.duration_s())
-                };
-                let points = env.points(t0, t1, width);
-                // The shading spans the samples drawn (the plot's own bounds would grow
-                // with it, frame after frame).
-                let (y0, y1) = points
-                    .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
-                        (lo.min(p[1]), hi.max(p[1]))
-                    });
-                pui.line(Line::new("", points).width(1.0));
-                for (a, z) in [(0.0, trimmed.0), (duration - trimmed.1, duration)] {
-                    if z > a && y1 >= y0 {
-                        let corners = vec![[a, y0], [z, y0], [z, y1], [a, y1]];
-                        pui.polygon(
-                            Polygon::new("trimmed", PlotPoints::from(corners))
-                                .fill_color(shade)
-                                .allow_hover(false),
-                        );
-                    }
-                }
+                trace.draw(pui, &env);
                 pui.pointer_coordinate()
             });
+        if let Some((name, t)) = temperature {
+            Plot::new("raw-temperature")
+                .x_axis_label("t (s)")
+                .y_axis_label(name.clone())
+                .y_axis_min_width(AXIS_WIDTH)
+                .link_axis(time, [true, false])
+                .link_cursor(time, [true, false])
+                .include_x(0.0)
+                .include_x(duration)
+                .allow_scroll(false)
+                .allow_boxed_zoom(false)
+                .show(ui, |pui| trace.draw(pui, t));
+        }
         // Right-drag: the part kept.
         let r = &response.response;
         let pointer = response.inner;
@@ -129,12 +135,63 @@ impl RawView {
         {
             let (a, b) = (start.min(p.x).max(0.0), start.max(p.x).min(duration));
             if b - a > 0.01 * duration {
+                // (Both trims typed: neither is out any more.)
+                let off = s.steps.off.iter().copied();
                 out.push(Command::SetSteps {
                     source: s.id,
-                    steps: with_kept_span(&s.steps.typed, a, b, duration),
+                    typed: with_kept_span(&s.steps.typed, a, b, duration),
+                    off: off
+                        .filter(|o| !matches!(o, Step::TrimStart | Step::TrimEnd))
+                        .collect(),
                 });
             }
         }
         out
+    }
+}
+
+/// The y axes' width (pt): the rate's and the temperature's plots share their time axis.
+const AXIS_WIDTH: f32 = 64.0;
+
+/// How a trace is drawn: the plot's width in columns, the run's duration and trims (s),
+/// the trims' shading.
+struct Trace {
+    width: usize,
+    duration: f64,
+    trimmed: (f64, f64),
+    shade: egui::Color32,
+}
+
+impl Trace {
+    /// `env` decimated to the plot's span, the trimmed parts shaded over the samples drawn.
+    fn draw(&self, pui: &mut egui_plot::PlotUi<'_>, env: &allan_worker::Envelope) {
+        crate::app::plot::axes::zoom_on_wheel(pui);
+        let b = pui.plot_bounds();
+        let (t0, t1) = (b.min()[0], b.max()[0]);
+        let (t0, t1) = if t1 > t0 {
+            (t0, t1)
+        } else {
+            (0.0, self.duration)
+        };
+        let points = env.points(t0, t1, self.width);
+        // The shading spans the samples drawn (the plot's own bounds would grow with it,
+        // frame after frame).
+        let (y0, y1) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[1]), hi.max(p[1]))
+            });
+        pui.line(Line::new("", points).width(1.0));
+        let d = self.duration;
+        for (a, z) in [(0.0, self.trimmed.0), (d - self.trimmed.1, d)] {
+            if z > a && y1 >= y0 {
+                let corners = vec![[a, y0], [z, y0], [z, y1], [a, y1]];
+                pui.polygon(
+                    Polygon::new("trimmed", PlotPoints::from(corners))
+                        .fill_color(self.shade)
+                        .allow_hover(false),
+                );
+            }
+        }
     }
 }

@@ -44,7 +44,7 @@ mod text;
 
 pub use gaps::{RateGap, Segments, rate_gaps};
 pub use log::{AverageLog, DetrendLog, GapLog, OutlierLog, PreprocessLog, TemperatureLog};
-pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, TempComp};
+pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, Step, TempComp};
 pub use steps::{
     average, detrend, detrend_segments, detrend_with_temperature, find_outliers, outliers, trim,
 };

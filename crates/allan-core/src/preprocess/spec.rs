@@ -242,6 +242,31 @@ impl fmt::Display for TempComp {
     }
 }
 
+/// One of the steps, by name (what a window takes out of a unit file's steps).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Step {
+    TrimStart,
+    TrimEnd,
+    Outliers,
+    Detrend,
+    Average,
+    Gaps,
+    TempComp,
+}
+
+impl Step {
+    pub const ALL: [Self; 7] = [
+        Self::TrimStart,
+        Self::TrimEnd,
+        Self::Outliers,
+        Self::Detrend,
+        Self::Average,
+        Self::Gaps,
+        Self::TempComp,
+    ];
+}
+
 /// The steps asked for (none: the run as it was read).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Preprocess {
@@ -259,6 +284,26 @@ impl Preprocess {
     /// Whether any step is asked for.
     pub fn is_empty(&self) -> bool {
         *self == Self::default()
+    }
+
+    /// These steps without `step`.
+    pub fn without(&self, step: Step) -> Self {
+        let mut p = self.clone();
+        match step {
+            Step::TrimStart => p.trim_start = None,
+            Step::TrimEnd => p.trim_end = None,
+            Step::Outliers => p.outliers = None,
+            Step::Detrend => p.detrend = None,
+            Step::Average => p.average = None,
+            Step::Gaps => p.gaps = None,
+            Step::TempComp => p.temp_comp = None,
+        }
+        p
+    }
+
+    /// Whether `step` is asked for.
+    pub fn has(&self, step: Step) -> bool {
+        *self != self.without(step)
     }
 
     /// These steps, each replaced by `over`'s where it asks for one (a run's own steps

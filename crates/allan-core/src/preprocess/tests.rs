@@ -210,3 +210,24 @@ fn the_chain_logs_what_it_did_in_the_runs_own_positions() {
     assert!((dt_out - 0.04).abs() < 1e-15);
     assert!(Preprocess::default().is_empty() && !p.is_empty());
 }
+
+#[test]
+fn a_step_is_taken_out_alone() {
+    let all = Preprocess {
+        trim_start: Some(Span::Seconds(60.0)),
+        trim_end: Some(Span::Samples(10)),
+        outliers: Some(Outliers::new(6.0, 1000).unwrap()),
+        detrend: Some(Detrend::Linear),
+        average: Some(2),
+        gaps: Some(GapMode::Split),
+        temp_comp: Some(TempComp::Linear),
+    };
+    for s in Step::ALL {
+        let less = all.without(s);
+        assert!(all.has(s) && !less.has(s), "{s:?}");
+        for other in Step::ALL.into_iter().filter(|&o| o != s) {
+            assert!(less.has(other), "{s:?} took {other:?} out too");
+        }
+    }
+    assert!(Step::ALL.iter().all(|&s| !Preprocess::default().has(s)));
+}

@@ -37,6 +37,11 @@ where
 }
 
 impl StepsText {
+    /// Whether no step is written.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+
     /// The steps, or the first one that does not read (with its key).
     pub fn steps(&self) -> Result<Preprocess, String> {
         if self.average == Some(0) {

@@ -54,6 +54,17 @@ impl UnitSpec {
         }
     }
 
+    /// Takes `steps` out of the unit's steps and every run's own (a step the window
+    /// removes from a unit file).
+    pub fn drop_steps(&mut self, steps: &[crate::preprocess::Step]) {
+        for &s in steps {
+            self.preprocess = self.preprocess.without(s);
+            for run in &mut self.run_preprocess {
+                *run = run.without(s);
+            }
+        }
+    }
+
     /// The steps applied to run `run`: the unit's, each replaced by the run's own.
     pub fn steps(&self, run: usize) -> Preprocess {
         match self.run_preprocess.get(run) {
