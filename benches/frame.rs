@@ -58,6 +58,7 @@ fn unit() -> LoadedUnit {
                         curve: Arc::new(curve),
                         envelope: Arc::new(Envelope::new(&x, 1.0, dt)),
                         spectrum: Arc::default(),
+                        temperature: None,
                     }
                 })
                 .collect(),

@@ -67,7 +67,7 @@ impl Studio {
             fit: FitPanel,
             curves: CurvesView::default(),
             compare: CompareView::default(),
-            raw: RawView,
+            raw: RawView::default(),
             stationarity: StationarityView,
             spectrum: SpectrumView,
             results: ResultsPanel::default(),
@@ -185,11 +185,14 @@ impl Studio {
                     commands.extend(runs_drawn_ui(ui, model));
                 }
                 // Cut to the width left, so that the row never widens the views.
-                crate::app::widgets::elided(
-                    ui,
-                    egui::RichText::new("scroll: zoom · drag: pan · right-drag: fit τ range")
-                        .weak(),
-                );
+                let hint = match model.settings.view {
+                    View::Curves | View::Compare => {
+                        "scroll: zoom · drag: pan · right-drag: fit τ range"
+                    }
+                    View::Raw => "scroll: zoom · drag: pan · right-drag: the part kept",
+                    View::Stationarity | View::Spectrum => "scroll: zoom · drag: pan",
+                };
+                crate::app::widgets::elided(ui, egui::RichText::new(hint).weak());
             });
             commands.extend(match model.settings.view {
                 View::Curves => self.curves.ui(ui, model),
@@ -350,6 +353,7 @@ impl Studio {
             UICommand::ResetPlot => {
                 self.curves.reset = true;
                 self.compare.reset = true;
+                self.raw.reset = true;
             }
         }
     }

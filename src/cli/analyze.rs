@@ -231,7 +231,7 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
                 .with_context(where_)?;
             if with_rate && rate.is_none() {
                 bail!(
-                    "{}: a run split at its gaps is not one series: give --gaps fill for this",
+                    "{}: a run split (at its gaps or outliers) is not one series: give --gaps fill, and --outliers without :split, for this",
                     where_()
                 );
             }

@@ -1,6 +1,7 @@
 //! Command-line subcommands.
 
 mod analyze;
+mod analyze_json;
 mod args;
 mod dynamic;
 mod imu_config;

@@ -4,9 +4,8 @@
 use std::fmt::Write;
 
 use allan_core::Term;
-use allan_core::units::{Quantity, RateUnit, coefficient_unit, report_unit, to_report};
+use allan_core::units::{Quantity, RateUnit, coefficient_unit, to_report};
 use allan_core::{AllanVariance, Fit};
-use serde::Serialize;
 
 /// One analysed channel.
 pub struct ChannelResult {
@@ -32,137 +31,7 @@ pub(super) fn rate_label(unit: Option<&RateUnit>) -> String {
     unit.map_or(GENERIC_RATE.to_owned(), |u| u.label.clone())
 }
 
-/// `{"channels": [...]}`, pretty, with a final newline: the JSON of `analyze`, `spectrum`
-/// and `dynamic`.
-pub(super) fn channels_json<T: Serialize>(channels: Vec<T>) -> anyhow::Result<String> {
-    #[derive(Serialize)]
-    struct JsonDoc<T> {
-        channels: Vec<T>,
-    }
-    let mut s = serde_json::to_string_pretty(&JsonDoc { channels })?;
-    s.push('\n');
-    Ok(s)
-}
-
-#[derive(Serialize)]
-struct JsonChannel<'a> {
-    file: &'a str,
-    name: &'a str,
-    dt: f64,
-    samples: usize,
-    input: &'static str,
-    estimator: &'static str,
-    rate_unit: String,
-    confidence: Option<f64>,
-    tau: Vec<f64>,
-    avar: Vec<f64>,
-    terms_count: Vec<usize>,
-    rel_error: Vec<f64>,
-    alpha: Vec<Option<i32>>,
-    edf: Vec<Option<f64>>,
-    ci_low: Vec<Option<f64>>,
-    ci_high: Vec<Option<f64>>,
-    fit_used: Vec<bool>,
-    /// Samples the rate was pre-averaged over at each point (1: the full data).
-    averaged: Vec<usize>,
-    fit: JsonFit,
-    /// The classic readings beside the fit (channel units; null where undefined).
-    readouts: super::readout_json::JsonReadouts,
-    /// The tangent read-off per fitted term (an upper bound; null where no point qualifies).
-    tangents: std::collections::BTreeMap<String, Option<f64>>,
-    /// What preprocessing did (only when asked for).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    preprocess: Option<super::preprocess_args::JsonPreprocess>,
-}
-
-#[derive(Serialize)]
-struct JsonFit {
-    method: &'static str,
-    terms: String,
-    objective: f64,
-    coefficients: std::collections::BTreeMap<String, Option<f64>>,
-    coefficient_units: std::collections::BTreeMap<String, String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    report: Option<std::collections::BTreeMap<String, JsonQuantity>>,
-    residuals: Vec<Option<f64>>,
-    /// The largest |ln residual| of the used points in their standard errors.
-    misfit: f64,
-    /// Whether that is beyond 3: the fitted curve misses its points.
-    misses_points: bool,
-    /// Terms asked for that the estimator cannot estimate (no coefficient).
-    not_estimable: String,
-}
-
-#[derive(Serialize)]
-struct JsonQuantity {
-    value: Option<f64>,
-    unit: &'static str,
-}
-
-pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
-    let channels = results
-        .iter()
-        .map(|r| {
-            let unit = r.unit.as_ref();
-            let rate = rate_label(unit);
-            let pts = &r.curve.points;
-            let rows = coefficient_rows(r);
-            let coefficients = rows
-                .iter()
-                .map(|row| (row.term.to_string(), row.value))
-                .collect();
-            let coefficient_units = rows
-                .iter()
-                .map(|row| (row.term.to_string(), row.unit.clone()))
-                .collect();
-            let report = unit.map(|u| {
-                rows.iter()
-                    .map(|row| {
-                        let (label, _) = report_unit(u.sensor, row.term);
-                        let value = row.report.as_ref().map(|q| q.value);
-                        (row.term.to_string(), JsonQuantity { value, unit: label })
-                    })
-                    .collect()
-            });
-            JsonChannel {
-                file: &r.file,
-                name: &r.name,
-                dt: r.curve.dt_s,
-                samples: r.samples,
-                input: r.curve.kind.as_str(),
-                estimator: r.curve.estimator.as_str(),
-                rate_unit: rate,
-                confidence: r.curve.confidence,
-                tau: pts.iter().map(|p| p.tau_s).collect(),
-                avar: pts.iter().map(|p| p.avar).collect(),
-                terms_count: pts.iter().map(|p| p.terms).collect(),
-                rel_error: pts.iter().map(|p| p.rel_error).collect(),
-                alpha: pts.iter().map(|p| p.alpha).collect(),
-                edf: pts.iter().map(|p| p.edf).collect(),
-                ci_low: pts.iter().map(|p| p.ci.map(|c| c.0)).collect(),
-                ci_high: pts.iter().map(|p| p.ci.map(|c| c.1)).collect(),
-                fit_used: r.fit.used.clone(),
-                averaged: pts.iter().map(|p| p.averaged).collect(),
-                fit: JsonFit {
-                    method: r.fit.method.as_str(),
-                    terms: r.fit.terms.to_string(),
-                    objective: r.fit.objective,
-                    coefficients,
-                    coefficient_units,
-                    report,
-                    residuals: r.fit.residuals.clone(),
-                    misfit: r.fit.misfit,
-                    misses_points: r.fit.misses_points(),
-                    not_estimable: r.fit.not_estimable.to_string(),
-                },
-                readouts: super::readout_json::readouts(&r.curve, &r.fit, r.max_error),
-                tangents: super::readout_json::tangents(&r.curve, &r.fit, r.max_error),
-                preprocess: r.preprocess.as_ref().map(Into::into),
-            }
-        })
-        .collect();
-    channels_json(channels)
-}
+pub(super) use super::analyze_json::{channels_json, json};
 
 /// A coefficient that has no value: switched off, or not estimable with the estimator.
 fn absent(r: &ChannelResult, term: Term) -> &'static str {
@@ -191,14 +60,14 @@ fn opt(v: Option<f64>) -> String {
 }
 
 /// One coefficient: its value for the rate unit, that unit, and the report-unit value.
-struct CoefficientRow {
-    term: Term,
-    value: Option<f64>,
-    unit: String,
-    report: Option<Quantity>,
+pub(super) struct CoefficientRow {
+    pub term: Term,
+    pub value: Option<f64>,
+    pub unit: String,
+    pub report: Option<Quantity>,
 }
 
-fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
+pub(super) fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
     let unit = r.unit.as_ref();
     let rate = rate_label(unit);
     Term::ALL

@@ -101,8 +101,13 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
         bootstrap: a.bootstrap,
         ..Default::default()
     };
+    // The halves are compared for the formats whose head says so.
+    let halves = matches!(
+        a.format,
+        ReportFormat::Md | ReportFormat::Csv | ReportFormat::Html
+    );
     let (curves, checks): (Vec<Vec<_>>, Vec<Vec<_>>) =
-        analyze_unit_checked(&unit, &options.analysis)?
+        analyze_unit_checked(&unit, &options.analysis, halves)?
             .into_iter()
             .map(|row| row.into_iter().unzip())
             .unzip();

@@ -111,7 +111,7 @@ pub fn steps(l: &PreprocessLog, rate_unit: &str) -> Vec<String> {
         parts.push(match o.segments {
             _ if o.count == 0 => "no outliers found".to_owned(),
             Some(s) => format!(
-                "{} outliers left out{at}, the run split there into {s} segments",
+                "{} outliers left out{at}, the run split there ({s} segments in all)",
                 o.count
             ),
             None => format!("{} outliers replaced{at}", o.count),
@@ -189,13 +189,16 @@ fn run_file(unit: &allan_core::unit::UnitSpec, run: usize) -> String {
 /// differ or could not be compared, and one for all the others.
 pub fn stationarity_lines(
     unit: &allan_core::unit::UnitSpec,
-    checks: &[Vec<allan_core::report::Stationarity>],
+    checks: &[Vec<Option<allan_core::report::Stationarity>>],
 ) -> Vec<String> {
     use allan_core::report::Stationarity;
     let (mut out, mut agree, mut total) = (Vec::new(), 0, 0);
     for (run, row) in checks.iter().enumerate() {
         let file = run_file(unit, run);
         for (check, spec) in row.iter().zip(&unit.channels) {
+            let Some(check) = check else {
+                continue;
+            };
             total += 1;
             let text = match check {
                 Stationarity::Halves(h) if h.differing().next().is_none() => {
@@ -204,14 +207,16 @@ pub fn stationarity_lines(
                 }
                 Stationarity::Halves(h) => h.verdict(),
                 Stationarity::Failed(e) => format!("halves not compared: {e}"),
-                Stationarity::NotKept => continue,
             };
             out.push(format!("stationarity {file}, {}: {text}", spec.name));
         }
     }
     if agree > 0 {
         let which = if agree == total {
-            format!("every run's channels ({total} curves)")
+            match total {
+                1 => "the curve".to_owned(),
+                _ => format!("every run's channels ({total} curves)"),
+            }
         } else {
             match agree {
                 1 => "the other curve".to_owned(),

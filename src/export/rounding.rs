@@ -54,6 +54,18 @@ impl RowScale {
         format!("{:.d$}", v / 10f64.powi(self.exponent))
     }
 
+    /// One run's value: as [`RowScale::format`], but one that would read 0 (far below
+    /// the mean's uncertainty) is given to two significant digits in the row's scale.
+    pub fn format_run(self, v: f64) -> String {
+        let s = self.format(v);
+        if v == 0.0 || !v.is_finite() || !s.trim_start_matches(['-', '0', '.']).is_empty() {
+            return s;
+        }
+        let scaled = v / 10f64.powi(self.exponent);
+        let d = (1 - scaled.abs().log10().floor() as i32).max(0) as usize;
+        format!("{scaled:.d$}")
+    }
+
     /// A value given by the user (a limit): in the row's scale with its own significant
     /// digits (up to six, trailing zeros dropped), never 0 for a value that is not.
     pub fn format_short(self, v: f64) -> String {
@@ -83,6 +95,16 @@ impl RowScale {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_far_below_the_means_uncertainty_never_reads_zero() {
+        // R of 12.5 ± 20 deg/h^2 (no decimals), a run's R of 5.751e-4.
+        let s = RowScale::new(12.5, 12.5, Some(20.0));
+        assert_eq!(s.format(5.751e-4), "0");
+        assert_eq!(s.format_run(5.751e-4), "0.00058");
+        assert_eq!(s.format_run(13.2), "13");
+        assert_eq!(s.format_run(0.0), "0");
+    }
 
     #[test]
     fn worked_cases() {

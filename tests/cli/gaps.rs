@@ -266,7 +266,9 @@ fn a_run_split_at_its_spikes_through_the_command_line() {
         lines[i + 1] = format!("{},{:.9e},{}", f[0], spiked[i], f[2]);
     }
     let path = dir.path().join("spiked.csv");
-    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let mut text = lines.join("\n");
+    text.push('\n');
+    std::fs::write(&path, text).unwrap();
     let before = hash(&path);
     let file = path.to_str().unwrap();
     let args = [

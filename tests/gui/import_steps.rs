@@ -128,5 +128,16 @@ fn steps_typed_in_the_import_dialog_are_the_units_and_stay_typed() {
         None
     );
     assert_engine_curves(&h);
+    // Edit import again: the dialog shows the steps in force (no trim), and analysing
+    // makes them the unit's, nothing typed over them.
+    command(&mut h, Command::EditImport(id));
+    settle(&mut h);
+    assert_eq!(values(&h, "trim start"), ["", ""]);
+    press(&mut h, "Analyse");
+    let s = &h.state().model.sources[0];
+    assert!(s.steps.is_empty(), "{:?}", s.steps);
+    assert_eq!(s.import.as_ref().unwrap().preprocess.trim_start, None);
+    assert_eq!(s.unit.spec.preprocess.outliers, "mad:6:split".parse().ok());
+    assert_engine_curves(&h);
     assert_eq!(std::fs::read(&file).unwrap(), before);
 }

@@ -152,34 +152,11 @@ pub fn halves_of_segments(
         confidence: options.confidence.or(Some(crate::confidence::ONE_SIGMA)),
         ..options.clone()
     };
-    let starts = |lo: usize, hi: usize| Segments {
-        starts: std::iter::once(0)
-            .chain(
-                segments
-                    .starts
-                    .iter()
-                    .filter(|&&s| s > lo && s < hi)
-                    .map(|s| s - lo),
-            )
-            .collect(),
-        offsets: vec![
-            0;
-            1 + segments
-                .starts
-                .iter()
-                .filter(|&&s| s > lo && s < hi)
-                .count()
-        ],
-    };
     let (a, b) = crate::util::par_join(
-        || analyze_segments(rate[..half].to_vec(), &starts(0, half), dt_s, &opts),
+        || analyze_segments(rate[..half].to_vec(), &segments.slice(0, half), dt_s, &opts),
         || {
-            analyze_segments(
-                rate[half..2 * half].to_vec(),
-                &starts(half, 2 * half),
-                dt_s,
-                &opts,
-            )
+            let second = segments.slice(half, 2 * half);
+            analyze_segments(rate[half..2 * half].to_vec(), &second, dt_s, &opts)
         },
     );
     let (a, b) = (a?, b?);

@@ -48,14 +48,16 @@ pub fn analyze_channel_samples(
     Ok((curve, rate))
 }
 
-/// As [`analyze_channel_samples`], keeping with `keep` the rate and its segments.
+/// The rate a curve was computed from, and its segments.
+type Kept = (Vec<f64>, Segments);
+
+/// As [`analyze_channel_samples`], keeping with `keep_rate` the rate and its segments.
 fn analyze_keeping(
     c: ChannelSamples<'_>,
     steps: &Preprocess,
     options: &AnalysisOptions,
-    keep: bool,
-) -> Result<(AllanVariance, Option<(Vec<f64>, Segments)>), PrepareError> {
-    let keep_rate = keep;
+    keep_rate: bool,
+) -> Result<(AllanVariance, Option<Kept>), PrepareError> {
     let rate_of = |values: Vec<f64>| -> Result<Vec<f64>, AnalysisError> {
         Ok(Series::new(values, c.dt_s, c.kind)?
             .with_scale(c.scale)?
@@ -85,7 +87,7 @@ fn analyze_keeping(
     }
     let run = Run::new(rate_of(c.values)?, c.dt_s, c.kind, c.gaps, c.temperature);
     let prepared = preprocess(run, steps)?;
-    let kept = keep.then(|| (prepared.rate.clone(), prepared.segments.clone()));
+    let kept = keep_rate.then(|| (prepared.rate.clone(), prepared.segments.clone()));
     let mut curve = analyze_segments(prepared.rate, &prepared.segments, prepared.dt_s, options)?;
     curve.preprocess = Some(prepared.log);
     Ok((curve, kept))
@@ -144,27 +146,20 @@ pub enum Stationarity {
     /// Too short for two halves with a common tau, or an estimator that cannot be pooled
     /// over a split run.
     Failed(DynamicError),
-    /// The analysis kept no rate to compare.
-    NotKept,
 }
 
-/// As [`analyze_unit`], with each curve's [`Stationarity`] (the halves of the rate after
-/// its steps, analysed as the unit is: about as much work again).
+/// As [`analyze_unit`], with `check` each curve's [`Stationarity`] (the halves of the
+/// rate after its steps, analysed as the unit is: about a third more work).
 pub fn analyze_unit_checked(
     unit: &UnitSpec,
     analysis: &AnalysisOptions,
-) -> Result<Vec<Vec<(AllanVariance, Stationarity)>>, ReportError> {
-    Ok(analyze_unit_with(unit, analysis, true)?
-        .into_iter()
-        .map(|row| {
-            row.into_iter()
-                .map(|(curve, check)| (curve, check.unwrap_or(Stationarity::NotKept)))
-                .collect()
-        })
-        .collect())
+    check: bool,
+) -> Result<Vec<Vec<Checked>>, ReportError> {
+    analyze_unit_with(unit, analysis, check)
 }
 
-type Checked = (AllanVariance, Option<Stationarity>);
+/// A curve and, where it was asked for, its [`Stationarity`].
+pub type Checked = (AllanVariance, Option<Stationarity>);
 
 fn analyze_unit_with(
     unit: &UnitSpec,

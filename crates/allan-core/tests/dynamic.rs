@@ -125,6 +125,21 @@ fn the_halves_of_a_split_run_keep_their_segments() {
         .map(|(i, r)| if i >= LEN / 2 { 2.0 * r } else { *r })
         .collect();
     let h = halves_of_segments(&louder, &cut, DT, &AnalysisOptions::default()).unwrap();
+    // A level step where a segment begins in the first half: no difference spans it
+    // when the boundary is kept, so the halves agree; read on over it, they would not.
+    let stepped: Vec<f64> = rate
+        .iter()
+        .enumerate()
+        .map(|(i, r)| if i >= LEN / 4 { r + 0.05 } else { *r })
+        .collect();
+    let kept = halves_of_segments(&stepped, &cut, DT, &AnalysisOptions::default()).unwrap();
+    assert_eq!(kept.differing().count(), 0, "{}", kept.verdict());
+    let over = halves(&stepped, DT, &AnalysisOptions::default()).unwrap();
+    assert!(
+        over.verdict().contains("first half noisier"),
+        "{}",
+        over.verdict()
+    );
     eprintln!("split run, second half doubled: {}", h.verdict());
     assert!(h.verdict().contains("second half noisier"));
     // sigma^2 ratio 1/4 where white noise dominates (the shortest taus).

@@ -123,9 +123,90 @@ fn spikes_after_a_trim_and_a_gap_are_cut_at_their_times() {
     assert_eq!(f.segments.offsets, vec![0, 1, 2]);
     assert_eq!(f.rate.len(), 29_000 - 2);
     assert_eq!(f.log.gaps.unwrap().filled, 700);
-    // Beside the gap, the samples are the clean run's.
+    // Beside the spikes, the samples are the clean run's.
     assert_eq!(f.rate[..3_000], clean[1_000..4_000]);
     assert_eq!(f.rate[18_999..], clean[20_001..]);
+    // The curve: the naive variance of the filled run (in time) over what touches no
+    // spike.
+    let mut in_time = vec![0.0; 29_000];
+    for (s, &a) in f.segments.starts.iter().enumerate() {
+        let b = f
+            .segments
+            .starts
+            .get(s + 1)
+            .copied()
+            .unwrap_or(f.rate.len());
+        for i in a..b {
+            in_time[i + f.segments.offsets[s]] = f.rate[i];
+        }
+    }
+    assert_pooled(
+        f,
+        &in_time,
+        &[(0, 3_000), (3_001, 19_000), (19_001, 29_000)],
+    );
+}
+
+/// A spike just before a short gap that is filled: the gap's line is drawn from the
+/// replaced value, not the spike's, though the spike is then left out.
+#[test]
+fn a_gap_beside_a_spike_is_filled_from_clean_values() {
+    let mut read = rate(10_000, 14);
+    read[4_999] += 80.0;
+    let gaps = [Gap {
+        row: 5_000,
+        missing: 1,
+    }];
+    let run = Run {
+        rate: read,
+        dt_s: DT,
+        gaps: rate_gaps(&gaps, SampleKind::Rate),
+        temperature: None,
+    };
+    let steps = Preprocess {
+        gaps: Some(GapMode::Fill),
+        ..split_outliers()
+    };
+    let p = preprocess(run, &steps).unwrap();
+    assert_eq!(p.log.outliers.unwrap().positions, vec![4_999]);
+    // The spike out, the filled sample now at 4_999: of the noise's size (sigma ~ 1),
+    // not half the spike's.
+    assert_eq!(p.segments.starts, vec![0, 4_999]);
+    assert!(p.rate[4_999].abs() < 6.0, "{}", p.rate[4_999]);
+}
+
+/// Angle data: a difference across a gap spans its intervals, so it is tested as their
+/// mean rate (a rate with a bias would otherwise flag every gap); a spike after a gap
+/// that empties the first segment is the sample left out.
+#[test]
+fn an_angles_difference_across_a_gap_is_no_outlier() {
+    let bias = 10.0;
+    let white = rate(20_000, 15);
+    // The rate of the rows' differences: the first spans 6 intervals (5 rows missing).
+    let mut read: Vec<f64> = white.iter().map(|w| bias + 0.01 * w).collect();
+    read[0] = 6.0 * bias;
+    read[10] += 5.0;
+    let gaps = [Gap { row: 1, missing: 5 }];
+    let run = |values: Vec<f64>| Run {
+        rate: values,
+        dt_s: DT,
+        gaps: rate_gaps(&gaps, SampleKind::Angle),
+        temperature: None,
+    };
+    let steps = |mode| Preprocess {
+        gaps: Some(mode),
+        ..split_outliers()
+    };
+    for mode in [GapMode::Fill, GapMode::Split] {
+        let p = preprocess(run(read.clone()), &steps(mode)).unwrap();
+        let o = p.log.outliers.clone().unwrap();
+        assert_eq!(o.positions, vec![10], "{mode:?}");
+        // No sample of the spike's size is left, and none of the run's is lost besides.
+        assert!(p.rate.iter().all(|r| (r - bias).abs() < 1.0), "{mode:?}");
+        let lost = if mode == GapMode::Fill { 1 } else { 2 };
+        let made = if mode == GapMode::Fill { 5 } else { 0 };
+        assert_eq!(p.rate.len(), 20_000 + made - lost, "{mode:?}");
+    }
 }
 
 #[test]
@@ -138,5 +219,9 @@ fn a_run_split_at_outliers_refuses_the_total_estimator_with_the_reason() {
         ..AnalysisOptions::default()
     };
     let e = analyze_segments(p.rate, &p.segments, DT, &total).unwrap_err();
-    assert!(e.to_string().contains("outliers"), "{e}");
+    assert!(
+        e.to_string()
+            .starts_with("the totvar estimator cannot be pooled over a run split"),
+        "{e}"
+    );
 }

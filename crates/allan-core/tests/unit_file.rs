@@ -211,6 +211,14 @@ temp_comp = "linear""#,
     assert_eq!(again.preprocess, u.preprocess, "{written}");
     assert_eq!(again.run_preprocess, u.run_preprocess, "{written}");
     assert_eq!(again.text, u.text);
+    // The gap step taken out (the window's emptied field): the gaps are refused again;
+    // the other steps stay, of the unit and of run 2.
+    let mut without = u.clone();
+    without.drop_steps(&[allan_core::preprocess::Step::Gaps]);
+    assert!(!without.text.ignore_gaps);
+    assert_eq!(without.preprocess.gaps, None);
+    assert_eq!(without.preprocess.outliers, u.preprocess.outliers);
+    assert_eq!(without.steps(1).trim_start, Some(Span::Samples(5000)));
     // A step that does not read names its key and the run.
     let bad = text.replacen(r#"detrend = "quadratic""#, r#"detrend = "cubic""#, 1);
     let e = parse_unit(&bad, &d.path().join("unit.toml"))

@@ -19,6 +19,7 @@ pub mod source;
 pub mod steps;
 pub(crate) mod table;
 
+use allan_core::preprocess::StepsText;
 use std::path::{Path, PathBuf};
 
 use std::sync::Arc;
@@ -254,9 +255,14 @@ impl Model {
                 {
                     import::remember(&mut self.settings.imports, &first, &spec);
                 }
+                // The dialog's steps are the unit's now (it was shown those in force):
+                // nothing typed over them.
                 let steps = replace
                     .and_then(|id| self.source(id))
-                    .map(|s| s.steps.clone())
+                    .map(|s| WindowSteps {
+                        as_read: s.steps.as_read,
+                        ..WindowSteps::default()
+                    })
                     .unwrap_or_default();
                 self.submit_open(spec.files.clone(), replace, Some(spec), steps);
             }
@@ -294,7 +300,16 @@ impl Model {
                 text,
             } => self.jobs.reread(request, files, text),
             Command::EditImport(id) => {
-                if let Some(spec) = self.source(id).and_then(|s| s.import.clone()) {
+                let import = self.source(id).and_then(|s| {
+                    let mut spec = s.import.clone()?;
+                    // Steps typed in the panel since: the dialog shows those in force.
+                    if !s.steps.typed.is_empty() || !s.steps.off.is_empty() {
+                        spec.preprocess =
+                            StepsText::of(&s.unit.spec.preprocess).unwrap_or_default();
+                    }
+                    Some(spec)
+                });
+                if let Some(spec) = import {
                     self.jobs.preview(spec.files.clone(), Some(id), Some(spec));
                 }
             }

@@ -7,6 +7,7 @@ use std::collections::HashMap;
 
 use allan_core::preprocess::{Preprocess, Step, StepsText};
 
+use crate::app::model::steps::WindowSteps;
 use crate::app::panels::steps_form::StepsForm;
 
 use crate::app::model::Model;
@@ -35,20 +36,29 @@ impl Draft {
     }
 }
 
-/// The steps the window asks for when `typed` is applied over steps `in_force`: those
-/// typed, and the unit file's taken out (`off`, those taken out before and the fields
-/// emptied now, less those typed again).
+/// What the window asks for when the fields `form` are applied over the steps
+/// `in_force` (which hold `before`'s): each step changed in the fields is typed (each run's
+/// own steps of the others stay), one emptied is taken out (`off`, of the unit and every
+/// run; it stays out until typed again), the others as `before` had them.
 pub fn window_steps(
-    typed: &StepsText,
+    form: &StepsText,
     in_force: &StepsText,
-    off_before: &[Step],
+    before: &WindowSteps,
 ) -> Result<(StepsText, Vec<Step>), String> {
-    let (now, was) = (typed.steps()?, in_force.steps()?);
-    let off = Step::ALL
-        .into_iter()
-        .filter(|&s| !now.has(s) && (off_before.contains(&s) || was.has(s)))
-        .collect();
-    Ok((typed.clone(), off))
+    let (now, shown) = (form.steps()?, in_force.steps()?);
+    let mut typed = before.typed.steps()?;
+    let mut off = Vec::new();
+    for s in Step::ALL {
+        let changed = now.only(s) != shown.only(s);
+        if changed {
+            typed = typed.with_step(s, &now);
+        }
+        let out = before.off.contains(&s) || (changed && shown.has(s));
+        if out && !typed.has(s) {
+            off.push(s);
+        }
+    }
+    Ok((StepsText::of(&typed).unwrap_or_default(), off))
 }
 
 /// `steps` with the run trimmed to the span `[keep_from_s, keep_to_s]` of a run
@@ -108,12 +118,15 @@ impl PreprocessPanel {
         }
         elided(ui, format!("{}: the steps in force", s.name()));
         draft.form.ui(ui, s.id);
-        let parsed = draft
-            .form
-            .steps()
-            .and_then(|t| window_steps(&t, &in_force, &s.steps.off));
+        let form = draft.form.steps();
+        let parsed = form
+            .as_ref()
+            .map_err(Clone::clone)
+            .and_then(|t| window_steps(t, &in_force, &s.steps));
+        // (Compared as steps: `mad:6` is the `mad:6:1000` in force.)
+        let asked = form.as_ref().ok().and_then(|f| f.steps().ok());
         ui.horizontal(|ui| {
-            let changed = parsed.as_ref().is_ok_and(|(p, _)| *p != in_force);
+            let changed = parsed.is_ok() && asked.as_ref() != Some(&s.unit.spec.preprocess);
             if ui
                 .add_enabled(changed, egui::Button::new("apply"))
                 .on_hover_text("Analyse the unit again with these steps")
@@ -125,8 +138,8 @@ impl PreprocessPanel {
                     typed: p.clone(),
                     off: off.clone(),
                 });
-                if let Ok(steps) = p.steps() {
-                    self.pending.insert(s.id, steps);
+                if let Some(steps) = &asked {
+                    self.pending.insert(s.id, steps.clone());
                 }
             }
             if ui
@@ -192,8 +205,13 @@ fn log_ui(ui: &mut egui::Ui, model: &Model, id: crate::app::model::command::Curv
     {
         ui.label(
             egui::RichText::new(format!(
-                "{} samples analysed (of {} rate samples read), as a rate",
-                log.samples_out, log.samples_in
+                "{} samples analysed, as a rate ({} rate samples read{})",
+                log.samples_out,
+                log.samples_in,
+                match log.gaps.map_or(0, |g| g.filled) {
+                    0 => String::new(),
+                    n => format!(", {n} made up by the fill"),
+                }
             ))
             .small(),
         );
@@ -226,39 +244,62 @@ mod tests {
     }
 
     #[test]
-    fn a_field_emptied_takes_the_unit_files_step_out_until_typed_again() {
-        let in_force = StepsText {
-            trim_start: Some("300s".into()),
-            outliers: Some("mad:6".into()),
-            ..StepsText::default()
+    fn only_the_fields_changed_are_typed_and_an_emptied_one_stays_out() {
+        let text = |pairs: &[(&str, &str)]| {
+            let mut t = StepsText::default();
+            for (k, v) in pairs {
+                let v = Some((*v).to_owned());
+                match *k {
+                    "trim_start" => t.trim_start = v,
+                    "outliers" => t.outliers = v,
+                    "trim_end" => t.trim_end = v,
+                    _ => unreachable!(),
+                }
+            }
+            t
         };
-        let kept_outliers = StepsText {
-            outliers: Some("mad:6".into()),
-            ..StepsText::default()
+        let unit_own = text(&[("trim_start", "300s"), ("outliers", "mad:6")]);
+        // Outliers changed, the trim emptied: the outliers typed, the trim out.
+        let (typed, off) = window_steps(
+            &text(&[("outliers", "mad:4")]),
+            &unit_own,
+            &WindowSteps::default(),
+        )
+        .unwrap();
+        assert_eq!(typed, text(&[("outliers", "mad:4:1000")]));
+        assert_eq!(off, vec![Step::TrimStart]);
+        let before = WindowSteps {
+            typed,
+            off,
+            as_read: false,
         };
-        let (typed, off) = window_steps(&kept_outliers, &in_force, &[]).unwrap();
+        let in_force = text(&[("outliers", "mad:4:1000")]);
+        // A trim end added, the rest left: the outliers stay typed, the trim stays out.
+        let (typed2, off2) = window_steps(
+            &text(&[("outliers", "mad:4"), ("trim_end", "60s")]),
+            &in_force,
+            &before,
+        )
+        .unwrap();
         assert_eq!(
-            (typed, off.clone()),
-            (kept_outliers.clone(), vec![Step::TrimStart])
+            typed2,
+            text(&[("outliers", "mad:4:1000"), ("trim_end", "60s")])
         );
-        // Later, with the trim gone: it stays out; the outliers emptied go out too; a trim
-        // typed again is no longer out.
-        let (_, off2) = window_steps(&StepsText::default(), &kept_outliers, &off).unwrap();
-        assert_eq!(off2, vec![Step::TrimStart, Step::Outliers]);
-        let trim = StepsText {
-            trim_start: Some("60s".into()),
-            ..StepsText::default()
-        };
-        let (_, off3) = window_steps(&trim, &StepsText::default(), &off2).unwrap();
-        assert_eq!(off3, vec![Step::Outliers]);
-        let bad = StepsText {
-            trim_end: Some("ten".into()),
-            ..StepsText::default()
-        };
-        assert!(
-            window_steps(&bad, &in_force, &[])
-                .unwrap_err()
-                .contains("trim_end")
-        );
+        assert_eq!(off2, vec![Step::TrimStart]);
+        // Fields as shown (same steps, another spelling): nothing typed anew.
+        let (typed3, _) = window_steps(&unit_own, &unit_own, &WindowSteps::default()).unwrap();
+        assert_eq!(typed3, StepsText::default());
+        // The trim typed again: no longer out.
+        let (typed4, off4) = window_steps(
+            &text(&[("trim_start", "60s")]),
+            &StepsText::default(),
+            &before,
+        )
+        .unwrap();
+        assert_eq!(typed4.trim_start.as_deref(), Some("60s"));
+        assert!(off4.is_empty(), "{off4:?}");
+        let bad = text(&[("trim_end", "ten")]);
+        let e = window_steps(&bad, &unit_own, &WindowSteps::default()).unwrap_err();
+        assert!(e.contains("trim_end"), "{e}");
     }
 }

@@ -301,7 +301,7 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>, provisional: bool) -> Vec<Cell
     });
     for (v, ok) in e.per_run.iter().zip(&e.resolved) {
         cells.push(if *ok {
-            plain(sc.format(*v))
+            plain(sc.format_run(*v))
         } else {
             weak("not resolved")
         });

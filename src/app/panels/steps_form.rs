@@ -4,7 +4,7 @@
 use allan_core::preprocess::{Detrend, GapMode, StepsText};
 
 /// The fields as typed.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct StepsForm {
     trim_start: String,
     trim_end: String,

@@ -13,15 +13,14 @@ use crate::app::model::command::Command;
 use crate::app::panels::preprocess::with_kept_span;
 
 #[derive(Default)]
-pub struct RawView;
+pub struct RawView {
+    /// Back to the whole run on the next frame (Reset view).
+    pub reset: bool,
+}
 
 impl RawView {
-    #[allow(
-        clippy::unused_self,
-        clippy::needless_pass_by_ref_mut,
-        reason = "one signature for every panel, stateless or not"
-    )]
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
+        let reset = std::mem::take(&mut self.reset);
         let (id, s, ch) = match super::chosen(model) {
             Ok(c) => c,
             Err(why) => {
@@ -72,7 +71,6 @@ impl RawView {
                 &spec.unit.label,
             ));
         }
-        notes.push("right-drag: choose the part of the run kept".to_owned());
         crate::app::widgets::elided(ui, egui::RichText::new(notes.join(" · ")).weak());
         let width = ui.available_width().max(100.0) as usize;
         let duration = env.duration_s();
@@ -90,7 +88,14 @@ impl RawView {
             (ui.available_height() * 0.3).max(120.0) + ui.spacing().item_spacing.y
         });
         let time = egui::Id::unique(("raw-time", s.id));
-        let response = Plot::new("raw")
+        let fresh = |p: Plot<'static>| if reset { p.reset() } else { p };
+        let drag_id = ui.make_persistent_id(("raw-keep-drag", s.id));
+        let dragging = ui
+            .input(|i| i.pointer.secondary_down())
+            .then(|| ui.data(|d| d.get_temp::<f64>(drag_id)))
+            .flatten();
+        let chosen = ui.visuals().selection.bg_fill.gamma_multiply(0.35);
+        let response = fresh(Plot::new("raw"))
             .x_axis_label("t (s)")
             .y_axis_label(axis)
             .height((ui.available_height() - below).max(120.0))
@@ -105,10 +110,24 @@ impl RawView {
             .allow_boxed_zoom(false)
             .show(ui, |pui| {
                 trace.draw(pui, &env);
-                pui.pointer_coordinate()
+                let pointer = pui.pointer_coordinate();
+                // The part being chosen, while the right button drags.
+                if let (Some(start), Some(p)) = (dragging, pointer) {
+                    let b = pui.plot_bounds();
+                    let (y0, y1) = (b.min()[1], b.max()[1]);
+                    let (a, z) = (start.min(p.x), start.max(p.x));
+                    let corners = vec![[a, y0], [z, y0], [z, y1], [a, y1]];
+                    pui.polygon(
+                        Polygon::new("kept", PlotPoints::from(corners))
+                            .fill_color(chosen)
+                            .stroke(egui::Stroke::new(1.0, chosen))
+                            .allow_hover(false),
+                    );
+                }
+                pointer
             });
         if let Some((name, t)) = temperature {
-            Plot::new("raw-temperature")
+            fresh(Plot::new("raw-temperature"))
                 .x_axis_label("t (s)")
                 .y_axis_label(name.clone())
                 .y_axis_min_width(AXIS_WIDTH)
@@ -123,7 +142,6 @@ impl RawView {
         // Right-drag: the part kept.
         let r = &response.response;
         let pointer = response.inner;
-        let drag_id = r.id.with("keep-drag");
         if r.drag_started_by(PointerButton::Secondary)
             && let Some(p) = pointer
         {
@@ -189,6 +207,7 @@ impl Trace {
                 pui.polygon(
                     Polygon::new("trimmed", PlotPoints::from(corners))
                         .fill_color(self.shade)
+                        .stroke(egui::Stroke::NONE)
                         .allow_hover(false),
                 );
             }

@@ -131,6 +131,33 @@ impl Segments {
         }
     }
 
+    /// Times counted from the first sample kept (`offsets[0]` = 0).
+    pub fn normalise(&mut self) {
+        let origin = self.offsets[0];
+        for o in &mut self.offsets {
+            *o -= origin;
+        }
+    }
+
+    /// Samples `lo..hi` of a run of these segments, as segments of their own (each
+    /// boundary inside kept, times counted from sample `lo`).
+    pub fn slice(&self, lo: usize, hi: usize) -> Self {
+        let first = self.starts.partition_point(|&s| s <= lo).max(1) - 1;
+        let mut out = Self {
+            starts: vec![0],
+            offsets: vec![self.offsets[first]],
+        };
+        for (s, &start) in self.starts.iter().enumerate().skip(first + 1) {
+            if start >= hi {
+                break;
+            }
+            out.starts.push(start - lo);
+            out.offsets.push(self.offsets[s]);
+        }
+        out.normalise();
+        out
+    }
+
     /// The time of sample `i` from the first, in intervals.
     pub fn position(&self, i: usize) -> f64 {
         let s = self.starts.partition_point(|&st| st <= i).max(1) - 1;
@@ -161,8 +188,10 @@ pub(super) fn split(
         // out (back-to-back gaps, a gap ending the run) is merged into the next.
         let kept = rate.len() - drop.len();
         if begins >= kept || segments.starts.last() == Some(&begins) {
-            let merged = segments.starts.len() > 1 && segments.starts.last() == Some(&begins);
-            if merged && let Some(last) = segments.offsets.last_mut() {
+            // (The first segment emptied too: its first sample is later by the gap.)
+            if segments.starts.last() == Some(&begins)
+                && let Some(last) = segments.offsets.last_mut()
+            {
                 *last = offset;
             }
             continue;
@@ -275,10 +304,7 @@ pub(super) fn remove_at_times(
     if next.starts.is_empty() {
         next = Segments::whole();
     }
-    let origin = next.offsets[0];
-    for o in &mut next.offsets {
-        *o -= origin;
-    }
+    next.normalise();
     let filter = |values: Vec<f64>| -> Vec<f64> {
         values
             .into_iter()

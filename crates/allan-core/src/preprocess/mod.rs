@@ -145,19 +145,29 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
         }
         None => (None, None),
     };
+    let gaps = gaps::trim_gaps(&gaps, start, end, n);
     // Outliers first, on the samples as read: a gap is filled from clean neighbours, and
     // the positions are those of the run as read. Where the run is split at them, they
-    // are left out once the gaps are dealt with (their times then known).
+    // are replaced too (a gap beside one is filled from clean values) and left out once
+    // the gaps are dealt with (their times then known). An angle's difference across a
+    // gap is tested as the mean rate over the intervals it spans.
     let mut split_at = Vec::new();
     if let Some(o) = p.outliers {
-        let found: Vec<usize> = if o.split {
-            find_outliers(&rate, o)
-                .into_iter()
-                .map(|(i, _)| i)
+        let spanning: Vec<(usize, f64)> = if p.gaps.is_some() {
+            gaps.iter()
+                .filter(|g| g.spanning)
+                .map(|g| (g.at - 1, (g.missing + 1) as f64))
                 .collect()
         } else {
-            outliers(&mut rate, o)
+            Vec::new()
         };
+        for &(i, k) in &spanning {
+            rate[i] /= k;
+        }
+        let found = outliers(&mut rate, o);
+        for &(i, k) in &spanning {
+            rate[i] *= k;
+        }
         log.outliers = Some(OutlierLog {
             count: found.len(),
             positions: found
@@ -171,7 +181,6 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
             split_at = found;
         }
     }
-    let gaps = gaps::trim_gaps(&gaps, start, end, n);
     let split_times = gaps::times(&split_at, if p.gaps.is_some() { &gaps } else { &[] });
     let mut segments = Segments::whole();
     if let Some(mode) = p.gaps {
@@ -198,17 +207,11 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
         }
         log.gaps = Some(g);
     }
-    if let Some(o) = log
-        .outliers
-        .as_mut()
-        .filter(|_| p.outliers.is_some_and(|o| o.split))
-    {
-        if !split_times.is_empty() {
-            let (r, t, segs) = gaps::remove_at_times(rate, temp, &segments, &split_times);
-            (rate, temp, segments) = (r, t, segs);
-        }
-        o.segments = Some(segments.starts.len());
+    if !split_times.is_empty() {
+        let (r, t, segs) = gaps::remove_at_times(rate, temp, &segments, &split_times);
+        (rate, temp, segments) = (r, t, segs);
     }
+    segments.normalise();
     match (&column, &temp) {
         (Some(c), Some(t)) => {
             let mut survey = temperature::survey(&rate, t, c);
@@ -267,6 +270,13 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
             dt_s: dt,
             dropped,
         });
+    }
+    if let Some(o) = log
+        .outliers
+        .as_mut()
+        .filter(|_| p.outliers.is_some_and(|o| o.split))
+    {
+        o.segments = Some(segments.starts.len());
     }
     log.samples_out = rate.len();
     Ok(Prepared {

@@ -286,19 +286,29 @@ impl Preprocess {
         *self == Self::default()
     }
 
-    /// These steps without `step`.
-    pub fn without(&self, step: Step) -> Self {
+    /// These steps with `step` as `from` has it (or has it not).
+    pub fn with_step(&self, step: Step, from: &Self) -> Self {
         let mut p = self.clone();
         match step {
-            Step::TrimStart => p.trim_start = None,
-            Step::TrimEnd => p.trim_end = None,
-            Step::Outliers => p.outliers = None,
-            Step::Detrend => p.detrend = None,
-            Step::Average => p.average = None,
-            Step::Gaps => p.gaps = None,
-            Step::TempComp => p.temp_comp = None,
+            Step::TrimStart => p.trim_start = from.trim_start,
+            Step::TrimEnd => p.trim_end = from.trim_end,
+            Step::Outliers => p.outliers = from.outliers,
+            Step::Detrend => p.detrend = from.detrend,
+            Step::Average => p.average = from.average,
+            Step::Gaps => p.gaps = from.gaps,
+            Step::TempComp => p.temp_comp = from.temp_comp,
         }
         p
+    }
+
+    /// These steps without `step`.
+    pub fn without(&self, step: Step) -> Self {
+        self.with_step(step, &Self::default())
+    }
+
+    /// Only `step`, as these steps have it.
+    pub fn only(&self, step: Step) -> Self {
+        Self::default().with_step(step, self)
     }
 
     /// Whether `step` is asked for.

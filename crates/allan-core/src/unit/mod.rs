@@ -41,39 +41,6 @@ pub struct UnitSpec {
     pub run_preprocess: Vec<Preprocess>,
 }
 
-impl UnitSpec {
-    /// `over`'s steps over the unit's and each run's own (each step given replaces
-    /// theirs): the CLI's flags, the window's fields.
-    pub fn set_steps_over(&mut self, over: &Preprocess) {
-        self.preprocess = self.preprocess.overridden_by(over);
-        for run in &mut self.run_preprocess {
-            *run = run.overridden_by(over);
-        }
-        if over.gaps.is_some() {
-            self.text.ignore_gaps = true;
-        }
-    }
-
-    /// Takes `steps` out of the unit's steps and every run's own (a step the window
-    /// removes from a unit file).
-    pub fn drop_steps(&mut self, steps: &[crate::preprocess::Step]) {
-        for &s in steps {
-            self.preprocess = self.preprocess.without(s);
-            for run in &mut self.run_preprocess {
-                *run = run.without(s);
-            }
-        }
-    }
-
-    /// The steps applied to run `run`: the unit's, each replaced by the run's own.
-    pub fn steps(&self, run: usize) -> Preprocess {
-        match self.run_preprocess.get(run) {
-            Some(own) => self.preprocess.overridden_by(own),
-            None => self.preprocess.clone(),
-        }
-    }
-}
-
 /// One channel of the unit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChannelSpec {

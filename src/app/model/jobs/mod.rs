@@ -1,7 +1,10 @@
 //! The worker jobs the model submits (open, fit one curve, build a report table) and the
 //! jobs in flight with their progress.
 
+mod preview;
 mod stationarity;
+
+pub use preview::PreviewJob;
 
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -10,8 +13,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use allan_core::AllanVariance;
 use allan_core::fit::{Fit, FitMethod, FitOptions};
+use allan_core::load::Preview;
 use allan_core::load::bag::TopicInfo;
-use allan_core::load::{Preview, TextOptions};
 use allan_worker::{
     Context, Event, JobHandle, JobId, LoadedUnit, OpenPart, PerFile, Slot, Uncertainties, Worker,
     WorkerError, jobs,
@@ -38,16 +41,6 @@ pub struct OpenJob {
     pub import: Option<ImportSpec>,
     /// The window's preprocessing, over the unit's own.
     pub steps: WindowSteps,
-}
-
-/// A preview job for the import dialog.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PreviewJob {
-    pub paths: Vec<PathBuf>,
-    pub replace: Option<u64>,
-    pub prefill: Option<Box<ImportSpec>>,
-    /// The dialog's request these previews re-read with a layout it chose.
-    pub reread: Option<(u64, TextOptions)>,
 }
 
 /// What a running job is for (the status line, the data panel's cancel buttons, and which
@@ -317,63 +310,6 @@ impl Jobs {
             move |r| Message::Opened(open, r),
         );
         self.track(handle, kind, "queued");
-    }
-
-    /// Lists the topics of ROS bags for the bag dialog.
-    pub fn topics(&mut self, paths: Vec<PathBuf>) {
-        static LISTS: AtomicU64 = AtomicU64::new(1);
-        let slot = Slot::Topics(LISTS.fetch_add(1, Ordering::Relaxed));
-        let done = {
-            let paths = paths.clone();
-            move |r| Message::Topics(paths, r)
-        };
-        let handle = self
-            .worker
-            .submit(slot, jobs::bag_topics(paths.clone()), done);
-        self.track(handle, JobKind::Topics { paths }, "queued");
-    }
-
-    /// Previews data files for the import dialog, read as `prefill` says (else detected).
-    pub fn preview(
-        &mut self,
-        paths: Vec<PathBuf>,
-        replace: Option<u64>,
-        prefill: Option<ImportSpec>,
-    ) {
-        static PREVIEWS: AtomicU64 = AtomicU64::new(1);
-        let slot = Slot::Preview(PREVIEWS.fetch_add(1, Ordering::Relaxed));
-        let text = prefill.as_ref().map(|p| p.text.clone()).unwrap_or_default();
-        let job = PreviewJob {
-            paths,
-            replace,
-            prefill: prefill.map(Box::new),
-            reread: None,
-        };
-        self.run_preview(slot, job, text, "previewing");
-    }
-
-    /// Previews the files of the import dialog's request `request` again, read with
-    /// `text` (a layout the user chose); a newer re-read supersedes this one.
-    pub fn reread(&mut self, request: u64, paths: Vec<PathBuf>, text: TextOptions) {
-        let job = PreviewJob {
-            paths,
-            replace: None,
-            prefill: None,
-            reread: Some((request, text.clone())),
-        };
-        self.run_preview(Slot::Reread, job, text, "re-reading");
-    }
-
-    fn run_preview(&mut self, slot: Slot, job: PreviewJob, text: TextOptions, stage: &str) {
-        let kind = JobKind::Preview {
-            paths: job.paths.clone(),
-            replace: job.replace,
-        };
-        let read = jobs::preview_files(job.paths.clone(), text);
-        let handle = self
-            .worker
-            .submit(slot, read, move |r| Message::Previewed(job, r));
-        self.track(handle, kind, stage);
     }
 
     /// Fits one curve by every method (the drawn one can then change without a re-fit).
