@@ -54,11 +54,17 @@ impl RowScale {
         format!("{:.d$}", v / 10f64.powi(self.exponent))
     }
 
-    /// One run's value: as [`RowScale::format`], but one that would read 0 (far below
-    /// the mean's uncertainty) is given to two significant digits in the row's scale.
+    /// One run's value: as [`RowScale::format`], but one that would keep fewer than two
+    /// significant digits (far below the mean's uncertainty: 0 for 5.8e-4, 1 for 0.87)
+    /// is given to two in the row's scale.
     pub fn format_run(self, v: f64) -> String {
         let s = self.format(v);
-        if v == 0.0 || !v.is_finite() || !s.trim_start_matches(['-', '0', '.']).is_empty() {
+        let significant = s
+            .trim_start_matches(['-', '0', '.'])
+            .chars()
+            .filter(char::is_ascii_digit)
+            .count();
+        if v == 0.0 || !v.is_finite() || significant >= 2 {
             return s;
         }
         let scaled = v / 10f64.powi(self.exponent);
@@ -103,6 +109,9 @@ mod tests {
         assert_eq!(s.format(5.751e-4), "0");
         assert_eq!(s.format_run(5.751e-4), "0.00058");
         assert_eq!(s.format_run(13.2), "13");
+        assert_eq!(s.format(0.865), "1");
+        assert_eq!(s.format_run(0.865), "0.86");
+        assert_eq!(s.format_run(3.04), "3.0");
         assert_eq!(s.format_run(0.0), "0");
     }
 

@@ -89,3 +89,21 @@ pub fn type_into(h: &mut Harness<'static, Studio>, label: &str, text: &str) {
         .type_text(text);
     h.step();
 }
+
+/// Each run's curves of the first source against the engine's on the source's own unit
+/// spec (the steps in force included).
+pub fn assert_engine_curves(h: &Harness<'static, Studio>) {
+    let s = &h.state().model.sources[0];
+    for run in 0..s.runs() {
+        let want = allan_core::report::analyze_run(
+            &s.unit.spec,
+            run,
+            allan_core::report::load_run(&s.unit.spec, run, None).unwrap(),
+            &allan_core::AnalysisOptions::default(),
+        )
+        .unwrap();
+        for (c, w) in want.iter().enumerate() {
+            assert_eq!(**s.curve(run, c).unwrap(), *w, "run {run} channel {c}");
+        }
+    }
+}

@@ -4,10 +4,8 @@
 
 use std::path::Path;
 
-use crate::common::{command, harness_with, settle, type_into};
-use allan_core::AnalysisOptions;
+use crate::common::{assert_engine_curves, command, harness_with, settle, type_into};
 use allan_core::preprocess::Step;
-use allan_core::report::{analyze_run, load_run};
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_studio::app::model::settings::Settings;
 use allan_studio::app::{Command, CurveId, Model};
@@ -41,23 +39,6 @@ fn press(h: &mut egui_kittest::Harness<'static, allan_studio::app::Studio>, labe
     h.key_press(egui::Key::Enter);
     h.run_steps(2);
     settle(h);
-}
-
-/// Each run's curves against the engine's on the source's own unit spec.
-fn assert_engine_curves(h: &egui_kittest::Harness<'static, allan_studio::app::Studio>) {
-    let s = &h.state().model.sources[0];
-    for run in 0..s.runs() {
-        let want = analyze_run(
-            &s.unit.spec,
-            run,
-            load_run(&s.unit.spec, run, None).unwrap(),
-            &AnalysisOptions::default(),
-        )
-        .unwrap();
-        for (c, w) in want.iter().enumerate() {
-            assert_eq!(**s.curve(run, c).unwrap(), *w, "run {run} channel {c}");
-        }
-    }
 }
 
 #[test]

@@ -3,9 +3,9 @@
 //! the typed text stays, a session keeps the steps; the stationarity view's map is the
 //! engine's dynamic deviation of the run's rate.
 
-use crate::common::{command, harness, settle, type_into};
+use crate::common::{assert_engine_curves, command, harness, settle, type_into};
 use allan_core::AnalysisOptions;
-use allan_core::report::{analyze_run, load_run};
+use allan_core::report::load_run;
 use allan_studio::app::model::settings::View;
 use allan_studio::app::{Command, CurveId};
 use egui_kittest::kittest::Queryable;
@@ -38,18 +38,11 @@ fn typed_steps_reanalyse_the_unit_as_the_engine_does() {
     assert_eq!(s.steps.typed.trim_start.as_deref(), Some("100s"));
     assert_eq!(s.unit.spec.preprocess.trim_start, "100s".parse().ok());
     // Each run's curves are the engine's on the unit with the steps.
+    assert_engine_curves(&h);
     for run in 0..s.runs() {
-        let want = analyze_run(
-            &s.unit.spec,
-            run,
-            load_run(&s.unit.spec, run, None).unwrap(),
-            &AnalysisOptions::default(),
-        )
-        .unwrap();
-        for (c, w) in want.iter().enumerate() {
-            let got = s.curve(run, c).unwrap();
-            assert_eq!(**got, *w, "run {run} channel {c}");
-            assert_eq!(got.preprocess.as_ref().unwrap().trim_start_s, Some(100.0));
+        for c in 0..8 {
+            let log = s.curve(run, c).unwrap().preprocess.clone().unwrap();
+            assert_eq!(log.trim_start_s, Some(100.0));
         }
     }
     // The log in the panel, and the typed text kept.

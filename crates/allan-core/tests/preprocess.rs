@@ -189,12 +189,17 @@ fn averaging_keeps_the_curve_at_its_taus() {
 /// long enough for the longest tau: K then rests on shorter ones; README gives the figure.)
 #[test]
 fn the_chain_with_a_temperature_term_and_a_gap() {
-    for mode in [GapMode::Split, GapMode::Fill] {
-        chain_with_a_temperature_term_and_a_gap(mode);
+    for (mode, split_outliers) in [
+        (GapMode::Split, false),
+        (GapMode::Fill, false),
+        (GapMode::Split, true),
+    ] {
+        chain_with_a_temperature_term_and_a_gap(mode, split_outliers);
     }
 }
 
-fn chain_with_a_temperature_term_and_a_gap(mode: GapMode) {
+/// (`split_outliers`: the run also split at each spike, `mad:6:split`.)
+fn chain_with_a_temperature_term_and_a_gap(mode: GapMode, split_outliers: bool) {
     let clean = clean_rate();
     let temp: Vec<f64> = (0..LEN)
         .map(|i| 25.0 + 1.5 * (i as f64 * DT * std::f64::consts::TAU / 1200.0).sin())
@@ -220,7 +225,11 @@ fn chain_with_a_temperature_term_and_a_gap(mode: GapMode) {
     let chain = Preprocess {
         trim_start: Some(Span::Seconds(10.0 * WARMUP_S)),
         gaps: Some(mode),
-        outliers: Some(Outliers::new(6.0, 1000).unwrap()),
+        outliers: Some(if split_outliers {
+            Outliers::new(6.0, 1000).unwrap().splitting()
+        } else {
+            Outliers::new(6.0, 1000).unwrap()
+        }),
         temp_comp: Some(TempComp::Linear),
         detrend: Some(Detrend::Linear),
         ..Preprocess::default()
@@ -251,7 +260,14 @@ fn chain_with_a_temperature_term_and_a_gap(mode: GapMode) {
     let raw = fitted(raw_rate, DT);
     let tolerance = [0.01, 0.01, 0.05, 0.3];
     let worst = compare(
-        &format!("after the chain ({mode})"),
+        &format!(
+            "after the chain ({mode}{})",
+            if split_outliers {
+                ", outliers split"
+            } else {
+                ""
+            }
+        ),
         &got,
         &want,
         &tolerance,

@@ -178,7 +178,7 @@ impl Edit {
         let typed = self.steps.steps();
         let header = match &typed {
             Ok(s) if s.is_empty() => "Preprocessing: none (the runs as read)".to_owned(),
-            Ok(_) => "Preprocessing: steps set".to_owned(),
+            Ok(s) => format!("Preprocessing: {s}"),
             Err(_) => "Preprocessing: a step does not read".to_owned(),
         };
         egui::CollapsingHeader::new(header)
@@ -225,12 +225,20 @@ impl Edit {
             let plural = |n: usize, one: &str, many: &str| {
                 format!("{n} {}", if n == 1 { one } else { many })
             };
-            ui.label(format!(
-                "to analyse: {} of {}, {}",
-                plural(used, "channel", "channels"),
-                plural(runs, "run", "runs"),
-                summary(self.spec.interval, time_dt_s)
-            ));
+            let steps = if self.spec.preprocess.is_empty() {
+                String::new()
+            } else {
+                format!("; preprocessing: {}", self.spec.preprocess)
+            };
+            crate::app::widgets::elided(
+                ui,
+                format!(
+                    "to analyse: {} of {}, {}{steps}",
+                    plural(used, "channel", "channels"),
+                    plural(runs, "run", "runs"),
+                    summary(self.spec.interval, time_dt_s)
+                ),
+            );
         }
         let why = problem
             .clone()

@@ -95,19 +95,23 @@ impl RawView {
             .then(|| ui.data(|d| d.get_temp::<f64>(drag_id)))
             .flatten();
         let chosen = ui.visuals().selection.bg_fill.gamma_multiply(0.35);
-        let response = fresh(Plot::new("raw"))
-            .x_axis_label("t (s)")
-            .y_axis_label(axis)
+        // Both plots on one time axis: zoomed, panned and hovered together, the same axis
+        // width so that their times line up; the right button chooses the part kept, not a
+        // box to zoom to.
+        let plot = |id: &'static str, label: String| {
+            fresh(Plot::new(id))
+                .x_axis_label("t (s)")
+                .y_axis_label(label)
+                .y_axis_min_width(AXIS_WIDTH)
+                .link_axis(time, [true, false])
+                .link_cursor(time, [true, false])
+                .include_x(0.0)
+                .include_x(duration)
+                .allow_scroll(false)
+                .allow_boxed_zoom(false)
+        };
+        let response = plot("raw", axis)
             .height((ui.available_height() - below).max(120.0))
-            // (The same axis width on both plots, so their times line up.)
-            .y_axis_min_width(AXIS_WIDTH)
-            .link_axis(time, [true, false])
-            .link_cursor(time, [true, false])
-            .include_x(0.0)
-            .include_x(duration)
-            .allow_scroll(false)
-            // (The right button chooses the part kept, not a box to zoom to.)
-            .allow_boxed_zoom(false)
             .show(ui, |pui| {
                 trace.draw(pui, &env);
                 let pointer = pui.pointer_coordinate();
@@ -127,17 +131,7 @@ impl RawView {
                 pointer
             });
         if let Some((name, t)) = temperature {
-            fresh(Plot::new("raw-temperature"))
-                .x_axis_label("t (s)")
-                .y_axis_label(name.clone())
-                .y_axis_min_width(AXIS_WIDTH)
-                .link_axis(time, [true, false])
-                .link_cursor(time, [true, false])
-                .include_x(0.0)
-                .include_x(duration)
-                .allow_scroll(false)
-                .allow_boxed_zoom(false)
-                .show(ui, |pui| trace.draw(pui, t));
+            plot("raw-temperature", name.clone()).show(ui, |pui| trace.draw(pui, t));
         }
         // Right-drag: the part kept.
         let r = &response.response;

@@ -231,3 +231,18 @@ fn a_step_is_taken_out_alone() {
     }
     assert!(Step::ALL.iter().all(|&s| !Preprocess::default().has(s)));
 }
+
+#[test]
+fn steps_text_reads_in_the_order_they_apply() {
+    let t = StepsText {
+        average: Some(2),
+        outliers: Some("mad:6".into()),
+        trim_start: Some("10min".into()),
+        ..StepsText::default()
+    };
+    assert_eq!(
+        t.to_string(),
+        "trim_start = 10min, outliers = mad:6, average = 2"
+    );
+    assert_eq!(StepsText::default().to_string(), "none");
+}

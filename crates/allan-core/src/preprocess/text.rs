@@ -27,6 +27,32 @@ pub struct StepsText {
     pub temp_comp: Option<String>,
 }
 
+impl std::fmt::Display for StepsText {
+    /// As a unit file's keys, in the order the steps apply: `trim_start = 10min, outliers
+    /// = mad:6` (`none` for no step).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let average = self.average.map(|a| a.to_string());
+        let keys = [
+            ("trim_start", &self.trim_start),
+            ("trim_end", &self.trim_end),
+            ("outliers", &self.outliers),
+            ("gaps", &self.gaps),
+            ("temp_comp", &self.temp_comp),
+            ("detrend", &self.detrend),
+            ("average", &average),
+        ];
+        let set: Vec<String> = keys
+            .iter()
+            .filter_map(|(k, v)| v.as_ref().map(|v| format!("{k} = {v}")))
+            .collect();
+        if set.is_empty() {
+            f.write_str("none")
+        } else {
+            f.write_str(&set.join(", "))
+        }
+    }
+}
+
 fn parsed<T: std::str::FromStr>(key: &str, value: Option<&String>) -> Result<Option<T>, String>
 where
     T::Err: std::fmt::Display,
