@@ -93,6 +93,19 @@ fn the_stationarity_map_is_the_engines_dynamic_deviation() {
         channel: 4,
         run: 1,
     };
+    // The first 100 s trimmed: the map is of the whole run as read, its halves of the part
+    // kept.
+    command(
+        &mut h,
+        Command::SetSteps {
+            source,
+            typed: allan_core::preprocess::StepsText {
+                trim_start: Some("100s".into()),
+                ..Default::default()
+            },
+            off: Vec::new(),
+        },
+    );
     command(&mut h, Command::Select(id));
     command(&mut h, Command::SetView(View::Stationarity));
     h.run_steps(3);
@@ -131,5 +144,18 @@ fn the_stationarity_map_is_the_engines_dynamic_deviation() {
             );
         }
     }
-    h.get_by_label_contains("Halves:");
+    h.get_by_label_contains("Halves of the part kept:");
+    let kept = (100.0 / run.dt_s).round() as usize;
+    let halves =
+        allan_core::dynamic::halves(&rate[kept..], run.dt_s, &AnalysisOptions::default()).unwrap();
+    assert_eq!(st.halves.points.len(), halves.points.len());
+    for (p, q) in st.halves.points.iter().zip(&halves.points) {
+        assert_eq!(p.tau_s, q.tau_s);
+        assert!(
+            (p.ratio / q.ratio - 1.0).abs() < 1e-3,
+            "{} vs {}",
+            p.ratio,
+            q.ratio
+        );
+    }
 }

@@ -238,8 +238,8 @@ pub fn spectra(
 }
 
 /// The stationarity of `channel` (its rate as drawn: the envelope's samples; `dt_s` its
-/// interval): the dynamic deviation over the default window and the halves check, put in
-/// the channel. Cumulative (angle) samples are refused: their drawn f32 copy has lost the
+/// interval): the dynamic deviation over the default window, and the halves check of the
+/// part kept (the curve's trims left out), put in the channel. Cumulative (angle) samples are refused: their drawn f32 copy has lost the
 /// digits their differences need.
 pub fn stationarity(
     channel: ChannelRun,
@@ -264,7 +264,14 @@ pub fn stationarity(
             let options = AnalysisOptions::default();
             allan_core::dynamic::dynamic(&rate, dt_s, window, step, &options)
                 .and_then(|windows| {
-                    let halves = allan_core::dynamic::halves(&rate, dt_s, &options)?;
+                    let log = channel.curve.preprocess.as_ref();
+                    let cut = |s: Option<f64>| s.map_or(0, |s| (s / dt_s).round() as usize);
+                    let start = cut(log.and_then(|l| l.trim_start_s)).min(rate.len());
+                    let end = rate
+                        .len()
+                        .saturating_sub(cut(log.and_then(|l| l.trim_end_s)));
+                    let kept = &rate[start..end.max(start)];
+                    let halves = allan_core::dynamic::halves(kept, dt_s, &options)?;
                     Ok(crate::Stationarity {
                         window_s: window as f64 * dt_s,
                         step_s: step as f64 * dt_s,

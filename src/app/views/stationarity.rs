@@ -76,11 +76,16 @@ impl StationarityView {
         } else {
             ui.visuals().text_color()
         };
+        let log = ch.curve.preprocess.as_ref();
+        let of = if log.is_some_and(|l| l.trim_start_s.is_some() || l.trim_end_s.is_some()) {
+            "Halves of the part kept"
+        } else {
+            "Halves"
+        };
         ui.add(
-            egui::Label::new(egui::RichText::new(format!("Halves: {verdict}")).color(color)).wrap(),
+            egui::Label::new(egui::RichText::new(format!("{of}: {verdict}")).color(color)).wrap(),
         );
         legend_ui(ui);
-        let log = ch.curve.preprocess.as_ref();
         let trimmed = (
             log.and_then(|l| l.trim_start_s).unwrap_or(0.0),
             log.and_then(|l| l.trim_end_s).unwrap_or(0.0),
