@@ -23,6 +23,11 @@ pub fn log_log<'a>(plot: Plot<'a>, x_label: &str, y_label: String) -> Plot<'a> {
 /// 15 %), drag pans. `egui_plot` itself pans on the wheel and zooms on Ctrl+wheel (kept);
 /// plots built here set `allow_scroll(false)` and call this in their closure.
 pub fn zoom_on_wheel(pui: &mut PlotUi<'_>) {
+    zoom_axes_on_wheel(pui, [true, true]);
+}
+
+/// As [`zoom_on_wheel`], of the axes `[x, y]` asked for only (a time trace zooms in time).
+pub fn zoom_axes_on_wheel(pui: &mut PlotUi<'_>, [x, y]: [bool; 2]) {
     if !pui.response().hovered() {
         return;
     }
@@ -30,7 +35,8 @@ pub fn zoom_on_wheel(pui: &mut PlotUi<'_>) {
     let notch = if delta.y != 0.0 { delta.y } else { delta.x };
     if notch != 0.0 {
         let factor = (notch * 0.003).exp();
-        pui.zoom_bounds_around_hovered(egui::Vec2::splat(factor));
+        let along = |zoom: bool| if zoom { factor } else { 1.0 };
+        pui.zoom_bounds_around_hovered(egui::vec2(along(x), along(y)));
     }
 }
 

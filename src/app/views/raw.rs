@@ -175,9 +175,10 @@ struct Trace {
 }
 
 impl Trace {
-    /// `env` decimated to the plot's span, the trimmed parts shaded over the samples drawn.
+    /// `env` decimated to the plot's span, the trimmed parts shaded over the samples drawn;
+    /// the wheel zooms in time and the y axis spans the samples in view.
     fn draw(&self, pui: &mut egui_plot::PlotUi<'_>, env: &allan_worker::Envelope) {
-        crate::app::plot::axes::zoom_on_wheel(pui);
+        crate::app::plot::axes::zoom_axes_on_wheel(pui, [true, false]);
         let b = pui.plot_bounds();
         let (t0, t1) = (b.min()[0], b.max()[0]);
         let (t0, t1) = if t1 > t0 {
@@ -194,6 +195,10 @@ impl Trace {
                 (lo.min(p[1]), hi.max(p[1]))
             });
         pui.line(Line::new("", points).width(1.0));
+        if y1 > y0 {
+            let pad = 0.05 * (y1 - y0);
+            pui.set_plot_bounds_y(y0 - pad..=y1 + pad);
+        }
         let d = self.duration;
         for (a, z) in [(0.0, self.trimmed.0), (d - self.trimmed.1, d)] {
             if z > a && y1 >= y0 {
