@@ -175,11 +175,11 @@ impl Edit {
 
     /// The preprocessing of every run, as the Preprocessing panel offers it once open.
     fn steps_ui(&mut self, ui: &mut egui::Ui) {
-        let typed = self.steps.steps();
-        let header = match &typed {
-            Ok(s) if s.is_empty() => "Preprocessing: none (the runs as read)".to_owned(),
-            Ok(s) => format!("Preprocessing: {s}"),
-            Err(_) => "Preprocessing: a step does not read".to_owned(),
+        // (As read at the end of the last frame: the fields are read once a frame, below.)
+        let header = match (&self.steps_problem, &self.spec.preprocess) {
+            (Some(_), _) => "Preprocessing: a step does not read".to_owned(),
+            (None, s) if s.is_empty() => "Preprocessing: none (the runs as read)".to_owned(),
+            (None, s) => format!("Preprocessing: {s}"),
         };
         egui::CollapsingHeader::new(header)
             .id_salt("import-steps")

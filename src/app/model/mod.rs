@@ -1,9 +1,9 @@
 //! The model: open sources, running jobs, errors, settings. It changes only in
-//! [`Model::apply`] (commands) and [`Model::poll`] (worker events), both here, with the
-//! whole of `Model`'s `impl`; panels read it. The files beside this one hold what these
-//! call on: the jobs (`jobs`), what opening files asks for (`opening`), a source and its
-//! table (`source`, `table`), the dialogs' requests (`import`, `bags`), settings and
-//! sessions.
+//! [`Model::apply`] (commands) and [`Model::poll`] (worker events), both here; panels read
+//! it. The files beside this one hold what these call on: the opening of sources and their
+//! arrival (`open_sources`, the rest of `Model`'s `impl`), the jobs (`jobs`), what opening
+//! files asks for (`opening`), a source and its table (`source`, `table`), the dialogs'
+//! requests (`import`, `bags`), settings and sessions.
 
 pub(crate) mod bags;
 pub mod command;
@@ -11,6 +11,7 @@ pub(crate) mod import;
 pub(crate) mod import_carry;
 pub mod import_spec;
 pub(crate) mod jobs;
+mod open_sources;
 pub(crate) mod opening;
 pub mod rate;
 pub mod session;
@@ -369,178 +370,6 @@ impl Model {
                     self.submit_open(opened, Some(id), import, steps);
                 }
             }
-        }
-    }
-
-    /// Opens files: each unit file as a unit, a session file with its settings and
-    /// sources, the data files through the import dialog (as the runs of one unit; a
-    /// file that cannot be read is listed, the others stay), bags through the bag dialog.
-    fn open(&mut self, paths: Vec<PathBuf>) {
-        let sorted = opening::sort(paths);
-        // Sessions first: the unit files opened with them take their settings.
-        for p in sorted.sessions {
-            match session::read_session(&p) {
-                Ok(session) => {
-                    session.settings.apply_to(&mut self.settings);
-                    for s in session.sources {
-                        self.submit_open(s.files, None, s.import, s.steps);
-                    }
-                }
-                Err(e) => self.errors.push(e),
-            }
-        }
-        for p in sorted.units {
-            // Opened again: analysed in its place, with the steps it had.
-            let steps = self
-                .opened_as(std::slice::from_ref(&p), false)
-                .and_then(|id| self.source(id))
-                .map(|s| s.steps.clone())
-                .unwrap_or_default();
-            self.submit_open(vec![p], None, None, steps);
-        }
-        if !sorted.data.is_empty() {
-            self.jobs.preview(sorted.data, None, None);
-        }
-        if !sorted.bags.is_empty() {
-            self.jobs.topics(sorted.bags);
-        }
-    }
-
-    /// The source that has `paths` open (opening them again re-analyses it in place).
-    fn opened_as(&self, paths: &[PathBuf], as_read: bool) -> Option<u64> {
-        self.sources
-            .iter()
-            .find(|s| s.opened == paths && s.steps.as_read == as_read)
-            .map(|s| s.id)
-    }
-
-    /// Opens a unit file, bags, or imported files (`import`), with the window's `steps`
-    /// over their own preprocessing; files already open are re-analysed in their place.
-    fn submit_open(
-        &mut self,
-        paths: Vec<PathBuf>,
-        replace: Option<u64>,
-        import: Option<ImportSpec>,
-        steps: WindowSteps,
-    ) {
-        let adjust = match steps.adjuster() {
-            Ok(a) => a,
-            Err(e) => {
-                self.errors
-                    .push(format!("Preprocessing of {}: {e}", names(&paths)));
-                return;
-            }
-        };
-        match opening::of(&paths, import.as_ref()) {
-            Ok(what) => {
-                // (A unit overlaid as read opens the same files beside it.)
-                let replace = replace.or_else(|| self.opened_as(&paths, steps.as_read));
-                let open = OpenJob {
-                    paths,
-                    replace,
-                    import,
-                    steps,
-                };
-                self.jobs.open(what, open, adjust, &self.settings);
-            }
-            Err(e) => self.errors.push(e),
-        }
-    }
-
-    /// A part of a running open job's result. Only a new unit is shown in parts (as soon
-    /// as it is read, each channel drawn and fitted as it is analysed): a re-analysis
-    /// replaces what is shown when it is complete.
-    fn on_part(&mut self, job: JobId, open: &OpenJob, shown_as: Option<u64>, part: OpenPart) {
-        if open.replace.is_some() {
-            return;
-        }
-        match (shown_as, part) {
-            (None, OpenPart::Started(spec)) => {
-                let id = self.take_source_id();
-                let (channels, runs) = (spec.channels.len(), spec.runs.len());
-                let visible = Source::first_shown(channels, runs);
-                self.select_first(id, channels, runs);
-                let (paths, import) = (open.paths.clone(), open.import.clone());
-                self.sources
-                    .push(Source::loading(id, paths, *spec, visible, import));
-                self.jobs.show_in(job, id);
-            }
-            (Some(id), OpenPart::Channel { run, channel, data }) => {
-                let curve = data.curve.clone();
-                if let Some(s) = self.source_mut(id) {
-                    s.arrived(run, channel, data);
-                    let cid = CurveId {
-                        source: id,
-                        channel,
-                        run,
-                    };
-                    self.jobs.fit(cid, curve, self.settings.fit);
-                }
-            }
-            _ => {}
-        }
-    }
-
-    /// Adds an analysed unit (as a finished open job does) and fits it; `replace` puts it
-    /// in the place of that source, keeping its id and what was shown (and, for the unit
-    /// shown while it arrived, the fits and table it has already).
-    pub fn add_source(
-        &mut self,
-        opened: Vec<PathBuf>,
-        unit: LoadedUnit,
-        replace: Option<u64>,
-        import: Option<ImportSpec>,
-        steps: WindowSteps,
-    ) {
-        let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
-        let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
-        let id = match old {
-            Some(i) => self.sources[i].id,
-            None => self.take_source_id(),
-        };
-        // What was shown stays; else the first channel of the first unit is shown.
-        let visible = match old {
-            Some(i) if self.sources[i].visible.len() == channels => self.sources[i].visible.clone(),
-            _ => Source::first_shown(channels, runs),
-        };
-        self.settings.note_recent(&opened);
-        self.select_first(id, channels, runs);
-        let mut source = Source::new(id, opened, unit, visible, import);
-        source.steps = steps;
-        // The fits made while the channels arrived are of these very curves.
-        let arrived = old.is_some_and(|i| self.sources[i].is_loading());
-        if arrived && let Some(i) = old {
-            source.take_arrived(&mut self.sources[i]);
-        }
-        // The old unit's spectra are of curves no longer shown.
-        self.jobs.drop_spectra(id);
-        match old {
-            Some(i) => self.sources[i] = source,
-            None => self.sources.push(source),
-        }
-        if arrived {
-            if let Some(s) = self.sources.iter().find(|s| s.id == id) {
-                self.jobs.fit_source(s, self.settings.fit, true);
-            }
-            self.rebuild_reports(Some(id));
-        } else {
-            self.refit(Some(id));
-        }
-    }
-
-    fn take_source_id(&mut self) -> u64 {
-        self.next_source += 1;
-        self.next_source - 1
-    }
-
-    /// Chooses the first curve of source `id` when none is chosen.
-    fn select_first(&mut self, id: u64, channels: usize, runs: usize) {
-        if self.selected.is_none() && channels > 0 && runs > 0 {
-            self.selected = Some(CurveId {
-                source: id,
-                channel: 0,
-                run: 0,
-            });
         }
     }
 

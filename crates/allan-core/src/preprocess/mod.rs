@@ -45,9 +45,7 @@ mod text;
 pub use gaps::{RateGap, Segments, rate_gaps};
 pub use log::{AverageLog, DetrendLog, GapLog, OutlierLog, PreprocessLog, TemperatureLog};
 pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, Step, TempComp};
-pub use steps::{
-    average, detrend, detrend_segments, detrend_with_temperature, find_outliers, outliers, trim,
-};
+pub use steps::{average, detrend, detrend_segments, detrend_with_temperature, outliers, trim};
 pub use text::StepsText;
 
 use crate::load::{Column, Gap};

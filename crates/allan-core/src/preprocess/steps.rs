@@ -38,7 +38,7 @@ pub fn outliers(rate: &mut [f64], o: Outliers) -> Vec<usize> {
 
 /// The outliers of `rate` as [`outliers`] finds them, each with its window's median; the
 /// rate is left as it is.
-pub fn find_outliers(rate: &[f64], o: Outliers) -> Vec<(usize, f64)> {
+fn find_outliers(rate: &[f64], o: Outliers) -> Vec<(usize, f64)> {
     let n = rate.len();
     let windows = (n / o.window).max(1);
     let mut found = Vec::new();
