@@ -25,6 +25,8 @@ pub enum Format {
     Csv,
     Md,
     Json,
+    /// One JSON document a line (the documents of `json`): with --follow, one an update.
+    Jsonl,
 }
 
 #[derive(Debug, Args)]
@@ -111,6 +113,8 @@ pub struct AnalyzeArgs {
     pub output: Option<PathBuf>,
     #[command(flatten)]
     pub preprocess: PreprocessArgs,
+    #[command(flatten)]
+    pub follow: super::follow::FollowArgs,
     /// Input files (CSV with a header row, one column per channel; binary; ROS bags).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
@@ -125,9 +129,13 @@ pub enum DelimiterArg {
 }
 
 pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
+    if a.follow.follow {
+        return super::follow::run(a);
+    }
     let results = analyze_files(a, false)?;
     let text = match a.format.unwrap_or(Format::Table) {
         Format::Json => output::json(&results)?,
+        Format::Jsonl => super::analyze_json::json_line(&results, None)?,
         Format::Csv => output::csv(&results),
         Format::Md => output::markdown(&results),
         Format::Table => output::table(&results),
@@ -138,55 +146,95 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
 /// Every channel of every file of `a` analysed and fitted, in file and column order; with
 /// `with_rate` each keeps its rate samples (the spectrum's input).
 pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<ChannelResult>> {
-    if let Some(dt) = a.dt
-        && !(dt.is_finite() && dt > 0.0)
-    {
-        bail!("--dt {dt} must be a number of seconds > 0");
-    }
-    let text = TextOptions {
-        delimiter: a.delimiter.map(|d| match d {
-            DelimiterArg::Comma => Delimiter::Comma,
-            DelimiterArg::Semicolon => Delimiter::Semicolon,
-            DelimiterArg::Tab => Delimiter::Tab,
-            DelimiterArg::Space => Delimiter::Whitespace,
-        }),
-        decimal_comma: a.decimal_comma.then_some(true),
-        header: a.no_header.then_some(false),
-        time_column: a.time_column.clone(),
-        temperature_column: a.preprocess.temperature_column.clone(),
-        // Gaps split or filled are read on over.
-        ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
-        max_line_bytes: a.max_line_bytes,
-    };
-    if !(a.confidence > 0.0 && a.confidence < 1.0) {
-        bail!(
-            "--confidence {} must lie strictly between 0 and 1",
-            a.confidence
-        );
-    }
-    let tau_range = match (a.tau_min, a.tau_max) {
-        (None, None) => None,
-        (lo, hi) => Some((lo.unwrap_or(0.0), hi.unwrap_or(f64::INFINITY))),
-    };
-    let fit_options = FitOptions {
-        method: a.method,
-        terms: a.terms,
-        max_error: a.max_error,
-        tau_range,
-        skip_band_limited: a.skip_band_limited,
-    };
-    let options = AnalysisOptions {
-        estimator: a.estimator,
-        grid: a.taus.clone(),
-        confidence: Some(a.confidence),
-    };
-    let steps = a.preprocess.steps();
+    let settings = Settings::of(a)?;
     let mut results = Vec::new();
     for path in &a.files {
+        results.extend(analyze_file(a, path, &settings, with_rate)?);
+    }
+    Ok(results)
+}
+
+/// How the arguments read files, analyse and fit them.
+pub struct Settings {
+    pub text: TextOptions,
+    pub analysis: AnalysisOptions,
+    pub fit: FitOptions,
+    pub steps: allan_core::preprocess::Preprocess,
+}
+
+impl Settings {
+    /// The settings of `a` (checked).
+    pub fn of(a: &AnalyzeArgs) -> anyhow::Result<Self> {
+        if let Some(dt) = a.dt
+            && !(dt.is_finite() && dt > 0.0)
+        {
+            bail!("--dt {dt} must be a number of seconds > 0");
+        }
+        let text = TextOptions {
+            delimiter: a.delimiter.map(|d| match d {
+                DelimiterArg::Comma => Delimiter::Comma,
+                DelimiterArg::Semicolon => Delimiter::Semicolon,
+                DelimiterArg::Tab => Delimiter::Tab,
+                DelimiterArg::Space => Delimiter::Whitespace,
+            }),
+            decimal_comma: a.decimal_comma.then_some(true),
+            header: a.no_header.then_some(false),
+            time_column: a.time_column.clone(),
+            temperature_column: a.preprocess.temperature_column.clone(),
+            // Gaps split or filled are read on over.
+            ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
+            max_line_bytes: a.max_line_bytes,
+        };
+        if !(a.confidence > 0.0 && a.confidence < 1.0) {
+            bail!(
+                "--confidence {} must lie strictly between 0 and 1",
+                a.confidence
+            );
+        }
+        let tau_range = match (a.tau_min, a.tau_max) {
+            (None, None) => None,
+            (lo, hi) => Some((lo.unwrap_or(0.0), hi.unwrap_or(f64::INFINITY))),
+        };
+        let fit_options = FitOptions {
+            method: a.method,
+            terms: a.terms,
+            max_error: a.max_error,
+            tau_range,
+            skip_band_limited: a.skip_band_limited,
+        };
+        let options = AnalysisOptions {
+            estimator: a.estimator,
+            grid: a.taus.clone(),
+            confidence: Some(a.confidence),
+        };
+        Ok(Self {
+            text,
+            analysis: options,
+            fit: fit_options,
+            steps: a.preprocess.steps(),
+        })
+    }
+}
+
+/// Every channel of the file at `path`, analysed and fitted as `a` asks.
+pub fn analyze_file(
+    a: &AnalyzeArgs,
+    path: &std::path::Path,
+    settings: &Settings,
+    with_rate: bool,
+) -> anyhow::Result<Vec<ChannelResult>> {
+    let Settings {
+        text,
+        analysis: options,
+        fit: fit_options,
+        steps,
+    } = settings;
+    let mut results = Vec::new();
+    {
         let file = path.display().to_string();
         let file_format = super::args::input_format(path, a.topic.as_deref(), a.binary)?;
         let bag = matches!(file_format, FileFormat::Bag { .. });
-        let table = load(path, &file_format, &text, &a.columns, None)?;
+        let table = load(path, &file_format, text, &a.columns, None)?;
         for note in &table.notes {
             eprintln!("allan-studio: {file}: {note}");
         }
@@ -227,8 +275,8 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
                 gaps,
                 temperature,
             };
-            let (curve, rate) = analyze_channel_samples(channel, &steps, &options, with_rate)
-                .with_context(where_)?;
+            let (curve, rate) =
+                analyze_channel_samples(channel, steps, options, with_rate).with_context(where_)?;
             if with_rate && rate.is_none() {
                 bail!(
                     "{}: a run split (at its gaps or outliers) is not one series: give --gaps fill, and --outliers without :split, for this",
@@ -245,7 +293,7 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
             if let Some(done) = &preprocess {
                 eprintln!("allan-studio: {}: {}", where_(), summary(done));
             }
-            let fit = fit_curve(&curve, &fit_options).with_context(where_)?;
+            let fit = fit_curve(&curve, fit_options).with_context(where_)?;
             let used = fit.used.iter().filter(|u| **u).count();
             if !fit.not_estimable.is_empty() {
                 eprintln!(

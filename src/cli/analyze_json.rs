@@ -47,6 +47,49 @@ struct JsonChannel<'a> {
     /// What preprocessing did (only when asked for).
     #[serde(skip_serializing_if = "Option::is_none")]
     preprocess: Option<super::preprocess_args::JsonPreprocess>,
+    /// A followed recording's targets: where each stands now (only with --follow).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    targets: Option<Vec<JsonTarget>>,
+}
+
+/// One target of a followed recording.
+#[derive(Serialize)]
+pub(super) struct JsonTarget {
+    term: String,
+    /// The relative standard uncertainty wanted.
+    target: f64,
+    /// The uncertainty predicted for the record so far (null: the term is not resolved).
+    uncertainty: Option<f64>,
+    /// Seconds still to record (0: met; null: not resolved, or beyond two years).
+    seconds_needed: Option<f64>,
+    met: bool,
+}
+
+impl JsonTarget {
+    pub(super) fn new(s: &allan_core::plan::TargetStatus, dt_s: f64) -> Self {
+        Self {
+            term: s.term.to_string(),
+            target: s.target,
+            uncertainty: s.now,
+            seconds_needed: s.samples_needed.map(|n| n as f64 * dt_s),
+            met: s.met(),
+        }
+    }
+}
+
+/// The state of a followed recording at one update.
+#[derive(Serialize)]
+pub(super) struct JsonFollow {
+    pub file: String,
+    /// `following`, or `final` for the last update (the batch analysis of the whole file).
+    pub state: &'static str,
+    /// Updates so far, this one included.
+    pub update: u64,
+    pub samples: usize,
+    pub recorded_s: f64,
+    pub bytes_read: u64,
+    /// Why the file was followed again from its start since the last update.
+    pub restarts: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -74,7 +117,36 @@ struct JsonQuantity {
 }
 
 pub(super) fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
-    let channels = results
+    channels_json(json_channels(results, None))
+}
+
+/// One document on one line (the channels of [`json`]), with a followed recording's
+/// targets (one list per channel) and state.
+pub(super) fn json_line(
+    results: &[ChannelResult],
+    follow: Option<(Vec<Vec<JsonTarget>>, JsonFollow)>,
+) -> anyhow::Result<String> {
+    #[derive(Serialize)]
+    struct Line<'a> {
+        channels: Vec<JsonChannel<'a>>,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        follow: Option<JsonFollow>,
+    }
+    let (targets, follow) = follow.map_or((None, None), |(t, f)| (Some(t), Some(f)));
+    let mut s = serde_json::to_string(&Line {
+        channels: json_channels(results, targets),
+        follow,
+    })?;
+    s.push('\n');
+    Ok(s)
+}
+
+fn json_channels(
+    results: &[ChannelResult],
+    targets: Option<Vec<Vec<JsonTarget>>>,
+) -> Vec<JsonChannel<'_>> {
+    let mut targets = targets.map(Vec::into_iter);
+    results
         .iter()
         .map(|r| {
             let unit = r.unit.as_ref();
@@ -132,8 +204,8 @@ pub(super) fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
                 readouts: super::readout_json::readouts(&r.curve, &r.fit, r.max_error),
                 tangents: super::readout_json::tangents(&r.curve, &r.fit, r.max_error),
                 preprocess: r.preprocess.as_ref().map(Into::into),
+                targets: targets.as_mut().and_then(Iterator::next),
             }
         })
-        .collect();
-    channels_json(channels)
+        .collect()
 }

@@ -4,6 +4,7 @@ mod analyze;
 mod analyze_json;
 mod args;
 mod dynamic;
+mod follow;
 mod imu_config;
 mod output;
 mod plan;

@@ -35,7 +35,7 @@ pub struct PlanArgs {
     max_error: f64,
 }
 
-fn parse_target(s: &str) -> Result<(Term, f64), String> {
+pub(super) fn parse_target(s: &str) -> Result<(Term, f64), String> {
     let (letter, value) = s
         .split_once('=')
         .ok_or_else(|| format!("'{s}' is not TERM=UNCERTAINTY, e.g. B=0.1"))?;

@@ -13,6 +13,7 @@ mod cli_report;
 mod commands;
 mod dynamic;
 mod figures;
+mod follow;
 mod gaps;
 mod imu_config;
 mod preprocess;

@@ -43,6 +43,10 @@ pub enum AnalysisError {
         "the {0} estimator cannot be pooled over a run split (at its gaps or outliers): choose one of the Allan family (oavar, avar, mvar, ohvar, hvar), or fill the gaps and replace the outliers"
     )]
     Segments(&'static str),
+    #[error(
+        "a recording followed as it grows is analysed with the overlapping Allan variance (oavar), not {0}: analyse the finished file with {0}"
+    )]
+    Follow(&'static str),
     #[error("Theo1 needs an even averaging factor of at least 10, not m = {0}")]
     Theo1Factor(usize),
     #[error(
@@ -182,29 +186,15 @@ pub(crate) fn from_phase(
             })
         });
     let mut points = points.into_iter().collect::<Result<Vec<_>, _>>()?;
-
-    if identify_noise {
-        carry_noise_types(&mut points, est);
-        for (pt, &(_, at)) in points.iter_mut().zip(&planned) {
-            pt.edf = pt
-                .alpha
-                .and_then(|alpha| point_edf(at, alpha, pt.m, intervals, pt.averaged));
-            if at.family() != Family::Allan {
-                // Eq. (1) generalised: the relative standard error of the deviation,
-                // 1 / sqrt(2 edf) (eq. (1) is this with edf = L/m - 1).
-                pt.rel_error = pt.edf.map_or(f64::INFINITY, |edf| 1.0 / (2.0 * edf).sqrt());
-            }
-        }
-    }
-    if let Some(level) = options.confidence {
-        for pt in &mut points {
-            pt.ci = pt.edf.and_then(|edf| chi2_interval(pt.avar, edf, level));
-        }
-    } else {
-        for pt in &mut points {
-            pt.edf = None;
-        }
-    }
+    let computed_by: Vec<Estimator> = planned.iter().map(|&(_, at)| at).collect();
+    complete_points(
+        &mut points,
+        &computed_by,
+        est,
+        intervals,
+        identify_noise,
+        options,
+    );
     Ok(AllanVariance {
         estimator: est,
         dt_s,
@@ -216,9 +206,44 @@ pub(crate) fn from_phase(
     })
 }
 
+/// The EDF, the generalised eq. (1) error and the confidence interval of `points` (each
+/// computed by `computed_by[i]`, for the curve of `est` on `intervals`), their noise types
+/// carried over first where `identify_noise`.
+pub(crate) fn complete_points(
+    points: &mut [AllanPoint],
+    computed_by: &[Estimator],
+    est: Estimator,
+    intervals: usize,
+    identify_noise: bool,
+    options: &AnalysisOptions,
+) {
+    if identify_noise {
+        carry_noise_types(points, est);
+        for (pt, &at) in points.iter_mut().zip(computed_by) {
+            pt.edf = pt
+                .alpha
+                .and_then(|alpha| point_edf(at, alpha, pt.m, intervals, pt.averaged));
+            if at.family() != Family::Allan {
+                // Eq. (1) generalised: the relative standard error of the deviation,
+                // 1 / sqrt(2 edf) (eq. (1) is this with edf = L/m - 1).
+                pt.rel_error = pt.edf.map_or(f64::INFINITY, |edf| 1.0 / (2.0 * edf).sqrt());
+            }
+        }
+    }
+    if let Some(level) = options.confidence {
+        for pt in points.iter_mut() {
+            pt.ci = pt.edf.and_then(|edf| chi2_interval(pt.avar, edf, level));
+        }
+    } else {
+        for pt in points.iter_mut() {
+            pt.edf = None;
+        }
+    }
+}
+
 /// A variance `v` in (sample rate)^2 times `to_rate^2`, or why it cannot be held in an
 /// `f64` (the samples were normalised, so only the physical result can leave the range).
-fn physical(to_rate: f64, v: f64, tau_s: f64) -> Result<f64, AnalysisError> {
+pub(crate) fn physical(to_rate: f64, v: f64, tau_s: f64) -> Result<f64, AnalysisError> {
     if !v.is_finite() {
         // The samples' own sums left the range (magnitudes near 1e308).
         return Err(AnalysisError::Range {
@@ -316,11 +341,11 @@ impl<'a> LongTau<'a> {
 /// contiguous stretch, so the averaging factor is unchanged). The lag-1 autocorrelation of
 /// 2^18 values is known to about 0.002, far finer than the 0.25 steps that separate noise
 /// types, and a 3-hour run at 250 Hz would otherwise spend most of its analysis here.
-const ID_MAX_VALUES: usize = 1 << 18;
+pub(crate) const ID_MAX_VALUES: usize = 1 << 18;
 
 /// Lag-1 ACF noise type at averaging factor `m`, clamped to what the estimator converges
 /// for (alpha + 2d > 1, alpha <= 2).
-fn noise_at(ph: &Phase, m: usize, is_phase: bool, est: Estimator) -> Option<i32> {
+pub(crate) fn noise_at(ph: &Phase, m: usize, is_phase: bool, est: Estimator) -> Option<i32> {
     let d = est.difference_order();
     let count = (ph.intervals() / m).min(ID_MAX_VALUES);
     let x: Vec<f64> = if is_phase {

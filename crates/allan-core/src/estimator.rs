@@ -191,7 +191,7 @@ impl Estimator {
     }
 
     /// The sum of squared differences of the estimator, `n` terms.
-    fn sum_of_squares<T: PhaseValue>(self, p: &[T], m: usize, n: usize) -> f64 {
+    pub(crate) fn sum_of_squares<T: PhaseValue>(self, p: &[T], m: usize, n: usize) -> f64 {
         match self {
             Self::Overlapping => {
                 diff_sum_sq([&p[..n], &p[m..m + n], &p[2 * m..2 * m + n]], [1, -2, 1])

@@ -16,6 +16,7 @@ pub mod dynamic;
 pub mod edf;
 pub mod estimator;
 pub mod fit;
+pub mod follow;
 pub mod grid;
 pub mod load;
 mod mean;

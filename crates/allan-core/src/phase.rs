@@ -318,13 +318,13 @@ fn detrend_angle(mut v: Vec<f64>) -> Vec<f64> {
 /// Neumaier's compensated summation (improved Kahan): the running sum and the rounding
 /// error it has lost so far.
 #[derive(Debug, Default, Clone, Copy)]
-struct Neumaier {
+pub(crate) struct Neumaier {
     sum: f64,
     lost: f64,
 }
 
 impl Neumaier {
-    fn add(&mut self, x: f64) {
+    pub(crate) fn add(&mut self, x: f64) {
         let t = self.sum + x;
         self.lost += if self.sum.abs() >= x.abs() {
             (self.sum - t) + x
@@ -334,7 +334,7 @@ impl Neumaier {
         self.sum = t;
     }
 
-    fn value(&self) -> f64 {
+    pub(crate) fn value(&self) -> f64 {
         self.sum + self.lost
     }
 }

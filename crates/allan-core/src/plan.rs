@@ -247,3 +247,54 @@ pub fn required_samples(
     }
     Ok(hi)
 }
+
+/// Where a run stands against one target: [`target_status`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TargetStatus {
+    pub term: Term,
+    /// The relative standard uncertainty wanted.
+    pub target: f64,
+    /// The uncertainty predicted for the record so far from the fitted levels; `None` while
+    /// the term has no level (not resolved yet).
+    pub now: Option<f64>,
+    /// Samples still to record: 0 once met; `None` while the term has no level, or when
+    /// the target lies beyond what a plan looks at (two years at 250 Hz).
+    pub samples_needed: Option<usize>,
+}
+
+impl TargetStatus {
+    pub fn met(&self) -> bool {
+        self.samples_needed == Some(0)
+    }
+}
+
+/// Each `(term, target)` for a record of `samples` whose fit found `levels`: the
+/// uncertainty it is predicted to have now, and how many more samples bring it within its
+/// target ([`required_samples`] with these levels, less those recorded).
+pub fn target_status(
+    levels: &Coefficients,
+    samples: usize,
+    targets: &[(Term, f64)],
+    options: &PlanOptions,
+) -> Vec<TargetStatus> {
+    let now = predicted_uncertainty(levels, samples, options);
+    targets
+        .iter()
+        .map(|&(term, target)| {
+            let now = now[term.index()].filter(|_| levels.get(term).is_some_and(|c| c > 0.0));
+            let samples_needed = match now {
+                None => None,
+                Some(u) if u <= target => Some(0),
+                Some(_) => required_samples(levels, &[(term, target)], options)
+                    .ok()
+                    .map(|n| n.saturating_sub(samples).max(1)),
+            };
+            TargetStatus {
+                term,
+                target,
+                now,
+                samples_needed,
+            }
+        })
+        .collect()
+}

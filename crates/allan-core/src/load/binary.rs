@@ -101,7 +101,7 @@ impl FromStr for BinaryFormat {
     }
 }
 
-fn decode(b: &[u8], t: SampleType, le: bool) -> f64 {
+pub(super) fn decode(b: &[u8], t: SampleType, le: bool) -> f64 {
     macro_rules! get {
         ($ty:ty, $n:expr) => {{
             let a: [u8; $n] = b.try_into().unwrap();

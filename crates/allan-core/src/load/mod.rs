@@ -7,6 +7,7 @@
 pub mod bag;
 mod binary;
 mod fast;
+mod growing;
 pub mod memory;
 mod parallel;
 mod preview;
@@ -19,6 +20,7 @@ mod types;
 use std::path::Path;
 
 pub use binary::{BinaryFormat, SampleType};
+pub use growing::GrowingRows;
 pub use preview::{ColumnSurvey, PREVIEW_ROWS, Preview, preview};
 pub use time::{TimeSurvey, survey_times};
 pub use types::{

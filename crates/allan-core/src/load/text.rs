@@ -18,7 +18,7 @@ use super::types::{
 const PARALLEL_BYTES: u64 = 4 << 20;
 
 /// Lines looked at to detect the layout.
-const SNIFF_LINES: usize = 50;
+pub(super) const SNIFF_LINES: usize = 50;
 
 /// Delimiter, decimal comma and header from the first lines (with their numbers).
 pub(super) fn sniff(lines: &[(u64, String)], opts: &TextOptions) -> (Delimiter, bool, bool) {
@@ -154,55 +154,11 @@ pub(super) fn read_rows(
     if first.is_empty() {
         return Err(LoadError::Empty { path: pb() });
     }
-    let (delimiter, decimal_comma, has_header) = sniff(&first, opts);
-    let width = split(&first[0].1, delimiter).count();
-    let header: Vec<String> = if has_header {
-        split(&first[0].1, delimiter).map(str::to_owned).collect()
-    } else {
-        (1..=width).map(|i| format!("column {i}")).collect()
-    };
-    // The time column, and the channels.
-    let time_index = match &opts.time_column {
-        Some(t) => {
-            Some(select(&header, std::slice::from_ref(t)).map_err(no_column(path, &header))?[0])
-        }
-        None if has_header => header
-            .iter()
-            .position(|h| TIME_NAMES.iter().any(|n| n.eq_ignore_ascii_case(h))),
-        None => None,
-    };
-    // The temperature: the column asked for, else one named like it that is not asked for
-    // as a channel.
-    let temperature_index = match &opts.temperature_column {
-        Some(t) => {
-            Some(select(&header, std::slice::from_ref(t)).map_err(no_column(path, &header))?[0])
-        }
-        // (Not when channels are asked for by number: the numbers would move.)
-        None if has_header && !columns.iter().any(|c| c.parse::<usize>().is_ok()) => {
-            header.iter().position(|h| {
-                TEMPERATURE_NAMES
-                    .iter()
-                    .any(|n| n.eq_ignore_ascii_case(h.trim()))
-                    && !columns.iter().any(|c| c == h)
-            })
-        }
-        None => None,
-    };
-    let is_channel = |i: usize| Some(i) != time_index && Some(i) != temperature_index;
-    let channel_header: Vec<String> = header
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| is_channel(*i))
-        .map(|(_, h)| h.clone())
-        .collect();
-    let mut chosen: Vec<usize> = {
-        let pick = select(&channel_header, columns).map_err(no_column(path, &channel_header))?;
-        // Back to indices of the full row.
-        let full: Vec<usize> = (0..header.len()).filter(|&i| is_channel(i)).collect();
-        pick.into_iter().map(|i| full[i]).collect()
-    };
-    // The temperature is read as one more column, taken apart below.
-    chosen.extend(temperature_index);
+    let layout = Layout::new(&first, opts, columns, path)?;
+    let parser = layout.parser(path, limit);
+    let (has_header, chosen) = (layout.has_header, &layout.chosen);
+    let (header, time_index, temperature_index) =
+        (&layout.header, layout.time_index, layout.temperature_index);
     let mut out: Vec<Column> = chosen
         .iter()
         .map(|&i| Column {
@@ -210,21 +166,6 @@ pub(super) fn read_rows(
             values: Vec::new(),
         })
         .collect();
-    // Where each field goes: a channel, the time, or nowhere.
-    let mut slot: Vec<Option<usize>> = vec![None; width];
-    for (k, &i) in chosen.iter().enumerate() {
-        slot[i] = Some(k);
-    }
-    let parser = RowParser {
-        delimiter,
-        decimal_comma,
-        width,
-        slot,
-        time_index,
-        header: &header,
-        path,
-        line_limit: limit,
-    };
     let mut sink = Sink::new(chosen.len());
     for (line, text) in first.iter().skip(has_header as usize) {
         parser.row(*line, text, &mut sink)?;
@@ -274,8 +215,116 @@ pub(super) fn read_rows(
         },
         times,
         time_lines,
-        header,
+        header: header.clone(),
     })
+}
+
+/// How the rows of a text file are laid out: from its first lines, and what is read.
+#[derive(Debug)]
+pub(super) struct Layout {
+    pub delimiter: Delimiter,
+    pub decimal_comma: bool,
+    pub has_header: bool,
+    pub width: usize,
+    /// Every column of the file (header names, or `column N`).
+    pub header: Vec<String>,
+    pub time_index: Option<usize>,
+    pub temperature_index: Option<usize>,
+    /// The fields read, in order: the channels asked for, then the temperature if any.
+    pub chosen: Vec<usize>,
+    /// For each field: where it goes among `chosen`.
+    pub slot: Vec<Option<usize>>,
+}
+
+impl Layout {
+    /// The layout of the file at `path` whose first lines are `first` (not empty).
+    pub fn new(
+        first: &[(u64, String)],
+        opts: &TextOptions,
+        columns: &[String],
+        path: &Path,
+    ) -> Result<Self, LoadError> {
+        let (delimiter, decimal_comma, has_header) = sniff(first, opts);
+        let width = split(&first[0].1, delimiter).count();
+        let header: Vec<String> = if has_header {
+            split(&first[0].1, delimiter).map(str::to_owned).collect()
+        } else {
+            (1..=width).map(|i| format!("column {i}")).collect()
+        };
+        // The time column, and the channels.
+        let time_index = match &opts.time_column {
+            Some(t) => {
+                Some(select(&header, std::slice::from_ref(t)).map_err(no_column(path, &header))?[0])
+            }
+            None if has_header => header
+                .iter()
+                .position(|h| TIME_NAMES.iter().any(|n| n.eq_ignore_ascii_case(h))),
+            None => None,
+        };
+        // The temperature: the column asked for, else one named like it that is not asked for
+        // as a channel.
+        let temperature_index = match &opts.temperature_column {
+            Some(t) => {
+                Some(select(&header, std::slice::from_ref(t)).map_err(no_column(path, &header))?[0])
+            }
+            // (Not when channels are asked for by number: the numbers would move.)
+            None if has_header && !columns.iter().any(|c| c.parse::<usize>().is_ok()) => {
+                header.iter().position(|h| {
+                    TEMPERATURE_NAMES
+                        .iter()
+                        .any(|n| n.eq_ignore_ascii_case(h.trim()))
+                        && !columns.iter().any(|c| c == h)
+                })
+            }
+            None => None,
+        };
+        let is_channel = |i: usize| Some(i) != time_index && Some(i) != temperature_index;
+        let channel_header: Vec<String> = header
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| is_channel(*i))
+            .map(|(_, h)| h.clone())
+            .collect();
+        let mut chosen: Vec<usize> = {
+            let pick =
+                select(&channel_header, columns).map_err(no_column(path, &channel_header))?;
+            // Back to indices of the full row.
+            let full: Vec<usize> = (0..header.len()).filter(|&i| is_channel(i)).collect();
+            pick.into_iter().map(|i| full[i]).collect()
+        };
+        // The temperature is read as one more column, taken apart below.
+        chosen.extend(temperature_index);
+        // Where each field goes: a channel, the time, or nowhere.
+        let mut slot: Vec<Option<usize>> = vec![None; width];
+        for (k, &i) in chosen.iter().enumerate() {
+            slot[i] = Some(k);
+        }
+        Ok(Self {
+            delimiter,
+            decimal_comma,
+            has_header,
+            width,
+            header,
+            time_index,
+            temperature_index,
+            chosen,
+            slot,
+        })
+    }
+
+    /// The parser of the rows.
+    pub fn parser<'a>(&'a self, path: &'a Path, line_limit: usize) -> RowParser<'a> {
+        RowParser {
+            delimiter: self.delimiter,
+            decimal_comma: self.decimal_comma,
+            width: self.width,
+            slot: self.slot.clone(),
+            time_index: self.time_index,
+            header: &self.header,
+            path,
+            line_limit,
+        }
+    }
 }
 
 /// The file mapped into memory, or `None` where it cannot be (the stream is read then).

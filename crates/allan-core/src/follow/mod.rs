@@ -1,0 +1,11 @@
+//! A recording followed while a logger still writes it: the file read as it grows
+//! ([`tail`]), its rows decoded ([`source`]), and the variance curve of each channel kept
+//! up to date in proportion to the samples that arrive ([`curve`]).
+
+pub mod curve;
+pub mod source;
+pub mod tail;
+
+pub use curve::GrowingCurve;
+pub use source::{FollowError, FollowSpec, Growing, Update};
+pub use tail::{Poll, Restart, Tail};

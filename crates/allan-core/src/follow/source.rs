@@ -1,0 +1,191 @@
+//! A recording followed as it grows: its new bytes ([`Tail`]), decoded into rows
+//! ([`GrowingRows`]), added to each channel's [`GrowingCurve`].
+
+use std::path::{Path, PathBuf};
+
+use super::curve::GrowingCurve;
+use super::tail::{POLL_MAX_BYTES, Poll, Restart, Tail};
+use crate::analysis::{AllanVariance, AnalysisError, AnalysisOptions};
+use crate::load::{Format, GrowingRows, LoadError, TextOptions};
+use crate::series::SampleKind;
+
+/// What a followed recording is read as, and analysed with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FollowSpec {
+    pub format: Format,
+    pub text: TextOptions,
+    /// Channels by name or 1-based number (empty: all).
+    pub columns: Vec<String>,
+    pub kind: SampleKind,
+    pub scale: f64,
+    /// The sample interval given; else the time column's.
+    pub dt_s: Option<f64>,
+    pub analysis: AnalysisOptions,
+}
+
+/// Why a followed recording cannot be analysed.
+#[derive(Debug, thiserror::Error)]
+pub enum FollowError {
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    #[error("{path}: {source}")]
+    Analysis {
+        path: PathBuf,
+        source: AnalysisError,
+    },
+}
+
+/// What one poll brought.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Update {
+    /// Samples added to each channel (after the last restart, if any).
+    pub added: usize,
+    /// The file was cut or replaced, and followed again from its start.
+    pub restarted: Vec<Restart>,
+}
+
+/// A recording followed while it is written.
+#[derive(Debug)]
+pub struct Growing {
+    spec: FollowSpec,
+    tail: Tail,
+    rows: GrowingRows,
+    /// Bytes of an unfinished line or record.
+    pending: Vec<u8>,
+    curves: Vec<GrowingCurve>,
+}
+
+impl Growing {
+    /// Starts following `path` (nothing is read until [`Self::poll`]).
+    pub fn open(path: &Path, spec: FollowSpec) -> Result<Self, FollowError> {
+        let tail = Tail::open(path)?;
+        let rows = GrowingRows::new(path, &spec.format, &spec.text, &spec.columns)?;
+        if let Some(dt) = spec.dt_s {
+            GrowingCurve::new(spec.kind, dt, spec.scale, &spec.analysis).map_err(|source| {
+                FollowError::Analysis {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            })?;
+        }
+        Ok(Self {
+            spec,
+            tail,
+            rows,
+            pending: Vec::new(),
+            curves: Vec::new(),
+        })
+    }
+
+    pub fn path(&self) -> &Path {
+        self.tail.path()
+    }
+
+    pub fn spec(&self) -> &FollowSpec {
+        &self.spec
+    }
+
+    /// Reads what was written since the last poll, up to the end of the file. With
+    /// `at_end` (the file has stopped growing) a text file shorter than the lines its layout
+    /// is judged from is laid out from those it has.
+    pub fn poll(&mut self, at_end: bool) -> Result<Update, FollowError> {
+        let mut update = Update::default();
+        loop {
+            match self.tail.poll(&mut self.pending)? {
+                Poll::Grew(n) => {
+                    update.added += self.decode(false)?;
+                    if n < POLL_MAX_BYTES {
+                        break;
+                    }
+                }
+                Poll::Same => break,
+                Poll::Restarted(why) => {
+                    self.rows = GrowingRows::new(
+                        self.tail.path(),
+                        &self.spec.format,
+                        &self.spec.text,
+                        &self.spec.columns,
+                    )?;
+                    self.pending.clear();
+                    self.curves.clear();
+                    update = Update::default();
+                    update.restarted.push(why);
+                }
+            }
+        }
+        if at_end && self.curves.is_empty() {
+            update.added += self.decode(true)?;
+        }
+        Ok(update)
+    }
+
+    /// Decodes the pending bytes into the curves; returns the samples added.
+    fn decode(&mut self, at_end: bool) -> Result<usize, FollowError> {
+        let new = self.rows.decode(&mut self.pending, at_end)?;
+        let Some(names) = self.rows.names() else {
+            return Ok(0);
+        };
+        let added = new.first().map_or(0, Vec::len);
+        if added == 0 {
+            return Ok(0);
+        }
+        let path = self.tail.path().to_path_buf();
+        let analysis = |source| FollowError::Analysis {
+            path: path.clone(),
+            source,
+        };
+        let dt = self.spec.dt_s.or_else(|| self.rows.time_interval_s());
+        if self.curves.is_empty() {
+            let dt = dt.ok_or_else(|| LoadError::NoInterval { path: path.clone() })?;
+            self.curves = (0..names.len())
+                .map(|_| {
+                    GrowingCurve::new(self.spec.kind, dt, self.spec.scale, &self.spec.analysis)
+                })
+                .collect::<Result<_, _>>()
+                .map_err(analysis)?;
+        }
+        for (curve, values) in self.curves.iter_mut().zip(&new) {
+            if let Some(dt) = dt {
+                curve.set_dt(dt);
+            }
+            curve.extend(values);
+        }
+        Ok(added)
+    }
+
+    /// The channels' names (empty until the first rows are read).
+    pub fn names(&self) -> &[String] {
+        self.rows
+            .names()
+            .filter(|_| !self.curves.is_empty())
+            .unwrap_or(&[])
+    }
+
+    /// Samples of each channel so far.
+    pub fn samples(&self) -> usize {
+        self.curves.first().map_or(0, GrowingCurve::samples)
+    }
+
+    /// The sample interval in use.
+    pub fn dt_s(&self) -> Option<f64> {
+        self.spec.dt_s.or_else(|| self.rows.time_interval_s())
+    }
+
+    /// Bytes read of the file.
+    pub fn bytes_read(&self) -> u64 {
+        self.tail.offset()
+    }
+
+    /// The variance curve of each channel so far (an error for a run still too short).
+    pub fn curves(&mut self) -> Vec<Result<AllanVariance, AnalysisError>> {
+        self.curves.iter_mut().map(GrowingCurve::curve).collect()
+    }
+
+    /// Forgets the noise types identified, so that the next curves identify them on every
+    /// average (see [`super::curve::ID_REFRESH`]).
+    pub fn refresh_noise_types(&mut self) {
+        self.curves
+            .iter_mut()
+            .for_each(GrowingCurve::refresh_noise_types);
+    }
+}

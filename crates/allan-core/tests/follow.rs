@@ -1,0 +1,277 @@
+//! A run followed as it grows against the batch analysis of the same samples: the
+//! incremental curve at several lengths, and a file written in pieces (a line split across
+//! two writes, a truncation, a replacement) read through the follower.
+
+use std::io::Write;
+
+use allan_core::analysis::AllanVariance;
+use allan_core::follow::{FollowSpec, Growing, GrowingCurve, Restart};
+use allan_core::load::{Format, TextOptions, load};
+use allan_core::sim::{NoiseSpec, simulate};
+use allan_core::{AnalysisOptions, SampleKind, TauGrid, analyze_samples};
+
+fn noise() -> NoiseSpec {
+    NoiseSpec {
+        q: 0.0,
+        n: 1e-3,
+        b: 2e-4,
+        k: 1e-5,
+        r: 0.0,
+    }
+}
+
+/// Every point of `a` against `b`: the same factors, tau and terms exactly, the same
+/// noise types and so EDF; variance and interval to `tol` relative.
+fn assert_same_curve(a: &AllanVariance, b: &AllanVariance, tol: f64, what: &str) {
+    assert_eq!(a.intervals, b.intervals, "{what}: intervals");
+    assert_eq!(a.points.len(), b.points.len(), "{what}: points");
+    for (p, q) in a.points.iter().zip(&b.points) {
+        let at = format!("{what}, m = {}", q.m);
+        assert_eq!((p.m, p.terms), (q.m, q.terms), "{at}");
+        assert_eq!(p.tau_s.to_bits(), q.tau_s.to_bits(), "{at}: tau");
+        assert!(
+            (p.avar / q.avar - 1.0).abs() < tol,
+            "{at}: {} vs {}",
+            p.avar,
+            q.avar
+        );
+        assert_eq!(p.alpha, q.alpha, "{at}: noise type");
+        assert_eq!(p.edf, q.edf, "{at}: edf");
+        assert_eq!(p.rel_error, q.rel_error, "{at}: eq. (1)");
+        let (lo, hi) = (p.ci.unwrap(), q.ci.unwrap());
+        assert!(
+            (lo.0 / hi.0 - 1.0).abs() < tol && (lo.1 / hi.1 - 1.0).abs() < tol,
+            "{at}: ci"
+        );
+    }
+}
+
+#[test]
+fn growing_curve_equals_the_batch_curve_at_every_length() {
+    let dt = 0.01;
+    for (kind, samples) in [
+        (SampleKind::Increments, simulate(&noise(), dt, 150_000, 7)),
+        // A rate with a large constant part (a bias) and integer codes.
+        (
+            SampleKind::Rate,
+            simulate(&noise(), dt, 150_000, 8)
+                .iter()
+                .map(|x| (x * 1e5).round() + 40_000.0)
+                .collect(),
+        ),
+        // An angle: the cumulative sum of a biased rate.
+        (SampleKind::Angle, {
+            let mut acc = 0.0;
+            simulate(&noise(), dt, 150_000, 9)
+                .iter()
+                .map(|x| {
+                    acc += x + 3e-3;
+                    acc
+                })
+                .collect()
+        }),
+    ] {
+        for grid in [TauGrid::Octave, TauGrid::PerDecade(7)] {
+            let options = AnalysisOptions {
+                grid: grid.clone(),
+                ..Default::default()
+            };
+            let mut g = GrowingCurve::new(kind, dt, 1.0, &options).unwrap();
+            let (mut at, mut piece) = (0, 1);
+            let mut checked = 0;
+            while at < samples.len() {
+                let end = (at + piece).min(samples.len());
+                g.extend(&samples[at..end]);
+                at = end;
+                piece = piece * 3 + 1; // 1, 4, 13, ... samples: every size of append
+                if at >= 100 {
+                    g.refresh_noise_types();
+                    let grown = g.curve().unwrap();
+                    let batch =
+                        analyze_samples(samples[..at].to_vec(), dt, kind, 1.0, &options).unwrap();
+                    assert_same_curve(&grown, &batch, 1e-9, &format!("{kind:?} {grid} at {at}"));
+                    checked += 1;
+                }
+            }
+            assert!(checked >= 5);
+        }
+    }
+}
+
+#[test]
+fn noise_types_kept_between_refreshes_stay_close() {
+    // Without the refresh a point's noise type is the one of at most 1/16 fewer averages:
+    // on a run of one noise the same everywhere.
+    let dt = 0.01;
+    let samples = simulate(&noise(), dt, 200_000, 11);
+    let options = AnalysisOptions::default();
+    let mut g = GrowingCurve::new(SampleKind::Increments, dt, 1.0, &options).unwrap();
+    for chunk in samples.chunks(100) {
+        g.extend(chunk);
+    }
+    let grown = g.curve().unwrap();
+    let batch = analyze_samples(samples, dt, SampleKind::Increments, 1.0, &options).unwrap();
+    let same = grown
+        .points
+        .iter()
+        .zip(&batch.points)
+        .filter(|(p, q)| p.alpha == q.alpha)
+        .count();
+    assert!(
+        same + 1 >= batch.points.len(),
+        "{same} of {}",
+        batch.points.len()
+    );
+}
+
+fn spec() -> FollowSpec {
+    FollowSpec {
+        format: Format::Text,
+        text: TextOptions::default(),
+        columns: Vec::new(),
+        kind: SampleKind::Rate,
+        scale: 1.0,
+        dt_s: None,
+        analysis: AnalysisOptions::default(),
+    }
+}
+
+/// A text recording of two channels and a time column at 100 Hz.
+fn text(rows: std::ops::Range<usize>, seed: u64) -> String {
+    let a = simulate(&noise(), 0.01, rows.end, seed);
+    let b = simulate(&noise(), 0.01, rows.end, seed + 100);
+    let mut s = String::new();
+    if rows.start == 0 {
+        s.push_str("time,gx,gy\n");
+    }
+    for i in rows {
+        s.push_str(&format!(
+            "{:.2},{:.9},{:.9}\n",
+            i as f64 * 0.01,
+            a[i] * 100.0,
+            b[i] * 100.0
+        ));
+    }
+    s
+}
+
+fn batch_curves(path: &std::path::Path) -> Vec<AllanVariance> {
+    let table = load(path, &Format::Text, &TextOptions::default(), &[], None).unwrap();
+    let dt = table.dt_s.unwrap();
+    table
+        .columns
+        .into_iter()
+        .map(|c| {
+            analyze_samples(
+                c.values,
+                dt,
+                SampleKind::Rate,
+                1.0,
+                &AnalysisOptions::default(),
+            )
+            .unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn a_file_written_in_pieces_reads_as_the_whole_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.csv");
+    let whole = text(0..20_000, 1);
+    let mut file = std::fs::File::create(&path).unwrap();
+    let mut g = Growing::open(&path, spec()).unwrap();
+    // Pieces cut anywhere: inside a number, at a newline, inside the header.
+    let cuts = [7, 300, 301, 5_000, 5_003, 77_777, 200_000, whole.len()];
+    let mut at = 0;
+    let mut last_samples = 0;
+    for &cut in &cuts {
+        file.write_all(&whole.as_bytes()[at..cut]).unwrap();
+        file.flush().unwrap();
+        at = cut;
+        let u = g.poll(false).unwrap();
+        assert!(u.restarted.is_empty());
+        // Only whole lines are taken: the samples are the newlines written, less the header.
+        let lines = whole[..cut].matches('\n').count();
+        if g.samples() > 0 {
+            assert_eq!(g.samples(), lines - 1, "after {cut} bytes");
+        }
+        assert!(g.samples() >= last_samples);
+        last_samples = g.samples();
+    }
+    assert_eq!(g.names(), ["gx", "gy"]);
+    assert!((g.dt_s().unwrap() - 0.01).abs() < 1e-12);
+    g.refresh_noise_types();
+    let grown: Vec<AllanVariance> = g.curves().into_iter().map(Result::unwrap).collect();
+    for (k, (a, b)) in grown.iter().zip(batch_curves(&path)).enumerate() {
+        assert_same_curve(a, &b, 1e-9, &format!("channel {k}"));
+    }
+}
+
+#[test]
+fn a_truncated_or_replaced_file_is_said_and_followed_from_its_start() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.csv");
+    std::fs::write(&path, text(0..8_000, 2)).unwrap();
+    let mut g = Growing::open(&path, spec()).unwrap();
+    g.poll(false).unwrap();
+    assert_eq!(g.samples(), 8_000);
+    // Truncated and written again, shorter.
+    std::fs::write(&path, text(0..3_000, 3)).unwrap();
+    let u = g.poll(false).unwrap();
+    assert!(
+        matches!(u.restarted[..], [Restart::Truncated { now_bytes, .. }] if now_bytes > 0),
+        "{u:?}"
+    );
+    assert_eq!(g.samples(), 3_000);
+    // Written again from its start, longer than before: its first bytes differ.
+    std::fs::write(&path, text(0..9_000, 4)).unwrap();
+    let u = g.poll(false).unwrap();
+    assert_eq!(u.restarted, [Restart::Rewritten]);
+    assert_eq!(g.samples(), 9_000);
+    // Replaced by another file (a log rotated: renamed over the name).
+    let other = dir.path().join("next.csv");
+    std::fs::write(&other, text(0..4_000, 5)).unwrap();
+    std::fs::rename(&other, &path).unwrap();
+    let u = g.poll(false).unwrap();
+    assert_eq!(u.restarted, [Restart::Replaced]);
+    assert_eq!(g.samples(), 4_000);
+    g.refresh_noise_types();
+    let grown: Vec<AllanVariance> = g.curves().into_iter().map(Result::unwrap).collect();
+    for (a, b) in grown.iter().zip(batch_curves(&path)) {
+        assert_same_curve(a, &b, 1e-9, "after the replacement");
+    }
+}
+
+#[test]
+fn bad_rows_in_a_growing_file_name_their_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.csv");
+    let mut s = text(0..200, 6);
+    s.push_str("2.00,0.1,oops\n");
+    std::fs::write(&path, &s).unwrap();
+    let mut g = Growing::open(&path, spec()).unwrap();
+    let e = g.poll(false).unwrap_err().to_string();
+    assert!(
+        e.contains("line 202") && e.contains("'oops' is not a number"),
+        "{e}"
+    );
+    // A gap in the time.
+    let mut s = text(0..200, 6);
+    s.push_str("2.50,0.1,0.1\n");
+    std::fs::write(&path, &s).unwrap();
+    let mut g = Growing::open(&path, spec()).unwrap();
+    g.poll(false).unwrap_err();
+    let mut s = text(0..100, 6);
+    std::fs::write(&path, &s).unwrap();
+    let mut g = Growing::open(&path, spec()).unwrap();
+    g.poll(false).unwrap();
+    s.push_str(&text(100..150, 6));
+    s.push_str("9.00,0.1,0.1\n");
+    std::fs::write(&path, &s).unwrap();
+    let e = g.poll(false).unwrap_err().to_string();
+    assert!(
+        e.contains("line 152") && e.contains("a gap in the time"),
+        "{e}"
+    );
+}

@@ -1,0 +1,247 @@
+//! `allan-studio analyze FILE --follow`: a recording followed while a logger writes it. One
+//! JSON line an update (the document of `--format json`, with each channel's targets and
+//! the state of the follow), until the file has not grown for `--idle` seconds or Ctrl+C;
+//! the last line is then the batch analysis of the whole file, exactly what `analyze
+//! --format json` gives for it.
+
+use std::io::Write;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use allan_core::follow::{FollowSpec, Growing};
+use allan_core::plan::{PlanOptions, target_status};
+use allan_core::{Term, fit_curve};
+use anyhow::bail;
+use clap::Args;
+
+use super::analyze::{AnalyzeArgs, Format, Settings, analyze_file};
+use super::analyze_json::{JsonFollow, JsonTarget, json_line};
+use super::output::ChannelResult;
+
+/// The targets a followed recording is judged by when none are given: B within 10 %, K
+/// within 20 % (docs/method.md's planner example).
+pub const DEFAULT_TARGETS: [(Term, f64); 2] = [(Term::B, 0.1), (Term::K, 0.2)];
+
+#[derive(Debug, Args)]
+pub struct FollowArgs {
+    /// Follow a recording still being written (text or raw binary): one JSON line an update
+    /// as rows arrive (--format jsonl), until it has not grown for --idle seconds or Ctrl+C;
+    /// the last line is the analysis of the whole file.
+    #[arg(long)]
+    pub follow: bool,
+    /// With --follow: seconds without growth after which the recording is taken as finished.
+    #[arg(long, default_value_t = 30.0, requires = "follow")]
+    pub idle: f64,
+    /// With --follow: seconds between looks at the file (an update each time it grew).
+    #[arg(long, default_value_t = 2.0, requires = "follow")]
+    pub every: f64,
+    /// With --follow: a target TERM=U for a coefficient's relative uncertainty, e.g. B=0.1
+    /// or K=20% (repeat for several; default B=0.1 and K=0.2).
+    #[arg(long = "target", value_parser = super::plan::parse_target, requires = "follow")]
+    pub targets: Vec<(Term, f64)>,
+}
+
+pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
+    let [path] = &a.files[..] else {
+        bail!("--follow follows one file, not {}", a.files.len());
+    };
+    if !matches!(a.format, None | Some(Format::Jsonl)) {
+        bail!("--follow writes one JSON document a line: give --format jsonl (or no --format)");
+    }
+    if a.output.is_some() {
+        bail!(
+            "--follow writes its updates to stdout (redirect them there); --output is for a finished analysis"
+        );
+    }
+    if a.preprocess.steps() != allan_core::preprocess::Preprocess::default() {
+        bail!(
+            "--follow analyses the samples as they are written: analyse the finished file with preprocessing steps"
+        );
+    }
+    let f = &a.follow;
+    for (name, v) in [("--idle", f.idle), ("--every", f.every)] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{name} {v} must be a number of seconds > 0");
+        }
+    }
+    let targets: Vec<(Term, f64)> = if f.targets.is_empty() {
+        DEFAULT_TARGETS.to_vec()
+    } else {
+        f.targets.clone()
+    };
+    if let Some(&(t, u)) = targets.iter().find(|(_, u)| !(*u > 0.0 && *u < 1.0)) {
+        bail!("the target for {t} must lie between 0 and 1 (a relative uncertainty), not {u}");
+    }
+    let settings = Settings::of(a)?;
+    let spec = FollowSpec {
+        format: super::args::input_format(path, a.topic.as_deref(), a.binary)?,
+        text: settings.text.clone(),
+        columns: a.columns.clone(),
+        kind: a.input,
+        scale: a.scale,
+        dt_s: a.dt,
+        analysis: settings.analysis.clone(),
+    };
+    let mut growing = Growing::open(path, spec)?;
+    // Ctrl+C (or a TERM) ends the follow after a final update; a second one at once.
+    let stop = Arc::new(AtomicBool::new(false));
+    for signal in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register_conditional_shutdown(signal, 130, Arc::clone(&stop))?;
+        signal_hook::flag::register(signal, Arc::clone(&stop))?;
+    }
+    let file = path.display().to_string();
+    let mut state = FollowState {
+        file: file.clone(),
+        update: 0,
+        restarts: Vec::new(),
+    };
+    let mut last_growth = Instant::now();
+    let mut waiting_said = false;
+    let stopped_by = loop {
+        let u = growing.poll(false)?;
+        for why in &u.restarted {
+            eprintln!("allan-studio: {file}: {why}");
+            state.restarts.push(why.to_string());
+        }
+        if u.added > 0 || !u.restarted.is_empty() {
+            last_growth = Instant::now();
+        }
+        if u.added > 0 {
+            match results_now(&mut growing, a, &settings) {
+                Ok(results) => {
+                    let (samples, dt) = (growing.samples(), growing.dt_s().unwrap_or(f64::NAN));
+                    let doc = state.line(
+                        &results,
+                        &targets,
+                        "following",
+                        samples,
+                        dt,
+                        growing.bytes_read(),
+                    )?;
+                    emit(&doc)?;
+                }
+                Err(why) if !waiting_said => {
+                    eprintln!("allan-studio: {file}: waiting for more samples: {why:#}");
+                    waiting_said = true;
+                }
+                Err(_) => {}
+            }
+        }
+        if stop.load(Ordering::Relaxed) {
+            break "stopped";
+        }
+        if last_growth.elapsed().as_secs_f64() >= f.idle {
+            break "it has not grown for the idle time";
+        }
+        pause(f.every, &stop);
+    };
+    // The last update: the whole file, read and analysed as `analyze --format json` does.
+    let bytes = growing.bytes_read();
+    drop(growing);
+    let results = analyze_file(a, path, &settings, false)?;
+    let samples = results.first().map_or(0, |r| r.samples);
+    let dt = results.first().map_or(f64::NAN, |r| r.curve.dt_s);
+    emit(&state.line(&results, &targets, "final", samples, dt, bytes)?)?;
+    eprintln!(
+        "allan-studio: {file}: no longer followed ({stopped_by}); the last line is the analysis of the whole file"
+    );
+    Ok(())
+}
+
+/// The updates written so far, and the restarts not yet reported in one.
+struct FollowState {
+    file: String,
+    update: u64,
+    restarts: Vec<String>,
+}
+
+impl FollowState {
+    /// The next update's line.
+    fn line(
+        &mut self,
+        results: &[ChannelResult],
+        targets: &[(Term, f64)],
+        state: &'static str,
+        samples: usize,
+        dt_s: f64,
+        bytes_read: u64,
+    ) -> anyhow::Result<String> {
+        self.update += 1;
+        let status = results.iter().map(|r| targets_of(r, targets)).collect();
+        let follow = JsonFollow {
+            file: self.file.clone(),
+            state,
+            update: self.update,
+            samples,
+            recorded_s: samples as f64 * dt_s,
+            bytes_read,
+            restarts: std::mem::take(&mut self.restarts),
+        };
+        json_line(results, Some((status, follow)))
+    }
+}
+
+/// Each channel of the recording so far, fitted; an error while it is too short.
+fn results_now(
+    growing: &mut Growing,
+    a: &AnalyzeArgs,
+    settings: &Settings,
+) -> anyhow::Result<Vec<ChannelResult>> {
+    let samples = growing.samples();
+    let names = growing.names().to_vec();
+    let file = growing.path().display().to_string();
+    growing
+        .curves()
+        .into_iter()
+        .zip(names)
+        .map(|(curve, name)| {
+            let curve = curve?;
+            let fit = fit_curve(&curve, &settings.fit)?;
+            Ok(ChannelResult {
+                file: file.clone(),
+                name,
+                samples,
+                curve,
+                fit,
+                unit: a.unit.clone(),
+                max_error: settings.fit.max_error,
+                rate: None,
+                preprocess: None,
+            })
+        })
+        .collect()
+}
+
+/// Where the fit of `r` stands against each target.
+fn targets_of(r: &ChannelResult, targets: &[(Term, f64)]) -> Vec<JsonTarget> {
+    let options = PlanOptions {
+        dt_s: r.curve.dt_s,
+        estimator: r.curve.estimator,
+        max_error: r.max_error,
+        method: r.fit.method,
+    };
+    target_status(&r.fit.coefficients, r.samples, targets, &options)
+        .iter()
+        .map(|s| JsonTarget::new(s, r.curve.dt_s))
+        .collect()
+}
+
+fn emit(line: &str) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(line.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Sleeps `seconds`, waking early when `stop` is set.
+fn pause(seconds: f64, stop: &AtomicBool) {
+    let end = Instant::now() + Duration::from_secs_f64(seconds);
+    while !stop.load(Ordering::Relaxed) {
+        let left = end.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return;
+        }
+        std::thread::sleep(left.min(Duration::from_millis(50)));
+    }
+}
