@@ -90,6 +90,10 @@ pub(super) struct JsonFollow {
     pub bytes_read: u64,
     /// Why the file was followed again from its start since the last update.
     pub restarts: Vec<String>,
+    /// Each channel's record length its fit was made on: a fit is made again only when a
+    /// point it uses has moved by 0.1 % or the record grown by 1 % (the final update's fits
+    /// are of the whole file).
+    pub fit_samples: Vec<usize>,
 }
 
 #[derive(Serialize)]

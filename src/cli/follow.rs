@@ -9,9 +9,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use allan_core::follow::{FollowSpec, Growing};
+use allan_core::follow::{FollowSpec, FollowedFit, Growing};
 use allan_core::plan::{PlanOptions, target_status};
-use allan_core::{Term, fit_curve};
+use allan_core::{Fit, Term};
 use anyhow::bail;
 use clap::Args;
 
@@ -96,6 +96,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         update: 0,
         restarts: Vec::new(),
     };
+    let mut fits: Vec<FollowedFit> = Vec::new();
     let mut last_growth = Instant::now();
     let mut waiting_said = false;
     let stopped_by = loop {
@@ -107,13 +108,28 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         if u.added > 0 || !u.restarted.is_empty() {
             last_growth = Instant::now();
         }
+        if !u.restarted.is_empty() {
+            fits.clear();
+        }
         if u.added > 0 {
-            match results_now(&mut growing, a, &settings) {
+            match results_now(&mut growing, &mut fits, a, &settings) {
                 Ok(results) => {
                     let (samples, dt) = (growing.samples(), growing.dt_s().unwrap_or(f64::NAN));
+                    let status = fits
+                        .iter_mut()
+                        .zip(&results)
+                        .map(|(f, r)| {
+                            f.targets(&targets, samples, &plan_options(r))
+                                .iter()
+                                .map(|s| JsonTarget::new(s, dt))
+                                .collect()
+                        })
+                        .collect();
+                    let fitted = fits.iter().map(FollowedFit::fitted_samples).collect();
                     let doc = state.line(
                         &results,
-                        &targets,
+                        status,
+                        fitted,
                         "following",
                         samples,
                         dt,
@@ -142,7 +158,17 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     let results = analyze_file(a, path, &settings, false)?;
     let samples = results.first().map_or(0, |r| r.samples);
     let dt = results.first().map_or(f64::NAN, |r| r.curve.dt_s);
-    emit(&state.line(&results, &targets, "final", samples, dt, bytes)?)?;
+    let status = results
+        .iter()
+        .map(|r| {
+            target_status(&r.fit.coefficients, r.samples, &targets, &plan_options(r))
+                .iter()
+                .map(|s| JsonTarget::new(s, r.curve.dt_s))
+                .collect()
+        })
+        .collect();
+    let fitted = results.iter().map(|r| r.samples).collect();
+    emit(&state.line(&results, status, fitted, "final", samples, dt, bytes)?)?;
     eprintln!(
         "allan-studio: {file}: no longer followed ({stopped_by}); the last line is the analysis of the whole file"
     );
@@ -157,18 +183,20 @@ struct FollowState {
 }
 
 impl FollowState {
-    /// The next update's line.
+    /// The next update's line: the channels' `results`, each one's targets `status` and the
+    /// record length its fit was made on.
+    #[allow(clippy::too_many_arguments)]
     fn line(
         &mut self,
         results: &[ChannelResult],
-        targets: &[(Term, f64)],
+        status: Vec<Vec<JsonTarget>>,
+        fit_samples: Vec<usize>,
         state: &'static str,
         samples: usize,
         dt_s: f64,
         bytes_read: u64,
     ) -> anyhow::Result<String> {
         self.update += 1;
-        let status = results.iter().map(|r| targets_of(r, targets)).collect();
         let follow = JsonFollow {
             file: self.file.clone(),
             state,
@@ -177,27 +205,32 @@ impl FollowState {
             recorded_s: samples as f64 * dt_s,
             bytes_read,
             restarts: std::mem::take(&mut self.restarts),
+            fit_samples,
         };
         json_line(results, Some((status, follow)))
     }
 }
 
-/// Each channel of the recording so far, fitted; an error while it is too short.
+/// Each channel of the recording so far with its fit (made again where it could have
+/// changed, [`FollowedFit`]); an error while it is too short.
 fn results_now(
     growing: &mut Growing,
+    fits: &mut Vec<FollowedFit>,
     a: &AnalyzeArgs,
     settings: &Settings,
 ) -> anyhow::Result<Vec<ChannelResult>> {
     let samples = growing.samples();
     let names = growing.names().to_vec();
     let file = growing.path().display().to_string();
+    fits.resize_with(names.len(), FollowedFit::default);
     growing
         .curves()
         .into_iter()
         .zip(names)
-        .map(|(curve, name)| {
+        .zip(fits.iter_mut())
+        .map(|((curve, name), followed)| {
             let curve = curve?;
-            let fit = fit_curve(&curve, &settings.fit)?;
+            let fit: Fit = followed.fit(&curve, &settings.fit, samples)?.clone();
             Ok(ChannelResult {
                 file: file.clone(),
                 name,
@@ -213,18 +246,14 @@ fn results_now(
         .collect()
 }
 
-/// Where the fit of `r` stands against each target.
-fn targets_of(r: &ChannelResult, targets: &[(Term, f64)]) -> Vec<JsonTarget> {
-    let options = PlanOptions {
+/// The plan of the analysis of `r` (its interval, estimator, bound and fit method).
+fn plan_options(r: &ChannelResult) -> PlanOptions {
+    PlanOptions {
         dt_s: r.curve.dt_s,
         estimator: r.curve.estimator,
         max_error: r.max_error,
         method: r.fit.method,
-    };
-    target_status(&r.fit.coefficients, r.samples, targets, &options)
-        .iter()
-        .map(|s| JsonTarget::new(s, r.curve.dt_s))
-        .collect()
+    }
 }
 
 fn emit(line: &str) -> anyhow::Result<()> {

@@ -194,6 +194,7 @@ pub(crate) fn from_phase(
         intervals,
         identify_noise,
         options,
+        |pt, edf, level| chi2_interval(pt.avar, edf, level),
     );
     Ok(AllanVariance {
         estimator: est,
@@ -208,7 +209,8 @@ pub(crate) fn from_phase(
 
 /// The EDF, the generalised eq. (1) error and the confidence interval of `points` (each
 /// computed by `computed_by[i]`, for the curve of `est` on `intervals`), their noise types
-/// carried over first where `identify_noise`.
+/// carried over first where `identify_noise`; `interval(point, edf, level)` gives the
+/// confidence interval ([`chi2_interval`], or one that reuses earlier quantiles).
 pub(crate) fn complete_points(
     points: &mut [AllanPoint],
     computed_by: &[Estimator],
@@ -216,6 +218,7 @@ pub(crate) fn complete_points(
     intervals: usize,
     identify_noise: bool,
     options: &AnalysisOptions,
+    mut interval: impl FnMut(&AllanPoint, f64, f64) -> Option<(f64, f64)>,
 ) {
     if identify_noise {
         carry_noise_types(points, est);
@@ -232,7 +235,7 @@ pub(crate) fn complete_points(
     }
     if let Some(level) = options.confidence {
         for pt in points.iter_mut() {
-            pt.ci = pt.edf.and_then(|edf| chi2_interval(pt.avar, edf, level));
+            pt.ci = pt.edf.and_then(|edf| interval(pt, edf, level));
         }
     } else {
         for pt in points.iter_mut() {

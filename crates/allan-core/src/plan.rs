@@ -277,6 +277,20 @@ pub fn target_status(
     targets: &[(Term, f64)],
     options: &PlanOptions,
 ) -> Vec<TargetStatus> {
+    target_status_with(levels, samples, targets, options, |term, target| {
+        required_samples(levels, &[(term, target)], options).ok()
+    })
+}
+
+/// [`target_status`] with `required(term, target)` the record length that meets one target
+/// with these levels ([`required_samples`], which a caller may keep while the levels stay).
+pub fn target_status_with(
+    levels: &Coefficients,
+    samples: usize,
+    targets: &[(Term, f64)],
+    options: &PlanOptions,
+    mut required: impl FnMut(Term, f64) -> Option<usize>,
+) -> Vec<TargetStatus> {
     let now = predicted_uncertainty(levels, samples, options);
     targets
         .iter()
@@ -285,9 +299,7 @@ pub fn target_status(
             let samples_needed = match now {
                 None => None,
                 Some(u) if u <= target => Some(0),
-                Some(_) => required_samples(levels, &[(term, target)], options)
-                    .ok()
-                    .map(|n| n.saturating_sub(samples).max(1)),
+                Some(_) => required(term, target).map(|n| n.saturating_sub(samples).max(1)),
             };
             TargetStatus {
                 term,

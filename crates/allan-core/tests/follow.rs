@@ -41,7 +41,8 @@ fn assert_same_curve(a: &AllanVariance, b: &AllanVariance, tol: f64, what: &str)
         let (lo, hi) = (p.ci.unwrap(), q.ci.unwrap());
         assert!(
             (lo.0 / hi.0 - 1.0).abs() < tol && (lo.1 / hi.1 - 1.0).abs() < tol,
-            "{at}: ci"
+            "{at}: ci {lo:?} vs {hi:?}, edf {:?}",
+            q.edf
         );
     }
 }
@@ -274,4 +275,63 @@ fn bad_rows_in_a_growing_file_name_their_line() {
         e.contains("line 152") && e.contains("a gap in the time"),
         "{e}"
     );
+}
+
+#[test]
+fn a_followed_fit_is_made_again_when_it_could_differ() {
+    // An hour at 100 Hz followed a second at a time from its 20th minute: the fit kept at
+    // each update against the fit of the curve from scratch.
+    use allan_core::follow::FollowedFit;
+    use allan_core::{FitOptions, fit_curve};
+    let dt = 0.01;
+    let samples = simulate(&noise(), dt, 360_000, 21);
+    let options = AnalysisOptions::default();
+    let mut g = GrowingCurve::new(SampleKind::Increments, dt, 1.0, &options).unwrap();
+    g.extend(&samples[..120_000]);
+    let fit = FitOptions::default();
+    let mut followed = FollowedFit::default();
+    let (mut refits, mut updates, mut worst, mut jitter) = (0, 0, 0.0f64, 0.0f64);
+    let mut last_fresh: Option<allan_core::Fit> = None;
+    for chunk in samples[120_000..].chunks(100) {
+        g.extend(chunk);
+        let curve = g.curve().unwrap();
+        let before = followed.fitted_samples();
+        let kept = followed.fit(&curve, &fit, g.samples()).unwrap().clone();
+        let fresh = fit_curve(&curve, &fit).unwrap();
+        updates += 1;
+        // How far a second more moves a fit made from scratch.
+        if let Some(last) = &last_fresh {
+            for t in [allan_core::Term::N, allan_core::Term::B] {
+                let (a, b) = (
+                    last.coefficients.get(t).unwrap(),
+                    fresh.coefficients.get(t).unwrap(),
+                );
+                jitter = jitter.max((a / b - 1.0).abs());
+            }
+        }
+        last_fresh = Some(fresh.clone());
+        if followed.fitted_samples() != before {
+            refits += 1;
+            assert_eq!(
+                kept.coefficients, fresh.coefficients,
+                "a fit made is the full search"
+            );
+        } else {
+            // Kept: its points have moved by less than FIT_REFRESH; so have the terms the
+            // record resolves, N and B (Q, absent, and K, at its floor after an hour, come
+            // and go between two fresh fits as well).
+            for t in [allan_core::Term::N, allan_core::Term::B] {
+                let (k, f) = (
+                    kept.coefficients.get(t).unwrap(),
+                    fresh.coefficients.get(t).unwrap(),
+                );
+                worst = worst.max((k / f - 1.0).abs());
+            }
+        }
+    }
+    eprintln!(
+        "{refits} fits in {updates} updates; N and B of a kept fit within {worst:.2e} of a new one, of two new fits a second apart within {jitter:.2e}"
+    );
+    assert!(refits < updates, "{refits} fits in {updates} updates");
+    assert!(worst <= jitter, "{worst} against {jitter}");
 }

@@ -13,7 +13,8 @@
 //! The noise type of each point (the lag-1 autocorrelation of up to
 //! [`ID_MAX_VALUES`] averages, which picks the EDF) is identified again when its number
 //! of averages has grown by [`ID_REFRESH`] since it was last identified, so that its cost
-//! too stays in proportion to the samples added.
+//! too stays in proportion to the samples added; so are the chi-squared quantiles of its
+//! interval when its EDF has grown by [`CI_REFRESH`].
 
 use std::collections::HashMap;
 
@@ -21,7 +22,9 @@ use crate::AnalysisOptions;
 use crate::analysis::{
     AllanPoint, AllanVariance, AnalysisError, ID_MAX_VALUES, complete_points, noise_at, physical,
 };
-use crate::confidence::relative_error;
+use crate::confidence::{
+    CARRY_MIN_EDF, carry_quantile, chi2_quantiles, interval_of, relative_error,
+};
 use crate::estimator::Estimator;
 use crate::grid::{GridError, TauGrid};
 use crate::phase::{Neumaier, Phase, PhaseData};
@@ -29,6 +32,12 @@ use crate::series::{SampleKind, SeriesError};
 
 /// Relative growth of a point's averages after which its noise type is identified again.
 pub const ID_REFRESH: f64 = 1.0 / 16.0;
+
+/// Relative growth of a point's EDF after which the chi-squared quantiles of its interval
+/// are computed again (statrs' quantile costs about a millisecond at an EDF of a million);
+/// in between, from an EDF of [`CARRY_MIN_EDF`] on, they are carried ([`carry_quantile`]:
+/// a relative error below 1e-7).
+pub const CI_REFRESH: f64 = 1.0 / 1000.0;
 
 /// The overlapping Allan variance of a growing run of one channel.
 #[derive(Debug, Clone)]
@@ -50,6 +59,8 @@ pub struct GrowingCurve {
     sums: Vec<(usize, f64, usize)>,
     /// Noise type of each factor and the averages it was identified on.
     ids: HashMap<usize, (usize, Option<i32>)>,
+    /// The chi-squared quantiles of each factor's interval, and the EDF they are of.
+    quantiles: HashMap<usize, (f64, (f64, f64))>,
 }
 
 impl GrowingCurve {
@@ -91,6 +102,7 @@ impl GrowingCurve {
             sum: Neumaier::default(),
             sums: Vec::new(),
             ids: HashMap::new(),
+            quantiles: HashMap::new(),
         })
     }
 
@@ -246,6 +258,7 @@ impl GrowingCurve {
             });
         }
         let by = vec![Estimator::Overlapping; points.len()];
+        let quantiles = &mut self.quantiles;
         complete_points(
             &mut points,
             &by,
@@ -253,6 +266,22 @@ impl GrowingCurve {
             intervals,
             identify,
             &self.options,
+            |pt, edf, level| {
+                // Computed again once the EDF has grown by CI_REFRESH; carried till then.
+                let q = match quantiles.get(&pt.m) {
+                    Some(&(k, (lo, hi)))
+                        if k >= CARRY_MIN_EDF && edf >= k && edf <= k * (1.0 + CI_REFRESH) =>
+                    {
+                        (carry_quantile(lo, k, edf), carry_quantile(hi, k, edf))
+                    }
+                    _ => {
+                        let q = chi2_quantiles(edf, level)?;
+                        quantiles.insert(pt.m, (edf, q));
+                        q
+                    }
+                };
+                interval_of(pt.avar, edf, q)
+            },
         );
         Ok(AllanVariance {
             estimator: Estimator::Overlapping,
@@ -265,10 +294,12 @@ impl GrowingCurve {
         })
     }
 
-    /// Forgets every noise type identified, so that the next [`Self::curve`] identifies
-    /// each on all its averages (as the batch analysis does).
+    /// Forgets every noise type identified and interval quantile computed, so that the next
+    /// [`Self::curve`] identifies each on all its averages and computes each interval anew
+    /// (as the batch analysis does).
     pub fn refresh_noise_types(&mut self) {
         self.ids.clear();
+        self.quantiles.clear();
     }
 }
 
