@@ -13,7 +13,7 @@ fn main() -> ExitCode {
     let args = cli::Cli::parse();
     let result = match args.command {
         Some(command) => cli::run(command),
-        None => app::run_window(args.files, args.screenshot, args.timing),
+        None => app::run_window(args.files, args.follow, args.screenshot, args.timing),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

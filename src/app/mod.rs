@@ -43,7 +43,12 @@ pub struct AllanApp {
 impl AllanApp {
     /// The app with `files` opened (none: the last session if `restore`, else the sample
     /// unit).
-    pub fn new(cc: &eframe::CreationContext<'_>, files: Vec<PathBuf>, restore: bool) -> Self {
+    pub fn new(
+        cc: &eframe::CreationContext<'_>,
+        files: Vec<PathBuf>,
+        follow: Option<PathBuf>,
+        restore: bool,
+    ) -> Self {
         let mut settings: Settings = cc
             .storage
             .and_then(|s| eframe::get_value(s, SETTINGS_KEY))
@@ -56,7 +61,15 @@ impl AllanApp {
         let mut model = Model::new(settings);
         let ctx = cc.egui_ctx.clone();
         model.set_wake(move || ctx.request_repaint());
-        open_initial(&mut model, files, session);
+        match follow {
+            // A recording to follow: the import dialog on it, nothing else opened.
+            Some(path) if files.is_empty() => model.apply(Command::FollowFile(path)),
+            Some(path) => {
+                open_initial(&mut model, files, session);
+                model.apply(Command::FollowFile(path));
+            }
+            None => open_initial(&mut model, files, session),
+        }
         Self {
             studio: Studio::new(model),
         }
@@ -108,6 +121,7 @@ impl eframe::App for AllanApp {
 /// Opens the window (blocking until it closes).
 pub fn run_window(
     files: Vec<PathBuf>,
+    follow: Option<PathBuf>,
     screenshot: Option<PathBuf>,
     timing: bool,
 ) -> anyhow::Result<()> {
@@ -135,7 +149,7 @@ pub fn run_window(
         options,
         Box::new(move |cc| {
             let restore = screenshot.is_none();
-            let mut app = AllanApp::new(cc, files, restore);
+            let mut app = AllanApp::new(cc, files, follow, restore);
             app.studio.screenshot.window_png = screenshot;
             app.studio.timing.print = timing;
             Ok(Box::new(ScreenshotExit { app, flag }))

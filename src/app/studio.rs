@@ -98,6 +98,10 @@ impl Studio {
         let start = std::time::Instant::now();
         self.model.poll();
         let ctx = ui.ctx().clone();
+        // A followed recording is looked at again when its next step is due.
+        if let Some(wait) = self.model.tick(std::time::Instant::now()) {
+            ctx.request_repaint_after(wait);
+        }
         let mut actions = UICommand::pressed(&ctx);
         let mut commands = std::mem::take(&mut self.pending);
         let dropped: Vec<PathBuf> = ctx.input(|i| {
@@ -268,6 +272,7 @@ impl Studio {
     fn action(&mut self, a: UICommand, out: &mut Vec<Command>) {
         match a {
             UICommand::Open => self.browser.open(out),
+            UICommand::Follow => self.browser.follow(out),
             UICommand::ExportTable => {
                 let filters = [
                     ("CSV (long layout)", "csv"),

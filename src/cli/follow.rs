@@ -19,10 +19,6 @@ use super::analyze::{AnalyzeArgs, Format, Settings, analyze_file};
 use super::analyze_json::{JsonFollow, JsonTarget, json_line};
 use super::output::ChannelResult;
 
-/// The targets a followed recording is judged by when none are given: B within 10 %, K
-/// within 20 % (docs/method.md's planner example).
-pub const DEFAULT_TARGETS: [(Term, f64); 2] = [(Term::B, 0.1), (Term::K, 0.2)];
-
 #[derive(Debug, Args)]
 pub struct FollowArgs {
     /// Follow a recording still being written (text or raw binary): one JSON line an update
@@ -38,7 +34,7 @@ pub struct FollowArgs {
     pub every: f64,
     /// With --follow: a target TERM=U for a coefficient's relative uncertainty, e.g. B=0.1
     /// or K=20% (repeat for several; default B=0.1 and K=0.2).
-    #[arg(long = "target", value_parser = super::plan::parse_target, requires = "follow")]
+    #[arg(long = "target", value_parser = allan_core::plan::parse_target, requires = "follow")]
     pub targets: Vec<(Term, f64)>,
 }
 
@@ -66,7 +62,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         }
     }
     let targets: Vec<(Term, f64)> = if f.targets.is_empty() {
-        DEFAULT_TARGETS.to_vec()
+        allan_core::plan::DEFAULT_TARGETS.to_vec()
     } else {
         f.targets.clone()
     };
@@ -79,8 +75,9 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         text: settings.text.clone(),
         columns: a.columns.clone(),
         kind: a.input,
-        scale: a.scale,
+        scales: vec![a.scale],
         dt_s: a.dt,
+        fallback_dt_s: None,
         analysis: settings.analysis.clone(),
     };
     let mut growing = Growing::open(path, spec)?;

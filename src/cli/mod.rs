@@ -31,6 +31,10 @@ pub struct Cli {
     /// Data files or unit files (.toml) to open in the window; none opens the bundled
     /// sample unit.
     pub files: Vec<std::path::PathBuf>,
+    /// A recording a logger is still writing, to follow in the window: the import dialog
+    /// opens on it, then its curves, fits, spectrum and table update as rows arrive.
+    #[arg(long, value_name = "PATH")]
+    pub follow: Option<std::path::PathBuf>,
     /// Writes a PNG of the window once the analysis is shown, then exits (smoke tests,
     /// README figures).
     #[arg(long, value_name = "PATH")]

@@ -19,7 +19,7 @@ pub struct PlanArgs {
     levels: super::args::Levels,
     /// A target: a term letter and its relative standard uncertainty, e.g. `B=0.1` (B
     /// within 10 %); repeat for several.
-    #[arg(long = "target", value_parser = parse_target)]
+    #[arg(long = "target", value_parser = allan_core::plan::parse_target)]
     targets: Vec<(Term, f64)>,
     /// Also give the uncertainty of a record of this many samples (e.g. the run you have).
     #[arg(long)]
@@ -33,29 +33,6 @@ pub struct PlanArgs {
     /// Reliability bound of the points the fit uses.
     #[arg(long, default_value_t = 0.1)]
     max_error: f64,
-}
-
-pub(super) fn parse_target(s: &str) -> Result<(Term, f64), String> {
-    let (letter, value) = s
-        .split_once('=')
-        .ok_or_else(|| format!("'{s}' is not TERM=UNCERTAINTY, e.g. B=0.1"))?;
-    let set: allan_core::TermSet = letter.parse()?;
-    let [term] = set.iter().collect::<Vec<_>>()[..] else {
-        return Err(format!("'{letter}' is not one term letter of QNBKR"));
-    };
-    let u: f64 = value
-        .trim()
-        .trim_end_matches('%')
-        .parse()
-        .map_err(|_| format!("'{value}' is not a number"))?;
-    Ok((
-        term,
-        if value.trim().ends_with('%') {
-            u / 100.0
-        } else {
-            u
-        },
-    ))
 }
 
 pub fn run(a: &PlanArgs) -> anyhow::Result<()> {

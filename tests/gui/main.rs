@@ -7,6 +7,7 @@ mod common;
 mod arrival;
 mod bag_window;
 mod cancel;
+mod follow;
 mod import;
 mod import_dialog;
 mod import_steps;

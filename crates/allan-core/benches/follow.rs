@@ -153,8 +153,9 @@ fn bench(c: &mut Criterion) {
         text: TextOptions::default(),
         columns: Vec::new(),
         kind: SampleKind::Rate,
-        scale: 1.0,
+        scales: Vec::new(),
         dt_s: None,
+        fallback_dt_s: None,
         analysis: options.clone(),
     };
     let mut growing = Growing::open(&path, spec).unwrap();

@@ -310,3 +310,45 @@ pub fn target_status_with(
         })
         .collect()
 }
+
+/// A target `TERM=U`: a term letter and a relative standard uncertainty, as a fraction
+/// (`B=0.1`) or in per cent (`K=20%`).
+pub fn parse_target(s: &str) -> Result<(Term, f64), String> {
+    let (letter, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("'{s}' is not TERM=UNCERTAINTY, e.g. B=0.1"))?;
+    let set: crate::model::TermSet = letter.parse()?;
+    let [term] = set.iter().collect::<Vec<_>>()[..] else {
+        return Err(format!("'{letter}' is not one term letter of QNBKR"));
+    };
+    let u: f64 = value
+        .trim()
+        .trim_end_matches('%')
+        .parse()
+        .map_err(|_| format!("'{value}' is not a number"))?;
+    Ok((
+        term,
+        if value.trim().ends_with('%') {
+            u / 100.0
+        } else {
+            u
+        },
+    ))
+}
+
+/// Targets separated by spaces or commas (`B=10% K=20%`); each in (0, 1).
+pub fn parse_targets(s: &str) -> Result<Vec<(Term, f64)>, String> {
+    let targets = s
+        .split(|c: char| c.is_whitespace() || c == ',' || c == ';')
+        .filter(|t| !t.is_empty())
+        .map(parse_target)
+        .collect::<Result<Vec<_>, _>>()?;
+    if let Some(&(t, u)) = targets.iter().find(|(_, u)| !(*u > 0.0 && *u < 1.0)) {
+        return Err(PlanError::Target(t, u).to_string());
+    }
+    Ok(targets)
+}
+
+/// The targets a followed recording is judged by when none are given: B within 10 %, K
+/// within 20 % (the planner's example, docs/method.md).
+pub const DEFAULT_TARGETS: [(Term, f64); 2] = [(Term::B, 0.1), (Term::K, 0.2)];

@@ -131,8 +131,9 @@ fn spec() -> FollowSpec {
         text: TextOptions::default(),
         columns: Vec::new(),
         kind: SampleKind::Rate,
-        scale: 1.0,
+        scales: Vec::new(),
         dt_s: None,
+        fallback_dt_s: None,
         analysis: AnalysisOptions::default(),
     }
 }

@@ -66,6 +66,19 @@ pub fn preview_files(
     }
 }
 
+/// Previews recordings still being written (their first whole lines; a half-written last
+/// line is no error) for the import dialog of a recording to follow.
+pub fn preview_growing_files(
+    paths: Vec<PathBuf>,
+    text: TextOptions,
+) -> impl FnOnce(&Context) -> Result<PerFile<Preview>, WorkerError> + Send + 'static {
+    move |ctx| {
+        let read =
+            |p: &PathBuf| allan_core::load::preview_growing(p, &text).map_err(|e| e.to_string());
+        Ok(each_file(ctx, &paths, "previewing", read))
+    }
+}
+
 /// The topics of each ROS bag of `paths` (one pass over each).
 pub fn bag_topics(
     paths: Vec<PathBuf>,

@@ -14,6 +14,7 @@
 //! Nothing here knows about egui.
 
 pub mod envelope;
+pub mod follow;
 pub mod jobs;
 mod output;
 mod worker;

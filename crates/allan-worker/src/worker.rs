@@ -33,6 +33,8 @@ pub enum Slot {
     Stationarity,
     /// A file the window exports (each its own).
     Export(u64),
+    /// A step of a followed recording: (source).
+    Follow(u64),
 }
 
 /// Why a job gave no result.

@@ -45,8 +45,15 @@ const NOT_SHOWN: Duration = Duration::from_millis(150);
 
 /// The in-app browser's state.
 enum Mode {
-    Open { selected: Vec<PathBuf> },
-    Save { name: String, purpose: SaveFor },
+    /// Files to open; with `follow`, the one recording to follow.
+    Open {
+        selected: Vec<PathBuf>,
+        follow: bool,
+    },
+    Save {
+        name: String,
+        purpose: SaveFor,
+    },
 }
 
 /// A folder's entries (folders first, then files, each by name), read once per visit.
@@ -141,6 +148,30 @@ impl FileBrowser {
         }
         self.start(Mode::Open {
             selected: Vec::new(),
+            follow: false,
+        });
+    }
+
+    /// A recording to follow as it grows (one file).
+    pub fn follow(&mut self, out: &mut Vec<Command>) {
+        if !self.fallback {
+            let started = Instant::now();
+            if let Some(path) = rfd::FileDialog::new()
+                .set_title("Follow a recording a logger is still writing")
+                .add_filter("data", &["csv", "txt", "dat", "bin"])
+                .add_filter("all files", &["*"])
+                .pick_file()
+            {
+                out.push(Command::FollowFile(path));
+                return;
+            }
+            if !self.no_desktop(started) {
+                return;
+            }
+        }
+        self.start(Mode::Open {
+            selected: Vec::new(),
+            follow: true,
         });
     }
 
@@ -182,6 +213,7 @@ impl FileBrowser {
         };
         let mut close = false;
         let title = match mode {
+            Mode::Open { follow: true, .. } => "Follow a recording",
             Mode::Open { .. } => "Open files",
             Mode::Save { .. } => "Save as",
         };
@@ -230,10 +262,13 @@ impl FileBrowser {
                                 continue;
                             }
                             match mode {
-                                Mode::Open { selected } => {
+                                Mode::Open { selected, follow } => {
                                     let mut on = selected.contains(p);
                                     if ui.checkbox(&mut on, &name).changed() {
                                         if on {
+                                            if *follow {
+                                                selected.clear();
+                                            }
                                             selected.push(p.clone());
                                         } else {
                                             selected.retain(|s| s != p);
@@ -251,7 +286,19 @@ impl FileBrowser {
                     });
                 ui.separator();
                 ui.horizontal(|ui| match mode {
-                    Mode::Open { selected } => {
+                    Mode::Open {
+                        selected,
+                        follow: true,
+                    } => {
+                        if ui
+                            .add_enabled(selected.len() == 1, egui::Button::new("Follow"))
+                            .clicked()
+                        {
+                            out.push(Command::FollowFile(selected.remove(0)));
+                            close = true;
+                        }
+                    }
+                    Mode::Open { selected, .. } => {
                         let label = match selected.len() {
                             1 => "Open 1 file".to_owned(),
                             n => format!("Open {n} files"),

@@ -22,6 +22,8 @@ use crate::app::panels::steps_form::StepsForm;
 struct Edit {
     request: u64,
     replace: Option<u64>,
+    /// The file is to be followed as it grows (Analyse becomes Follow).
+    follow: bool,
     spec: ImportSpec,
     /// What was guessed from `previews`: the user's choices are what `spec` has otherwise.
     guessed: ImportSpec,
@@ -71,7 +73,12 @@ impl ImportDialog {
             }
         }
         let default_dt_s = model.settings.file_dt_s;
-        egui::Window::new("Import data files")
+        let title = if edit.follow {
+            "Follow a recording"
+        } else {
+            "Import data files"
+        };
+        egui::Window::new(title)
             .id(egui::Id::unique("import"))
             .collapsible(false)
             .default_size([980.0, 660.0])
@@ -109,6 +116,7 @@ impl Edit {
         Self {
             request: req.id,
             replace: req.replace,
+            follow: req.follow,
             limits: spec
                 .columns
                 .iter()
@@ -245,7 +253,23 @@ impl Edit {
             .unwrap_or_else(|| "the files are being read again".into());
         ui.horizontal(|ui| {
             let ok = problem.is_none() && !self.rereading;
-            if ui
+                        if self.follow {
+                // Read as written: the steps are for the finished file.
+                let ok = ok && self.spec.preprocess == Default::default();
+                let why = if self.spec.preprocess == Default::default() {
+                    why.clone()
+                } else {
+                    "a recording is followed as it is written: take the preprocessing steps out (they apply to the finished file)".into()
+                };
+                if ui
+                    .add_enabled(ok, egui::Button::new("Follow"))
+                    .on_hover_text("Follow the file as it grows: the curves, fits, spectrum and table update as rows arrive")
+                    .on_disabled_hover_text(&why)
+                    .clicked()
+                {
+                    out.push(Command::Follow(self.spec.clone()));
+                }
+            } else if ui
                 .add_enabled(ok, egui::Button::new("Analyse"))
                 .on_hover_text("Open the files as the runs of this unit")
                 .on_disabled_hover_text(&why)

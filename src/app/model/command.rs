@@ -42,6 +42,14 @@ pub enum Command {
     Reopen(crate::app::model::import_spec::SessionSource),
     /// Close the import dialog, opening nothing.
     CancelImport,
+    /// Preview a recording still being written for the import dialog, to follow it.
+    FollowFile(PathBuf),
+    /// Follow a recording as the import dialog set it up (one file).
+    Follow(crate::app::model::import_spec::ImportSpec),
+    /// Stop following a unit's recording (its file is analysed once more, whole).
+    StopFollowing(u64),
+    /// The targets of followed recordings, e.g. `B=10% K=20%`.
+    SetTargets(String),
     /// Read the import dialog's files again (on the worker) with a layout the user chose.
     RereadImport {
         request: u64,
@@ -166,6 +174,7 @@ impl Command {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, strum::EnumIter)]
 pub enum UICommand {
     Open,
+    Follow,
     ExportTable,
     ExportCurves,
     ExportPlot,
@@ -195,6 +204,10 @@ impl UICommand {
             Self::Open => (
                 "Open…",
                 "Open unit files (.toml), data files (each a run of one unit) or a session (.json)",
+            ),
+            Self::Follow => (
+                "Follow a recording…",
+                "Analyse a data file a logger is still writing: its curves, fits, spectrum and table update as rows arrive, with the time each target still needs",
             ),
             Self::ExportTable => (
                 "Export table…",
@@ -301,7 +314,7 @@ impl UICommand {
                 Modifiers::COMMAND.plus(Modifiers::SHIFT),
                 Key::R,
             )),
-            Self::ExportImuConfig => None,
+            Self::ExportImuConfig | Self::Follow => None,
             Self::SaveSession => cmd(Key::S),
             Self::Settings => cmd(Key::Comma),
             Self::ToggleTheme => cmd(Key::D),

@@ -26,6 +26,8 @@ pub struct ImportRequest {
     pub prefill: Option<ImportSpec>,
     /// The last re-read of the files with a layout the dialog chose.
     pub reread: Option<Reread>,
+    /// The file is to be followed as it grows (File > Follow a recording…).
+    pub follow: bool,
 }
 
 /// The files of a request read again with another separator, decimal comma or header.
@@ -68,6 +70,7 @@ pub fn request(
         replace,
         prefill,
         reread: None,
+        follow: false,
     });
     (request, errors)
 }
@@ -95,7 +98,10 @@ pub fn on_previews(
     match result {
         Ok(results) => {
             let prefill = job.prefill.map(|p| *p);
-            let (new, errors) = request(id, results, job.replace, prefill, remembered);
+            let (mut new, errors) = request(id, results, job.replace, prefill, remembered);
+            if let Some(r) = new.as_mut() {
+                r.follow = job.follow;
+            }
             if new.is_some() {
                 *open = new;
             }

@@ -7,6 +7,7 @@
 
 pub(crate) mod bags;
 pub mod command;
+pub mod follow;
 pub(crate) mod import;
 pub(crate) mod import_carry;
 pub mod import_spec;
@@ -52,6 +53,8 @@ pub struct Model {
     pub import: Option<ImportRequest>,
     /// Bags waiting for the bag dialog's choice of topic.
     pub bag: Option<BagRequest>,
+    /// The recordings followed as they grow, by source.
+    pub follows: follow::Follows,
     next_source: u64,
 }
 
@@ -66,6 +69,7 @@ impl Model {
             selected: None,
             import: None,
             bag: None,
+            follows: follow::Follows::new(),
             next_source: 1,
         }
     }
@@ -170,12 +174,14 @@ impl Model {
             Message::Written(path, result) => {
                 self.written(&path, result.map_err(|e| e.to_string()));
             }
+            Message::Followed(id, result) => self.on_followed(id, result),
             Message::Fitted(c, result) => {
                 if let Some(s) = self.source_mut(c.source) {
                     let fits = result.map(MethodFits::from_fits);
                     s.fits
                         .insert((c.run, c.channel), fits.map_err(|e| e.to_string()));
                 }
+                self.follow_targets(c);
                 // The table's values as soon as the unit's last fit is in.
                 self.rebuild_reports(Some(c.source));
             }
@@ -216,6 +222,8 @@ impl Model {
         match command {
             Command::Open(paths) => self.open(paths),
             Command::Close(id) => {
+                self.follows.remove(&id);
+                self.jobs.stop_following(id);
                 self.sources.retain(|s| s.id != id);
                 self.jobs.drop_source(id);
                 if self.selected.is_some_and(|c| c.source == id) {
@@ -268,6 +276,22 @@ impl Model {
                 self.submit_open(spec.files.clone(), replace, Some(spec), steps);
             }
             Command::CancelImport => self.import = None,
+            Command::FollowFile(path) => self.jobs.preview_follow(path),
+            Command::Follow(spec) => {
+                if let Some(first) = self
+                    .import
+                    .take()
+                    .and_then(|r| r.previews.into_iter().next())
+                {
+                    import::remember(&mut self.settings.imports, &first, &spec);
+                }
+                self.start_following(spec);
+            }
+            Command::StopFollowing(id) => self.stop_following(id),
+            Command::SetTargets(text) => {
+                self.settings.follow_targets = text;
+                self.retarget();
+            }
             Command::Reopen(s) => self.submit_open(s.files, None, s.import, s.steps),
             Command::Stationarity(id) => {
                 if let Some(i) = self.sources.iter().position(|s| s.id == id.source) {
@@ -299,7 +323,10 @@ impl Model {
                 request,
                 files,
                 text,
-            } => self.jobs.reread(request, files, text),
+            } => {
+                let growing = self.import.as_ref().is_some_and(|r| r.follow);
+                self.jobs.reread(request, files, text, growing);
+            }
             Command::EditImport(id) => {
                 let import = self.source(id).and_then(|s| {
                     let mut spec = s.import.clone()?;

@@ -229,6 +229,13 @@ pub struct Settings {
     pub figure: FigureOptions,
     /// What File > Export IMU config writes.
     pub vio: VioSettings,
+    /// The targets a followed recording is judged by, e.g. `B=10% K=20%`.
+    pub follow_targets: String,
+}
+
+/// The targets of a followed recording when none are set: B within 10 %, K within 20 %.
+pub fn default_targets() -> Vec<(allan_core::model::Term, f64)> {
+    allan_core::plan::DEFAULT_TARGETS.to_vec()
 }
 
 /// The IMU config export's target, axes rule and inflation.
@@ -267,6 +274,7 @@ impl Default for Settings {
             imports: Vec::new(),
             figure: FigureOptions::default(),
             vio: VioSettings::default(),
+            follow_targets: "B=10% K=20%".into(),
         }
     }
 }

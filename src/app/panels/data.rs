@@ -16,6 +16,8 @@ use crate::app::widgets::{elided, format_value};
 pub struct DataPanel {
     /// Only channels whose name contains this (any case) are listed.
     filter: String,
+    /// A followed unit's state and targets.
+    follow: crate::app::panels::follow::FollowStrip,
 }
 
 impl DataPanel {
@@ -90,6 +92,7 @@ impl DataPanel {
                     ui.add(egui::Label::new(egui::RichText::new(dt).weak()).wrap())
                         .on_hover_text("The sample interval of the runs and where it came from");
                 }
+                self.follow.ui(ui, model, s, &mut out);
                 for (c, spec) in s.unit.spec.channels.iter().enumerate() {
                     if !spec.name.to_lowercase().contains(&wanted) {
                         continue;

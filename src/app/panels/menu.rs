@@ -23,7 +23,7 @@ impl MenuBar {
         let mut out = Vec::new();
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
-                for c in [UICommand::Open] {
+                for c in [UICommand::Open, UICommand::Follow] {
                     if c.menu_button(ui) {
                         actions.push(c);
                     }

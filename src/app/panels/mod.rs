@@ -3,6 +3,7 @@
 
 pub(crate) mod data;
 pub(crate) mod fit_panel;
+pub(crate) mod follow;
 pub(crate) mod menu;
 pub(crate) mod preprocess;
 pub(crate) mod results;

@@ -66,6 +66,14 @@ impl ResultsPanel {
                             .weak(),
                         );
                     }
+                                        Some((_, k)) if *k == key && model.follows.contains_key(&s.id) => {
+                        ui.label(
+                            RichText::new(
+                                "following · the fits of the record so far, made again as it grows · targets from each channel's MPO fit",
+                            )
+                            .weak(),
+                        );
+                    }
                     Some((_, k)) if *k == key && s.provisional => {
                         crate::app::widgets::busy(ui);
                         ui.label(
@@ -95,7 +103,10 @@ impl ResultsPanel {
                     ui.colored_label(ui.visuals().error_fg_color, e);
                 }
                 Some((Ok(r), _)) => {
-                    ui.push_id(s.id, |ui| table_ui(ui, s, r, height, self.limits_only));
+                    let targets = model.follows.get(&s.id).map(|f| &f.targets);
+                    ui.push_id(s.id, |ui| {
+                        table_ui(ui, s, r, height, self.limits_only, targets);
+                    });
                 }
             }
         }
@@ -128,7 +139,16 @@ fn rows(r: &Report, channel: usize) -> Vec<(Term, Row<'_>)> {
         .collect()
 }
 
-fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only: bool) {
+/// The table of `s`; with `targets` (a followed unit's, by channel) a last column marks
+/// each target met or says what it still needs.
+fn table_ui(
+    ui: &mut egui::Ui,
+    s: &Source,
+    r: &Report,
+    height: f32,
+    limits_only: bool,
+    targets: Option<&std::collections::HashMap<usize, Vec<allan_core::plan::TargetStatus>>>,
+) {
     let runs = s.runs();
     let m = |i: usize| r.methods.get(i).map_or("", |m| m.label());
     let body: Vec<(usize, Term, Row<'_>)> = (0..r.unit.channels.len())
@@ -145,7 +165,7 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
     // The verdict beside the mean (read first), the runs last; wider than the panel, the
     // table scrolls sideways.
     egui::ScrollArea::horizontal().show(ui, |ui| {
-    TableBuilder::new(ui)
+    let mut table = TableBuilder::new(ui)
         .striped(true)
         .resizable(true)
         .min_scrolled_height(height)
@@ -154,12 +174,15 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
         .column(Column::auto().at_least(150.0))
         .column(Column::auto().at_least(110.0))
         .column(Column::auto().at_least(110.0))
-        .column(Column::auto().at_least(60.0))
+                .column(Column::auto().at_least(60.0))
         .column(Column::auto().at_least(90.0))
+        .columns(Column::auto().at_least(150.0), usize::from(targets.is_some()))
         .column(Column::auto().at_least(70.0))
         .column(Column::auto().at_least(60.0))
-        .columns(Column::auto().at_least(60.0), runs.saturating_sub(1))
-        .column(Column::remainder().at_least(60.0))
+                .columns(Column::auto().at_least(60.0), runs.saturating_sub(1));
+        table = table.column(Column::remainder().at_least(60.0));
+    let dt_s = s.unit.runs.first().map_or(f64::NAN, |run| run.dt_s);
+    table
         .header(LINE_H, |mut h| {
             let head = |h: &mut egui_extras::TableRow<'_, '_>, text: String, tip: &str| {
                 h.col(|ui| {
@@ -176,7 +199,10 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
                 head(&mut h, format!("{} mean", m(0)), "Mean over the runs (no bootstrap: Settings, bootstrap refits)");
             }
             head(&mut h, "limit".into(), "Datasheet limit (not more than), from the unit file");
-            head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
+                        head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
+            if targets.is_some() {
+                head(&mut h, "target".into(), "The relative uncertainty wanted of the term: met, or the uncertainty predicted now and the time still needed (from the MPO fit of the record so far)");
+            }
             head(&mut h, format!("{} mean", m(1)), "The other method's mean over the runs (* not resolved in some runs, ! its fit misses its points)");
             head(&mut h, "spread".into(), "Standard deviation between the runs");
             // Where the run files' names differ stays in view.
@@ -189,9 +215,9 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
                     short_head.push('…');
                 }
                 let short = short_head;
-                head(&mut h, format!("{} {short}", m(0)), &format!("{name}: this run's fitted value"));
+                                head(&mut h, format!("{} {short}", m(0)), &format!("{name}: this run's fitted value"));
             }
-        })
+                    })
         .body(|mut tb| {
             for (c, t, row) in &body {
                 tb.row(18.0, |mut ui_row| {
@@ -201,6 +227,19 @@ fn table_ui(ui: &mut egui::Ui, s: &Source, r: &Report, height: f32, limits_only:
                         Row::Fitted { entry, other } => fitted_cells(entry, *other, s.provisional),
                         Row::Off { limit, unit } => off_cells(*limit, unit, runs),
                     });
+                                        let target = targets.map(|by_channel| {
+                        by_channel
+                            .get(c)
+                            .and_then(|ts| ts.iter().find(|x| x.term == *t))
+                            .map_or((RichText::new(""), None), |x| {
+                                crate::app::panels::follow::target_cell(x, dt_s)
+                            })
+                    });
+                                        // The target beside the verdict (unit, mean, limit, verdict come first).
+                    let mut cells = cells;
+                    if let Some(t) = target {
+                        cells.insert(cells.len().min(4), t);
+                    }
                     for (text, tip) in [(name, None), (term, None)].into_iter().chain(cells) {
                         ui_row.col(|ui| {
                             let l = ui.label(text);

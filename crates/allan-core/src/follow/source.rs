@@ -17,10 +17,47 @@ pub struct FollowSpec {
     /// Channels by name or 1-based number (empty: all).
     pub columns: Vec<String>,
     pub kind: SampleKind,
-    pub scale: f64,
+    /// The scale factor of each channel in order (physical units per code); a channel
+    /// beyond the list takes its last entry, an empty list 1.
+    pub scales: Vec<f64>,
     /// The sample interval given; else the time column's.
     pub dt_s: Option<f64>,
+    /// The interval of a file without a time column when none is given.
+    pub fallback_dt_s: Option<f64>,
     pub analysis: AnalysisOptions,
+}
+
+impl FollowSpec {
+    /// The scale factor of channel `k`.
+    pub fn scale(&self, k: usize) -> f64 {
+        self.scales
+            .get(k)
+            .or(self.scales.last())
+            .copied()
+            .unwrap_or(1.0)
+    }
+
+    /// How the run `run` of `unit` is followed: its format, columns, input, scales and
+    /// intervals (its preprocessing is not applied: a recording is followed as written).
+    pub fn of_unit(
+        unit: &crate::unit::UnitSpec,
+        run: usize,
+        analysis: &AnalysisOptions,
+    ) -> (PathBuf, Self) {
+        (
+            unit.runs[run].clone(),
+            Self {
+                format: unit.format.clone(),
+                text: unit.text.clone(),
+                columns: unit.channels.iter().map(|c| c.column.clone()).collect(),
+                kind: unit.input,
+                scales: unit.channels.iter().map(|c| c.scale).collect(),
+                dt_s: unit.dt_s,
+                fallback_dt_s: unit.fallback_dt_s,
+                analysis: analysis.clone(),
+            },
+        )
+    }
 }
 
 /// Why a followed recording cannot be analysed.
@@ -40,6 +77,8 @@ pub enum FollowError {
 pub struct Update {
     /// Samples added to each channel (after the last restart, if any).
     pub added: usize,
+    /// Those samples, per channel (as read, before the scale factor).
+    pub values: Vec<Vec<f64>>,
     /// The file was cut or replaced, and followed again from its start.
     pub restarted: Vec<Restart>,
 }
@@ -60,8 +99,8 @@ impl Growing {
     pub fn open(path: &Path, spec: FollowSpec) -> Result<Self, FollowError> {
         let tail = Tail::open(path)?;
         let rows = GrowingRows::new(path, &spec.format, &spec.text, &spec.columns)?;
-        if let Some(dt) = spec.dt_s {
-            GrowingCurve::new(spec.kind, dt, spec.scale, &spec.analysis).map_err(|source| {
+        if let Some(dt) = spec.dt_s.or(spec.fallback_dt_s) {
+            GrowingCurve::new(spec.kind, dt, spec.scale(0), &spec.analysis).map_err(|source| {
                 FollowError::Analysis {
                     path: path.to_path_buf(),
                     source,
@@ -93,7 +132,7 @@ impl Growing {
         loop {
             match self.tail.poll(&mut self.pending)? {
                 Poll::Grew(n) => {
-                    update.added += self.decode(false)?;
+                    self.decode(false, &mut update)?;
                     if n < POLL_MAX_BYTES {
                         break;
                     }
@@ -114,33 +153,32 @@ impl Growing {
             }
         }
         if at_end && self.curves.is_empty() {
-            update.added += self.decode(true)?;
+            self.decode(true, &mut update)?;
         }
         Ok(update)
     }
 
-    /// Decodes the pending bytes into the curves; returns the samples added.
-    fn decode(&mut self, at_end: bool) -> Result<usize, FollowError> {
+    /// Decodes the pending bytes into the curves and `update`.
+    fn decode(&mut self, at_end: bool, update: &mut Update) -> Result<(), FollowError> {
         let new = self.rows.decode(&mut self.pending, at_end)?;
         let Some(names) = self.rows.names() else {
-            return Ok(0);
+            return Ok(());
         };
         let added = new.first().map_or(0, Vec::len);
         if added == 0 {
-            return Ok(0);
+            return Ok(());
         }
         let path = self.tail.path().to_path_buf();
         let analysis = |source| FollowError::Analysis {
             path: path.clone(),
             source,
         };
-        let dt = self.spec.dt_s.or_else(|| self.rows.time_interval_s());
+        let dt = self.dt_s();
         if self.curves.is_empty() {
             let dt = dt.ok_or_else(|| LoadError::NoInterval { path: path.clone() })?;
+            let spec = &self.spec;
             self.curves = (0..names.len())
-                .map(|_| {
-                    GrowingCurve::new(self.spec.kind, dt, self.spec.scale, &self.spec.analysis)
-                })
+                .map(|k| GrowingCurve::new(spec.kind, dt, spec.scale(k), &spec.analysis))
                 .collect::<Result<_, _>>()
                 .map_err(analysis)?;
         }
@@ -150,7 +188,15 @@ impl Growing {
             }
             curve.extend(values);
         }
-        Ok(added)
+        update.added += added;
+        if update.values.is_empty() {
+            update.values = new;
+        } else {
+            for (all, more) in update.values.iter_mut().zip(new) {
+                all.extend(more);
+            }
+        }
+        Ok(())
     }
 
     /// The channels' names (empty until the first rows are read).
@@ -166,9 +212,13 @@ impl Growing {
         self.curves.first().map_or(0, GrowingCurve::samples)
     }
 
-    /// The sample interval in use.
+    /// The sample interval in use: the one given, else the time column's, else the
+    /// fallback.
     pub fn dt_s(&self) -> Option<f64> {
-        self.spec.dt_s.or_else(|| self.rows.time_interval_s())
+        self.spec
+            .dt_s
+            .or_else(|| self.rows.time_interval_s())
+            .or(self.spec.fallback_dt_s)
     }
 
     /// Bytes read of the file.

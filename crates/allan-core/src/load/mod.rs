@@ -21,7 +21,9 @@ use std::path::Path;
 
 pub use binary::{BinaryFormat, SampleType};
 pub use growing::GrowingRows;
-pub use preview::{ColumnSurvey, PREVIEW_ROWS, Preview, preview};
+pub use preview::{
+    ColumnSurvey, GROWING_HEAD_BYTES, PREVIEW_ROWS, Preview, preview, preview_growing,
+};
 pub use time::{TimeSurvey, survey_times};
 pub use types::{
     Column, Delimiter, DtSource, Gap, LoadError, Progress, Table, TextOptions, gaps_of,

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use super::rows::split;
-use super::text::{Rows, first_lines, read_rows, sniff};
+use super::text::{Rows, first_lines, read_head_rows, read_rows, sniff};
 pub use super::time::TimeSurvey;
 use super::time::survey_times;
 use super::types::{Delimiter, LoadError, TextOptions};
@@ -48,6 +48,19 @@ pub struct Preview {
 /// Looks at the text file `path` as `opts` would read it (gaps and backward steps are
 /// listed, not refused).
 pub fn preview(path: &Path, opts: &TextOptions) -> Result<Preview, LoadError> {
+    preview_of(path, opts, None)
+}
+
+/// Bytes of a file still being written that [`preview_growing`] looks at.
+pub const GROWING_HEAD_BYTES: u64 = 4 << 20;
+
+/// [`preview`] of a file a logger is still writing: its whole lines among the first
+/// [`GROWING_HEAD_BYTES`] (a half-written last line is left out, not an error).
+pub fn preview_growing(path: &Path, opts: &TextOptions) -> Result<Preview, LoadError> {
+    preview_of(path, opts, Some(GROWING_HEAD_BYTES))
+}
+
+fn preview_of(path: &Path, opts: &TextOptions, head: Option<u64>) -> Result<Preview, LoadError> {
     if super::check_kind(path)?.is_dir() {
         return Err(LoadError::Directory {
             path: path.to_path_buf(),
@@ -71,7 +84,10 @@ pub fn preview(path: &Path, opts: &TextOptions) -> Result<Preview, LoadError> {
         times,
         time_lines,
         header: names,
-    } = read_rows(path, opts, &[], None)?;
+    } = match head {
+        Some(bytes) => read_head_rows(path, opts, bytes)?,
+        None => read_rows(path, opts, &[], None)?,
+    };
     let rows = table
         .columns
         .first()

@@ -119,6 +119,26 @@ pub(super) fn read_rows(
     columns: &[String],
     progress: Option<&Progress>,
 ) -> Result<Rows, LoadError> {
+    read_rows_from(path, opts, columns, progress, None)
+}
+
+/// The rows of the whole lines among the first `max_bytes` of a file still being written
+/// (a half-written last line is left out), every channel read.
+pub(super) fn read_head_rows(
+    path: &Path,
+    opts: &TextOptions,
+    max_bytes: u64,
+) -> Result<Rows, LoadError> {
+    read_rows_from(path, opts, &[], None, Some(max_bytes))
+}
+
+fn read_rows_from(
+    path: &Path,
+    opts: &TextOptions,
+    columns: &[String],
+    progress: Option<&Progress>,
+    head: Option<u64>,
+) -> Result<Rows, LoadError> {
     let pb = || path.to_path_buf();
     // Large files are read in blocks, then parsed on all threads (`parallel.rs`); the
     // progress is that of the parse, or of the decoding for a compressed file.
@@ -128,7 +148,7 @@ pub(super) fn read_rows(
     // Text compresses about fourfold; a compressed file is judged by its text's size.
     let size = std::fs::metadata(path).map_or(0, |m| m.len());
     let big = size * if gz { 4 } else { 1 } >= PARALLEL_BYTES;
-    let parallel = big && cfg!(feature = "parallel");
+    let parallel = big && cfg!(feature = "parallel") && head.is_none();
     let quiet = |_: u64, _: u64| {};
     let read_progress = progress.map(|p| Progress {
         report: &quiet,
@@ -140,7 +160,22 @@ pub(super) fn read_rows(
     } else {
         (progress, read_progress.as_ref())
     };
-    let mut reader = open(path, stream_progress)?;
+    let mut reader = match head {
+        Some(max) => {
+            use std::io::Read;
+            let io = |source| LoadError::Io { path: pb(), source };
+            let mut bytes = Vec::new();
+            std::fs::File::open(path)
+                .map_err(io)?
+                .take(max)
+                .read_to_end(&mut bytes)
+                .map_err(io)?;
+            let whole = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            bytes.truncate(whole);
+            Box::new(std::io::Cursor::new(bytes))
+        }
+        None => open(path, stream_progress)?,
+    };
     let limit = opts.line_limit();
     let mut buf = Vec::new();
     let mut line_no = 0u64;

@@ -97,6 +97,11 @@ pub enum Message {
     /// A curve's stationarity is in its channel.
     Stationarity(CurveId, Result<(), WorkerError>),
     Written(PathBuf, Result<(), WorkerError>),
+    /// A step of a followed recording: the unit as it stands when it grew.
+    Followed(
+        u64,
+        Result<Option<(LoadedUnit, allan_worker::follow::FollowStatus)>, WorkerError>,
+    ),
 }
 
 /// A message from a job still tracked, with the source its open job shows the unit in.
@@ -118,6 +123,9 @@ pub struct Job {
 pub struct Jobs {
     worker: Worker<Message>,
     running: HashMap<JobId, Job>,
+    /// The steps of followed recordings in flight, with their source (not listed as jobs:
+    /// one runs every few seconds for as long as a recording is followed).
+    following: HashMap<JobId, (u64, JobHandle)>,
 }
 
 impl Default for Jobs {
@@ -125,6 +133,7 @@ impl Default for Jobs {
         Self {
             worker: Worker::new(0, 4096),
             running: HashMap::new(),
+            following: HashMap::new(),
         }
     }
 }
@@ -208,13 +217,21 @@ impl Jobs {
                     shown_as: shown_as(j),
                     message,
                 }),
-                Event::Done { message, .. } => self.running.remove(&job).map(|j| Arrival {
-                    job,
-                    shown_as: shown_as(&j),
-                    message,
-                }),
+                Event::Done { message, .. } => match self.running.remove(&job) {
+                    Some(j) => Some(Arrival {
+                        job,
+                        shown_as: shown_as(&j),
+                        message,
+                    }),
+                    None => self.following.remove(&job).map(|_| Arrival {
+                        job,
+                        shown_as: None,
+                        message,
+                    }),
+                },
                 Event::Cancelled { .. } => {
                     self.running.remove(&job);
+                    self.following.remove(&job);
                     None
                 }
             };
@@ -222,6 +239,19 @@ impl Jobs {
                 return arrival;
             }
         }
+    }
+
+    /// Reads what a followed recording (the unit of `source`) has grown by, on the worker.
+    pub fn follow_step(&mut self, source: u64, follower: allan_worker::follow::SharedFollower) {
+        let step = allan_worker::follow::step(follower);
+        let done = move |r| Message::Followed(source, r);
+        let handle = self.worker.submit(Slot::Follow(source), step, done);
+        self.following.insert(handle.id, (source, handle));
+    }
+
+    /// Cancels the step of `source`'s followed recording in flight, if any.
+    pub fn stop_following(&mut self, source: u64) {
+        self.following.retain(|_, (s, _)| *s != source);
     }
 
     /// Notes that the channels of open job `job` are shown as they arrive in `source`.

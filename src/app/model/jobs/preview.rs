@@ -18,6 +18,8 @@ pub struct PreviewJob {
     pub prefill: Option<Box<ImportSpec>>,
     /// The dialog's request these previews re-read with a layout it chose.
     pub reread: Option<(u64, TextOptions)>,
+    /// The file is to be followed as it grows.
+    pub follow: bool,
 }
 
 impl Jobs {
@@ -50,18 +52,35 @@ impl Jobs {
             replace,
             prefill: prefill.map(Box::new),
             reread: None,
+            follow: false,
         };
         self.run_preview(slot, job, text, "previewing");
     }
 
+    /// Previews a recording to follow for the import dialog.
+    pub fn preview_follow(&mut self, path: PathBuf) {
+        static FOLLOWS: AtomicU64 = AtomicU64::new(1);
+        let slot = Slot::Preview(u64::MAX - FOLLOWS.fetch_add(1, Ordering::Relaxed));
+        let job = PreviewJob {
+            paths: vec![path],
+            replace: None,
+            prefill: None,
+            reread: None,
+            follow: true,
+        };
+        self.run_preview(slot, job, TextOptions::default(), "previewing");
+    }
+
     /// Previews the files of the import dialog's request `request` again, read with
     /// `text` (a layout the user chose); a newer re-read supersedes this one.
-    pub fn reread(&mut self, request: u64, paths: Vec<PathBuf>, text: TextOptions) {
+    /// (`growing`: the files are still being written, their whole lines are read.)
+    pub fn reread(&mut self, request: u64, paths: Vec<PathBuf>, text: TextOptions, growing: bool) {
         let job = PreviewJob {
             paths,
             replace: None,
             prefill: None,
             reread: Some((request, text.clone())),
+            follow: growing,
         };
         self.run_preview(Slot::Reread, job, text, "re-reading");
     }
@@ -71,10 +90,15 @@ impl Jobs {
             paths: job.paths.clone(),
             replace: job.replace,
         };
-        let read = jobs::preview_files(job.paths.clone(), text);
-        let handle = self
-            .worker
-            .submit(slot, read, move |r| Message::Previewed(job, r));
+        let (paths, job_follow) = (job.paths.clone(), job.follow);
+        let done = move |r| Message::Previewed(job, r);
+        let handle = if job_follow {
+            let read = jobs::preview_growing_files(paths, text);
+            self.worker.submit(slot, read, done)
+        } else {
+            let read = jobs::preview_files(paths, text);
+            self.worker.submit(slot, read, done)
+        };
         self.track(handle, kind, stage);
     }
 }

@@ -1,0 +1,274 @@
+//! Recordings followed while a logger writes them (File > Follow a recording…): the one
+//! run of a unit read where it has grown every [`FOLLOW_EVERY`], its curves replaced in
+//! place (what is shown, its fits and its table stay until the new ones are in: nothing
+//! flickers, nothing moves), each channel's targets predicted from its fit. Stopping
+//! analyses the whole file once more, as opening it does.
+
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
+
+use allan_core::fit::FitMethod;
+use allan_core::model::Term;
+use allan_core::plan::{PlanOptions, TargetStatus, target_status};
+use allan_worker::follow::{FollowStatus, Follower, SharedFollower};
+
+use super::*;
+
+/// How often a followed recording is looked at.
+pub const FOLLOW_EVERY: Duration = Duration::from_secs(2);
+
+/// Growth of the record after which a followed unit's spectra and bootstrap uncertainties
+/// are made again (till then those of the shorter record are shown, said so in the panel).
+pub const REMAKE_GROWTH: f64 = 0.1;
+
+/// A followed recording.
+#[derive(Debug)]
+pub struct Followed {
+    pub follower: SharedFollower,
+    /// When the next step is due.
+    next: Instant,
+    /// A step is in flight.
+    stepping: bool,
+    /// The last step that brought samples.
+    pub status: Option<FollowStatus>,
+    /// When the file last grew (or following began).
+    pub last_growth: Instant,
+    /// The record length the spectra and uncertainties shown were made on.
+    pub remade_at: usize,
+    /// Each channel's targets, from its MPO fit (empty until fitted).
+    pub targets: HashMap<usize, Vec<TargetStatus>>,
+}
+
+/// Every followed recording, by source.
+pub type Follows = HashMap<u64, Followed>;
+
+impl Model {
+    /// Follows the file of `spec` (one file, as the import dialog set it up) as a new unit.
+    pub(super) fn start_following(&mut self, spec: ImportSpec) {
+        let what = names(&spec.files);
+        let started = spec.unit().and_then(|unit| {
+            Follower::open(unit.clone(), &self.settings.analysis.options())
+                .map(|f| (unit, f))
+                .map_err(|e| e.to_string())
+        });
+        let (unit, follower) = match started {
+            Ok(s) => s,
+            Err(e) => {
+                self.errors.push(format!("Could not follow {what}: {e}"));
+                return;
+            }
+        };
+        let id = self.take_source_id();
+        let channels = unit.channels.len();
+        let visible = Source::first_shown(channels, 1);
+        self.select_first(id, channels, 1);
+        let files = spec.files.clone();
+        self.sources
+            .push(Source::loading(id, files, unit, visible, Some(spec)));
+        self.follows.insert(
+            id,
+            Followed {
+                follower: follower.shared(),
+                next: Instant::now(),
+                stepping: false,
+                status: None,
+                last_growth: Instant::now(),
+                remade_at: 0,
+                targets: HashMap::new(),
+            },
+        );
+        self.status = format!("following {what}");
+    }
+
+    /// Stops following `id`; every whole row read is analysed once more, as a batch, in its
+    /// place (what opening the file cut at its last whole line gives: a logger still
+    /// writing leaves a half-written line).
+    pub(super) fn stop_following(&mut self, id: u64) {
+        let Some(f) = self.follows.remove(&id) else {
+            return;
+        };
+        self.jobs.stop_following(id);
+        if let Some(s) = self.source(id) {
+            let open = OpenJob {
+                paths: s.opened.clone(),
+                replace: Some(id),
+                import: s.import.clone(),
+                steps: s.steps.clone(),
+            };
+            self.status = format!(
+                "no longer following {}: the rows read analysed as a whole",
+                names(&open.paths)
+            );
+            let finish = allan_worker::follow::finish(f.follower, self.settings.analysis.options());
+            self.jobs.run_open(open, finish);
+        }
+    }
+
+    /// Starts the steps that are due; the time until the next one (the window wakes then).
+    pub fn tick(&mut self, now: Instant) -> Option<Duration> {
+        let mut due = Vec::new();
+        let mut next: Option<Instant> = None;
+        for (&id, f) in &mut self.follows {
+            if f.stepping {
+                continue;
+            }
+            if now >= f.next {
+                f.stepping = true;
+                due.push((id, f.follower.clone()));
+            } else {
+                next = Some(next.map_or(f.next, |n| n.min(f.next)));
+            }
+        }
+        for (id, follower) in due {
+            self.jobs.follow_step(id, follower);
+        }
+        next.map(|n| n.saturating_duration_since(now))
+    }
+
+    /// A step of followed source `id` is back.
+    pub(super) fn on_followed(
+        &mut self,
+        id: u64,
+        result: Result<Option<(LoadedUnit, FollowStatus)>, WorkerError>,
+    ) {
+        let Some(f) = self.follows.get_mut(&id) else {
+            return; // no longer followed
+        };
+        f.stepping = false;
+        f.next = Instant::now() + FOLLOW_EVERY;
+        let (unit, status) = match result {
+            Ok(Some(update)) => update,
+            Ok(None) | Err(WorkerError::Cancelled) => return,
+            Err(e) => {
+                self.follows.remove(&id);
+                let name = self
+                    .source(id)
+                    .map(|s| s.name().to_owned())
+                    .unwrap_or_default();
+                self.errors.push(format!(
+                    "No longer following {name}: {e} (what was read before is shown)"
+                ));
+                return;
+            }
+        };
+        for why in &status.restarts {
+            self.errors
+                .push(format!("{}: {why}", status.path.display()));
+        }
+        let restarted = !status.restarts.is_empty();
+        let samples = status.samples;
+        f.status = Some(status);
+        f.last_growth = Instant::now();
+        let Some(i) = self.sources.iter().position(|s| s.id == id) else {
+            return;
+        };
+        if self.sources[i].is_loading() {
+            f.remade_at = samples;
+            let s = &self.sources[i];
+            let (opened, import, steps) = (s.opened.clone(), s.import.clone(), s.steps.clone());
+            self.add_source(opened, unit, Some(id), import, steps);
+            return;
+        }
+        let remake = restarted
+            || samples as f64 > f.remade_at as f64 * (1.0 + REMAKE_GROWTH)
+            || samples < f.remade_at;
+        if remake {
+            f.remade_at = samples;
+        }
+        self.replace_followed(i, unit, remake);
+    }
+
+    /// Puts the grown `unit` in the place of source `i`, keeping what is shown, its fits and
+    /// table until the new ones are in, and (unless `remake`) its spectra and bootstrap
+    /// uncertainties; then fits the new curves.
+    fn replace_followed(&mut self, i: usize, mut unit: LoadedUnit, remake: bool) {
+        let old = &mut self.sources[i];
+        let same_shape = old.channels() == unit.spec.channels.len();
+        if !remake && same_shape {
+            for (k, c) in unit.runs[0].channels.iter_mut().enumerate() {
+                if let Some(was) = old.channel_run(0, k) {
+                    c.spectrum = was.spectrum.clone();
+                }
+            }
+        }
+        let visible = if same_shape {
+            old.visible.clone()
+        } else {
+            Source::first_shown(unit.spec.channels.len(), 1)
+        };
+        let mut new = Source::new(
+            old.id,
+            old.opened.clone(),
+            unit,
+            visible,
+            old.import.clone(),
+        );
+        new.steps = old.steps.clone();
+        new.take_arrived(old);
+        if remake {
+            new.uncertainties = Default::default();
+            self.jobs.drop_spectra(new.id);
+        }
+        self.sources[i] = new;
+        self.jobs
+            .fit_source(&self.sources[i], self.settings.fit, false);
+    }
+
+    /// The targets of curve `c`'s channel, if its unit is followed, from its MPO fit.
+    pub(super) fn follow_targets(&mut self, c: CurveId) {
+        let targets = allan_core::plan::parse_targets(&self.settings.follow_targets)
+            .unwrap_or_else(|_| crate::app::model::settings::default_targets());
+        let (Some(f), Some(s)) = (
+            self.follows.get_mut(&c.source),
+            self.sources.iter().find(|s| s.id == c.source),
+        ) else {
+            return;
+        };
+        let (Some(fit), Some(curve)) = (
+            s.fit(c.run, c.channel, FitMethod::Mpo),
+            s.curve(c.run, c.channel),
+        ) else {
+            return;
+        };
+        let options = PlanOptions {
+            dt_s: curve.dt_s,
+            estimator: curve.estimator,
+            max_error: self.settings.fit.max_error,
+            method: FitMethod::Mpo,
+        };
+        let samples = f.status.as_ref().map_or(curve.intervals, |st| st.samples);
+        f.targets.insert(
+            c.channel,
+            target_status(&fit.coefficients, samples, &targets, &options),
+        );
+    }
+
+    /// The targets of every channel of every followed unit again (the targets changed).
+    pub(super) fn retarget(&mut self) {
+        let curves: Vec<CurveId> = self
+            .follows
+            .keys()
+            .filter_map(|&id| self.source(id))
+            .flat_map(|s| {
+                (0..s.channels()).map(move |channel| CurveId {
+                    source: s.id,
+                    channel,
+                    run: 0,
+                })
+            })
+            .collect();
+        for c in curves {
+            self.follow_targets(c);
+        }
+    }
+}
+
+/// A target in words, e.g. "B 10 %" (a tenth of a per cent where it has one).
+pub fn target_label(term: Term, target: f64) -> String {
+    let p = 100.0 * target;
+    if (p - p.round()).abs() < 1e-9 {
+        format!("{term} {p:.0} %")
+    } else {
+        format!("{term} {p:.1} %")
+    }
+}
