@@ -160,6 +160,8 @@ pub struct Settings {
     pub analysis: AnalysisOptions,
     pub fit: FitOptions,
     pub steps: allan_core::preprocess::Preprocess,
+    /// Text files are read to their last whole line (a recording followed).
+    pub whole_lines: bool,
 }
 
 impl Settings {
@@ -212,6 +214,7 @@ impl Settings {
             analysis: options,
             fit: fit_options,
             steps: a.preprocess.steps(),
+            whole_lines: false,
         })
     }
 }
@@ -228,13 +231,20 @@ pub fn analyze_file(
         analysis: options,
         fit: fit_options,
         steps,
+        ..
     } = settings;
     let mut results = Vec::new();
     {
         let file = path.display().to_string();
         let file_format = super::args::input_format(path, a.topic.as_deref(), a.binary)?;
         let bag = matches!(file_format, FileFormat::Bag { .. });
-        let table = load(path, &file_format, text, &a.columns, None)?;
+        // A recording still being written is read to its last whole line.
+        let table = match file_format {
+            FileFormat::Text if settings.whole_lines => {
+                allan_core::load::load_whole_lines(path, text, &a.columns)?
+            }
+            _ => load(path, &file_format, text, &a.columns, None)?,
+        };
         for note in &table.notes {
             eprintln!("allan-studio: {file}: {note}");
         }

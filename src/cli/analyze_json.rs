@@ -60,7 +60,8 @@ pub(super) struct JsonTarget {
     target: f64,
     /// The uncertainty predicted for the record so far (null: the term is not resolved).
     uncertainty: Option<f64>,
-    /// Seconds still to record (0: met; null: not resolved, or beyond two years).
+    /// Seconds still to record (0: met; null: not resolved, or beyond the planner's 2^34
+    /// samples).
     seconds_needed: Option<f64>,
     met: bool,
 }

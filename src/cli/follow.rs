@@ -66,8 +66,8 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     } else {
         f.targets.clone()
     };
-    if let Some(&(t, u)) = targets.iter().find(|(_, u)| !(*u > 0.0 && *u < 1.0)) {
-        bail!("the target for {t} must lie between 0 and 1 (a relative uncertainty), not {u}");
+    for &(t, u) in &targets {
+        allan_core::plan::check_target(t, u)?;
     }
     let settings = Settings::of(a)?;
     let spec = FollowSpec {
@@ -95,6 +95,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     };
     let mut fits: Vec<FollowedFit> = Vec::new();
     let mut last_growth = Instant::now();
+    let mut last_bytes = 0;
     let mut waiting_said = false;
     let stopped_by = loop {
         let u = growing.poll(false)?;
@@ -102,8 +103,10 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
             eprintln!("allan-studio: {file}: {why}");
             state.restarts.push(why.to_string());
         }
-        if u.added > 0 || !u.restarted.is_empty() {
+        // Growth is counted in bytes: a slow logger's first rows come before any sample.
+        if growing.bytes_read() != last_bytes || !u.restarted.is_empty() {
             last_growth = Instant::now();
+            last_bytes = growing.bytes_read();
         }
         if !u.restarted.is_empty() {
             fits.clear();
@@ -149,9 +152,14 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         }
         pause(f.every, &stop);
     };
-    // The last update: the whole file, read and analysed as `analyze --format json` does.
+    // The last update: the whole file, read and analysed as `analyze --format json` does
+    // (to its last whole line: stopped while the logger writes, the last may be cut).
     let bytes = growing.bytes_read();
     drop(growing);
+    let settings = Settings {
+        whole_lines: !ends_a_line(path),
+        ..settings
+    };
     let results = analyze_file(a, path, &settings, false)?;
     let samples = results.first().map_or(0, |r| r.samples);
     let dt = results.first().map_or(f64::NAN, |r| r.curve.dt_s);
@@ -251,6 +259,16 @@ fn plan_options(r: &ChannelResult) -> PlanOptions {
         max_error: r.max_error,
         method: r.fit.method,
     }
+}
+
+/// Whether the file's last byte ends a line (or it is empty): then it is read as any file.
+fn ends_a_line(path: &std::path::Path) -> bool {
+    use std::io::{Read, Seek, SeekFrom};
+    let Ok(mut f) = std::fs::File::open(path) else {
+        return true;
+    };
+    let mut last = [0u8; 1];
+    f.seek(SeekFrom::End(-1)).is_err() || (f.read_exact(&mut last).is_ok() && last[0] == b'\n')
 }
 
 fn emit(line: &str) -> anyhow::Result<()> {

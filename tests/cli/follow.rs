@@ -89,7 +89,8 @@ fn assert_final_is_batch(last: &Value, path: &Path) {
     );
     assert_eq!(got.len(), want.len());
     for (g, w) in got.iter().zip(want) {
-        for (key, value) in w.as_object().unwrap() {
+        // (Every field but the file's name, which a cut copy does not share.)
+        for (key, value) in w.as_object().unwrap().iter().filter(|(k, _)| *k != "file") {
             assert_eq!(&g[key], value, "channel {}: {key}", w["name"]);
         }
         assert!(g["targets"].is_array());
@@ -198,7 +199,9 @@ fn a_truncated_file_is_said_and_followed_from_its_new_start() {
 fn ctrl_c_ends_the_follow_with_a_final_update() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("growing.csv");
-    std::fs::write(&path, text(0..20_000, 7)).unwrap();
+    // Stopped while the logger writes: the last line half-written.
+    let whole = text(0..20_000, 7);
+    std::fs::write(&path, format!("{whole}200.00,1.2")).unwrap();
     let child = follow(&path);
     std::thread::sleep(Duration::from_millis(1_000));
     let killed = Command::new("kill")
@@ -208,7 +211,10 @@ fn ctrl_c_ends_the_follow_with_a_final_update() {
     assert!(killed.success());
     let (lines, stderr) = finish(child);
     assert!(stderr.contains("stopped"), "{stderr}");
-    assert_final_is_batch(lines.last().unwrap(), &path);
+    // The final update: the batch analysis of the file cut at its last whole line.
+    let cut = dir.path().join("cut.csv");
+    std::fs::write(&cut, &whole).unwrap();
+    assert_final_is_batch(lines.last().unwrap(), &cut);
 }
 
 #[test]

@@ -127,7 +127,7 @@ fn a_followed_recording_grows_in_place_and_ends_as_its_batch_analysis() {
         .append(true)
         .open(&path)
         .unwrap();
-    f.write_all(more[..cut].as_bytes()).unwrap();
+    f.write_all(&more.as_bytes()[..cut]).unwrap();
     f.flush().unwrap();
     wait_for(&mut h, 44_999);
     let written = std::fs::read(&path).unwrap();

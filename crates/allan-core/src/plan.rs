@@ -190,7 +190,7 @@ pub fn duration(samples: usize, dt_s: f64) -> String {
 }
 
 /// Most samples a plan looks at (2^34: 2 years at 250 Hz).
-const MAX_SAMPLES: usize = 1 << 34;
+pub const MAX_SAMPLES: usize = 1 << 34;
 
 /// The shortest record (samples, to about 2 %) at which every `(term, target)` is predicted
 /// within its target.
@@ -258,7 +258,7 @@ pub struct TargetStatus {
     /// the term has no level (not resolved yet).
     pub now: Option<f64>,
     /// Samples still to record: 0 once met; `None` while the term has no level, or when
-    /// the target lies beyond what a plan looks at (two years at 250 Hz).
+    /// the target lies beyond what a plan looks at ([`MAX_SAMPLES`]).
     pub samples_needed: Option<usize>,
 }
 
@@ -343,10 +343,35 @@ pub fn parse_targets(s: &str) -> Result<Vec<(Term, f64)>, String> {
         .filter(|t| !t.is_empty())
         .map(parse_target)
         .collect::<Result<Vec<_>, _>>()?;
-    if let Some(&(t, u)) = targets.iter().find(|(_, u)| !(*u > 0.0 && *u < 1.0)) {
-        return Err(PlanError::Target(t, u).to_string());
+    for &(t, u) in &targets {
+        check_target(t, u).map_err(|e| e.to_string())?;
     }
     Ok(targets)
+}
+
+/// A target's uncertainty must lie in (0, 1).
+pub fn check_target(term: Term, u: f64) -> Result<(), PlanError> {
+    if u > 0.0 && u < 1.0 {
+        Ok(())
+    } else {
+        Err(PlanError::Target(term, u))
+    }
+}
+
+/// Targets as [`parse_targets`] reads them: `B=10% K=20%`.
+pub fn targets_text(targets: &[(Term, f64)]) -> String {
+    targets
+        .iter()
+        .map(|&(t, u)| {
+            let p = 100.0 * u;
+            if (p - p.round()).abs() < 1e-9 {
+                format!("{t}={p:.0}%")
+            } else {
+                format!("{t}={p}%")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// The targets a followed recording is judged by when none are given: B within 10 %, K

@@ -117,3 +117,67 @@ fn plans_fail_clearly() {
     let b = predicted_uncertainty(&spec().coefficients(), 1 << 20, &opts);
     assert!(b[2].unwrap() < a[2].unwrap() && b[3].unwrap() < a[3].unwrap());
 }
+
+#[test]
+fn a_followed_run_of_the_predicted_length_meets_its_targets() {
+    // A run followed as it is recorded (10 min at a time): once a third of the length its
+    // own fit predicts is in, that prediction is taken; runs of that length then scatter
+    // within the targets (the planner's 30 % check, on the levels a followed run fits).
+    use allan_core::follow::{FollowedFit, GrowingCurve};
+    use allan_core::plan::DEFAULT_TARGETS;
+    let dt = 0.1;
+    let opts = PlanOptions {
+        dt_s: dt,
+        estimator: Estimator::Overlapping,
+        max_error: 0.1,
+        method: FitMethod::Mpo,
+    };
+    let fit_options = FitOptions {
+        terms: "NBK".parse().unwrap(),
+        ..Default::default()
+    };
+    let truth = required_samples(&spec().coefficients(), &DEFAULT_TARGETS, &opts).unwrap();
+    let run = simulate(&spec(), dt, 3 * truth, 900);
+    let mut curve =
+        GrowingCurve::new(SampleKind::Increments, dt, 1.0, &AnalysisOptions::default()).unwrap();
+    let mut fit = FollowedFit::default();
+    let step = (600.0 / dt) as usize;
+    let mut predicted = None;
+    for chunk in run.chunks(step) {
+        curve.extend(chunk);
+        let samples = curve.samples();
+        let Ok(c) = curve.curve() else { continue };
+        if fit.fit(&c, &fit_options, samples).is_err() {
+            continue;
+        }
+        let status = fit.targets(&DEFAULT_TARGETS, samples, &opts);
+        // Both terms resolved: the record the targets need, as predicted now.
+        let Some(needed) = status
+            .iter()
+            .map(|s| s.samples_needed)
+            .collect::<Option<Vec<_>>>()
+        else {
+            continue;
+        };
+        let total = samples + needed.into_iter().max().unwrap_or(0);
+        if 3 * samples >= total {
+            predicted = Some((samples, total));
+            break;
+        }
+    }
+    let (at, total) = predicted.expect("B and K resolved and a prediction made");
+    let got = scatter(total, 40, dt);
+    eprintln!(
+        "followed to {:.1} h: {:.1} h predicted for B 10 %, K 20 % (from the true levels {:.1} h); runs of that length: B {:.3}, K {:.3} (MPO), B {:.3}, K {:.3} (WLS)",
+        at as f64 * dt / 3600.0,
+        total as f64 * dt / 3600.0,
+        truth as f64 * dt / 3600.0,
+        got[0][0],
+        got[0][1],
+        got[1][0],
+        got[1][1]
+    );
+    // The MPO fit's scatter at the predicted length within its targets, to 30 %.
+    assert!(got[0][0] <= 0.1 * 1.3, "B {}", got[0][0]);
+    assert!(got[0][1] <= 0.2 * 1.3, "K {}", got[0][1]);
+}

@@ -39,6 +39,8 @@ pub struct Follower {
     spec: UnitSpec,
     growing: Growing,
     values: Vec<Vec<f64>>,
+    /// Restarts not yet said in a status (a step that brought no curve keeps them).
+    restarts: Vec<String>,
 }
 
 /// The follower shared between the window and its step jobs.
@@ -64,26 +66,51 @@ impl Follower {
         }
         let analysis = AnalysisOptions {
             // A grid the follower cannot keep (every factor) falls back to the octaves.
-            grid: match analysis.grid {
+            grid: match &analysis.grid {
                 TauGrid::All => TauGrid::Octave,
-                ref g => g.clone(),
+                g => g.clone(),
             },
             ..analysis.clone()
         };
         let (path, follow) = FollowSpec::of_unit(&spec, 0, &analysis);
-        let growing = Growing::open(&path, follow).map_err(|e| WorkerError::Job {
-            message: e.to_string(),
-            file: Some(path.clone()),
-        })?;
+        let growing = Growing::open(&path, follow)
+            .map_err(|e| WorkerError::Job {
+                message: e.to_string(),
+                file: Some(path.clone()),
+            })?
+            .keep_samples();
         Ok(Self {
             spec,
             growing,
             values: Vec::new(),
+            restarts: Vec::new(),
         })
     }
 
     pub fn shared(self) -> SharedFollower {
         Arc::new(Mutex::new(self))
+    }
+
+    /// Reads what was written since (`at_end`: a short file is laid out from what it has)
+    /// into the samples kept.
+    fn read(&mut self, at_end: bool) -> Result<allan_core::follow::Update, WorkerError> {
+        let path = self.growing.path().to_path_buf();
+        let mut update = self.growing.poll(at_end).map_err(|e| WorkerError::Job {
+            message: e.to_string(),
+            file: Some(path),
+        })?;
+        if !update.restarted.is_empty() {
+            self.values.clear();
+        }
+        let values = std::mem::take(&mut update.values);
+        if self.values.is_empty() {
+            self.values = values;
+        } else {
+            for (all, more) in self.values.iter_mut().zip(values) {
+                all.extend(more);
+            }
+        }
+        Ok(update)
     }
 
     /// Channel `k` with its `curve`, its samples drawn.
@@ -103,9 +130,11 @@ impl Follower {
         }
     }
 
-    /// The batch analysis of every whole row read so far (a half-written last line is not
-    /// among them), with `analysis`: what opening the file cut there gives.
-    pub fn finish(&self, analysis: &AnalysisOptions) -> Result<LoadedUnit, WorkerError> {
+    /// The batch analysis of every whole row written by now (read once more; a
+    /// half-written last line is not among them), with `analysis`: what opening the file
+    /// cut there gives.
+    pub fn finish(&mut self, analysis: &AnalysisOptions) -> Result<LoadedUnit, WorkerError> {
+        self.read(true)?;
         let path = self.growing.path().to_path_buf();
         let error = |e: &dyn std::fmt::Display| WorkerError::Job {
             message: format!("{}: {e}", path.display()),
@@ -132,22 +161,10 @@ impl Follower {
     /// Reads what was written since the last step: the unit as it stands when it grew
     /// (or was cut), `None` when nothing changed or it is still too short to analyse.
     pub fn step(&mut self) -> Result<Option<(LoadedUnit, FollowStatus)>, WorkerError> {
+        let update = self.read(false)?;
         let path = self.growing.path().to_path_buf();
-        let error = |e: &dyn std::fmt::Display| WorkerError::Job {
-            message: e.to_string(),
-            file: Some(path.clone()),
-        };
-        let update = self.growing.poll(false).map_err(|e| error(&e))?;
-        if !update.restarted.is_empty() {
-            self.values.clear();
-        }
-        if self.values.is_empty() {
-            self.values = update.values;
-        } else {
-            for (all, more) in self.values.iter_mut().zip(update.values) {
-                all.extend(more);
-            }
-        }
+        self.restarts
+            .extend(update.restarted.iter().map(ToString::to_string));
         if update.added == 0 && update.restarted.is_empty() {
             return Ok(None);
         }
@@ -166,7 +183,7 @@ impl Follower {
             path,
             samples: self.growing.samples(),
             dt_s,
-            restarts: update.restarted.iter().map(ToString::to_string).collect(),
+            restarts: std::mem::take(&mut self.restarts),
         };
         let unit = LoadedUnit {
             spec: self.spec.clone(),

@@ -158,7 +158,7 @@ impl FileBrowser {
             let started = Instant::now();
             if let Some(path) = rfd::FileDialog::new()
                 .set_title("Follow a recording a logger is still writing")
-                .add_filter("data", &["csv", "txt", "dat", "bin"])
+                .add_filter("text data", &["csv", "txt", "dat"])
                 .add_filter("all files", &["*"])
                 .pick_file()
             {

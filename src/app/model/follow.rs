@@ -2,7 +2,8 @@
 //! run of a unit read where it has grown every [`FOLLOW_EVERY`], its curves replaced in
 //! place (what is shown, its fits and its table stay until the new ones are in: nothing
 //! flickers, nothing moves), each channel's targets predicted from its fit. Stopping
-//! analyses the whole file once more, as opening it does.
+//! analyses every whole row written by then once more, as a batch (what opening the file
+//! cut at its last whole line gives).
 
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
@@ -101,6 +102,32 @@ impl Model {
             );
             let finish = allan_worker::follow::finish(f.follower, self.settings.analysis.options());
             self.jobs.run_open(open, finish);
+        }
+    }
+
+    /// Follows `id` again from the file's start with the analysis settings now (they
+    /// changed); what is shown stays until the first step is back.
+    pub(super) fn refollow(&mut self, id: u64) {
+        let Some(spec) = self.source(id).and_then(|s| s.import.clone()) else {
+            return;
+        };
+        let opened = spec.unit().and_then(|unit| {
+            Follower::open(unit, &self.settings.analysis.options()).map_err(|e| e.to_string())
+        });
+        self.jobs.stop_following(id);
+        match (opened, self.follows.get_mut(&id)) {
+            (Ok(follower), Some(f)) => {
+                f.follower = follower.shared();
+                f.stepping = false;
+                f.next = Instant::now();
+                f.remade_at = 0;
+            }
+            (Err(e), _) => {
+                self.follows.remove(&id);
+                self.errors
+                    .push(format!("No longer following {}: {e}", names(&spec.files)));
+            }
+            (Ok(_), None) => {}
         }
     }
 

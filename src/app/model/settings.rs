@@ -274,7 +274,7 @@ impl Default for Settings {
             imports: Vec::new(),
             figure: FigureOptions::default(),
             vio: VioSettings::default(),
-            follow_targets: "B=10% K=20%".into(),
+            follow_targets: allan_core::plan::targets_text(&allan_core::plan::DEFAULT_TARGETS),
         }
     }
 }

@@ -28,7 +28,7 @@ impl FollowStrip {
                 .on_hover_text("The file is read where it has grown every 2 s; the curves, fits, spectrum and table are of the record so far");
             if ui
                 .small_button("stop following")
-                .on_hover_text("Stop reading the file as it grows, and analyse the whole file once more")
+                                .on_hover_text("Stop reading the file as it grows, and analyse every whole row written so far once more, as opening the file does")
                 .clicked()
             {
                 out.push(Command::StopFollowing(s.id));
@@ -132,8 +132,19 @@ pub fn about_text(seconds: f64) -> String {
 /// The table cell of a target: met (with the uncertainty predicted now), or the
 /// uncertainty now and the time still needed, or not resolved yet.
 pub fn target_cell(t: &TargetStatus, dt_s: f64) -> (RichText, Option<String>) {
-    let pct = |u: f64| format!("{:.0} %", 100.0 * u);
-    let want = pct(t.target);
+    // A tenth of a per cent below 100 % (so a value just over its target does not read
+    // as equal to it); the target as it was typed.
+    let pct = |u: f64| {
+        let p = 100.0 * u;
+        if p < 99.95 {
+            format!("{p:.1} %")
+        } else {
+            format!("{p:.0} %")
+        }
+    };
+    let want = target_label(t.term, t.target)
+        .split_once(' ')
+        .map_or_else(String::new, |(_, p)| p.to_owned());
     let tip = format!(
         "Target {}: the relative uncertainty the planner predicts for this coefficient from the channel's MPO fit of the record so far (its fitted levels), and the recording still needed to bring it within the target",
         target_label(t.term, t.target)
@@ -153,7 +164,11 @@ pub fn target_cell(t: &TargetStatus, dt_s: f64) -> (RichText, Option<String>) {
             Some(tip),
         ),
         (Some(u), None) => (
-            RichText::new(format!("{} > {want}: beyond two years more", pct(u))),
+            RichText::new(format!(
+                "{} > {want}: beyond {} more (the planner's reach)",
+                pct(u),
+                about_text(allan_core::plan::MAX_SAMPLES as f64 * dt_s)
+            )),
             Some(tip),
         ),
         (None, _) => (

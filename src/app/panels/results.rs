@@ -174,9 +174,9 @@ fn table_ui(
         .column(Column::auto().at_least(150.0))
         .column(Column::auto().at_least(110.0))
         .column(Column::auto().at_least(110.0))
-                .column(Column::auto().at_least(60.0))
+                        .columns(Column::auto().at_least(150.0), usize::from(targets.is_some()))
+        .column(Column::auto().at_least(60.0))
         .column(Column::auto().at_least(90.0))
-        .columns(Column::auto().at_least(150.0), usize::from(targets.is_some()))
         .column(Column::auto().at_least(70.0))
         .column(Column::auto().at_least(60.0))
                 .columns(Column::auto().at_least(60.0), runs.saturating_sub(1));
@@ -198,11 +198,11 @@ fn table_ui(
             } else {
                 head(&mut h, format!("{} mean", m(0)), "Mean over the runs (no bootstrap: Settings, bootstrap refits)");
             }
-            head(&mut h, "limit".into(), "Datasheet limit (not more than), from the unit file");
-                        head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
             if targets.is_some() {
                 head(&mut h, "target".into(), "The relative uncertainty wanted of the term: met, or the uncertainty predicted now and the time still needed (from the MPO fit of the record so far)");
             }
+            head(&mut h, "limit".into(), "Datasheet limit (not more than), from the unit file");
+                                    head(&mut h, "verdict".into(), "The chosen method's mean against the limit");
             head(&mut h, format!("{} mean", m(1)), "The other method's mean over the runs (* not resolved in some runs, ! its fit misses its points)");
             head(&mut h, "spread".into(), "Standard deviation between the runs");
             // Where the run files' names differ stays in view.
@@ -235,10 +235,10 @@ fn table_ui(
                                 crate::app::panels::follow::target_cell(x, dt_s)
                             })
                     });
-                                        // The target beside the verdict (unit, mean, limit, verdict come first).
+                                                            // The target beside the mean (in view in the narrowest window).
                     let mut cells = cells;
                     if let Some(t) = target {
-                        cells.insert(cells.len().min(4), t);
+                        cells.insert(cells.len().min(2), t);
                     }
                     for (text, tip) in [(name, None), (term, None)].into_iter().chain(cells) {
                         ui_row.col(|ui| {

@@ -101,7 +101,7 @@ impl FollowedFit {
         let Some(k) = &mut self.kept else {
             return Vec::new();
         };
-        let levels = k.fit.coefficients.clone();
+        let levels = k.fit.coefficients;
         let required = &mut k.required;
         target_status_with(&levels, samples, targets, options, |term, target| {
             let key = (term, target.to_bits());

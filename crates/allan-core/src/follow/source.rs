@@ -77,7 +77,8 @@ pub enum FollowError {
 pub struct Update {
     /// Samples added to each channel (after the last restart, if any).
     pub added: usize,
-    /// Those samples, per channel (as read, before the scale factor).
+    /// Those samples, per channel (as read, before the scale factor), when asked for
+    /// ([`Growing::keep_samples`]; else empty).
     pub values: Vec<Vec<f64>>,
     /// The file was cut or replaced, and followed again from its start.
     pub restarted: Vec<Restart>,
@@ -92,6 +93,8 @@ pub struct Growing {
     /// Bytes of an unfinished line or record.
     pending: Vec<u8>,
     curves: Vec<GrowingCurve>,
+    /// Whether each update hands back its samples.
+    keep_samples: bool,
 }
 
 impl Growing {
@@ -113,6 +116,7 @@ impl Growing {
             rows,
             pending: Vec::new(),
             curves: Vec::new(),
+            keep_samples: false,
         })
     }
 
@@ -120,8 +124,11 @@ impl Growing {
         self.tail.path()
     }
 
-    pub fn spec(&self) -> &FollowSpec {
-        &self.spec
+    /// Hands back the samples of each update ([`Update::values`]), for a caller that keeps
+    /// the run (to draw it); without, only the curves hold the run (its cumulative sum).
+    pub fn keep_samples(mut self) -> Self {
+        self.keep_samples = true;
+        self
     }
 
     /// Reads what was written since the last poll, up to the end of the file. With
@@ -189,6 +196,9 @@ impl Growing {
             curve.extend(values);
         }
         update.added += added;
+        if !self.keep_samples {
+            return Ok(());
+        }
         if update.values.is_empty() {
             update.values = new;
         } else {

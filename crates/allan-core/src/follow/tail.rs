@@ -139,9 +139,18 @@ impl Tail {
             self.file
                 .seek(SeekFrom::Start(0))
                 .map_err(|e| io(&path, e))?;
-            self.file.read_exact(&mut head).map_err(|e| io(&path, e))?;
-            if head != self.head {
-                return Ok(self.restart(Restart::Rewritten));
+            match self.file.read_exact(&mut head) {
+                // Cut between the length read above and now.
+                Err(e) if e.kind() == std::io::ErrorKind::UnexpectedEof => {
+                    let r = Restart::Truncated {
+                        read_bytes: self.offset,
+                        now_bytes: self.file.metadata().map_or(0, |m| m.len()),
+                    };
+                    return Ok(self.restart(r));
+                }
+                Err(e) => return Err(io(&path, e)),
+                Ok(()) if head != self.head => return Ok(self.restart(Restart::Rewritten)),
+                Ok(()) => {}
             }
         }
         if now == self.offset {
@@ -185,6 +194,10 @@ fn io(path: &Path, source: std::io::Error) -> LoadError {
 
 /// The device and inode of a file (where the platform has them).
 #[cfg(unix)]
+#[allow(
+    clippy::unnecessary_wraps,
+    reason = "None on platforms without inodes (below)"
+)]
 fn identity(meta: &std::fs::Metadata) -> Option<(u64, u64)> {
     use std::os::unix::fs::MetadataExt;
     Some((meta.dev(), meta.ino()))

@@ -49,6 +49,9 @@ struct TimeTrack {
     rows: u64,
     /// The median step of the first rows (what a gap is judged against).
     step_s: f64,
+    /// A gap was read on over (then the interval is the median step, as the batch
+    /// reader takes it).
+    gapped: bool,
 }
 
 impl GrowingRows {
@@ -110,9 +113,13 @@ impl GrowingRows {
     /// The sample interval the time column gives so far (its first to last time over the
     /// steps), if the file has one.
     pub fn time_interval_s(&self) -> Option<f64> {
-        self.time
-            .filter(|t| t.rows >= 2)
-            .map(|t| (t.last_s - t.first_s) / (t.rows - 1) as f64)
+        self.time.filter(|t| t.rows >= 2).map(|t| {
+            if t.gapped {
+                t.step_s
+            } else {
+                (t.last_s - t.first_s) / (t.rows - 1) as f64
+            }
+        })
     }
 
     /// Decodes the whole lines (records) at the start of `bytes` and removes them; what is
@@ -208,7 +215,9 @@ impl GrowingRows {
         bytes.drain(..complete);
         if layout.is_none() {
             first.append(&mut lines);
-            if first.len() < SNIFF_LINES && !(at_end && !first.is_empty()) {
+            // Laid out from its first lines, or (at the end) from the few it has.
+            let short_for_now = !at_end || first.is_empty();
+            if first.len() < SNIFF_LINES && short_for_now {
                 return Ok(Vec::new());
             }
             let l = Layout::new(first, options, columns, &self.path)?;
@@ -258,17 +267,14 @@ impl GrowingRows {
         let n = times.len() as u64;
         let track = match self.time {
             None => {
-                let step_s = match check(times, lines, self.ignore_gaps)
-                    .map_err(|(l, m)| error(l, m))?
-                {
-                    Some(_) => super::time::survey_times(times, lines).map_or(f64::NAN, |s| s.dt_s),
-                    None => f64::NAN,
-                };
+                check(times, lines, self.ignore_gaps).map_err(|(l, m)| error(l, m))?;
+                let survey = super::time::survey_times(times, lines);
                 TimeTrack {
                     first_s: times[0],
                     last_s: times[times.len() - 1],
                     rows: n,
-                    step_s,
+                    step_s: survey.as_ref().map_or(f64::NAN, |s| s.dt_s),
+                    gapped: survey.is_some_and(|s| !s.gaps.is_empty()),
                 }
             }
             Some(mut t) => {
@@ -285,6 +291,9 @@ impl GrowingRows {
                             line,
                             format!("the time does not increase: {time} s after {prev} s"),
                         ));
+                    }
+                    if step > 1.5 * step_s {
+                        t.gapped = true;
                     }
                     if !self.ignore_gaps && step > 1.5 * step_s {
                         return Err(error(

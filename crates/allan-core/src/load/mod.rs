@@ -119,6 +119,17 @@ pub fn read_settings_text(path: &Path, what: &'static str) -> Result<String, Loa
     Ok(text)
 }
 
+/// [`load`] of the whole lines of a text file a logger is still writing: a half-written
+/// last line is left out, not an error (the file is read into memory, not mapped).
+pub fn load_whole_lines(
+    path: &Path,
+    text: &TextOptions,
+    columns: &[String],
+) -> Result<Table, LoadError> {
+    check_kind(path)?;
+    text::read_whole_lines(path, text, columns)
+}
+
 /// Reads the channels `columns` (names or 1-based numbers; empty: all) of `path`.
 pub fn load(
     path: &Path,

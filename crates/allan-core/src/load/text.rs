@@ -76,12 +76,32 @@ pub(super) fn read(
     columns: &[String],
     progress: Option<&Progress>,
 ) -> Result<Table, LoadError> {
+    read_from(path, opts, columns, progress, None)
+}
+
+/// [`read`] of the whole lines of a file still being written (a half-written last line
+/// is left out; the file is read into memory, not mapped).
+pub(super) fn read_whole_lines(
+    path: &Path,
+    opts: &TextOptions,
+    columns: &[String],
+) -> Result<Table, LoadError> {
+    read_from(path, opts, columns, None, Some(u64::MAX))
+}
+
+fn read_from(
+    path: &Path,
+    opts: &TextOptions,
+    columns: &[String],
+    progress: Option<&Progress>,
+    head: Option<u64>,
+) -> Result<Table, LoadError> {
     let Rows {
         mut table,
         times,
         time_lines,
         ..
-    } = read_rows(path, opts, columns, progress)?;
+    } = read_rows_from(path, opts, columns, progress, head)?;
     if table.time_column.is_some() {
         let timing = check(&times, &time_lines, opts.ignore_gaps).map_err(|(line, message)| {
             LoadError::Time {

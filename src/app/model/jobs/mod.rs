@@ -1,6 +1,7 @@
 //! The worker jobs the model submits (open, fit one curve, build a report table) and the
 //! jobs in flight with their progress.
 
+mod follow;
 mod preview;
 mod stationarity;
 
@@ -239,19 +240,6 @@ impl Jobs {
                 return arrival;
             }
         }
-    }
-
-    /// Reads what a followed recording (the unit of `source`) has grown by, on the worker.
-    pub fn follow_step(&mut self, source: u64, follower: allan_worker::follow::SharedFollower) {
-        let step = allan_worker::follow::step(follower);
-        let done = move |r| Message::Followed(source, r);
-        let handle = self.worker.submit(Slot::Follow(source), step, done);
-        self.following.insert(handle.id, (source, handle));
-    }
-
-    /// Cancels the step of `source`'s followed recording in flight, if any.
-    pub fn stop_following(&mut self, source: u64) {
-        self.following.retain(|_, (s, _)| *s != source);
     }
 
     /// Notes that the channels of open job `job` are shown as they arrive in `source`.
