@@ -38,6 +38,10 @@ pub struct Followed {
     pub remade_at: usize,
     /// Each channel's targets, from its MPO fit (empty until fitted).
     pub targets: HashMap<usize, Vec<TargetStatus>>,
+    /// Each channel's last fitted curve's variances and record length: a channel is
+    /// fitted again only when its curve could fit otherwise
+    /// ([`allan_core::follow::fit::moved`]); its fits stand till then.
+    fitted_on: HashMap<usize, (Vec<f64>, usize)>,
 }
 
 /// Every followed recording, by source.
@@ -76,6 +80,7 @@ impl Model {
                 last_growth: Instant::now(),
                 remade_at: 0,
                 targets: HashMap::new(),
+                fitted_on: HashMap::new(),
             },
         );
         self.status = format!("following {what}");
@@ -121,6 +126,7 @@ impl Model {
                 f.stepping = false;
                 f.next = Instant::now();
                 f.remade_at = 0;
+                f.fitted_on.clear();
             }
             (Err(e), _) => {
                 self.follows.remove(&id);
@@ -191,6 +197,7 @@ impl Model {
         };
         if self.sources[i].is_loading() {
             f.remade_at = samples;
+            f.fitted_on = fitted_on(&unit, samples);
             let s = &self.sources[i];
             let (opened, import, steps) = (s.opened.clone(), s.import.clone(), s.steps.clone());
             self.add_source(opened, unit, Some(id), import, steps);
@@ -202,13 +209,13 @@ impl Model {
         if remake {
             f.remade_at = samples;
         }
-        self.replace_followed(i, unit, remake);
+        self.replace_followed(i, unit, remake, samples);
     }
 
     /// Puts the grown `unit` in the place of source `i`, keeping what is shown, its fits and
     /// table until the new ones are in, and (unless `remake`) its spectra and bootstrap
     /// uncertainties; then fits the new curves.
-    fn replace_followed(&mut self, i: usize, mut unit: LoadedUnit, remake: bool) {
+    fn replace_followed(&mut self, i: usize, mut unit: LoadedUnit, remake: bool, samples: usize) {
         let old = &mut self.sources[i];
         let same_shape = old.channels() == unit.spec.channels.len();
         if !remake && same_shape {
@@ -237,8 +244,38 @@ impl Model {
             self.jobs.drop_spectra(new.id);
         }
         self.sources[i] = new;
-        self.jobs
-            .fit_source(&self.sources[i], self.settings.fit, false);
+        // Only the channels whose curve could fit otherwise are fitted again.
+        let s = &self.sources[i];
+        let Some(f) = self.follows.get_mut(&s.id) else {
+            return;
+        };
+        if remake {
+            f.fitted_on.clear();
+        }
+        for channel in 0..s.channels() {
+            let Some(curve) = s.curve(0, channel) else {
+                continue;
+            };
+            let used = s
+                .fit(0, channel, FitMethod::Mpo)
+                .map(|fit| fit.used.as_slice());
+            let stale = match (f.fitted_on.get(&channel), used) {
+                (Some((avar, n)), Some(used)) => {
+                    allan_core::follow::fit::moved(avar, *n, curve, samples, used)
+                }
+                _ => true,
+            };
+            if stale {
+                let avar = curve.points.iter().map(|p| p.avar).collect();
+                f.fitted_on.insert(channel, (avar, samples));
+                let id = CurveId {
+                    source: s.id,
+                    channel,
+                    run: 0,
+                };
+                self.jobs.fit(id, curve.clone(), self.settings.fit);
+            }
+        }
     }
 
     /// The targets of curve `c`'s channel, if its unit is followed, from its MPO fit.
@@ -288,6 +325,25 @@ impl Model {
             self.follow_targets(c);
         }
     }
+}
+
+/// The variances and record length of each channel of a followed `unit` just fitted.
+fn fitted_on(unit: &LoadedUnit, samples: usize) -> HashMap<usize, (Vec<f64>, usize)> {
+    unit.runs
+        .first()
+        .map(|run| {
+            run.channels
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    (
+                        k,
+                        (c.curve.points.iter().map(|p| p.avar).collect(), samples),
+                    )
+                })
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// A target in words, e.g. "B 10 %" (a tenth of a per cent where it has one).

@@ -165,7 +165,7 @@ pub fn target_cell(t: &TargetStatus, dt_s: f64) -> (RichText, Option<String>) {
         ),
         (Some(u), None) => (
             RichText::new(format!(
-                                "{} > {want}: needs more than {} (the planner's reach)",
+                "{} > {want}: needs more than {} (the planner's reach)",
                 pct(u),
                 about_text(allan_core::plan::MAX_SAMPLES as f64 * dt_s)
             )),

@@ -22,6 +22,26 @@ pub const FIT_REFRESH: f64 = 1e-3;
 /// Relative growth of the record after which the fit is made again whatever the points.
 pub const FIT_GROWTH: f64 = 0.01;
 
+/// Whether a fit made on the variances `fitted_avar` of a record of `fitted_samples` could
+/// differ on `now` (a record of `samples`): the points are others, the record has grown by
+/// [`FIT_GROWTH`], or a point `used` has moved by [`FIT_REFRESH`].
+pub fn moved(
+    fitted_avar: &[f64],
+    fitted_samples: usize,
+    now: &AllanVariance,
+    samples: usize,
+    used: &[bool],
+) -> bool {
+    fitted_avar.len() != now.points.len()
+        || samples as f64 > fitted_samples as f64 * (1.0 + FIT_GROWTH)
+        || now
+            .points
+            .iter()
+            .zip(fitted_avar)
+            .zip(used)
+            .any(|((p, &a), &u)| u && (p.avar / a - 1.0).abs() > FIT_REFRESH)
+}
+
 /// The fit of a growing curve, and what it was made on.
 #[derive(Debug, Clone, Default)]
 pub struct FollowedFit {
@@ -74,15 +94,7 @@ impl FollowedFit {
             return Ok(true);
         }
         let used = fit_selection(curve, options)?;
-        if used != k.fit.used {
-            return Ok(true);
-        }
-        Ok(curve
-            .points
-            .iter()
-            .zip(&k.avar)
-            .zip(&used)
-            .any(|((p, &a), &u)| u && (p.avar / a - 1.0).abs() > FIT_REFRESH))
+        Ok(used != k.fit.used || moved(&k.avar, k.samples, curve, samples, &used))
     }
 
     /// The record length the fit shown was made on (0 before the first).
