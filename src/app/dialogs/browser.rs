@@ -128,18 +128,44 @@ impl FileBrowser {
 
     /// Files to open, from the desktop's dialog or (when there is none) the browser.
     pub fn open(&mut self, out: &mut Vec<Command>) {
+        self.pick(false, out);
+    }
+
+    /// A recording to follow as it grows (one file), the same way.
+    pub fn follow(&mut self, out: &mut Vec<Command>) {
+        self.pick(true, out);
+    }
+
+    /// Files to open (`follow`: the one recording to follow) from the desktop's dialog, or
+    /// the browser when the desktop shows none.
+    fn pick(&mut self, follow: bool, out: &mut Vec<Command>) {
         if !self.fallback {
             let started = Instant::now();
-            if let Some(paths) = rfd::FileDialog::new()
-                .set_title("Open unit files, data files or a session")
-                .add_filter(
+            // The files asked for first (the dialog shows its first filter), then all.
+            let (title, kinds, exts): (&str, &str, &[&str]) = if follow {
+                (
+                    "Follow a recording a logger is still writing",
+                    "text data",
+                    &["csv", "txt", "dat"],
+                )
+            } else {
+                (
+                    "Open unit files, data files or a session",
                     "unit, data or session",
                     &["toml", "csv", "txt", "dat", "gz", "json"],
                 )
-                .add_filter("all files", &["*"])
-                .pick_files()
-            {
-                out.push(Command::Open(paths));
+            };
+            let dialog = rfd::FileDialog::new()
+                .set_title(title)
+                .add_filter(kinds, exts)
+                .add_filter("all files", &["*"]);
+            let picked = if follow {
+                dialog.pick_file().map(Command::FollowFile)
+            } else {
+                dialog.pick_files().map(Command::Open)
+            };
+            if let Some(c) = picked {
+                out.push(c);
                 return;
             }
             if !self.no_desktop(started) {
@@ -148,30 +174,7 @@ impl FileBrowser {
         }
         self.start(Mode::Open {
             selected: Vec::new(),
-            follow: false,
-        });
-    }
-
-    /// A recording to follow as it grows (one file).
-    pub fn follow(&mut self, out: &mut Vec<Command>) {
-        if !self.fallback {
-            let started = Instant::now();
-            if let Some(path) = rfd::FileDialog::new()
-                .set_title("Follow a recording a logger is still writing")
-                .add_filter("text data", &["csv", "txt", "dat"])
-                .add_filter("all files", &["*"])
-                .pick_file()
-            {
-                out.push(Command::FollowFile(path));
-                return;
-            }
-            if !self.no_desktop(started) {
-                return;
-            }
-        }
-        self.start(Mode::Open {
-            selected: Vec::new(),
-            follow: true,
+            follow,
         });
     }
 
