@@ -1,20 +1,14 @@
 //! Command-line subcommands.
 
-mod analyze;
-mod analyze_json;
-mod args;
 mod dynamic;
-mod follow;
 mod imu_config;
-mod output;
-mod plan;
-mod preprocess_args;
-mod readout_json;
 mod report;
 mod sample_unit;
 mod simulate;
-mod spectrum;
-mod topics;
+
+// The subcommands and pieces that need no window live in `allan-cli` (shared with the
+// Python package).
+use allan_cli::{analyze, args, output, plan, preprocess_args, spectrum, topics};
 
 use clap::{Parser, Subcommand};
 

@@ -2,17 +2,17 @@
 //! rounding of reported numbers and atomic file writing, shared by the command line and
 //! the window.
 
-mod atomic;
 pub mod curves;
 pub mod html;
 mod paper;
-pub mod preprocess;
 pub mod rounding;
 pub mod spectrum;
 pub mod tables;
 pub mod vio;
 
-pub use atomic::{WriteError, write_atomic};
+pub use allan_cli::atomic::{WriteError, write_atomic};
+/// The text of preprocessing logs (shared with the command line, in `allan-cli`).
+pub use allan_cli::preprocess_text as preprocess;
 pub use paper::paper;
 pub use rounding::RowScale;
 pub use tables::{Style, long};

@@ -9,8 +9,8 @@ use anyhow::{Context, bail};
 use clap::Args;
 use serde::Serialize;
 
-use super::analyze::{AnalyzeArgs, Format, analyze_files};
-use super::output::ChannelResult;
+use crate::analyze::{AnalyzeArgs, Format, analyze_files};
+use crate::output::ChannelResult;
 
 #[derive(Debug, Args)]
 pub struct SpectrumArgs {
@@ -36,7 +36,7 @@ struct JsonChannel<'a> {
     /// The fit's own N, for comparison.
     fit_n: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    preprocess: Option<super::preprocess_args::JsonPreprocess>,
+    preprocess: Option<crate::preprocess_args::JsonPreprocess>,
 }
 
 #[derive(Serialize)]
@@ -70,7 +70,7 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
         Format::Csv => csv(&results, &spectra),
         _ => json(&results, &spectra)?,
     };
-    super::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
+    crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
 fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
@@ -78,7 +78,7 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
         .iter()
         .zip(spectra)
         .map(|(r, p)| {
-            let rate = super::output::rate_label(r.unit.as_ref());
+            let rate = crate::output::rate_label(r.unit.as_ref());
             let white = read_white(p, &r.fit.coefficients, r.curve.dt_s).map(|w| JsonWhite {
                 n: w.n(),
                 n_unit: format!("{rate}/sqrt(Hz)"),
@@ -102,11 +102,11 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    super::output::channels_json(channels)
+    crate::output::channels_json(channels)
 }
 
 fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
-    let mut s = super::preprocess_args::comment_lines(results, "# ");
+    let mut s = crate::preprocess_args::comment_lines(results, "# ");
     s.push_str("file,name,freq_hz,psd,sqrt_half_psd\n");
     for (r, p) in results.iter().zip(spectra) {
         if let Some(w) = read_white(p, &r.fit.coefficients, r.curve.dt_s) {
@@ -115,7 +115,7 @@ fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
                 r.file,
                 r.name,
                 w.n(),
-                super::output::rate_label(r.unit.as_ref()),
+                crate::output::rate_label(r.unit.as_ref()),
                 w.lo_hz,
                 w.hi_hz
             ));

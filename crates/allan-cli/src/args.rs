@@ -1,7 +1,7 @@
 //! What the subcommands share: argument parsing and writing their output.
 
 /// A clap value parser from a type's `FromStr`.
-pub(super) fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
+pub fn parse_from_str<T: std::str::FromStr>(s: &str) -> Result<T, String>
 where
     T::Err: std::fmt::Display,
 {
@@ -47,7 +47,7 @@ pub fn emit(
     inputs: &[std::path::PathBuf],
 ) -> anyhow::Result<()> {
     if let Some(p) = path {
-        Ok(crate::export::write_atomic(p, bytes, inputs)?)
+        Ok(crate::atomic::write_atomic(p, bytes, inputs)?)
     } else {
         use std::io::Write;
         let mut out = std::io::stdout().lock();
@@ -59,7 +59,7 @@ pub fn emit(
 
 /// How `path` is read: a ROS bag (`topic`, or its only Imu topic) when it is one, else
 /// `binary` or text; `--topic` on a file that is not a bag is refused.
-pub(super) fn input_format(
+pub fn input_format(
     path: &std::path::Path,
     topic: Option<&str>,
     binary: Option<allan_core::load::BinaryFormat>,

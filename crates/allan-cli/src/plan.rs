@@ -16,7 +16,7 @@ pub struct PlanArgs {
     dt: f64,
     /// The expected levels (0: the term is absent).
     #[command(flatten)]
-    levels: super::args::Levels,
+    levels: crate::args::Levels,
     /// A target: a term letter and its relative standard uncertainty, e.g. `B=0.1` (B
     /// within 10 %); repeat for several.
     #[arg(long = "target", value_parser = allan_core::plan::parse_target)]
@@ -25,10 +25,10 @@ pub struct PlanArgs {
     #[arg(long)]
     samples: Option<usize>,
     /// Estimator the curve will be computed with.
-    #[arg(long, default_value = "oavar", value_parser = super::args::parse_from_str::<Estimator>)]
+    #[arg(long, default_value = "oavar", value_parser = crate::args::parse_from_str::<Estimator>)]
     estimator: Estimator,
     /// Fit method (its weighting of the points).
-    #[arg(long, default_value = "mpo", value_parser = super::args::parse_from_str::<FitMethod>)]
+    #[arg(long, default_value = "mpo", value_parser = crate::args::parse_from_str::<FitMethod>)]
     method: FitMethod,
     /// Reliability bound of the points the fit uses.
     #[arg(long, default_value_t = 0.1)]

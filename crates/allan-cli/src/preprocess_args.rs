@@ -8,34 +8,34 @@ use allan_core::preprocess::{
 };
 use clap::Args;
 
-use crate::export::preprocess::{DRIFT_NOTE, drift_units, line, plain, temperature_unit};
+use crate::preprocess_text::{DRIFT_NOTE, drift_units, line, plain, temperature_unit};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Default, Args)]
 pub struct PreprocessArgs {
     /// Drop the start of each run: a time (600s, 10min, 1.5h) or samples (5000samples),
     /// e.g. a thermal warm-up.
-    #[arg(long, value_parser = super::args::parse_from_str::<Span>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<Span>)]
     pub trim_start: Option<Span>,
     /// Drop the end of each run, as --trim-start.
-    #[arg(long, value_parser = super::args::parse_from_str::<Span>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<Span>)]
     pub trim_end: Option<Span>,
     /// Replace outliers of the rate by their window's median: mad:FACTOR[:WINDOW], a
     /// sample further than FACTOR x 1.4826 MAD from the median of its window of WINDOW
     /// samples (default 1000), e.g. mad:6; ending in :split (mad:6:split) leaves each out
     /// and splits the run there instead (no difference across it, as at a gap).
-    #[arg(long, value_parser = super::args::parse_from_str::<Outliers>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<Outliers>)]
     pub outliers: Option<Outliers>,
     /// Remove the least-squares linear or quadratic drift of the rate (a removed linear
     /// drift is what R would show: R then reads only what is left).
-    #[arg(long, value_parser = super::args::parse_from_str::<Detrend>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<Detrend>)]
     pub detrend: Option<Detrend>,
     /// Average groups of N samples (the sample interval becomes N dt).
     #[arg(long)]
     pub average: Option<usize>,
     /// Gaps in the time column: split (the segments' variance sums pooled, no difference
     /// across a gap) or fill (linear interpolation, the count stated). Reads on over gaps.
-    #[arg(long, value_parser = super::args::parse_from_str::<GapMode>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<GapMode>)]
     pub gaps: Option<GapMode>,
     /// The temperature column, by name or 1-based number (default: one named temp,
     /// temperature, `T_degC`, ...): its correlation with the rate and the rate's slope on it
@@ -44,7 +44,7 @@ pub struct PreprocessArgs {
     pub temperature_column: Option<String>,
     /// Compensate the rate for temperature: linear, rate - k (T - T0) with k the fitted
     /// slope and T0 the mean temperature (both reported).
-    #[arg(long, value_parser = super::args::parse_from_str::<TempComp>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<TempComp>)]
     pub temp_comp: Option<TempComp>,
 }
 
@@ -239,7 +239,7 @@ pub fn summary(p: &Preprocessed) -> String {
 
 /// A `prefix`ed line per preprocessed channel of `results` saying what was done (none when
 /// nothing was): the settings lines above a CSV.
-pub fn comment_lines(results: &[super::output::ChannelResult], prefix: &str) -> String {
+pub fn comment_lines(results: &[crate::output::ChannelResult], prefix: &str) -> String {
     results
         .iter()
         .filter_map(|r| {

@@ -15,9 +15,9 @@ use allan_core::{Fit, Term};
 use anyhow::bail;
 use clap::Args;
 
-use super::analyze::{AnalyzeArgs, Format, Settings, analyze_file};
-use super::analyze_json::{JsonFollow, JsonTarget, json_line};
-use super::output::ChannelResult;
+use crate::analyze::{AnalyzeArgs, Format, Settings, analyze_file};
+use crate::analyze_json::{JsonFollow, JsonTarget, json_line};
+use crate::output::ChannelResult;
 
 #[derive(Debug, Args)]
 pub struct FollowArgs {
@@ -71,7 +71,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     }
     let settings = Settings::of(a)?;
     let spec = FollowSpec {
-        format: super::args::input_format(path, a.topic.as_deref(), a.binary)?,
+        format: crate::args::input_format(path, a.topic.as_deref(), a.binary)?,
         text: settings.text.clone(),
         columns: a.columns.clone(),
         kind: a.input,

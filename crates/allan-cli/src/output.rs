@@ -21,17 +21,17 @@ pub struct ChannelResult {
     /// The rate samples (unit/s, after preprocessing), kept only for the spectrum.
     pub rate: Option<Vec<f64>>,
     /// What preprocessing did (none asked: `None`).
-    pub preprocess: Option<super::preprocess_args::Preprocessed>,
+    pub preprocess: Option<crate::preprocess_args::Preprocessed>,
 }
 
 const GENERIC_RATE: &str = "u/s";
 
 /// The rate unit's label (`u/s` without `--unit`).
-pub(super) fn rate_label(unit: Option<&RateUnit>) -> String {
+pub fn rate_label(unit: Option<&RateUnit>) -> String {
     unit.map_or(GENERIC_RATE.to_owned(), |u| u.label.clone())
 }
 
-pub(super) use super::analyze_json::{channels_json, json};
+pub use crate::analyze_json::{channels_json, json};
 
 /// A coefficient that has no value: switched off, or not estimable with the estimator.
 fn absent(r: &ChannelResult, term: Term) -> &'static str {
@@ -60,14 +60,14 @@ fn opt(v: Option<f64>) -> String {
 }
 
 /// One coefficient: its value for the rate unit, that unit, and the report-unit value.
-pub(super) struct CoefficientRow {
+pub struct CoefficientRow {
     pub term: Term,
     pub value: Option<f64>,
     pub unit: String,
     pub report: Option<Quantity>,
 }
 
-pub(super) fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
+pub fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
     let unit = r.unit.as_ref();
     let rate = rate_label(unit);
     Term::ALL
@@ -86,7 +86,7 @@ pub(super) fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
 }
 
 pub fn csv(results: &[ChannelResult]) -> String {
-    let mut s = super::preprocess_args::comment_lines(results, "# ");
+    let mut s = crate::preprocess_args::comment_lines(results, "# ");
     s.push_str(
         "file,name,tau_s,avar,adev,terms,rel_error,alpha,edf,ci_low,ci_high,fit_used,residual,averaged\n",
     );
@@ -160,7 +160,7 @@ fn header(r: &ChannelResult) -> String {
         r.name,
         r.samples,
         r.curve.kind,
-        crate::export::preprocess::plain_digits(r.curve.dt_s, 12),
+        crate::preprocess_text::plain_digits(r.curve.dt_s, 12),
         r.curve.estimator,
         r.fit.method.as_str().to_uppercase(),
         r.fit.terms,
@@ -177,7 +177,7 @@ pub fn markdown(results: &[ChannelResult]) -> String {
             let _ = writeln!(
                 s,
                 "Preprocessing: {}.\n",
-                super::preprocess_args::summary(l)
+                crate::preprocess_args::summary(l)
             );
         }
         s.push_str("| tau (s) | sigma^2 | sigma | terms | rel. error | sigma low | sigma high | used | ln residual |\n");
@@ -232,7 +232,7 @@ pub fn table(results: &[ChannelResult]) -> String {
     for r in results {
         let _ = writeln!(s, "{}", header(r));
         if let Some(l) = &r.preprocess {
-            let _ = writeln!(s, "preprocessing: {}", super::preprocess_args::summary(l));
+            let _ = writeln!(s, "preprocessing: {}", crate::preprocess_args::summary(l));
         }
         let _ = writeln!(
             s,

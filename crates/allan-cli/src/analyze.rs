@@ -16,8 +16,8 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 
-use super::output::{self, ChannelResult};
-use super::preprocess_args::{PreprocessArgs, Preprocessed, summary};
+use crate::output::{self, ChannelResult};
+use crate::preprocess_args::{PreprocessArgs, Preprocessed, summary};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -35,7 +35,7 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub dt: Option<f64>,
     /// What a sample is: increments (per sample), rate (unit/s) or angle (cumulative).
-    #[arg(long, default_value = "increments", value_parser = super::args::parse_from_str::<SampleKind>)]
+    #[arg(long, default_value = "increments", value_parser = crate::args::parse_from_str::<SampleKind>)]
     pub input: SampleKind,
     /// Columns to analyse, by header name or 1-based index, comma-separated (default: all).
     #[arg(long, value_delimiter = ',')]
@@ -45,16 +45,16 @@ pub struct AnalyzeArgs {
     pub scale: f64,
     /// Rate unit of the scaled samples (deg/s, deg/h, rad/s, m/s^2, g, ...): adds the
     /// coefficients in report units (arcsec, deg/sqrt(h), deg/h, ...).
-    #[arg(long, value_parser = super::args::parse_from_str::<RateUnit>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<RateUnit>)]
     pub unit: Option<RateUnit>,
     /// Fit method: mpo (log-domain L1), ls (IEEE 952 least squares), wls (relative LS).
-    #[arg(long, default_value = "mpo", value_parser = super::args::parse_from_str::<FitMethod>)]
+    #[arg(long, default_value = "mpo", value_parser = crate::args::parse_from_str::<FitMethod>)]
     pub method: FitMethod,
     /// Noise terms to fit, letters of QNBKR.
-    #[arg(long, default_value = "QNBKR", value_parser = super::args::parse_from_str::<TermSet>)]
+    #[arg(long, default_value = "QNBKR", value_parser = crate::args::parse_from_str::<TermSet>)]
     pub terms: TermSet,
     /// Tau grid: octave | decade | all | N (points per decade) | m1,m2,... (samples per interval).
-    #[arg(long, default_value = "octave", value_parser = super::args::parse_from_str::<TauGrid>)]
+    #[arg(long, default_value = "octave", value_parser = crate::args::parse_from_str::<TauGrid>)]
     pub taus: TauGrid,
     /// Relative-error bound of the points the fit uses: eq. (1) for the Allan family, 1/sqrt(2 EDF) for the total and Theo estimators.
     #[arg(long, default_value_t = 0.1)]
@@ -70,7 +70,7 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub skip_band_limited: bool,
     /// Estimator: oavar (overlapping Allan), avar, mvar (modified), ohvar, hvar (Hadamard), totvar (total), mtotvar, htotvar, theo1 (tau = 0.75 m dt), theobr (bias-removed Theo1), theoh (OAVAR below T/10, `TheoBR` above).
-    #[arg(long, default_value = "oavar", value_parser = super::args::parse_from_str::<Estimator>)]
+    #[arg(long, default_value = "oavar", value_parser = crate::args::parse_from_str::<Estimator>)]
     pub estimator: Estimator,
     /// Confidence level of the intervals.
     #[arg(long, default_value_t = ONE_SIGMA)]
@@ -97,7 +97,7 @@ pub struct AnalyzeArgs {
     pub max_line_bytes: Option<usize>,
     /// Raw binary input: TYPE:CHANNELS[:`HEADER_BYTES`], TYPE one of i16le i32le i64le
     /// f32le f64le (or ..be), e.g. i32le:8:0.
-    #[arg(long, value_parser = super::args::parse_from_str::<BinaryFormat>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<BinaryFormat>)]
     pub binary: Option<BinaryFormat>,
     /// The `sensor_msgs/Imu` topic of ROS bags (.bag, .db3, .mcap or a ROS 2 bag folder;
     /// default: the bag's only Imu topic). Bags give `gyro_x..z` (rad/s) and `accel_x..z`
@@ -114,7 +114,7 @@ pub struct AnalyzeArgs {
     #[command(flatten)]
     pub preprocess: PreprocessArgs,
     #[command(flatten)]
-    pub follow: super::follow::FollowArgs,
+    pub follow: crate::follow::FollowArgs,
     /// Input files (CSV with a header row, one column per channel; binary; ROS bags).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
@@ -130,17 +130,17 @@ pub enum DelimiterArg {
 
 pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     if a.follow.follow {
-        return super::follow::run(a);
+        return crate::follow::run(a);
     }
     let results = analyze_files(a, false)?;
     let text = match a.format.unwrap_or(Format::Table) {
         Format::Json => output::json(&results)?,
-        Format::Jsonl => super::analyze_json::json_line(&results, None)?,
+        Format::Jsonl => crate::analyze_json::json_line(&results, None)?,
         Format::Csv => output::csv(&results),
         Format::Md => output::markdown(&results),
         Format::Table => output::table(&results),
     };
-    super::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
+    crate::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
 }
 
 /// Every channel of every file of `a` analysed and fitted, in file and column order; with
@@ -236,7 +236,7 @@ pub fn analyze_file(
     let mut results = Vec::new();
     {
         let file = path.display().to_string();
-        let file_format = super::args::input_format(path, a.topic.as_deref(), a.binary)?;
+        let file_format = crate::args::input_format(path, a.topic.as_deref(), a.binary)?;
         let bag = matches!(file_format, FileFormat::Bag { .. });
         // A recording still being written is read to its last whole line.
         let table = match file_format {

@@ -4,11 +4,11 @@
 use allan_core::units::report_unit;
 use serde::Serialize;
 
-use super::output::{ChannelResult, coefficient_rows, rate_label};
+use crate::output::{ChannelResult, coefficient_rows, rate_label};
 
 /// `{"channels": [...]}`, pretty, with a final newline: the JSON of `analyze`, `spectrum`
 /// and `dynamic`.
-pub(super) fn channels_json<T: Serialize>(channels: Vec<T>) -> anyhow::Result<String> {
+pub fn channels_json<T: Serialize>(channels: Vec<T>) -> anyhow::Result<String> {
     #[derive(Serialize)]
     struct JsonDoc<T> {
         channels: Vec<T>,
@@ -41,12 +41,12 @@ struct JsonChannel<'a> {
     averaged: Vec<usize>,
     fit: JsonFit,
     /// The classic readings beside the fit (channel units; null where undefined).
-    readouts: super::readout_json::JsonReadouts,
+    readouts: crate::readout_json::JsonReadouts,
     /// The tangent read-off per fitted term (an upper bound; null where no point qualifies).
     tangents: std::collections::BTreeMap<String, Option<f64>>,
     /// What preprocessing did (only when asked for).
     #[serde(skip_serializing_if = "Option::is_none")]
-    preprocess: Option<super::preprocess_args::JsonPreprocess>,
+    preprocess: Option<crate::preprocess_args::JsonPreprocess>,
     /// A followed recording's targets: where each stands now (only with --follow).
     #[serde(skip_serializing_if = "Option::is_none")]
     targets: Option<Vec<JsonTarget>>,
@@ -54,7 +54,7 @@ struct JsonChannel<'a> {
 
 /// One target of a followed recording.
 #[derive(Serialize)]
-pub(super) struct JsonTarget {
+pub struct JsonTarget {
     term: String,
     /// The relative standard uncertainty wanted.
     target: f64,
@@ -67,7 +67,7 @@ pub(super) struct JsonTarget {
 }
 
 impl JsonTarget {
-    pub(super) fn new(s: &allan_core::plan::TargetStatus, dt_s: f64) -> Self {
+    pub fn new(s: &allan_core::plan::TargetStatus, dt_s: f64) -> Self {
         Self {
             term: s.term.to_string(),
             target: s.target,
@@ -80,7 +80,7 @@ impl JsonTarget {
 
 /// The state of a followed recording at one update.
 #[derive(Serialize)]
-pub(super) struct JsonFollow {
+pub struct JsonFollow {
     pub file: String,
     /// `following`, or `final` for the last update (the batch analysis of the whole file).
     pub state: &'static str,
@@ -121,13 +121,13 @@ struct JsonQuantity {
     unit: &'static str,
 }
 
-pub(super) fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
+pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
     channels_json(json_channels(results, None))
 }
 
 /// One document on one line (the channels of [`json`]), with a followed recording's
 /// targets (one list per channel) and state.
-pub(super) fn json_line(
+pub fn json_line(
     results: &[ChannelResult],
     follow: Option<(Vec<Vec<JsonTarget>>, JsonFollow)>,
 ) -> anyhow::Result<String> {
@@ -206,8 +206,8 @@ fn json_channels(
                     misses_points: r.fit.misses_points(),
                     not_estimable: r.fit.not_estimable.to_string(),
                 },
-                readouts: super::readout_json::readouts(&r.curve, &r.fit, r.max_error),
-                tangents: super::readout_json::tangents(&r.curve, &r.fit, r.max_error),
+                readouts: crate::readout_json::readouts(&r.curve, &r.fit, r.max_error),
+                tangents: crate::readout_json::tangents(&r.curve, &r.fit, r.max_error),
                 preprocess: r.preprocess.as_ref().map(Into::into),
                 targets: targets.as_mut().and_then(Iterator::next),
             }
