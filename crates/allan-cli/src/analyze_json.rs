@@ -146,6 +146,25 @@ pub fn json_line(
     Ok(s)
 }
 
+/// One channel's fit as its `analyze --format json` document has it: the fields of `fit`,
+/// with the channel's `fit_used`, `readouts` and `tangents` beside them.
+pub fn fit_json(r: &ChannelResult) -> anyhow::Result<String> {
+    let channel = json_channels(std::slice::from_ref(r), None).remove(0);
+    let serde_json::Value::Object(mut all) = serde_json::to_value(channel)? else {
+        anyhow::bail!("a channel's JSON is an object");
+    };
+    let mut fit = match all.remove("fit") {
+        Some(serde_json::Value::Object(fit)) => fit,
+        _ => anyhow::bail!("a channel's JSON has its fit"),
+    };
+    for key in ["fit_used", "readouts", "tangents"] {
+        if let Some(v) = all.remove(key) {
+            fit.insert(key.to_owned(), v);
+        }
+    }
+    Ok(serde_json::to_string(&fit)?)
+}
+
 fn json_channels(
     results: &[ChannelResult],
     targets: Option<Vec<Vec<JsonTarget>>>,

@@ -53,6 +53,12 @@ struct JsonWhite {
 
 pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     let args = &a.analyze;
+    let text = document(args)?;
+    crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
+}
+
+/// The spectra of the files of `args`, in their `--format` (json unless csv is asked).
+pub fn document(args: &AnalyzeArgs) -> anyhow::Result<String> {
     let format = args.format.unwrap_or(Format::Json);
     if !matches!(format, Format::Json | Format::Csv) {
         bail!("spectrum writes --format json or csv");
@@ -66,11 +72,10 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
                 .with_context(|| format!("{}: column '{}'", r.file, r.name))
         })
         .collect::<anyhow::Result<_>>()?;
-    let text = match format {
+    Ok(match format {
         Format::Csv => csv(&results, &spectra),
         _ => json(&results, &spectra)?,
-    };
-    crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
+    })
 }
 
 fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {

@@ -1,0 +1,259 @@
+//! `allan_variance(x, dt, ...)`: the variance curve of samples in memory, and `fit(curve)`:
+//! its noise polynomial, with the readings the CLI's JSON gives beside it.
+
+use allan_cli::output::ChannelResult;
+use allan_core::confidence::ONE_SIGMA;
+use allan_core::units::RateUnit;
+use allan_core::{
+    AllanVariance, AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid,
+    TermSet, analyze_samples, fit_curve,
+};
+use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
+use pyo3::prelude::*;
+use pyo3::types::{PyList, PyString, PyTuple};
+
+use crate::errors::{from_json, parse, value_error};
+
+/// A variance curve: one point per averaging time, with the settings it was made with.
+#[pyclass(frozen, module = "allan_studio")]
+pub struct AllanCurve {
+    pub curve: AllanVariance,
+    /// Samples given (the curve has `intervals` of them, one fewer for an angle).
+    pub samples: usize,
+    /// The grid as asked for (`octave`, `decade`, `all`, a number per decade, a list).
+    pub taus: String,
+    pub unit: Option<RateUnit>,
+}
+
+/// One value per point as a new NumPy array (the curve keeps its own).
+fn column<'py, T: numpy::Element>(
+    py: Python<'py>,
+    c: &AllanCurve,
+    f: impl Fn(&allan_core::AllanPoint) -> T,
+) -> Bound<'py, PyArray1<T>> {
+    PyArray1::from_vec(py, c.curve.points.iter().map(f).collect())
+}
+
+#[pymethods]
+impl AllanCurve {
+    /// Averaging times tau = m dt (s).
+    #[getter]
+    fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, |p| p.tau_s)
+    }
+    /// Averaging factors m (samples per interval).
+    #[getter]
+    fn m<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        column(py, self, |p| p.m as u64)
+    }
+    /// The variance sigma^2(tau) in (rate unit)^2.
+    #[getter]
+    fn avar<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, |p| p.avar)
+    }
+    /// The deviation sigma(tau) = sqrt(avar), in the rate unit.
+    #[getter]
+    fn adev<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, allan_core::AllanPoint::adev)
+    }
+    /// Lower end of the chi-squared interval of avar at `confidence` (NaN: none).
+    #[getter]
+    fn ci_low<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, |p| p.ci.map_or(f64::NAN, |c| c.0))
+    }
+    /// Upper end of the chi-squared interval of avar (NaN: none).
+    #[getter]
+    fn ci_high<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, |p| p.ci.map_or(f64::NAN, |c| c.1))
+    }
+    /// Equivalent degrees of freedom (SP 1065 §5.3; NaN where the noise type is unknown).
+    #[getter]
+    fn edf<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, |p| p.edf.unwrap_or(f64::NAN))
+    }
+    /// Relative error of the deviation: eq. (1), 1/sqrt(2 (L/m - 1)), for the Allan
+    /// family; 1/sqrt(2 EDF) for the total and Theo estimators.
+    #[getter]
+    fn rel_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, |p| p.rel_error)
+    }
+    /// Terms summed at each point.
+    #[getter]
+    fn terms_count<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
+        column(py, self, |p| p.terms as u64)
+    }
+    /// Noise type alpha (S_y ~ f^alpha) identified at each point (NaN: none).
+    #[getter]
+    fn alpha<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        column(py, self, |p| p.alpha.map_or(f64::NAN, f64::from))
+    }
+    /// Sample interval (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.curve.dt_s
+    }
+    /// What a sample was: `rate`, `increments` or `angle`.
+    #[getter]
+    fn input(&self) -> &'static str {
+        self.curve.kind.as_str()
+    }
+    #[getter]
+    fn estimator(&self) -> &'static str {
+        self.curve.estimator.as_str()
+    }
+    /// Confidence level of the intervals (None: no intervals).
+    #[getter]
+    fn confidence(&self) -> Option<f64> {
+        self.curve.confidence
+    }
+    #[getter]
+    fn taus(&self) -> &str {
+        &self.taus
+    }
+    /// Rate unit of the samples (after `scale`), when one was given.
+    #[getter]
+    fn unit(&self) -> Option<&str> {
+        self.unit.as_ref().map(|u| u.label.as_str())
+    }
+    #[getter]
+    fn samples(&self) -> usize {
+        self.samples
+    }
+    /// Number of intervals L of the series.
+    #[getter]
+    fn intervals(&self) -> usize {
+        self.curve.intervals
+    }
+    fn __len__(&self) -> usize {
+        self.curve.points.len()
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "AllanCurve({} points, estimator={}, input={}, dt={} s, samples={}, taus={})",
+            self.curve.points.len(),
+            self.curve.estimator.as_str(),
+            self.curve.kind.as_str(),
+            self.curve.dt_s,
+            self.samples,
+            self.taus
+        )
+    }
+}
+
+/// The grid of `taus`: a name or `N`-per-decade text, a number per decade, or a list of
+/// averaging factors m.
+fn grid_of(taus: Option<&Bound<'_, PyAny>>) -> PyResult<(TauGrid, String)> {
+    let Some(t) = taus else {
+        return Ok((TauGrid::Octave, "octave".to_owned()));
+    };
+    let text = if let Ok(s) = t.cast::<PyString>() {
+        s.to_cow()?.into_owned()
+    } else if t.is_instance_of::<PyList>() || t.is_instance_of::<PyTuple>() {
+        let ms: Vec<i64> = t
+            .extract()
+            .map_err(|_| value_error("taus: a list of averaging factors m (whole numbers)"))?;
+        ms.iter().map(i64::to_string).collect::<Vec<_>>().join(",")
+    } else if let Ok(n) = t.extract::<i64>() {
+        n.to_string()
+    } else {
+        return Err(value_error(
+            "taus: 'octave', 'decade', 'all', a number of points per decade, or a list of averaging factors m",
+        ));
+    };
+    Ok((parse("taus", &text)?, text))
+}
+
+/// The overlapping Allan variance (or another estimator) of the samples `x` taken every
+/// `dt` seconds.
+#[pyfunction]
+#[pyo3(signature = (x, dt, input = "rate", estimator = "oavar", taus = None, confidence = Some(ONE_SIGMA), scale = 1.0, unit = None))]
+#[allow(clippy::too_many_arguments)] // the keywords of a Python function
+pub fn allan_variance(
+    py: Python<'_>,
+    x: PyArrayLike1<'_, f64, AllowTypeChange>,
+    dt: f64,
+    input: &str,
+    estimator: &str,
+    taus: Option<&Bound<'_, PyAny>>,
+    confidence: Option<f64>,
+    scale: f64,
+    unit: Option<&str>,
+) -> PyResult<AllanCurve> {
+    let kind: SampleKind = parse("input", input)?;
+    let estimator: Estimator = parse("estimator", estimator)?;
+    let unit: Option<RateUnit> = unit.map(|u| parse("unit", u)).transpose()?;
+    let (grid, taus) = grid_of(taus)?;
+    let options = AnalysisOptions {
+        estimator,
+        grid,
+        confidence,
+    };
+    // A contiguous float64 array is read in place; the engine's one working buffer (the
+    // cumulative sum the estimators difference) is made from it.
+    let samples = match x.as_slice() {
+        Ok(s) => s.to_vec(),
+        Err(_) => x.as_array().to_vec(),
+    };
+    let n = samples.len();
+    let curve = py
+        .detach(|| analyze_samples(samples, dt, kind, scale, &options))
+        .map_err(value_error)?;
+    Ok(AllanCurve {
+        curve,
+        samples: n,
+        taus,
+        unit,
+    })
+}
+
+/// The noise polynomial of `curve` fitted on its reliable points, as a dict with the
+/// fields of the CLI's JSON `fit` and the channel's `fit_used`, `readouts`, `tangents`.
+#[pyfunction]
+#[pyo3(signature = (curve, method = "mpo", terms = "QNBKR", max_error = 0.1, tau_min = None, tau_max = None, skip_band_limited = false))]
+#[allow(clippy::too_many_arguments, clippy::fn_params_excessive_bools)]
+pub fn fit<'py>(
+    py: Python<'py>,
+    curve: &AllanCurve,
+    method: &str,
+    terms: &str,
+    max_error: f64,
+    tau_min: Option<f64>,
+    tau_max: Option<f64>,
+    skip_band_limited: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    let method: FitMethod = parse("method", method)?;
+    let terms: TermSet = parse("terms", terms)?;
+    if max_error.is_nan() || max_error <= 0.0 {
+        return Err(value_error(format!(
+            "max_error={max_error}: the relative-error bound of the points fitted must be > 0"
+        )));
+    }
+    let tau_range = match (tau_min, tau_max) {
+        (None, None) => None,
+        (lo, hi) => Some((lo.unwrap_or(0.0), hi.unwrap_or(f64::INFINITY))),
+    };
+    let options = FitOptions {
+        method,
+        terms,
+        max_error,
+        tau_range,
+        skip_band_limited,
+    };
+    let text = py
+        .detach(|| -> anyhow::Result<String> {
+            let fit = fit_curve(&curve.curve, &options)?;
+            allan_cli::analyze_json::fit_json(&ChannelResult {
+                file: String::new(),
+                name: String::new(),
+                samples: curve.samples,
+                curve: curve.curve.clone(),
+                fit,
+                unit: curve.unit.clone(),
+                max_error,
+                rate: None,
+                preprocess: None,
+            })
+        })
+        .map_err(value_error)?;
+    from_json(py, &text)
+}

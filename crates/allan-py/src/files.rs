@@ -1,0 +1,178 @@
+//! Files, as the CLI reads them: `analyze(path, **options)` and `spectrum(path,
+//! **options)` give the channels of `allan-studio analyze|spectrum --format json`;
+//! `read(path, **options)` gives the samples the analysis would start from.
+
+use std::path::Path;
+
+use allan_cli::analyze::{Format, Settings, analyze_files};
+use allan_cli::args::input_format;
+use allan_core::load::{Table, load, sample_interval};
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::args::{analyze_args, paths};
+use crate::errors::{data_error, from_json};
+
+/// The `channels` of a JSON document of the CLI.
+fn channels<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    from_json(py, text)?.get_item("channels")
+}
+
+/// Every channel of the files at `path`, analysed and fitted as `allan-studio analyze`
+/// does with the same options: the list `channels` of its `--format json` document.
+#[pyfunction]
+#[pyo3(signature = (path, **options))]
+pub fn analyze<'py>(
+    py: Python<'py>,
+    path: &Bound<'py, PyAny>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let args = analyze_args("analyze", &paths(path)?, options, None)?;
+    let text = py
+        .detach(|| allan_cli::output::json(&analyze_files(&args, false)?))
+        .map_err(data_error)?;
+    channels(py, &text)
+}
+
+/// The Welch PSD of each channel's rate with its white level, as `allan-studio spectrum`
+/// gives them with the same options: the list `channels` of its JSON document.
+#[pyfunction]
+#[pyo3(signature = (path, **options))]
+pub fn spectrum<'py>(
+    py: Python<'py>,
+    path: &Bound<'py, PyAny>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut args = analyze_args("spectrum", &paths(path)?, options, None)?;
+    args.format = Some(Format::Json);
+    let text = py
+        .detach(|| allan_cli::spectrum::document(&args))
+        .map_err(data_error)?;
+    channels(py, &text)
+}
+
+/// The keywords of `read`: how a file is read, not how it is analysed.
+const READ_OPTIONS: [&str; 11] = [
+    "columns",
+    "dt",
+    "time_column",
+    "temperature_column",
+    "delimiter",
+    "decimal_comma",
+    "no_header",
+    "ignore_gaps",
+    "max_line_bytes",
+    "binary",
+    "topic",
+];
+
+/// The samples of one file, as the analysis starts from them (before any scale factor or
+/// preprocessing).
+#[pyclass(frozen, module = "allan_studio")]
+pub struct Recording {
+    #[pyo3(get)]
+    file: String,
+    /// Sample interval (s): given, else from the time column or the bag's stamps.
+    #[pyo3(get)]
+    dt: f64,
+    /// Channel names in file order.
+    #[pyo3(get)]
+    names: Vec<String>,
+    /// name -> float64 array of the samples.
+    #[pyo3(get)]
+    channels: Py<PyDict>,
+    /// name -> unit, for ROS bags (rad/s, m/s^2); empty for other files.
+    #[pyo3(get)]
+    units: Py<PyDict>,
+    /// The temperature column, when the file has one.
+    #[pyo3(get)]
+    temperature: Option<Py<PyArray1<f64>>>,
+    #[pyo3(get)]
+    time_column: Option<String>,
+    /// The bag topic read.
+    #[pyo3(get)]
+    topic: Option<String>,
+    /// Gaps read on over (`ignore_gaps`): (row before which samples are missing, count).
+    #[pyo3(get)]
+    gaps: Vec<(usize, usize)>,
+    /// What was noticed and worked around while reading (a bag's repeated stamps, ...).
+    #[pyo3(get)]
+    notes: Vec<String>,
+}
+
+#[pymethods]
+impl Recording {
+    fn __getitem__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        self.channels.bind(py).as_any().get_item(name)
+    }
+    fn __len__(&self) -> usize {
+        self.names.len()
+    }
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let samples = self
+            .names
+            .first()
+            .and_then(|n| self.channels.bind(py).get_item(n).ok().flatten())
+            .and_then(|a| a.len().ok())
+            .unwrap_or(0);
+        format!(
+            "Recording({:?}, {} channels x {samples} samples, dt={} s)",
+            self.file,
+            self.names.len(),
+            self.dt
+        )
+    }
+}
+
+/// Reads one file as the CLI does (ROS bag, raw binary or text) and its sample interval.
+fn read_table(path: &Path, args: &allan_cli::analyze::AnalyzeArgs) -> anyhow::Result<(Table, f64)> {
+    let settings = Settings::of(args)?;
+    let format = input_format(path, args.topic.as_deref(), args.binary)?;
+    let table = load(path, &format, &settings.text, &args.columns, None)?;
+    let (dt, _) = sample_interval(args.dt, &table, None)?;
+    Ok((table, dt))
+}
+
+/// The samples of the file at `path` as NumPy arrays, with their interval and names
+/// (ROS bags included), read as `analyze` would read them.
+#[pyfunction]
+#[pyo3(signature = (path, **options))]
+pub fn read<'py>(
+    py: Python<'py>,
+    path: &Bound<'py, PyAny>,
+    options: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Recording> {
+    let files = paths(path)?;
+    let [file] = files.as_slice() else {
+        return Err(crate::errors::value_error("read(): one file at a time"));
+    };
+    let args = analyze_args("read", &files, options, Some(&READ_OPTIONS))?;
+    let (table, dt) = py.detach(|| read_table(file, &args)).map_err(data_error)?;
+    let bag = table.topic.is_some();
+    let channels = PyDict::new(py);
+    let units = PyDict::new(py);
+    let mut names = Vec::new();
+    for c in table.columns {
+        if bag {
+            let unit = if c.name.starts_with("gyro") { "rad/s" } else { "m/s^2" };
+            units.set_item(&c.name, unit)?;
+        }
+        channels.set_item(&c.name, PyArray1::from_vec(py, c.values))?;
+        names.push(c.name);
+    }
+    Ok(Recording {
+        file: file.display().to_string(),
+        dt,
+        names,
+        channels: channels.unbind(),
+        units: units.unbind(),
+        temperature: table
+            .temperature
+            .map(|t| PyArray1::from_vec(py, t.values).unbind()),
+        time_column: table.time_column,
+        topic: table.topic,
+        gaps: table.gaps.iter().map(|g| (g.row, g.missing)).collect(),
+        notes: table.notes,
+    })
+}
