@@ -288,11 +288,7 @@ fn add_carries(out: &mut [i32], chunk: usize, carries: &[i64]) {
 /// becomes the sum before sample `k`, and the total is appended (one more slot: on Linux a
 /// large block grows in place).
 fn integrate_floats(mut v: Vec<f64>) -> Vec<f64> {
-    let mut mean = Neumaier::default();
-    for &x in &v {
-        mean.add(x);
-    }
-    let mean = mean.value() / v.len() as f64;
+    let mean = mean(&v);
     let mut sum = Neumaier::default();
     for slot in &mut v {
         let x = *slot;
@@ -302,6 +298,27 @@ fn integrate_floats(mut v: Vec<f64>) -> Vec<f64> {
     v.reserve_exact(1);
     v.push(sum.value());
     v
+}
+
+/// The mean of `v`: eight running sums a block of 4096 (they vectorise), the blocks'
+/// sums added with [`Neumaier`]'s compensation. Its rounding (about 512 ulps of a block's
+/// sum at worst) only shifts the level taken out before integrating, which the
+/// estimators' differences cancel.
+pub(crate) fn mean(v: &[f64]) -> f64 {
+    const LANES: usize = 8;
+    let mut total = Neumaier::default();
+    for block in v.chunks(4096) {
+        let mut lanes = [0.0f64; LANES];
+        let mut rows = block.chunks_exact(LANES);
+        for row in &mut rows {
+            for (lane, &x) in lanes.iter_mut().zip(row) {
+                *lane += x;
+            }
+        }
+        let rest: f64 = rows.remainder().iter().sum();
+        total.add(lanes.iter().sum::<f64>() + rest);
+    }
+    total.value() / v.len() as f64
 }
 
 /// Angle samples with the straight line through the first and last sample removed (the
@@ -324,13 +341,15 @@ pub(crate) struct Neumaier {
 }
 
 impl Neumaier {
+    #[inline(always)]
     pub(crate) fn add(&mut self, x: f64) {
         let t = self.sum + x;
-        self.lost += if self.sum.abs() >= x.abs() {
-            (self.sum - t) + x
-        } else {
-            (x - t) + self.sum
-        };
+        // The larger in magnitude first; chosen by a select, not a branch (the operands'
+        // order is the same as a branch's, so the sums are too).
+        let sum_larger = self.sum.abs() >= x.abs();
+        let big = if sum_larger { self.sum } else { x };
+        let small = if sum_larger { x } else { self.sum };
+        self.lost += (big - t) + small;
         self.sum = t;
     }
 

@@ -71,11 +71,7 @@ fn copied_phase(v: &[f64], kind: SampleKind) -> Vec<f64> {
             .map(|(k, &x)| (x - v[0]) - k as f64 * slope)
             .collect();
     }
-    let mut mean = Neumaier::default();
-    for &x in v {
-        mean.add(x);
-    }
-    let mean = mean.value() / v.len() as f64;
+    let mean = super::mean(v);
     let mut p = vec![0.0];
     let mut sum = Neumaier::default();
     for &x in v {

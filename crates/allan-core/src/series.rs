@@ -89,9 +89,7 @@ impl Series {
         check_len(samples.len())?;
         check_dt(dt_s)?;
         let (integral, small) = integer_codes(&samples);
-        if !integral
-            && let Some((index, &value)) = samples.iter().enumerate().find(|(_, v)| !v.is_finite())
-        {
+        if !integral && let Some((index, value)) = first_non_finite(&samples) {
             return Err(SeriesError::NonFinite { index, value });
         }
         let samples = if integral {
@@ -252,6 +250,20 @@ const MAGIC: f64 = 6_755_399_441_055_744.0;
 /// infinite), and whether all are below 2^51 (for [`small_to_i64`]). Branch-free so that
 /// it vectorises: an f64 below 2^52 is an integer exactly when adding and subtracting 2^52
 /// (which rounds it to an integer) gives it back; every f64 from 2^52 on is an integer.
+/// The first value of `v` that is not finite, with its index: blocks are tested whole
+/// (without a branch a value, so the test vectorises) and only a failing one is searched.
+fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
+    const CHUNK: usize = 4096;
+    let block = v
+        .chunks(CHUNK)
+        .position(|c| !c.iter().fold(true, |ok, x| ok & x.is_finite()))?;
+    let start = block * CHUNK;
+    v[start..]
+        .iter()
+        .position(|x| !x.is_finite())
+        .map(|i| (start + i, v[start + i]))
+}
+
 fn integer_codes(v: &[f64]) -> (bool, bool) {
     const TWO52: f64 = 4_503_599_627_370_496.0;
     let (mut integral, mut small) = (true, true);

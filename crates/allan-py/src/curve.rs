@@ -170,7 +170,7 @@ fn grid_of(taus: Option<&Bound<'_, PyAny>>) -> PyResult<(TauGrid, String)> {
 #[allow(clippy::too_many_arguments)] // the keywords of a Python function
 pub fn allan_variance(
     py: Python<'_>,
-    x: PyArrayLike1<'_, f64, AllowTypeChange>,
+    x: &Bound<'_, PyAny>,
     dt: f64,
     input: &str,
     estimator: &str,
@@ -179,6 +179,9 @@ pub fn allan_variance(
     scale: f64,
     unit: Option<&str>,
 ) -> PyResult<AllanCurve> {
+    let x: PyArrayLike1<'_, f64, AllowTypeChange> = x.extract().map_err(|e| {
+        value_error(format!("x: a one-dimensional array of numbers ({e})"))
+    })?;
     let kind: SampleKind = parse("input", input)?;
     let estimator: Estimator = parse("estimator", estimator)?;
     let unit: Option<RateUnit> = unit.map(|u| parse("unit", u)).transpose()?;

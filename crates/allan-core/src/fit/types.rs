@@ -80,13 +80,14 @@ impl Default for FitOptions {
 }
 
 impl FitOptions {
-    /// Whether the bound is a number > 0 and the tau range (if any) finite and ordered.
+    /// Whether the bound is a number > 0 and the tau range (if any) ordered, its lower end
+    /// finite and its upper end finite or +inf (a range open above: `--tau-min` alone).
     pub fn validate(&self) -> Result<(), FitError> {
         if self.max_error.is_nan() || self.max_error <= 0.0 {
             return Err(FitError::BadBound(self.max_error));
         }
         if let Some((lo, hi)) = self.tau_range
-            && !(lo.is_finite() && hi.is_finite() && lo <= hi)
+            && !(lo.is_finite() && (hi.is_finite() || hi == f64::INFINITY) && lo <= hi)
         {
             return Err(FitError::BadRange(lo, hi));
         }

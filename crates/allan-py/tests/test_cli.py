@@ -1,0 +1,104 @@
+"""analyze(), spectrum(), fit() and plan() against the CLI on the bundled sample runs:
+the same document, every float bit for bit (JSON floats are written shortest round-trip,
+so == on the parsed values compares the doubles)."""
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+import allan_studio
+from conftest import BAGS, SAMPLES, cli_json, cli_text
+
+FOG = str(SAMPLES / "fog_x.csv")
+RUN1 = str(SAMPLES / "bins" / "run1.csv.gz")
+IMU = str(SAMPLES / "imu_rate.csv.gz")
+
+CASES = {
+    "fog": (FOG, ["--dt", "0.004", "--scale", "1e-7", "--unit", "deg/s"],
+            dict(dt=0.004, scale=1e-7, unit="deg/s")),
+    "fog-ls-decade": (FOG, ["--dt", "0.004", "--scale", "1e-7", "--unit", "deg/s", "--method", "ls",
+                            "--taus", "decade", "--terms", "QNB", "--tau-min", "0.01"],
+                      dict(dt=0.004, scale=1e-7, unit="deg/s", method="ls", taus="decade",
+                           terms="QNB", tau_min=0.01)),
+    "bins-run1": (RUN1, ["--dt", "0.004", "--columns", "FOG1,MA2", "--scale", "1e-8"],
+                  dict(dt=0.004, columns=["FOG1", "MA2"], scale=1e-8)),
+    "imu-rate-preprocessed": (IMU, ["--input", "rate", "--unit", "deg/s", "--columns", "gx,gz",
+                                    "--trim-start", "60s", "--outliers", "mad:6", "--detrend", "linear"],
+                              dict(input="rate", unit="deg/s", columns=("gx", "gz"),
+                                   trim_start="60s", outliers="mad:6", detrend="linear")),
+    "imu-rate-mvar": (IMU, ["--input", "rate", "--estimator", "mvar", "--confidence", "0.95",
+                            "--skip-band-limited"],
+                      dict(input="rate", estimator="mvar", confidence=0.95, skip_band_limited=True)),
+    "ros1-bag": (str(BAGS / "imu.bag"), [], {}),
+    "mcap-bag": (str(BAGS / "imu_mcap"), ["--method", "wls"], dict(method="wls")),
+}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_analyze_is_the_cli_json(case):
+    path, flags, options = CASES[case]
+    want = cli_json("analyze", *flags, path)["channels"]
+    got = allan_studio.analyze(path, **options)
+    assert got == want
+    if "tau_min" in options:  # the range open above (the CLI once refused it as not finite)
+        assert all(not used or tau >= options["tau_min"] for c in got for tau, used in zip(c["tau"], c["fit_used"]))
+        assert any(tau < options["tau_min"] for c in got for tau in c["tau"])
+    # The document is not trivially equal: it has curves and fitted coefficients.
+    assert all(len(c["avar"]) > 5 and any(v is not None for v in c["fit"]["coefficients"].values())
+               for c in got)
+
+
+def test_several_files_in_order():
+    want = cli_json("analyze", "--dt", "0.004", FOG, FOG)["channels"]
+    assert allan_studio.analyze([FOG, FOG], dt=0.004) == want
+
+
+def test_spectrum_is_the_cli_json():
+    want = cli_json("spectrum", "--input", "rate", "--unit", "deg/s", "--columns", "gx", IMU)["channels"]
+    assert allan_studio.spectrum(IMU, input="rate", unit="deg/s", columns=["gx"]) == want
+
+
+def test_fit_of_a_curve_is_the_fit_analyze_gives():
+    """read() + allan_variance() + fit() is analyze(), bit for bit."""
+    rec = allan_studio.read(FOG, dt=0.004)
+    curve = allan_studio.allan_variance(rec["fog_x"], rec.dt, input="increments", scale=1e-7, unit="deg/s")
+    whole = allan_studio.analyze(FOG, dt=0.004, scale=1e-7, unit="deg/s")[0]
+    assert list(curve.avar) == whole["avar"] and list(curve.tau) == whole["tau"]
+    assert [None if math.isnan(v) else v for v in curve.edf] == whole["edf"]
+    for method in ("mpo", "ls"):
+        got = allan_studio.fit(curve, method=method)
+        want = allan_studio.analyze(FOG, dt=0.004, scale=1e-7, unit="deg/s", method=method)[0]
+        expected = dict(want["fit"], fit_used=want["fit_used"], readouts=want["readouts"],
+                        tangents=want["tangents"])
+        assert got == expected
+        assert set(got["report"]) == set("QNBKR") and got["report"]["N"]["unit"] == "deg/sqrt(h)"
+
+
+def test_fit_recovers_a_simulated_white_noise():
+    """Known truth: white rate noise of density N = sigma sqrt(dt)."""
+    dt, sigma = 0.01, 0.02
+    x = np.random.default_rng(7).normal(0.0, sigma, size=400_000)
+    got = allan_studio.fit(allan_studio.allan_variance(x, dt), terms="N")["coefficients"]["N"]
+    assert got == pytest.approx(sigma * np.sqrt(dt), rel=0.01)
+
+
+def test_plan_is_the_cli_plan():
+    text = cli_text("plan", "--dt", "0.01", "--n", "1e-3", "--b", "1e-4", "--k", "4e-6",
+                    "--target", "B=0.1", "--target", "K=0.2", "--samples", "1000000")
+    got = allan_studio.plan(0.01, n=1e-3, b=1e-4, k=4e-6, targets={"B": 0.1, "K": 0.2}, samples=1_000_000)
+    needed = int(re.search(r"record at least (\d+) samples", text).group(1))
+    assert got["samples_needed"] == needed
+    assert got["seconds_needed"] == needed * 0.01
+    # The CLI prints each uncertainty to 0.1 %.
+    rows = re.findall(r"^  (.*?) \(.*?\): (.*)$", text, re.M)
+    printed = [dict((t, float(v) / 100) for t, v in re.findall(r"([QNBKR]) ([\d.]+) %", cells))
+               for _, cells in rows]
+    for mine, cli in zip([got["uncertainty"], got["uncertainty_at_samples"]], printed):
+        assert set(mine) == set(cli)
+        for term, value in cli.items():
+            assert round(100 * mine[term], 1) == pytest.approx(100 * value, abs=1e-9), term
+    assert allan_studio.plan(0.01, n=1e-3, b=1e-4, targets="B=10%")["samples_needed"] == int(
+        re.search(r"record at least (\d+)", cli_text("plan", "--dt", "0.01", "--n", "1e-3", "--b", "1e-4",
+                                                    "--target", "B=0.1")).group(1))
