@@ -109,11 +109,7 @@ fn recording(
                 .map_err(anyhow::Error::from)
                 .inspect(|curve| {
                     if let Some(log) = &curve.preprocess {
-                        let unit = if name.starts_with("gyro") {
-                            "rad/s"
-                        } else {
-                            "m/s^2"
-                        };
+                        let unit = allan_cli::analyze::bag_unit(&name);
                         eprintln!(
                             "allan-studio: {}: {name}: {}",
                             path.display(),

@@ -154,6 +154,15 @@ pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<Cha
     Ok(results)
 }
 
+/// The SI unit of a ROS bag's channel: `gyro_*` rad/s, `accel_*` m/s^2.
+pub fn bag_unit(channel: &str) -> &'static str {
+    if channel.starts_with("gyro") {
+        "rad/s"
+    } else {
+        "m/s^2"
+    }
+}
+
 /// How the arguments read files, analyse and fit them.
 pub struct Settings {
     pub text: TextOptions,
@@ -267,12 +276,7 @@ pub fn analyze_file(
             let where_ = || format!("{file}: column '{}'", col.name);
             let samples = col.values.len();
             let unit = if bag {
-                let si = if col.name.starts_with("gyro") {
-                    "rad/s"
-                } else {
-                    "m/s^2"
-                };
-                si.parse::<RateUnit>().ok()
+                bag_unit(&col.name).parse::<RateUnit>().ok()
             } else {
                 a.unit.clone()
             };

@@ -153,9 +153,8 @@ pub fn fit_json(r: &ChannelResult) -> anyhow::Result<String> {
     let serde_json::Value::Object(mut all) = serde_json::to_value(channel)? else {
         anyhow::bail!("a channel's JSON is an object");
     };
-    let mut fit = match all.remove("fit") {
-        Some(serde_json::Value::Object(fit)) => fit,
-        _ => anyhow::bail!("a channel's JSON has its fit"),
+    let Some(serde_json::Value::Object(mut fit)) = all.remove("fit") else {
+        anyhow::bail!("a channel's JSON has its fit");
     };
     for key in ["fit_used", "readouts", "tangents"] {
         if let Some(v) = all.remove(key) {

@@ -50,10 +50,36 @@ pub fn identify(x: &[f64], is_phase: bool, dmax: usize) -> Option<NoiseId> {
 }
 
 /// Lag-1 autocorrelation `sum (x_n - mu)(x_{n+1} - mu) / sum (x_n - mu)^2`.
+///
+/// The sums run in four lanes (independent additions vectorise; one running sum waits
+/// on each addition), the numerator and denominator in one pass.
 pub fn lag1_acf(x: &[f64]) -> Option<f64> {
-    let mu = x.iter().sum::<f64>() / x.len() as f64;
-    let den: f64 = x.iter().map(|v| (v - mu) * (v - mu)).sum();
-    let num: f64 = x.windows(2).map(|w| (w[0] - mu) * (w[1] - mu)).sum();
+    const LANES: usize = 4;
+    let n = x.len();
+    if n < 2 {
+        return None;
+    }
+    let mu = crate::phase::mean(x);
+    let (mut den, mut num) = ([0.0f64; LANES], [0.0f64; LANES]);
+    // Pairs (x_j, x_{j+1}) for j < n - 1, four at a time.
+    let pairs = n - 1;
+    let whole = pairs / LANES * LANES;
+    for j in (0..whole).step_by(LANES) {
+        for l in 0..LANES {
+            let (a, b) = (x[j + l] - mu, x[j + l + 1] - mu);
+            den[l] += a * a;
+            num[l] += a * b;
+        }
+    }
+    let (mut den_rest, mut num_rest) = (0.0, 0.0);
+    for j in whole..pairs {
+        let (a, b) = (x[j] - mu, x[j + 1] - mu);
+        den_rest += a * a;
+        num_rest += a * b;
+    }
+    let last = x[n - 1] - mu;
+    let den = den.iter().sum::<f64>() + den_rest + last * last;
+    let num = num.iter().sum::<f64>() + num_rest;
     (den > 0.0).then(|| num / den)
 }
 

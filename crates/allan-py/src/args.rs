@@ -22,10 +22,22 @@ struct Call {
 const NOT_HERE: [(&str, &str); 7] = [
     ("format", "the result is returned as Python objects"),
     ("output", "the result is returned, not written"),
-    ("follow", "a recording in progress is followed by the CLI or the window"),
-    ("idle", "a recording in progress is followed by the CLI or the window"),
-    ("every", "a recording in progress is followed by the CLI or the window"),
-    ("target", "a recording in progress is followed by the CLI or the window"),
+    (
+        "follow",
+        "a recording in progress is followed by the CLI or the window",
+    ),
+    (
+        "idle",
+        "a recording in progress is followed by the CLI or the window",
+    ),
+    (
+        "every",
+        "a recording in progress is followed by the CLI or the window",
+    ),
+    (
+        "target",
+        "a recording in progress is followed by the CLI or the window",
+    ),
     ("files", "the files are the first argument"),
 ];
 
@@ -65,7 +77,9 @@ fn value_text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<Token>> {
     let bad = || {
         value_error(format!(
             "{key}: a str, number, bool, path or list of them, not {}",
-            v.get_type().name().map_or_else(|_| "?".to_owned(), |n| n.to_string())
+            v.get_type()
+                .name()
+                .map_or_else(|_| "?".to_owned(), |n| n.to_string())
         ))
     };
     if v.is_none() {
@@ -95,7 +109,11 @@ fn value_text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<Token>> {
         return value(items.join(","));
     }
     if v.hasattr("__fspath__")? {
-        let p: PathBuf = v.py().import("os")?.call_method1("fspath", (v,))?.extract()?;
+        let p: PathBuf = v
+            .py()
+            .import("os")?
+            .call_method1("fspath", (v,))?
+            .extract()?;
         return value(p.display().to_string());
     }
     Err(bad())

@@ -5,8 +5,8 @@ use allan_cli::output::ChannelResult;
 use allan_core::confidence::ONE_SIGMA;
 use allan_core::units::RateUnit;
 use allan_core::{
-    AllanVariance, AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid,
-    TermSet, analyze_samples, fit_curve,
+    AllanVariance, AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, TermSet,
+    analyze_samples, fit_curve,
 };
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
@@ -163,10 +163,30 @@ fn grid_of(taus: Option<&Bound<'_, PyAny>>) -> PyResult<(TauGrid, String)> {
     Ok((parse("taus", &text)?, text))
 }
 
-/// The overlapping Allan variance (or another estimator) of the samples `x` taken every
-/// `dt` seconds.
+/// The variance curve of samples `x` taken every `dt` seconds: the overlapping Allan
+/// variance by default, on the cumulative output x_k (L intervals), at tau = m dt:
+///
+///     sigma^2(tau) = sum_k (x[k+2m] - 2 x[k+m] + x[k])^2 / (2 tau^2 (L - 2m + 1))
+///
+/// in (u/s)^2 for samples in u/s after `scale`. Each point carries its terms, eq. (1)
+/// relative error 1/sqrt(2 (L/m - 1)), noise type, EDF and chi-squared interval.
+///
+/// input: 'rate' (u/s; the CLI's default is 'increments'), 'increments' (u per sample)
+///     or 'angle' (cumulative u).
+/// estimator: oavar, avar, mvar, ohvar, hvar, totvar, mtotvar, htotvar, theo1, theobr,
+///     theoh.
+/// taus: 'octave' (m = 1, 2, 4, ...), 'decade', 'all', points per decade (int), or a
+///     list of averaging factors m.
+/// confidence: level of the intervals (None: none). scale: physical units per sample
+///     unit. unit: the rate unit after scale (deg/s, rad/s, m/s^2, g, ...), for the
+///     fit's report units.
+///
+/// A contiguous float64 array is read in place. Raises ValueError.
 #[pyfunction]
 #[pyo3(signature = (x, dt, input = "rate", estimator = "oavar", taus = None, confidence = Some(ONE_SIGMA), scale = 1.0, unit = None))]
+#[pyo3(
+    text_signature = "(x, dt, input='rate', estimator='oavar', taus='octave', confidence=0.6826894921370859, scale=1.0, unit=None)"
+)]
 #[allow(clippy::too_many_arguments)] // the keywords of a Python function
 pub fn allan_variance(
     py: Python<'_>,
@@ -179,9 +199,9 @@ pub fn allan_variance(
     scale: f64,
     unit: Option<&str>,
 ) -> PyResult<AllanCurve> {
-    let x: PyArrayLike1<'_, f64, AllowTypeChange> = x.extract().map_err(|e| {
-        value_error(format!("x: a one-dimensional array of numbers ({e})"))
-    })?;
+    let x: PyArrayLike1<'_, f64, AllowTypeChange> = x
+        .extract()
+        .map_err(|e| value_error(format!("x: a one-dimensional array of numbers ({e})")))?;
     let kind: SampleKind = parse("input", input)?;
     let estimator: Estimator = parse("estimator", estimator)?;
     let unit: Option<RateUnit> = unit.map(|u| parse("unit", u)).transpose()?;
@@ -209,8 +229,16 @@ pub fn allan_variance(
     })
 }
 
-/// The noise polynomial of `curve` fitted on its reliable points, as a dict with the
-/// fields of the CLI's JSON `fit` and the channel's `fit_used`, `readouts`, `tangents`.
+/// The noise polynomial fitted to the points of `curve` with rel_error <= max_error (and
+/// tau_min <= tau <= tau_max, s):
+///
+///     sigma^2(tau) = 3 Q^2/tau^2 + N^2/tau + (2 ln2/pi) B^2 + K^2 tau/3 + R^2 tau^2/2
+///
+/// method: 'mpo' (log-domain multi-parameter optimisation), 'ls' (IEEE 952 least
+/// squares) or 'wls'. Returns a dict with the fields of `fit` in `analyze --format json`
+/// (coefficients Q in u, N in u/sqrt(s), B in u/s, K in u/s^1.5, R in u/s^2, None where
+/// off or not estimable; `report` in report units when the curve has a unit; residuals,
+/// misfit) and the channel's `fit_used`, `readouts` and `tangents`. Raises ValueError.
 #[pyfunction]
 #[pyo3(signature = (curve, method = "mpo", terms = "QNBKR", max_error = 0.1, tau_min = None, tau_max = None, skip_band_limited = false))]
 #[allow(clippy::too_many_arguments, clippy::fn_params_excessive_bools)]

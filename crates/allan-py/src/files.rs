@@ -19,8 +19,14 @@ fn channels<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     from_json(py, text)?.get_item("channels")
 }
 
-/// Every channel of the files at `path`, analysed and fitted as `allan-studio analyze`
-/// does with the same options: the list `channels` of its `--format json` document.
+/// Every channel of the files at `path` (one or a list), analysed and fitted as
+/// `allan-studio analyze` does with the same options: the list `channels` of its
+/// `--format json` document, bit for bit.
+///
+/// Options are the CLI's as keywords: dt=0.004 is --dt 0.004, tau_min=1.0 --tau-min 1,
+/// True a flag (ignore_gaps=True), a list a comma list (`columns=['gx', 'gy']`); the
+/// preprocessing steps too (trim_start='10min', outliers='mad:6', detrend='linear').
+/// Raises ValueError for options, DataError (an OSError) for files.
 #[pyfunction]
 #[pyo3(signature = (path, **options))]
 pub fn analyze<'py>(
@@ -134,8 +140,11 @@ fn read_table(path: &Path, args: &allan_cli::analyze::AnalyzeArgs) -> anyhow::Re
     Ok((table, dt))
 }
 
-/// The samples of the file at `path` as NumPy arrays, with their interval and names
-/// (ROS bags included), read as `analyze` would read them.
+/// The samples of the file at `path` as NumPy float64 arrays, with their interval (s)
+/// and names, read as `analyze` reads them: text, raw binary (binary='i32le:8:0') or a
+/// ROS bag (gyro_* in rad/s, accel_* in m/s^2; topic=...). Options: columns, dt,
+/// time_column, temperature_column, delimiter, decimal_comma, no_header, ignore_gaps,
+/// max_line_bytes, binary, topic. Raises ValueError, DataError.
 #[pyfunction]
 #[pyo3(signature = (path, **options))]
 pub fn read<'py>(
@@ -155,8 +164,7 @@ pub fn read<'py>(
     let mut names = Vec::new();
     for c in table.columns {
         if bag {
-            let unit = if c.name.starts_with("gyro") { "rad/s" } else { "m/s^2" };
-            units.set_item(&c.name, unit)?;
+            units.set_item(&c.name, allan_cli::analyze::bag_unit(&c.name))?;
         }
         channels.set_item(&c.name, PyArray1::from_vec(py, c.values))?;
         names.push(c.name);

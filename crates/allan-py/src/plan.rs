@@ -18,13 +18,19 @@ fn targets_of(targets: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<(Term, f64)>> 
     } else if let Ok(d) = t.cast::<PyDict>() {
         let mut parts = Vec::new();
         for (k, v) in d.iter() {
-            let term: String = k.extract().map_err(|_| value_error("targets: term letters as keys"))?;
-            let u: f64 = v.extract().map_err(|_| value_error("targets: uncertainties as numbers"))?;
+            let term: String = k
+                .extract()
+                .map_err(|_| value_error("targets: term letters as keys"))?;
+            let u: f64 = v
+                .extract()
+                .map_err(|_| value_error("targets: uncertainties as numbers"))?;
             parts.push(format!("{term}={u}"));
         }
         parts.join(",")
     } else {
-        return Err(value_error("targets: a dict {'B': 0.1} or text 'B=10%,K=20%'"));
+        return Err(value_error(
+            "targets: a dict {'B': 0.1} or text 'B=10%,K=20%'",
+        ));
     };
     parse_targets(&text).map_err(|e| value_error(format!("targets: {e}")))
 }
