@@ -23,7 +23,18 @@ PathArg = Union[str, "os.PathLike[str]"]
 Paths = Union[PathArg, Sequence[PathArg]]
 
 class DataError(OSError):
-    """A file that cannot be read or analysed (the engine's message: file, line, what)."""
+    """A file that cannot be read or analysed (the engine's message: file, line, what).
+
+    ``path`` is the file when the reader names one (else None); ``errno`` is set when the
+    system refused (a missing file: ENOENT), with ``strerror`` the message.
+    """
+
+    path: Optional[str]
+
+class AnalysisWarning(UserWarning):
+    """A doubt about a result: a fit that misses its points, fewer points than terms,
+    files read as increments because no ``input`` was given. What was read and done
+    goes to the ``allan_studio`` logger (INFO)."""
 
 class AllanCurve:
     """A variance curve: one point per averaging time tau = m dt.
@@ -34,7 +45,8 @@ class AllanCurve:
 
     @property
     def tau(self) -> npt.NDArray[np.float64]:
-        """Averaging times tau = m dt (s)."""
+        """Averaging times (s): tau = m dt (0.75 m dt for Theo1 and TheoBR, and TheoH's
+        Theo part, as SP 1065 defines them)."""
     @property
     def m(self) -> npt.NDArray[np.uint64]:
         """Averaging factors m (samples per interval)."""
@@ -96,21 +108,22 @@ def allan_variance(
     dt: float,
     input: str = "rate",
     estimator: str = "oavar",
-    taus: Union[str, int, Sequence[int], None] = None,
+    taus: Union[str, int, Sequence[int], npt.NDArray[np.integer], None] = None,
     confidence: Optional[float] = 0.6826894921370859,
     scale: float = 1.0,
     unit: Optional[str] = None,
 ) -> AllanCurve:
     """The variance curve of samples ``x`` taken every ``dt`` seconds.
 
-    x: the samples; a contiguous float64 array is read in place (other arrays and lists
-        are converted by NumPy first).
+    x: the samples (real numbers); a contiguous float64 array is taken without a NumPy
+        copy (other arrays and lists are converted first; complex, object and text arrays
+        are refused). The engine makes its one working copy, the cumulative sum.
     input: 'rate' (u/s, the default here; the CLI's default is 'increments'),
         'increments' (u per sample) or 'angle' (cumulative u).
     estimator: oavar, avar, mvar, ohvar, hvar, totvar, mtotvar, htotvar, theo1, theobr,
         theoh.
-    taus: 'octave' (default: m = 1, 2, 4, ...), 'decade', 'all', a number of points per
-        decade, or a list of averaging factors m.
+    taus: None or 'octave' (m = 1, 2, 4, ...), 'decade', 'all', a number of points per
+        decade, or a list (or 1-D array) of averaging factors m: [64] is m = 64 alone.
     confidence: level of the chi-squared intervals (None: none).
     scale: physical units per sample unit (the results are scaled; codes stay exact).
     unit: the rate unit after scale (deg/s, deg/h, rad/s, m/s^2, g, ...): ``fit`` then
@@ -154,8 +167,10 @@ def analyze(path: Paths, **options: Any) -> List[Dict[str, Any]]:
     max_error, estimator, confidence, binary, topic, and the preprocessing steps
     (trim_start="10min", outliers="mad:6", detrend, average, gaps, temp_comp).
 
-    Raises ValueError for options not understood, DataError for a file that cannot be
-    read or analysed.
+    ``input`` keeps the CLI's default, 'increments' (an AnalysisWarning says so when it
+    was not given for a text or binary file). Raises ValueError for options not
+    understood (any keyword the CLI lacks, whatever its value), DataError for a file that
+    cannot be read or analysed.
     """
 
 def spectrum(path: Paths, **options: Any) -> List[Dict[str, Any]]:
@@ -205,9 +220,13 @@ def plan(
     method: str = "mpo",
     max_error: float = 0.1,
 ) -> Dict[str, Any]:
-    """How long to record at interval dt (s) for the expected noise levels (coefficient
-    units) so that each target term's relative standard uncertainty, predicted from the
-    EDF of the points the fit uses, is within its target ({'B': 0.1} or 'B=10%,K=20%').
+    """How long to record at interval dt (s) for the expected noise levels so that each
+    target term's relative standard uncertainty, predicted from the EDF of the points the
+    fit uses, is within its target ({'B': 0.1} or 'B=10%,K=20%').
+
+    q, n, b, k, r are in the coefficient units of the rate unit u/s (Q in u, N in
+    u/sqrt(s), B in u/s, K in u/s^1.5, R in u/s^2; fit()['coefficients']), not report
+    units: N = 0.15 deg/sqrt(h) is n = 0.0025 deg/sqrt(s), B = 3 deg/h is b = 3/3600.
 
     Returns dt; with targets samples_needed, seconds_needed and uncertainty (per term at
     that length); with samples, uncertainty_at_samples.

@@ -132,7 +132,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     if a.follow.follow {
         return crate::follow::run(a);
     }
-    let results = analyze_files(a, false)?;
+    let results = analyze_files(a, false, &to_stderr)?;
     let text = match a.format.unwrap_or(Format::Table) {
         Format::Json => output::json(&results)?,
         Format::Jsonl => crate::analyze_json::json_line(&results, None)?,
@@ -143,13 +143,58 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     crate::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
 }
 
+/// Where the notes of an analysis go (what was worked around, what to doubt): the CLI's
+/// standard error, or the Python module's warnings. Called from the channels' threads.
+pub type Report<'a> = &'a (dyn Fn(String) + Sync);
+
+/// The CLI's [`Report`]: each note on standard error after the program's name.
+#[allow(clippy::needless_pass_by_value)] // a `Report`
+pub fn to_stderr(note: String) {
+    eprintln!("allan-studio: {note}");
+}
+
+/// What to say of a fit of the curve at `where_`: terms the estimator cannot give, a fit
+/// that misses its points, fewer points than terms (`warning: ` before the doubts).
+pub fn fit_notes(
+    where_: &str,
+    curve: &allan_core::AllanVariance,
+    fit: &allan_core::Fit,
+) -> Vec<String> {
+    let mut notes = Vec::new();
+    if !fit.not_estimable.is_empty() {
+        notes.push(format!(
+            "{where_}: {} not estimable with {} (no coefficient given)",
+            fit.not_estimable, curve.estimator
+        ));
+    }
+    if fit.misses_points() {
+        notes.push(format!(
+            "warning: {where_}: the {} fit misses its points (a point lies {:.1} standard errors from the fitted curve)",
+            fit.method.label(),
+            fit.misfit
+        ));
+    }
+    let used = fit.used.iter().filter(|u| **u).count();
+    if used < fit.terms.len() {
+        notes.push(format!(
+            "warning: {where_}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
+            fit.terms.len()
+        ));
+    }
+    notes
+}
+
 /// Every channel of every file of `a` analysed and fitted, in file and column order; with
-/// `with_rate` each keeps its rate samples (the spectrum's input).
-pub fn analyze_files(a: &AnalyzeArgs, with_rate: bool) -> anyhow::Result<Vec<ChannelResult>> {
+/// `with_rate` each keeps its rate samples (the spectrum's input). Notes go to `report`.
+pub fn analyze_files(
+    a: &AnalyzeArgs,
+    with_rate: bool,
+    report: Report<'_>,
+) -> anyhow::Result<Vec<ChannelResult>> {
     let settings = Settings::of(a)?;
     let mut results = Vec::new();
     for path in &a.files {
-        results.extend(analyze_file(a, path, &settings, with_rate)?);
+        results.extend(analyze_file(a, path, &settings, with_rate, report)?);
     }
     Ok(results)
 }
@@ -213,6 +258,11 @@ impl Settings {
             tau_range,
             skip_band_limited: a.skip_band_limited,
         };
+        // Checked before any file is read (the bound, the tau range, the scale factor).
+        fit_options.validate()?;
+        if !(a.scale.is_finite() && a.scale != 0.0) {
+            bail!("--scale {} must be a finite number other than 0", a.scale);
+        }
         let options = AnalysisOptions {
             estimator: a.estimator,
             grid: a.taus.clone(),
@@ -228,12 +278,13 @@ impl Settings {
     }
 }
 
-/// Every channel of the file at `path`, analysed and fitted as `a` asks.
+/// Every channel of the file at `path`, analysed and fitted as `a` asks; notes to `report`.
 pub fn analyze_file(
     a: &AnalyzeArgs,
     path: &std::path::Path,
     settings: &Settings,
     with_rate: bool,
+    report: Report<'_>,
 ) -> anyhow::Result<Vec<ChannelResult>> {
     let Settings {
         text,
@@ -255,7 +306,7 @@ pub fn analyze_file(
             _ => load(path, &file_format, text, &a.columns, None)?,
         };
         for note in &table.notes {
-            eprintln!("allan-studio: {file}: {note}");
+            report(format!("{file}: {note}"));
         }
         let (dt, _) = sample_interval(a.dt, &table, None)?;
         let allan_core::load::Table {
@@ -305,32 +356,11 @@ pub fn analyze_file(
                 rate_unit: output::rate_label(unit.as_ref()),
             });
             if let Some(done) = &preprocess {
-                eprintln!("allan-studio: {}: {}", where_(), summary(done));
+                report(format!("{}: {}", where_(), summary(done)));
             }
             let fit = fit_curve(&curve, fit_options).with_context(where_)?;
-            let used = fit.used.iter().filter(|u| **u).count();
-            if !fit.not_estimable.is_empty() {
-                eprintln!(
-                    "allan-studio: {}: {} not estimable with {} (no coefficient given)",
-                    where_(),
-                    fit.not_estimable,
-                    curve.estimator
-                );
-            }
-            if fit.misses_points() {
-                eprintln!(
-                    "allan-studio: warning: {}: the {} fit misses its points (a point lies {:.1} standard errors from the fitted curve)",
-                    where_(),
-                    fit.method.label(),
-                    fit.misfit
-                );
-            }
-            if used < fit.terms.len() {
-                eprintln!(
-                    "allan-studio: warning: {}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
-                    where_(),
-                    fit.terms.len()
-                );
+            for note in fit_notes(&where_(), &curve, &fit) {
+                report(note);
             }
             Ok(ChannelResult {
                 file: file.clone(),

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use allan_core::plan::{PlanOptions, duration, predicted_uncertainty, required_samples};
-use allan_core::{Coefficients, Estimator, FitMethod, Term};
+use allan_core::{Estimator, FitMethod, Term};
 use anyhow::bail;
 use clap::Args;
 
@@ -40,13 +40,14 @@ pub fn run(a: &PlanArgs) -> anyhow::Result<()> {
         bail!("give --target TERM=U (e.g. --target B=0.1 --target K=0.2) and/or --samples N");
     }
     let s = a.levels.spec();
-    let levels = Coefficients([s.q, s.n, s.b, s.k, s.r].map(|c| (c > 0.0).then_some(c)));
+    let levels = allan_core::plan::levels([s.q, s.n, s.b, s.k, s.r])?;
     let opts = PlanOptions {
         dt_s: a.dt,
         estimator: a.estimator,
         max_error: a.max_error,
         method: a.method,
     };
+    allan_core::plan::check(&opts)?;
     let mut out = String::new();
     let mut rows: Vec<(String, usize)> = Vec::new();
     if !a.targets.is_empty() {

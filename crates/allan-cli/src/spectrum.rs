@@ -53,17 +53,18 @@ struct JsonWhite {
 
 pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     let args = &a.analyze;
-    let text = document(args)?;
+    let text = document(args, &crate::analyze::to_stderr)?;
     crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
-/// The spectra of the files of `args`, in their `--format` (json unless csv is asked).
-pub fn document(args: &AnalyzeArgs) -> anyhow::Result<String> {
+/// The spectra of the files of `args`, in their `--format` (json unless csv is asked);
+/// notes to `report`.
+pub fn document(args: &AnalyzeArgs, report: crate::analyze::Report<'_>) -> anyhow::Result<String> {
     let format = args.format.unwrap_or(Format::Json);
     if !matches!(format, Format::Json | Format::Csv) {
         bail!("spectrum writes --format json or csv");
     }
-    let results = analyze_files(args, true)?;
+    let results = analyze_files(args, true, report)?;
     let spectra: Vec<Psd> = results
         .iter()
         .map(|r| {

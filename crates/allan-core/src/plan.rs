@@ -44,6 +44,8 @@ pub enum PlanError {
     Bound(f64),
     #[error("term {0} has no level: give its coefficient (or fit a run that has it)")]
     NoLevel(Term),
+    #[error("the level of {0} must be a finite number >= 0 (0: the term is absent), not {1}")]
+    Level(Term, f64),
     #[error("the target for {0} must lie between 0 and 1 (a relative uncertainty), not {1}")]
     Target(Term, f64),
     #[error(
@@ -189,6 +191,28 @@ pub fn duration(samples: usize, dt_s: f64) -> String {
     }
 }
 
+/// Whether `options` can be planned with: an interval and a bound that are numbers > 0.
+pub fn check(options: &PlanOptions) -> Result<(), PlanError> {
+    if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
+        return Err(PlanError::Interval(options.dt_s));
+    }
+    if options.max_error.is_nan() || options.max_error <= 0.0 {
+        return Err(PlanError::Bound(options.max_error));
+    }
+    Ok(())
+}
+
+/// The expected levels `[q, n, b, k, r]` as coefficients (0: the term is absent), each a
+/// finite number >= 0.
+pub fn levels(values: [f64; 5]) -> Result<Coefficients, PlanError> {
+    for (t, &v) in Term::ALL.iter().zip(&values) {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(PlanError::Level(*t, v));
+        }
+    }
+    Ok(Coefficients(values.map(|c| (c > 0.0).then_some(c))))
+}
+
 /// Most samples a plan looks at (2^34: 2 years at 250 Hz).
 pub const MAX_SAMPLES: usize = 1 << 34;
 
@@ -199,12 +223,7 @@ pub fn required_samples(
     targets: &[(Term, f64)],
     options: &PlanOptions,
 ) -> Result<usize, PlanError> {
-    if !(options.dt_s.is_finite() && options.dt_s > 0.0) {
-        return Err(PlanError::Interval(options.dt_s));
-    }
-    if options.max_error.is_nan() || options.max_error <= 0.0 {
-        return Err(PlanError::Bound(options.max_error));
-    }
+    check(options)?;
     for &(t, u) in targets {
         if !levels.get(t).is_some_and(|c| c > 0.0) {
             return Err(PlanError::NoLevel(t));

@@ -246,10 +246,6 @@ mod tests {
 /// 1.5 * 2^52: added to |v| < 2^51, it puts v in the units of the mantissa.
 const MAGIC: f64 = 6_755_399_441_055_744.0;
 
-/// Whether every sample is an integer no larger than 2^53 in magnitude (so not NaN nor
-/// infinite), and whether all are below 2^51 (for [`small_to_i64`]). Branch-free so that
-/// it vectorises: an f64 below 2^52 is an integer exactly when adding and subtracting 2^52
-/// (which rounds it to an integer) gives it back; every f64 from 2^52 on is an integer.
 /// The first value of `v` that is not finite, with its index: blocks are tested whole
 /// (without a branch a value, so the test vectorises) and only a failing one is searched.
 fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
@@ -264,6 +260,10 @@ fn first_non_finite(v: &[f64]) -> Option<(usize, f64)> {
         .map(|i| (start + i, v[start + i]))
 }
 
+/// Whether every sample is an integer no larger than 2^53 in magnitude (so not NaN nor
+/// infinite), and whether all are below 2^51 (for [`small_to_i64`]). Branch-free so that
+/// it vectorises: an f64 below 2^52 is an integer exactly when adding and subtracting 2^52
+/// (which rounds it to an integer) gives it back; every f64 from 2^52 on is an integer.
 fn integer_codes(v: &[f64]) -> (bool, bool) {
     const TWO52: f64 = 4_503_599_627_370_496.0;
     let (mut integral, mut small) = (true, true);

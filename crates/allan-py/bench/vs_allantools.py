@@ -2,9 +2,9 @@
 
     python3 crates/allan-py/bench/vs_allantools.py [--samples 2700000] [--repeat 5]
 
-Cases: one channel on the octave grid (the README's figure), 100 log-spaced taus, and
-eight channels; each the best of --repeat runs (wall time). The curves are checked equal
-(1e-12) before they are timed.
+Cases: one channel on the octave grid (the README's figure), 100 log-spaced taus asked
+(91 distinct factors m at 2.7 M samples), and eight channels; each the best of --repeat
+runs (wall time). The octave and log-spaced curves are checked equal (1e-12) first.
 """
 
 import argparse
@@ -39,11 +39,14 @@ def main():
     log_m = np.unique(np.logspace(0, np.log10(a.samples / 3), 100).astype(int))
 
     # Equal first (AllanTools' octave grid stops where the estimator has terms).
-    taus, devs, _, _ = allantools.oadev(x, rate=rate, data_type="freq", taus="octave")
-    ours = allan_studio.allan_variance(x, 1 / rate, taus="octave")
-    theirs = dict(zip(np.rint(taus * rate).astype(int), devs**2))
-    worst = max(abs(v / theirs[m] - 1) for m, v in zip(ours.m.astype(int), ours.avar) if m in theirs)
-    assert worst < 1e-12, worst
+    for grid, taus_s in (("octave", "octave"), ([int(m) for m in log_m], log_m / rate)):
+        taus, devs, _, _ = allantools.oadev(x, rate=rate, data_type="freq", taus=taus_s)
+        ours = allan_studio.allan_variance(x, 1 / rate, taus=grid)
+        theirs = dict(zip(np.rint(taus * rate).astype(int), devs**2))
+        common = [(m, v) for m, v in zip(ours.m.astype(int), ours.avar) if m in theirs]
+        assert len(common) >= len(ours) - 1, (len(common), len(ours))
+        worst = max(abs(v / theirs[m] - 1) for m, v in common)
+        assert worst < 1e-12, worst
 
     cases = [
         ("1 channel, octave",

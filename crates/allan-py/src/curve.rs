@@ -10,7 +10,7 @@ use allan_core::{
 };
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
-use pyo3::types::{PyList, PyString, PyTuple};
+use pyo3::types::{PyBool, PyString};
 
 use crate::errors::{from_json, parse, value_error};
 
@@ -36,7 +36,8 @@ fn column<'py, T: numpy::Element>(
 
 #[pymethods]
 impl AllanCurve {
-    /// Averaging times tau = m dt (s).
+    /// Averaging times (s): tau = m dt (0.75 m dt for Theo1 and TheoBR, as SP 1065
+    /// defines them, and for TheoH's Theo part).
     #[getter]
     fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         column(py, self, |p| p.tau_s)
@@ -146,14 +147,19 @@ fn grid_of(taus: Option<&Bound<'_, PyAny>>) -> PyResult<(TauGrid, String)> {
     let Some(t) = taus else {
         return Ok((TauGrid::Octave, "octave".to_owned()));
     };
+    if let Some(ms) = crate::args::factor_list("taus", t)? {
+        let text = ms
+            .iter()
+            .map(usize::to_string)
+            .collect::<Vec<_>>()
+            .join(",");
+        return Ok((TauGrid::List(ms), text));
+    }
     let text = if let Ok(s) = t.cast::<PyString>() {
         s.to_cow()?.into_owned()
-    } else if t.is_instance_of::<PyList>() || t.is_instance_of::<PyTuple>() {
-        let ms: Vec<i64> = t
-            .extract()
-            .map_err(|_| value_error("taus: a list of averaging factors m (whole numbers)"))?;
-        ms.iter().map(i64::to_string).collect::<Vec<_>>().join(",")
-    } else if let Ok(n) = t.extract::<i64>() {
+    } else if !t.is_instance_of::<PyBool>()
+        && let Ok(n) = t.extract::<i64>()
+    {
         n.to_string()
     } else {
         return Err(value_error(
@@ -161,6 +167,25 @@ fn grid_of(taus: Option<&Bound<'_, PyAny>>) -> PyResult<(TauGrid, String)> {
         ));
     };
     Ok((parse("taus", &text)?, text))
+}
+
+/// `x` as a NumPy array of real numbers (a float64 array as it is; complex, object and
+/// text arrays refused rather than cast).
+fn real_array<'py>(x: &Bound<'py, PyAny>) -> PyResult<PyArrayLike1<'py, f64, AllowTypeChange>> {
+    let array = x.py().import("numpy")?.call_method1("asarray", (x,))?;
+    let kind: String = array.getattr("dtype")?.getattr("kind")?.extract()?;
+    if kind.is_empty() || !"biuf".contains(kind.as_str()) {
+        return Err(value_error(format!(
+            "x: real numbers, not an array of dtype {}",
+            array.getattr("dtype")?
+        )));
+    }
+    let shape = array.getattr("shape")?;
+    array.extract().map_err(|_| {
+        value_error(format!(
+            "x: a one-dimensional array of samples, not one of shape {shape} (one channel at a time: x[:, k])"
+        ))
+    })
 }
 
 /// The variance curve of samples `x` taken every `dt` seconds: the overlapping Allan
@@ -175,17 +200,19 @@ fn grid_of(taus: Option<&Bound<'_, PyAny>>) -> PyResult<(TauGrid, String)> {
 ///     or 'angle' (cumulative u).
 /// estimator: oavar, avar, mvar, ohvar, hvar, totvar, mtotvar, htotvar, theo1, theobr,
 ///     theoh.
-/// taus: 'octave' (m = 1, 2, 4, ...), 'decade', 'all', points per decade (int), or a
-///     list of averaging factors m.
+/// taus: None or 'octave' (m = 1, 2, 4, ...), 'decade', 'all', points per decade (int),
+///     or a list of averaging factors m.
 /// confidence: level of the intervals (None: none). scale: physical units per sample
 ///     unit. unit: the rate unit after scale (deg/s, rad/s, m/s^2, g, ...), for the
 ///     fit's report units.
 ///
-/// A contiguous float64 array is read in place. Raises ValueError.
+/// A contiguous float64 array is taken without a NumPy copy (other arrays and lists are
+/// converted first); the engine makes its one working copy, the cumulative sum, from it.
+/// Raises ValueError.
 #[pyfunction]
 #[pyo3(signature = (x, dt, input = "rate", estimator = "oavar", taus = None, confidence = Some(ONE_SIGMA), scale = 1.0, unit = None))]
 #[pyo3(
-    text_signature = "(x, dt, input='rate', estimator='oavar', taus='octave', confidence=0.6826894921370859, scale=1.0, unit=None)"
+    text_signature = "(x, dt, input='rate', estimator='oavar', taus=None, confidence=0.6826894921370859, scale=1.0, unit=None)"
 )]
 #[allow(clippy::too_many_arguments)] // the keywords of a Python function
 pub fn allan_variance(
@@ -199,9 +226,7 @@ pub fn allan_variance(
     scale: f64,
     unit: Option<&str>,
 ) -> PyResult<AllanCurve> {
-    let x: PyArrayLike1<'_, f64, AllowTypeChange> = x
-        .extract()
-        .map_err(|e| value_error(format!("x: a one-dimensional array of numbers ({e})")))?;
+    let x = real_array(x)?;
     let kind: SampleKind = parse("input", input)?;
     let estimator: Estimator = parse("estimator", estimator)?;
     let unit: Option<RateUnit> = unit.map(|u| parse("unit", u)).transpose()?;
@@ -211,7 +236,7 @@ pub fn allan_variance(
         grid,
         confidence,
     };
-    // A contiguous float64 array is read in place; the engine's one working buffer (the
+    // A contiguous float64 array is read where it is; the engine's one working buffer (the
     // cumulative sum the estimators difference) is made from it.
     let samples = match x.as_slice() {
         Ok(s) => s.to_vec(),
@@ -270,21 +295,23 @@ pub fn fit<'py>(
         tau_range,
         skip_band_limited,
     };
-    let text = py
-        .detach(|| -> anyhow::Result<String> {
-            let fit = fit_curve(&curve.curve, &options)?;
-            allan_cli::analyze_json::fit_json(&ChannelResult {
-                file: String::new(),
-                name: String::new(),
-                samples: curve.samples,
-                curve: curve.curve.clone(),
-                fit,
-                unit: curve.unit.clone(),
-                max_error,
-                rate: None,
-                preprocess: None,
-            })
-        })
-        .map_err(value_error)?;
+    let done = py.detach(|| -> anyhow::Result<(String, Vec<String>)> {
+        let fit = fit_curve(&curve.curve, &options)?;
+        let notes = allan_cli::analyze::fit_notes("fit()", &curve.curve, &fit);
+        let text = allan_cli::analyze_json::fit_json(&ChannelResult {
+            file: String::new(),
+            name: String::new(),
+            samples: curve.samples,
+            curve: curve.curve.clone(),
+            fit,
+            unit: curve.unit.clone(),
+            max_error,
+            rate: None,
+            preprocess: None,
+        })?;
+        Ok((text, notes))
+    });
+    let (text, notes) = done.map_err(value_error)?;
+    crate::errors::emit_notes(py, notes)?;
     from_json(py, &text)
 }

@@ -14,6 +14,43 @@ use pyo3::types::PyDict;
 use crate::args::{analyze_args, paths};
 use crate::errors::{data_error, from_json};
 
+/// The notes of an analysis, gathered on the engine's threads, said once the GIL is back.
+#[derive(Default)]
+struct Notes(std::sync::Mutex<Vec<String>>);
+
+impl Notes {
+    fn sink(&self) -> impl Fn(String) + Sync + '_ {
+        |note| {
+            self.0
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner)
+                .push(note);
+        }
+    }
+
+    /// The notes as warnings and log lines, with a warning first when text or binary
+    /// files were read as increments only because no `input` was given.
+    fn emit(
+        self,
+        py: Python<'_>,
+        options: Option<&Bound<'_, PyDict>>,
+        args: &allan_cli::analyze::AnalyzeArgs,
+    ) -> PyResult<()> {
+        let mut notes = self
+            .0
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        let given = options.is_some_and(|o| o.contains("input").unwrap_or(false));
+        if !given && args.files.iter().any(|f| !allan_core::load::bag::is_bag(f)) {
+            notes.insert(
+                0,
+                "warning: no input given: the samples are read as increments (u per sample), the CLI's default; give input='rate' for rates (u/s) or input='angle'".to_owned(),
+            );
+        }
+        crate::errors::emit_notes(py, notes)
+    }
+}
+
 /// The `channels` of a JSON document of the CLI.
 fn channels<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
     from_json(py, text)?.get_item("channels")
@@ -35,10 +72,10 @@ pub fn analyze<'py>(
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let args = analyze_args("analyze", &paths(path)?, options, None)?;
-    let text = py
-        .detach(|| allan_cli::output::json(&analyze_files(&args, false)?))
-        .map_err(data_error)?;
-    channels(py, &text)
+    let notes = Notes::default();
+    let text = py.detach(|| allan_cli::output::json(&analyze_files(&args, false, &notes.sink())?));
+    notes.emit(py, options, &args)?;
+    channels(py, &text.map_err(data_error)?)
 }
 
 /// The Welch PSD of each channel's rate with its white level, as `allan-studio spectrum`
@@ -52,10 +89,10 @@ pub fn spectrum<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut args = analyze_args("spectrum", &paths(path)?, options, None)?;
     args.format = Some(Format::Json);
-    let text = py
-        .detach(|| allan_cli::spectrum::document(&args))
-        .map_err(data_error)?;
-    channels(py, &text)
+    let notes = Notes::default();
+    let text = py.detach(|| allan_cli::spectrum::document(&args, &notes.sink()));
+    notes.emit(py, options, &args)?;
+    channels(py, &text.map_err(data_error)?)
 }
 
 /// The keywords of `read`: how a file is read, not how it is analysed.

@@ -15,10 +15,21 @@ mod plan;
 
 use pyo3::prelude::*;
 
+/// Allan-variance noise analysis of gyros and accelerometers: the Allan Studio engine.
+///
+/// allan_variance(x, dt, ...) and fit(curve, ...) on NumPy arrays; analyze(path,
+/// **options), spectrum(path, **options) and read(path, **options) of files with the
+/// CLI's options as keywords; plan(dt, ...) of a record length. Bad arguments raise
+/// ValueError, bad files DataError (an OSError); doubts about a result are
+/// AnalysisWarning warnings, what was read and done goes to the 'allan_studio' logger.
 #[pymodule]
 fn allan_studio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DataError", m.py().get_type::<errors::DataError>())?;
+    m.add(
+        "AnalysisWarning",
+        m.py().get_type::<errors::AnalysisWarning>(),
+    )?;
     m.add_class::<curve::AllanCurve>()?;
     m.add_class::<files::Recording>()?;
     m.add_function(wrap_pyfunction!(curve::allan_variance, m)?)?;

@@ -2,7 +2,7 @@
 //! the uncertainty a record of a given length gives (`allan-studio plan`).
 
 use allan_core::plan::{PlanOptions, parse_targets, predicted_uncertainty, required_samples};
-use allan_core::{Coefficients, Estimator, FitMethod, Term};
+use allan_core::{Estimator, FitMethod, Term};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 
@@ -46,8 +46,17 @@ fn uncertainty<'py>(py: Python<'py>, u: &[Option<f64>; 5]) -> PyResult<Bound<'py
     Ok(d)
 }
 
-/// The record length that meets `targets` for noise `levels` (q, n, b, k, r in the
-/// coefficient units), and the uncertainties it and a record of `samples` give.
+/// How long to record at interval `dt` (s) so that each target term's relative standard
+/// uncertainty, predicted from the EDF of the points the fit uses, is within its target;
+/// and the uncertainties a record of `samples` gives.
+///
+/// q, n, b, k, r: the expected levels in the coefficient units of the rate unit u/s (Q in
+/// u, N in u/sqrt(s), B in u/s, K in u/s^1.5, R in u/s^2), e.g. the `coefficients` of fit();
+/// not report units: N = 0.15 deg/sqrt(h) is n = 0.15 / 60 = 0.0025 deg/sqrt(s), B =
+/// 3 deg/h is b = 3 / 3600 deg/s. 0 leaves a term out.
+/// targets: {'B': 0.1, 'K': 0.2} or the CLI's text 'B=10%,K=20%'.
+/// Returns dt; with targets samples_needed, seconds_needed and uncertainty (per term at
+/// that length); with samples, uncertainty_at_samples. Raises ValueError.
 #[pyfunction]
 #[pyo3(signature = (dt, *, q = 0.0, n = 0.0, b = 0.0, k = 0.0, r = 0.0, targets = None, samples = None, estimator = "oavar", method = "mpo", max_error = 0.1))]
 #[allow(clippy::too_many_arguments, clippy::many_single_char_names)]
@@ -60,7 +69,7 @@ pub fn plan<'py>(
     k: f64,
     r: f64,
     targets: Option<&Bound<'py, PyAny>>,
-    samples: Option<usize>,
+    samples: Option<i64>,
     estimator: &str,
     method: &str,
     max_error: f64,
@@ -71,13 +80,22 @@ pub fn plan<'py>(
             "plan(): give targets (e.g. {'B': 0.1, 'K': 0.2}) and/or samples",
         ));
     }
-    let levels = Coefficients([q, n, b, k, r].map(|c| (c > 0.0).then_some(c)));
+    let levels = allan_core::plan::levels([q, n, b, k, r]).map_err(value_error)?;
     let options = PlanOptions {
         dt_s: dt,
         estimator: parse::<Estimator>("estimator", estimator)?,
         max_error,
         method: parse::<FitMethod>("method", method)?,
     };
+    allan_core::plan::check(&options).map_err(value_error)?;
+    let samples = samples
+        .map(|s| {
+            usize::try_from(s)
+                .ok()
+                .filter(|&s| s >= 2)
+                .ok_or_else(|| value_error(format!("samples={s}: a record of at least 2 samples")))
+        })
+        .transpose()?;
     let out = PyDict::new(py);
     out.set_item("dt", dt)?;
     if !targets.is_empty() {

@@ -3,6 +3,8 @@ the same document, every float bit for bit (JSON floats are written shortest rou
 so == on the parsed values compares the doubles)."""
 
 import math
+import os
+import pathlib
 import re
 
 import numpy as np
@@ -95,6 +97,7 @@ def test_plan_is_the_cli_plan():
     rows = re.findall(r"^  (.*?) \(.*?\): (.*)$", text, re.M)
     printed = [dict((t, float(v) / 100) for t, v in re.findall(r"([QNBKR]) ([\d.]+) %", cells))
                for _, cells in rows]
+    assert len(printed) == 2, text
     for mine, cli in zip([got["uncertainty"], got["uncertainty_at_samples"]], printed):
         assert set(mine) == set(cli)
         for term, value in cli.items():
@@ -102,3 +105,37 @@ def test_plan_is_the_cli_plan():
     assert allan_studio.plan(0.01, n=1e-3, b=1e-4, targets="B=10%")["samples_needed"] == int(
         re.search(r"record at least (\d+)", cli_text("plan", "--dt", "0.01", "--n", "1e-3", "--b", "1e-4",
                                                     "--target", "B=0.1")).group(1))
+
+
+def test_a_list_of_factors_is_a_list_even_of_one():
+    """taus=[64] is m = 64 alone (its text "64" would be 64 points per decade)."""
+    x = np.random.default_rng(11).normal(size=10_000)
+    one = allan_studio.allan_variance(x, 0.01, taus=[64])
+    assert list(one.m) == [64] and one.taus == "64"
+    assert list(allan_studio.allan_variance(x, 0.01, taus=np.array([4, 64])).m) == [4, 64]
+    assert [len(c["tau"]) for c in allan_studio.analyze(FOG, dt=0.004, taus=[64])] == [1]
+    want = cli_json("analyze", "--dt", "0.004", "--taus", "1,8,64", FOG)["channels"]
+    assert allan_studio.analyze(FOG, dt=0.004, taus=(1, 8, 64)) == want
+
+
+def test_arrays_of_any_layout_and_numeric_type_give_the_same_curve():
+    codes = np.random.default_rng(12).integers(-50, 50, size=20_000)
+    ref = allan_studio.allan_variance(codes.astype(np.float64), 0.01, input="increments")
+    for x in (codes, codes.astype(np.int32), codes.astype(np.float32), list(codes),
+              np.repeat(codes.astype(np.float64), 2)[::2]):
+        c = allan_studio.allan_variance(x, 0.01, input="increments")
+        np.testing.assert_array_equal(c.avar, ref.avar)
+
+
+def test_numpy_scalars_and_paths_as_keywords(tmp_path):
+    want = allan_studio.analyze(FOG, dt=0.004, scale=1e-7, max_error=0.2)
+    got = allan_studio.analyze(pathlib.Path(FOG), dt=np.float64(0.004), scale=1e-7,
+                               max_error=np.float32(0.2).item(), skip_band_limited=np.False_)
+    assert got == want
+    # A name that is not UTF-8, given as bytes.
+    raw = os.fsencode(str(tmp_path)) + b"/caf\xe9.csv"
+    with open(raw, "wb") as f:
+        f.write(pathlib.Path(FOG).read_bytes())
+    by_bytes = allan_studio.analyze(raw, dt=0.004, scale=1e-7, max_error=0.2)
+    assert [c["avar"] for c in by_bytes] == [c["avar"] for c in want]
+    assert allan_studio.read(raw, dt=0.004).names == ["fog_x"]
