@@ -140,7 +140,7 @@ def fit(
     max_error: float = 0.1,
     tau_min: Optional[float] = None,
     tau_max: Optional[float] = None,
-    skip_band_limited: bool = False,
+    skip_band_limited: bool = True,
 ) -> Dict[str, Any]:
     """The noise polynomial sigma^2(tau) = 3 Q^2/tau^2 + N^2/tau + (2 ln2/pi) B^2
     + K^2 tau/3 + R^2 tau^2/2 fitted to the points with rel_error <= max_error (and tau in
@@ -148,6 +148,8 @@ def fit(
 
     method: 'mpo' (log-domain multi-parameter optimisation), 'ls' (IEEE 952 least
         squares), 'wls' (relative least squares).
+    skip_band_limited: leave out the short-tau points a sensor's filter pulls below the
+        fit (the default, as the CLI and the window do; False fits them too).
     Returns the fields of ``fit`` in ``analyze --format json``: method, terms, objective,
     coefficients (Q in u, N in u/sqrt(s), B in u/s, K in u/s^1.5, R in u/s^2; None where
     off or not estimable), coefficient_units, report (values in report units, when the

@@ -51,6 +51,8 @@ pub struct Studio {
     title: String,
     /// Commands queued from outside (tests, drag and drop), applied with the frame's own.
     pub pending: Vec<Command>,
+    /// Exports asked for while results were still being computed: made once they are in.
+    waiting: Vec<Command>,
     /// File > Quit was chosen: the window closes after this frame.
     pub quit: bool,
 }
@@ -79,6 +81,7 @@ impl Studio {
             timing: Timing::default(),
             title: String::new(),
             pending: Vec::new(),
+            waiting: Vec::new(),
             quit: false,
         }
     }
@@ -90,7 +93,7 @@ impl Studio {
 
     /// Whether nothing is running and nothing is left to apply.
     pub fn settled(&self) -> bool {
-        !self.model.busy() && self.pending.is_empty()
+        !self.model.busy() && self.pending.is_empty() && self.waiting.is_empty()
     }
 
     /// One frame: events in, panels drawn, commands applied.
@@ -104,6 +107,9 @@ impl Studio {
         }
         let mut actions = UICommand::pressed(&ctx);
         let mut commands = std::mem::take(&mut self.pending);
+        if !self.model.jobs.computing() {
+            commands.extend(std::mem::take(&mut self.waiting));
+        }
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files
@@ -254,6 +260,13 @@ impl Studio {
                     for c in more {
                         self.model.apply(c);
                     }
+                }
+                c if c.exports_results() && self.model.jobs.computing() => {
+                    // Never the results of settings no longer in force, nor a mix.
+                    self.model.apply(Command::Status(
+                        "the export waits for the results being computed…".into(),
+                    ));
+                    self.waiting.push(c);
                 }
                 c => match crate::app::export::gather(&self.model, &c) {
                     // Gathered from the model here, rendered and written on the worker.

@@ -156,10 +156,17 @@ pub fn run(a: &ImuConfigArgs) -> anyhow::Result<()> {
         dts.push(dt_s);
         topic = topic.or(read);
     }
+    let rate_from = if topic.is_some() {
+        "from the header stamps"
+    } else {
+        "from each file's time column"
+    };
     let noise = ImuNoise {
         topic,
         rate_hz: dts.len() as f64 / dts.iter().sum::<f64>(),
         sources: a.files.iter().map(|p| p.display().to_string()).collect(),
+        rate_from: rate_from.into(),
+        provenance: Vec::new(),
         axes: mean_axes(&all),
     };
     let target = match a.target {

@@ -12,7 +12,7 @@ use serde_json::json;
 use anyhow::Context;
 
 use crate::export::html::{HtmlOptions, RunFile, html_report};
-use crate::export::tables::settings_lines;
+use crate::export::provenance::Provenance;
 use crate::export::{Style, long, paper};
 use crate::figure::{Figure, FigureOptions, Quantity, channel_panel, png, svg};
 use allan_core::AllanVariance;
@@ -48,6 +48,10 @@ pub struct ReportArgs {
     /// Relative-error bound of the points the fits use: eq. (1) for the Allan family, 1/sqrt(2 EDF) for the total and Theo estimators.
     #[arg(long, default_value_t = 0.1)]
     max_error: f64,
+    /// Fit the band-limited points too (the short-tau points a sensor's filter pulls below
+    /// the fit; left out by default).
+    #[arg(long)]
+    include_band_limited: bool,
     /// Tau grid of the analysis.
     #[arg(long, default_value = "octave", value_parser = super::args::parse_from_str::<TauGrid>)]
     taus: TauGrid,
@@ -96,6 +100,7 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
         fit: FitOptions {
             terms: a.terms,
             max_error: a.max_error,
+            skip_band_limited: !a.include_band_limited,
             ..Default::default()
         },
         bootstrap: a.bootstrap,
@@ -112,11 +117,20 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
             .map(|row| row.into_iter().unzip())
             .unzip();
     let report = report_from_curves(&unit, &curves, &options)?;
-    let mut settings = settings_lines(&options);
-    settings.extend(crate::export::preprocess::unit_lines(&unit, &curves));
-    settings.extend(crate::export::preprocess::stationarity_lines(
-        &unit, &checks,
-    ));
+    let mut provenance = Provenance::of_report(
+        &report,
+        &curves,
+        options.analysis.clone(),
+        options.fit,
+        options.bootstrap,
+        None,
+    );
+    provenance
+        .notes
+        .extend(crate::export::preprocess::stationarity_lines(
+            &unit, &checks,
+        ));
+    let settings = provenance.lines().map_err(anyhow::Error::msg)?;
     let figure = FigureOptions {
         width_mm: a.width_mm,
         height_mm: a.height_mm,
@@ -138,7 +152,9 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
             html_report(&report, &curves, &files, &settings, &options)?
         }
         (ReportFormat::Svg | ReportFormat::Png, _) => {
-            let fig = unit_figure(&report, &curves, &a.channel, a.max_error)?;
+            let mut fig = unit_figure(&report, &curves, &a.channel, a.max_error)?;
+            fig.caption = provenance.caption();
+            fig.metadata = settings.clone();
             if a.format == ReportFormat::Svg {
                 svg(&fig, &figure)?
             } else {
@@ -203,6 +219,8 @@ fn unit_figure(
             if runs == 1 { "" } else { "s" }
         ),
         panels,
+        caption: String::new(),
+        metadata: Vec::new(),
     })
 }
 

@@ -140,7 +140,11 @@ fn methods_table(report: &Report) -> String {
             };
             let both = ea.all_resolved() && eb.all_resolved();
             let reference = ea.mean.abs().max(eb.mean.abs());
-            let exponent = RowScale::new(reference, reference, None).exponent;
+            let largest_u = [ea.uncertainty, eb.uncertainty]
+                .into_iter()
+                .flatten()
+                .reduce(f64::max);
+            let exponent = RowScale::exponent_for_row(reference, largest_u);
             let show = |e: &allan_core::report::Entry| {
                 if !e.estimable {
                     return allan_core::report::Verdict::NotEstimable
@@ -198,7 +202,7 @@ fn methods_table(report: &Report) -> String {
 }
 
 /// The whole report of `report` (curves `curves[run][channel]`, files `files[run]`, the
-/// settings lines of [`super::tables::settings_lines`]).
+/// lines of its [`super::provenance::Provenance`]).
 pub fn html_report<C: Borrow<AllanVariance>>(
     report: &Report,
     curves: &[Vec<C>],
@@ -212,7 +216,7 @@ pub fn html_report<C: Borrow<AllanVariance>>(
         font_face()
     );
     s.push_str(&format!(
-        "<p>{} channels, {} runs. Each table cell: the mean over the runs ± its standard uncertainty (parametric bootstrap), rounded to two digits of the uncertainty, in the row's unit and scale; then the spread between the runs. <i>not resolved</i>: a run's fit set the term to zero (an upper bound only, not judged against the limit).</p>\n",
+        "<p>{} channels, {} runs. Each table cell: the mean over the runs ± the half-width of its 68 % interval (the larger of the runs' own parametric-bootstrap uncertainty and their scatter s/√n, with Student's t; for a single run, its bootstrap standard uncertainty), rounded to two digits of it, in the row's unit and scale; then the spread between the runs. <i>not resolved</i>: a run's fit set the term to zero (an upper bound only, not judged against the limit).</p>\n",
         report.unit.channels.len(),
         report.unit.runs.len()
     ));
@@ -237,6 +241,8 @@ pub fn html_report<C: Borrow<AllanVariance>>(
         let fig = Figure {
             title: String::new(),
             panels: vec![panel],
+            caption: String::new(),
+            metadata: Vec::new(),
         };
         let svg = svg(&fig, &options.figure)?;
         // The XML declaration, if any, cannot stand inside HTML.

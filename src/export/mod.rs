@@ -4,6 +4,7 @@
 
 pub mod curves;
 pub mod html;
+pub mod provenance;
 mod paper;
 pub mod rounding;
 pub mod spectrum;

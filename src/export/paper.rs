@@ -6,13 +6,13 @@ use allan_core::report::{Entry, Report, Verdict};
 use allan_core::units::SensorKind;
 
 use super::rounding::RowScale;
-use super::tables::{Style, find, head_lines, settings_head, write_rows};
+use super::tables::{Style, find, settings_head, write_rows};
 
 /// Rows = characteristics, columns = channels x methods, one table per sensor kind.
 pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
     let mut s = String::new();
     if let Style::Csv { .. } = style {
-        s.push_str(&settings_head(style, &head_lines(r, settings)));
+        s.push_str(&settings_head(style, settings));
     }
     if style == Style::Markdown {
         s.push_str(&format!(
@@ -20,7 +20,7 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
             r.unit.name,
             r.unit.runs.len()
         ));
-        s.push_str(&settings_head(style, &head_lines(r, settings)));
+        s.push_str(&settings_head(style, settings));
     }
     for (sensor, title) in [
         (SensorKind::Accelerometer, "Accelerometers"),
@@ -55,7 +55,13 @@ pub fn paper(r: &Report, style: Style, settings: &[String]) -> String {
                 .map(|e| e.mean)
                 .filter(|v| v.is_finite())
                 .fold(0.0f64, |a, v| a.max(v.abs()));
-            let exponent = RowScale::new(measured, measured, None).exponent;
+            let largest_u = chans
+                .iter()
+                .flat_map(|&c| r.methods.iter().filter_map(move |&m| find(r, c, term, m)))
+                .filter_map(|e| e.uncertainty)
+                .filter(|u| u.is_finite())
+                .reduce(f64::max);
+            let exponent = RowScale::exponent_for_row(measured, largest_u);
             let unit = if style.rounded() {
                 RowScale::with_exponent(exponent, 0.0, None).unit(any.unit)
             } else {

@@ -16,7 +16,22 @@ impl RowScale {
     /// The scale for values of about `reference` (the row's mean, or the largest in a row
     /// of several), rounded as [`RowScale::with_exponent`] says.
     pub fn new(reference: f64, value: f64, u: Option<f64>) -> Self {
-        Self::with_exponent(Self::exponent_for(reference), value, u)
+        Self::with_exponent(Self::exponent_for_row(reference, u), value, u)
+    }
+
+    /// The row's exponent for values of about `reference` whose largest uncertainty is
+    /// `largest_u`: [`RowScale::exponent_for`], raised by 3 while the uncertainty would
+    /// need more than two digits before the point (`476 ± 874` reads `0.48 ± 0.87` under
+    /// 10^3: two significant digits of u always, the value to the same place).
+    pub fn exponent_for_row(reference: f64, largest_u: Option<f64>) -> i32 {
+        let mut exponent = Self::exponent_for(reference);
+        if let Some(u) = largest_u.filter(|u| u.is_finite() && *u > 0.0) {
+            // Rounded to two significant digits as printed: 99.96 reads 100.
+            while (u / 10f64.powi(exponent)) >= 99.5 {
+                exponent += 3;
+            }
+        }
+        exponent
     }
 
     /// The row's exponent for values of about `reference`: 0 when `|reference|` reads
@@ -39,7 +54,15 @@ impl RowScale {
     pub fn with_exponent(exponent: i32, value: f64, u: Option<f64>) -> Self {
         let scaled = |x: f64| x.abs() / 10f64.powi(exponent);
         let decimals = match u.filter(|&u| u > 0.0 && u.is_finite()) {
-            Some(u) => 1 - scaled(u).log10().floor() as i32,
+            Some(u) => {
+                let d = 1 - scaled(u).log10().floor() as i32;
+                // Two significant digits after rounding: 0.0996 reads 0.10, not 0.100.
+                if (scaled(u) * 10f64.powi(d)).round() >= 100.0 {
+                    d - 1
+                } else {
+                    d
+                }
+            }
             None if value != 0.0 && value.is_finite() => 2 - scaled(value).log10().floor() as i32,
             None => 2,
         };
@@ -130,12 +153,25 @@ mod tests {
             (999.0, None, 0, "999", ""),
             (999.7e-6, None, -3, "1.000", ""),
             (240.0, Some(17.0), 0, "240", "17"),
+            // Issue 34: the sample report's 476 ± 874 and 817 ± 1502: u with two digits.
+            (476.0, Some(874.0), 3, "0.48", "0.87"),
+            (817.0, Some(1502.0), 3, "0.8", "1.5"),
+            (12.0, Some(99.6), 3, "0.01", "0.10"),
+            (12.0, Some(99.4), 0, "12", "99"),
         ];
         for (v, u, exponent, value, unc) in cases {
             let s = RowScale::new(v, v, u);
             assert_eq!(s.exponent, exponent, "{v}");
             let read = v / 10f64.powi(s.exponent);
-            assert!((0.1..1000.0).contains(&read), "{v} reads {read}");
+            assert!(
+                (0.1..1000.0).contains(&read) || u.is_some_and(|u| u > v),
+                "{v} reads {read}"
+            );
+            if let Some(u) = u {
+                // Two significant digits of the uncertainty, whatever its size.
+                let digits = s.format(u).trim_start_matches(['0', '.']).replace('.', "");
+                assert_eq!(digits.len(), 2, "{u} reads {}", s.format(u));
+            }
             assert_eq!(s.format(v), value);
             if let Some(u) = u {
                 assert_eq!(s.format(u), unc);

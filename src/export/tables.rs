@@ -4,7 +4,7 @@
 //! (written with the `csv` crate; `;` and decimal commas for spreadsheets in locales that
 //! write 0,5). The CLI's `report` and the window's export both write through here.
 
-use allan_core::report::{Entry, Report, ReportOptions, Verdict};
+use allan_core::report::{Entry, Report, Verdict};
 use allan_core::units::to_report;
 
 /// How a report table is written.
@@ -35,63 +35,6 @@ impl Style {
             _ => s,
         }
     }
-}
-
-/// How a report was made, as lines for the head of its files: the program, the analysis
-/// (estimator, grid, confidence), the fit (methods, terms, bound, tau range), the bootstrap.
-pub fn settings_lines(options: &ReportOptions) -> Vec<String> {
-    let a = &options.analysis;
-    let f = &options.fit;
-    let methods: Vec<&str> = options.methods.iter().map(|m| m.label()).collect();
-    let range = f.tau_range.map_or("all taus".to_owned(), |(lo, hi)| {
-        format!("tau {lo} .. {hi} s")
-    });
-    vec![
-        format!("Allan Studio {}", env!("CARGO_PKG_VERSION")),
-        format!(
-            "estimator {}, tau grid {}, intervals at {}",
-            a.estimator,
-            a.grid,
-            a.confidence
-                .map_or("none".to_owned(), |c| format!("{:.2} %", 100.0 * c))
-        ),
-        format!(
-            "fits {}, terms {}, eq. (1) bound {}, {range}",
-            methods.join(" and "),
-            f.terms,
-            f.max_error
-        ),
-        format!("bootstrap {} refits per fit", options.bootstrap),
-    ]
-}
-
-/// Where the runs' sample interval came from, as a line for the head of the tables: given
-/// in the unit file, or each run's time column (else the unit's default), with the values.
-pub fn interval_line(r: &Report) -> String {
-    // To 12 digits: a median step of a time column carries its text's rounding.
-    let mut values: Vec<String> = r
-        .dt_s
-        .iter()
-        .map(|dt| format!("{} s", crate::export::preprocess::plain_digits(*dt, 12)))
-        .collect();
-    values.dedup();
-    let values = values.join(", ");
-    match (r.unit.dt_s, r.unit.fallback_dt_s) {
-        (Some(_), _) => format!("sample interval {values}, given in the unit file"),
-        (None, None) => format!("sample interval {values}, from each run's time column"),
-        (None, Some(d)) => {
-            format!("sample interval {values}, from each run's time column, else the default {d} s")
-        }
-    }
-}
-
-/// The settings lines and the runs' sample interval.
-pub(super) fn head_lines(r: &Report, settings: &[String]) -> Vec<String> {
-    let mut lines = settings.to_vec();
-    if !lines.is_empty() {
-        lines.push(interval_line(r));
-    }
-    lines
 }
 
 /// The settings at the head of a file: `# ` comment lines in CSV, a list in Markdown (one
@@ -260,7 +203,7 @@ pub fn long(r: &Report, style: Style, settings: &[String]) -> String {
             ]);
         }
     }
-    let mut s = settings_head(style, &head_lines(r, settings));
+    let mut s = settings_head(style, settings);
     s.push_str(&write_rows(style, &rows));
     s
 }

@@ -86,8 +86,12 @@ pub struct AxisNoise {
 pub struct ImuNoise {
     pub topic: Option<String>,
     pub rate_hz: f64,
-    /// The recordings, for the header comment.
+    /// The recordings (and which fits of them), for the header comment.
     pub sources: Vec<String>,
+    /// Where the rate comes from, for its comment (e.g. `from the header stamps`).
+    pub rate_from: String,
+    /// What produced the values, as comment lines at the head (the window's provenance).
+    pub provenance: Vec<String>,
     /// gyro x y z, then accel x y z.
     pub axes: [AxisNoise; 6],
 }
@@ -262,6 +266,9 @@ pub fn config_text(
         "# {program}: IMU noise from the MPO fit of the Allan variance of each axis"
     );
     let _ = writeln!(s, "# of {}", noise.sources.join(", "));
+    for l in &noise.provenance {
+        let _ = writeln!(s, "# {l}");
+    }
     s.push_str("# Continuous-time values (noise density = N, random walk = K), SI units.\n");
     if inflate != 1.0 {
         let _ = writeln!(
@@ -301,8 +308,8 @@ pub fn config_text(
     }
     let topic = noise.topic.as_deref().unwrap_or("/imu0");
     let rate = format!(
-        "update_rate: {:.3}  # Hz, from the header stamps",
-        noise.rate_hz
+        "update_rate: {:.3}  # Hz, {}",
+        noise.rate_hz, noise.rate_from
     );
     match target {
         Target::Kalibr => {
@@ -320,8 +327,8 @@ pub fn config_text(
         Target::OrbSlam3 => {
             let _ = writeln!(
                 s,
-                "IMU.Frequency: {:.3}  # Hz, from the header stamps",
-                noise.rate_hz
+                "IMU.Frequency: {:.3}  # Hz, {}",
+                noise.rate_hz, noise.rate_from
             );
         }
     }

@@ -271,11 +271,33 @@ fn marks(
                 .iter()
                 .map(|&x| [x, y(x)])
                 .collect(),
-            text: format!("{} ≤ {} {}", term.letter(), number(r.value), r.unit),
+            text: tangent_label(term, r.value, fitted(fit, c.unit, term), &r.unit),
             candidates,
         });
     }
     out
+}
+
+/// The fitted value of `term` in report units, where the fit resolved it.
+fn fitted(fit: &Fit, unit: &RateUnit, term: allan_core::Term) -> Option<f64> {
+    fit.coefficients
+        .get(term)
+        .map(|v| to_report(unit, term, v).value)
+        .filter(|v| *v > 0.0)
+}
+
+/// A tangent's label: `B ≤ 25.7 deg/h`, an upper bound as IEEE 952 reads it; where the
+/// tangent lies under the fitted value (the curve dips below the model there) it bounds
+/// nothing, and says so.
+fn tangent_label(term: allan_core::Term, value: f64, fitted: Option<f64>, unit: &str) -> String {
+    match fitted {
+        Some(f) if value < f => format!(
+            "{}: tangent {} {unit}, under the fit",
+            term.letter(),
+            number(value)
+        ),
+        _ => format!("{} ≤ {} {unit}", term.letter(), number(value)),
+    }
 }
 
 /// The decorated curve's read-off: per term the fitted value ("not resolved" when the fit
@@ -296,8 +318,37 @@ fn readout(c: &CurveInput<'_>, style: &PanelStyle) -> Vec<String> {
         );
         if let Some(tg) = tangent(c.curve, fit, t, style.max_error) {
             let q = to_report(c.unit, t, tg.coefficient);
-            out.push(format!("    tangent ≤ {} {}", number(q.value), q.unit));
+            out.push(match fitted(fit, c.unit, t) {
+                Some(v) if q.value < v => format!(
+                    "    tangent {} {}: under the fit (the curve dips below the model there; no bound)",
+                    number(q.value),
+                    q.unit
+                ),
+                _ => format!("    tangent ≤ {} {}", number(q.value), q.unit),
+            });
         }
+    }
+    // The classic readings beside the fit (what the CLI's JSON has as `readouts`).
+    let r = allan_core::readout::readouts(c.curve, fit, style.max_error);
+    let q = |t: allan_core::Term, v: f64| {
+        let q = to_report(c.unit, t, v);
+        format!("{} {}", number(q.value), q.unit)
+    };
+    if let (Some(m), Some(tau)) = (r.adev_min, r.tau_adev_min_s) {
+        out.push(format!(
+            "σ min {} at τ = {} s",
+            q(allan_core::Term::B, m),
+            number(tau)
+        ));
+        if let Some(b) = r.b_from_min {
+            out.push(format!("    B from it {}", q(allan_core::Term::B, b)));
+        }
+    }
+    if let Some(n) = r.n_at_1s {
+        out.push(format!("N at 1 s {}", q(allan_core::Term::N, n)));
+    }
+    if let Some(k) = r.k_at_3s {
+        out.push(format!("K at 3 s {}", q(allan_core::Term::K, k)));
     }
     out
 }

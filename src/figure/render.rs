@@ -55,10 +55,14 @@ pub struct FigurePanel {
     pub methods: [String; 2],
 }
 
-/// A figure: a title over a grid of panels.
+/// A figure: a title over a grid of panels, a caption under them.
 pub struct Figure {
     pub title: String,
     pub panels: Vec<FigurePanel>,
+    /// What produced its numbers in a line or two, printed under the panels (empty: none).
+    pub caption: String,
+    /// What produced its numbers in full: an SVG's `<metadata>` (PNG: the caption only).
+    pub metadata: Vec<String>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -81,7 +85,27 @@ pub fn svg(fig: &Figure, o: &FigureOptions) -> Result<String, FigureError> {
         draw(&root, fig, o, 96.0 / 72.0)?;
         root.present().map_err(err)?;
     }
+    if !fig.metadata.is_empty() {
+        let meta = fig
+            .metadata
+            .iter()
+            .map(|l| xml_text(l))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let at = out
+            .find("<svg")
+            .and_then(|i| out[i..].find('>').map(|j| i + j + 1))
+            .ok_or_else(|| err("no <svg> element"))?;
+        out.insert_str(at, &format!("\n<metadata>\n{meta}\n</metadata>"));
+    }
     Ok(out)
+}
+
+/// `text` for an XML element's content.
+fn xml_text(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }
 
 /// The figure as a PNG image of `o.pixels(o.dpi)`.
@@ -112,6 +136,7 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), FigureError> {
     let s = Scale(px_per_pt);
     root.fill(&WHITE).map_err(err)?;
+    let root = &draw_caption(root, &fig.caption, s)?;
     // A little room above the title: its glyphs reach above the font's top line.
     let body = if fig.title.is_empty() {
         root.clone()
@@ -134,6 +159,47 @@ fn draw<DB: DrawingBackend>(
         draw_panel(cell, p, o, s)?;
     }
     Ok(())
+}
+
+/// Writes `caption` at the foot of `root` (wrapped at word breaks to its width, 6 pt, grey)
+/// and gives back the area above it.
+fn draw_caption<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    caption: &str,
+    s: Scale,
+) -> Result<DrawingArea<DB, Shift>, FigureError> {
+    if caption.is_empty() {
+        return Ok(root.clone());
+    }
+    let font = s.font(6.0).color(&RGBColor(0x60, 0x60, 0x60));
+    let (w, h) = root.dim_in_pixel();
+    let room = w as i32 - 2 * s.px(6.0);
+    let mut lines: Vec<String> = Vec::new();
+    for word in caption.split(' ') {
+        let longer = match lines.last() {
+            Some(l) => format!("{l} {word}"),
+            None => word.to_owned(),
+        };
+        let fits = root
+            .estimate_text_size(&longer, &font)
+            .map_or(true, |(lw, _)| lw as i32 <= room);
+        match lines.last_mut() {
+            Some(l) if fits => *l = longer,
+            _ => lines.push(word.to_owned()),
+        }
+    }
+    let line_h = s.px(8.0);
+    let foot_h = line_h * lines.len() as i32 + s.px(3.0);
+    let (body, foot) = root.split_vertically(h as i32 - foot_h);
+    for (i, l) in lines.iter().enumerate() {
+        foot.draw(&Text::new(
+            l.as_str(),
+            (s.px(6.0), i as i32 * line_h),
+            font.clone(),
+        ))
+        .map_err(err)?;
+    }
+    Ok(body)
 }
 
 fn draw_panel<DB: DrawingBackend>(

@@ -9,7 +9,7 @@ use allan_core::AllanVariance;
 use allan_core::report::{Report, ReportOptions, analyze_unit, report_from_curves};
 use allan_core::unit::read_unit;
 use allan_studio::export::html::{HtmlOptions, RunFile, html_report};
-use allan_studio::export::tables::settings_lines;
+use allan_studio::export::provenance::Provenance;
 use allan_studio::figure::{Figure, FigureOptions, Quantity, channel_panel, curve_rgb, png, svg};
 
 const UNIT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data/bins/unit.toml");
@@ -42,6 +42,8 @@ fn ma1_figure() -> Figure {
     Figure {
         title: "sample unit MA1".into(),
         panels: vec![panel],
+        caption: String::new(),
+        metadata: Vec::new(),
     }
 }
 
@@ -171,7 +173,15 @@ fn html_report_holds_every_channel_both_methods_and_the_hashes() {
         report,
         curves,
         &files,
-        &settings_lines(options),
+        &Provenance::of_report(
+            report,
+            curves,
+            options.analysis.clone(),
+            options.fit,
+            options.bootstrap,
+            None,
+        )
+        .settings_lines(),
         &HtmlOptions {
             quantity: Quantity::Variance,
             max_error: options.fit.max_error,

@@ -14,6 +14,7 @@ mod import_steps;
 mod layout;
 mod plot_tools;
 mod preprocess;
+mod provenance;
 mod results;
 mod session_props;
 mod spectrum;

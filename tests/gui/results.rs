@@ -111,7 +111,9 @@ fn export_writes_the_table() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("# Allan Studio "), "{text}");
     assert!(text.contains("# estimator oavar, tau grid octave, intervals at 68.27 %\n"));
-    assert!(text.contains("# fits MPO and LS, terms QNBKR, eq. (1) bound 0.1, all taus\n"));
+    assert!(text.contains(
+        "# fits MPO and LS, terms QNBKR, eq. (1) bound 0.1, all taus, band-limited points left out\n"
+    ));
     assert!(text.contains("# bootstrap 40 refits per fit\n"));
     let mut reader = csv::ReaderBuilder::new()
         .comment(Some(b'#'))

@@ -65,9 +65,13 @@ pub struct AnalyzeArgs {
     /// Fit only points with tau <= this (s).
     #[arg(long)]
     pub tau_max: Option<f64>,
-    /// Leave out of the fit the short-tau points a sensor's low-pass filter pulls below it
-    /// (band-limited: below a first fit by more than their standard error).
-    #[arg(long)]
+    /// Fit the short-tau points a sensor's low-pass filter pulls below the fit too
+    /// (band-limited: below a first fit by more than their standard error); by default
+    /// they are left out (listed in the JSON's `band_limited`).
+    #[arg(long, conflicts_with = "skip_band_limited")]
+    pub include_band_limited: bool,
+    /// Leave the band-limited points out of the fit (the default; kept for scripts).
+    #[arg(long, hide = true)]
     pub skip_band_limited: bool,
     /// Estimator: oavar (overlapping Allan), avar, mvar (modified), ohvar, hvar (Hadamard), totvar (total), mtotvar, htotvar, theo1 (tau = 0.75 m dt), theobr (bias-removed Theo1), theoh (OAVAR below T/10, `TheoBR` above).
     #[arg(long, default_value = "oavar", value_parser = crate::args::parse_from_str::<Estimator>)]
@@ -256,7 +260,7 @@ impl Settings {
             terms: a.terms,
             max_error: a.max_error,
             tau_range,
-            skip_band_limited: a.skip_band_limited,
+            skip_band_limited: !a.include_band_limited,
         };
         // Checked before any file is read (the bound, the tau range, the scale factor).
         fit_options.validate()?;
@@ -373,7 +377,7 @@ pub fn analyze_file(
                 curve,
                 fit,
                 unit,
-                max_error: fit_options.max_error,
+                fit_options: *fit_options,
                 rate,
                 preprocess,
             })

@@ -37,6 +37,9 @@ struct JsonChannel<'a> {
     ci_low: Vec<Option<f64>>,
     ci_high: Vec<Option<f64>>,
     fit_used: Vec<bool>,
+    /// The points left out of the fit as band-limited (the sensor's filter pulls them
+    /// below it): true where one was.
+    band_limited: Vec<bool>,
     /// Samples the rate was pre-averaged over at each point (1: the full data).
     averaged: Vec<usize>,
     fit: JsonFit,
@@ -156,7 +159,7 @@ pub fn fit_json(r: &ChannelResult) -> anyhow::Result<String> {
     let Some(serde_json::Value::Object(mut fit)) = all.remove("fit") else {
         anyhow::bail!("a channel's JSON has its fit");
     };
-    for key in ["fit_used", "readouts", "tangents"] {
+    for key in ["fit_used", "band_limited", "readouts", "tangents"] {
         if let Some(v) = all.remove(key) {
             fit.insert(key.to_owned(), v);
         }
@@ -211,6 +214,10 @@ fn json_channels(
                 ci_low: pts.iter().map(|p| p.ci.map(|c| c.0)).collect(),
                 ci_high: pts.iter().map(|p| p.ci.map(|c| c.1)).collect(),
                 fit_used: r.fit.used.clone(),
+                band_limited: allan_core::fit::left_out(&r.curve, &r.fit, &r.fit_options)
+                    .into_iter()
+                    .map(|w| w == Some(allan_core::fit::LeftOut::BandLimited))
+                    .collect(),
                 averaged: pts.iter().map(|p| p.averaged).collect(),
                 fit: JsonFit {
                     method: r.fit.method.as_str(),
@@ -224,8 +231,8 @@ fn json_channels(
                     misses_points: r.fit.misses_points(),
                     not_estimable: r.fit.not_estimable.to_string(),
                 },
-                readouts: crate::readout_json::readouts(&r.curve, &r.fit, r.max_error),
-                tangents: crate::readout_json::tangents(&r.curve, &r.fit, r.max_error),
+                readouts: crate::readout_json::readouts(&r.curve, &r.fit, r.fit_options.max_error),
+                tangents: crate::readout_json::tangents(&r.curve, &r.fit, r.fit_options.max_error),
                 preprocess: r.preprocess.as_ref().map(Into::into),
                 targets: targets.as_mut().and_then(Iterator::next),
             }

@@ -243,7 +243,7 @@ fn results_now(
                 curve,
                 fit,
                 unit: a.unit.clone(),
-                max_error: settings.fit.max_error,
+                fit_options: settings.fit,
                 rate: None,
                 preprocess: None,
             })
@@ -256,7 +256,7 @@ fn plan_options(r: &ChannelResult) -> PlanOptions {
     PlanOptions {
         dt_s: r.curve.dt_s,
         estimator: r.curve.estimator,
-        max_error: r.max_error,
+        max_error: r.fit_options.max_error,
         method: r.fit.method,
     }
 }

@@ -16,8 +16,9 @@ pub struct ChannelResult {
     pub fit: Fit,
     /// The rate unit of the scaled samples, when known (the coefficients in report units).
     pub unit: Option<RateUnit>,
-    /// The fit's reliability bound (the readings take the points within it).
-    pub max_error: f64,
+    /// The options of the fit: its bound (the readings take the points within it), tau
+    /// range and band-limited points (what it left out, and why).
+    pub fit_options: allan_core::fit::FitOptions,
     /// The rate samples (unit/s, after preprocessing), kept only for the spectrum.
     pub rate: Option<Vec<f64>>,
     /// What preprocessing did (none asked: `None`).

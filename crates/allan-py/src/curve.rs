@@ -263,9 +263,9 @@ pub fn allan_variance(
 /// squares) or 'wls'. Returns a dict with the fields of `fit` in `analyze --format json`
 /// (coefficients Q in u, N in u/sqrt(s), B in u/s, K in u/s^1.5, R in u/s^2, None where
 /// off or not estimable; `report` in report units when the curve has a unit; residuals,
-/// misfit) and the channel's `fit_used`, `readouts` and `tangents`. Raises ValueError.
+/// misfit) and the channel's `fit_used`, `band_limited`, `readouts` and `tangents`. Raises ValueError.
 #[pyfunction]
-#[pyo3(signature = (curve, method = "mpo", terms = "QNBKR", max_error = 0.1, tau_min = None, tau_max = None, skip_band_limited = false))]
+#[pyo3(signature = (curve, method = "mpo", terms = "QNBKR", max_error = 0.1, tau_min = None, tau_max = None, skip_band_limited = true))]
 #[allow(clippy::too_many_arguments, clippy::fn_params_excessive_bools)]
 pub fn fit<'py>(
     py: Python<'py>,
@@ -305,7 +305,7 @@ pub fn fit<'py>(
             curve: curve.curve.clone(),
             fit,
             unit: curve.unit.clone(),
-            max_error,
+            fit_options: options,
             rate: None,
             preprocess: None,
         })?;

@@ -14,7 +14,7 @@ use crate::app::model::settings::{View, other_method};
 use crate::app::plot::drawn::panel;
 use crate::app::views::curves::{drawn_curves, plot_style, shown_ids};
 use crate::export::html::{HtmlOptions, RunFile, html_report};
-use crate::export::tables::settings_lines;
+use crate::app::export::provenance;
 use crate::figure::{Figure, FigurePanel, png, svg};
 
 /// The panel of `ids` drawn as the window draws them (`decorated` gets the term lines and
@@ -57,6 +57,8 @@ pub fn view_figure(model: &Model) -> Result<Figure, String> {
         Ok(Figure {
             title: format!("{}: {method} fits", s.name()),
             panels,
+            caption: String::new(),
+            metadata: Vec::new(),
         })
     } else {
         let ids = shown_ids(model);
@@ -81,6 +83,8 @@ pub fn view_figure(model: &Model) -> Result<Figure, String> {
         Ok(Figure {
             title: names.join(", "),
             panels: vec![p],
+            caption: String::new(),
+            metadata: Vec::new(),
         })
     }
 }
@@ -88,12 +92,28 @@ pub fn view_figure(model: &Model) -> Result<Figure, String> {
 /// The figure of the view, drawn on the worker as `path`'s format: SVG for `.svg`, else
 /// PNG.
 pub fn figure_render(model: &Model, path: &Path) -> Result<Render, String> {
-    let fig = view_figure(model)?;
+    let mut fig = view_figure(model)?;
+    // What produced the curves drawn: a caption under them, every line in an SVG's
+    // metadata.
+    let sources = match model.settings.view {
+        View::Compare => model.sources.iter().take(1).collect(),
+        _ => provenance::shown_sources(model),
+    };
+    let provenance = provenance::of_sources(sources)?;
+    fig.caption = provenance
+        .iter()
+        .map(|(name, p)| match provenance.len() {
+            1 => p.caption(),
+            _ => format!("{name}: {}", p.caption()),
+        })
+        .collect::<Vec<_>>()
+        .join(" | ");
     let o = model.settings.figure;
     let is_svg = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     Ok(Box::new(move || {
+        fig.metadata = provenance::lines(&provenance)?;
         if is_svg {
             svg(&fig, &o).map(String::into_bytes)
         } else {
@@ -123,8 +143,9 @@ pub fn report_render(model: &Model) -> Result<Render, String> {
         max_error: model.settings.fit.max_error,
         figure: model.settings.figure,
     };
-    let settings = settings_lines(&model.settings.report_options());
+    let provenance = provenance::of_source(s)?;
     Ok(Box::new(move || {
+        let settings = provenance.lines()?;
         let files = runs
             .iter()
             .map(|p| RunFile::read(p).map_err(|e| format!("{}: {e}", p.display())))

@@ -6,6 +6,7 @@
 //! the IMU config; `screenshot.rs` the window's own screenshot.
 
 pub mod figures;
+pub mod provenance;
 pub(crate) mod screenshot;
 pub(crate) mod vio_export;
 
@@ -22,27 +23,34 @@ use crate::app::model::command::Command;
 use crate::app::model::jobs::Render;
 use crate::app::model::session::session_text;
 use crate::export::curves::{CurveRows, curves_csv};
-use crate::export::tables::settings_lines;
+use crate::export::provenance::Provenance;
 use crate::export::{Style, long, paper};
 
 /// The file `command` exports and the work that makes its bytes, gathered from `model`;
 /// `None` when `command` is no export.
 pub fn gather(model: &Model, command: &Command) -> Option<(PathBuf, Result<Render, String>)> {
-    let settings = || settings_lines(&model.settings.report_options());
     let text =
         |t: Result<String, String>| t.map(|t| -> Render { Box::new(move || Ok(t.into_bytes())) });
     Some(match command {
         Command::ExportTable { path, markdown } => {
-            let (settings, markdown) = (settings(), *markdown);
+            let markdown = *markdown;
             let comma = model.settings.decimal_comma;
-            let reports = reports(model);
-            let render: Render = Box::new(move || table_text(&reports, markdown, comma, &settings));
-            (path.clone(), Ok(render))
+            let render = reports(model).map(|(reports, provenance)| -> Render {
+                Box::new(move || {
+                    let settings = provenance::lines(&provenance)?;
+                    table_text(&reports, markdown, comma, &settings)
+                })
+            });
+            (path.clone(), render)
         }
         Command::ExportCurves(path) => {
-            let settings = settings();
-            let render = shown_curves(model)
-                .map(|curves| -> Render { Box::new(move || Ok(curves_text(&curves, &settings))) });
+            let render = shown_curves(model).and_then(|curves| {
+                let provenance = provenance::of_sources(provenance::shown_sources(model))?;
+                Ok(Box::new(move || {
+                    let settings = provenance::lines(&provenance)?;
+                    Ok(curves_text(&curves, &settings))
+                }) as Render)
+            });
             (path.clone(), render)
         }
         Command::ExportSpectrum(path) => (
@@ -67,19 +75,23 @@ pub fn gather(model: &Model, command: &Command) -> Option<(PathBuf, Result<Rende
     })
 }
 
-/// Every source's complete report (copied), or why it is not.
-fn reports(model: &Model) -> Vec<Result<Report, String>> {
-    model
+/// Every source's complete report (copied) with its provenance, or why one is not there.
+fn reports(model: &Model) -> Result<(Vec<Report>, Vec<(String, Provenance)>), String> {
+    if model.sources.is_empty() {
+        return Err("nothing to export: open a unit or data files first".into());
+    }
+    let reports = model
         .sources
         .iter()
         .map(|s| s.complete_report().cloned())
-        .collect()
+        .collect::<Result<_, String>>()?;
+    Ok((reports, provenance::of_sources(&model.sources)?))
 }
 
 /// The report tables of every source: the paper's layout in Markdown, or the long layout
 /// in CSV (one header for all). An error while a table is still being computed.
 fn table_text(
-    reports: &[Result<Report, String>],
+    reports: &[Report],
     markdown: bool,
     decimal_comma: bool,
     settings: &[String],
@@ -92,16 +104,17 @@ fn table_text(
     let mut out = String::new();
     for report in reports {
         match report {
-            Ok(r) if markdown => out.push_str(&paper(r, style, settings)),
-            // One head (settings, column names) for all sources.
-            Ok(r) if out.is_empty() => out.push_str(&long(r, style, settings)),
-            Ok(r) => {
+            // The provenance of every source once, at the head.
+            r if markdown && out.is_empty() => out.push_str(&paper(r, style, settings)),
+            r if markdown => out.push_str(&paper(r, style, &[])),
+            // One head (provenance, column names) for all sources.
+            r if out.is_empty() => out.push_str(&long(r, style, settings)),
+            r => {
                 for line in long(r, style, &[]).lines().skip(1) {
                     out.push_str(line);
                     out.push('\n');
                 }
             }
-            Err(e) => return Err(e.clone()),
         }
     }
     if out.is_empty() {

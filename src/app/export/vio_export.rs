@@ -1,16 +1,20 @@
 //! The window's IMU config export: the noise block of a visual-inertial estimator from the
-//! chosen unit's three gyro and three accelerometer channels (their first run's curves, the
-//! same MPO fit and bounds as `imu-config`), converted from the channels' units to SI.
+//! chosen unit's three gyro and three accelerometer channels, made from the very fits of
+//! the results table (its method, terms, bound and band-limited points): the mean over the
+//! runs, or the chosen curve's run (the settings say which, and so does the file),
+//! converted from the channels' units to SI, with the table's provenance at its head.
 
-use std::sync::Arc;
-
-use allan_core::AllanVariance;
-use allan_core::fit::FitOptions;
+use allan_core::Term;
+use allan_core::fit::Fit;
+use allan_core::report::Report;
 use allan_core::units::{RateUnit, SensorKind};
 
+use crate::app::export::provenance;
 use crate::app::model::Model;
 use crate::app::model::jobs::Render;
-use crate::export::vio::{AxisNoise, Coefficient, ImuNoise, axis_noise, config_text};
+use crate::app::model::settings::VioRuns;
+use crate::app::model::source::Source;
+use crate::export::vio::{AxisNoise, Coefficient, ImuNoise, config_text};
 
 /// Multiplies a coefficient of a rate in `unit` into SI (rad/s or m/s^2 based).
 fn si_factor(unit: &RateUnit) -> f64 {
@@ -21,8 +25,63 @@ fn si_factor(unit: &RateUnit) -> f64 {
     }
 }
 
-/// The config text of the chosen curve's unit (else the first), as the settings say: the
-/// checks here, the fits and their bootstrap bounds in the returned work (the worker's).
+/// One axis's N, K and B (coefficient units of its channel) from the table's fits of the
+/// runs `runs`: the mean where every run resolves the term; K not resolved in a run is
+/// bounded by the largest of the runs' fitted K and +1/2 tangent bounds.
+pub fn table_axis(
+    s: &Source,
+    report: &Report,
+    channel: usize,
+    runs: &[usize],
+) -> Result<AxisNoise, String> {
+    let name = &s.unit.spec.channels[channel].name;
+    let fits: Vec<(usize, &Fit)> = runs
+        .iter()
+        .map(|&r| Ok((r, &report.fits[r][channel].first().ok_or("no fit")?.fit)))
+        .collect::<Result<_, String>>()?;
+    let got = |f: &Fit, t: Term| f.coefficients.get(t).filter(|v| *v > 0.0);
+    let mean = |t: Term| -> Option<f64> {
+        let v: Option<Vec<f64>> = fits.iter().map(|(_, f)| got(f, t)).collect();
+        v.map(|v| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let n = mean(Term::N).ok_or_else(|| {
+        format!(
+            "{name}: the white noise N is not resolved in every run: no noise density to write"
+        )
+    })?;
+    let k = match mean(Term::K) {
+        Some(k) => Coefficient::Fitted(k),
+        None => {
+            let mut bound = 0.0f64;
+            for &(r, f) in &fits {
+                let value = match got(f, Term::K) {
+                    Some(k) => k,
+                    None => {
+                        let curve = s.analysed(r, channel)?;
+                        let max_error = s.report.as_ref().map_or(0.1, |(_, k)| k.fit.max_error);
+                        allan_core::readout::upper_bound(curve, f, Term::K, max_error)
+                            .ok_or_else(|| {
+                                format!(
+                                    "{name}, {}: K is not resolved and no point bounds it",
+                                    s.run_name(r)
+                                )
+                            })?
+                            .coefficient
+                    }
+                };
+                bound = bound.max(value);
+            }
+            Coefficient::Bound(bound, "the largest over the runs of the fitted K and the +1/2 tangent bound")
+        }
+    };
+    Ok(AxisNoise {
+        n,
+        k,
+        b: mean(Term::B),
+    })
+}
+
+/// The config text of the chosen curve's unit (else the first), as the settings say.
 pub fn imu_config_render(model: &Model) -> Result<Render, String> {
     let s = model
         .chosen_source()
@@ -40,46 +99,63 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
             a.len()
         ));
     }
-    // Each axis: its curve, the factor to SI and its name for messages.
-    let axes: Vec<(Arc<AllanVariance>, f64, String)> = g
+    let report = s.complete_report()?;
+    let v = model.settings.vio;
+    let runs: Vec<usize> = match v.runs {
+        VioRuns::Mean => (0..s.runs()).collect(),
+        VioRuns::Chosen => vec![
+            model
+                .selected
+                .filter(|c| c.source == s.id)
+                .map_or(0, |c| c.run),
+        ],
+    };
+    let method = report.methods.first().map_or("", |m| m.label());
+    let names: Vec<String> = runs.iter().map(|&r| s.run_name(r)).collect();
+    let sources = vec![match runs.len() {
+        1 => format!("{}: the {method} fits of run {} as in the results table", s.name(), names[0]),
+        n => format!(
+            "{}: the mean over its {n} runs ({}) of the {method} fits, as in the results table",
+            s.name(),
+            names.join(", ")
+        ),
+    }];
+    let noise: Vec<AxisNoise> = g
         .into_iter()
         .chain(a)
         .map(|c| {
-            let curve = s.analysed(0, c)?.clone();
-            let name = format!("{} {}", s.name(), chans[c].name);
-            Ok((curve, si_factor(&chans[c].unit), name))
+            let k = si_factor(&chans[c].unit);
+            let n = table_axis(s, report, c, &runs)?;
+            Ok(AxisNoise {
+                n: n.n * k,
+                k: match n.k {
+                    Coefficient::Fitted(x) => Coefficient::Fitted(x * k),
+                    Coefficient::Bound(x, how) => Coefficient::Bound(x * k, how),
+                },
+                b: n.b.map(|b| b * k),
+            })
         })
         .collect::<Result<_, String>>()?;
     let topic = match &s.unit.spec.format {
         allan_core::load::Format::Bag { topic } => topic.clone(),
         _ => None,
     };
-    let rate_hz = 1.0 / axes[0].0.dt_s;
-    let sources = vec![s.run_name(0)];
-    let v = model.settings.vio;
+    let dts: Vec<f64> = runs.iter().map(|&r| s.unit.runs[r].dt_s).collect();
+    let rate_hz = dts.len() as f64 / dts.iter().sum::<f64>();
+    let provenance = provenance::of_source(s)?;
+    let rate_from = provenance.interval_line();
+    let noise = ImuNoise {
+        topic,
+        rate_hz,
+        sources,
+        rate_from,
+        provenance: Vec::new(),
+        axes: noise.try_into().map_err(|_| "six axes".to_owned())?,
+    };
     Ok(Box::new(move || {
-        use rayon::prelude::*;
-        // The six axes' fits and bootstraps in parallel; results in order.
-        let noise: Vec<AxisNoise> = axes
-            .par_iter()
-            .map(|(curve, k, name)| {
-                let n = axis_noise(curve, &FitOptions::default(), 100)
-                    .map_err(|e| format!("{name}: {e}"))?;
-                Ok(AxisNoise {
-                    n: n.n * k,
-                    k: match n.k {
-                        Coefficient::Fitted(x) => Coefficient::Fitted(x * k),
-                        Coefficient::Bound(x, how) => Coefficient::Bound(x * k, how),
-                    },
-                    b: n.b.map(|b| b * k),
-                })
-            })
-            .collect::<Result<_, String>>()?;
         let noise = ImuNoise {
-            topic,
-            rate_hz,
-            sources,
-            axes: noise.try_into().map_err(|_| "six axes".to_owned())?,
+            provenance: provenance.lines()?,
+            ..noise
         };
         let program = format!("Allan Studio {}", env!("CARGO_PKG_VERSION"));
         Ok(config_text(&noise, v.target, v.axes, v.inflate, &program)

@@ -75,6 +75,8 @@ pub enum Command {
     SetAnalysis(AnalysisSettings),
     SetPlot(PlotSettings),
     SetBootstrap(usize),
+    /// What the tables judge B limits against.
+    SetBiasJudge(crate::app::model::settings::BiasJudge),
     SetFileDefaults {
         dt_s: Option<f64>,
         unit: Option<crate::app::model::settings::Rate>,
@@ -134,6 +136,20 @@ pub enum Effect {
 }
 
 impl Command {
+    /// Whether it exports results that are computed (tables, curves, figures, reports,
+    /// IMU configs): it waits until nothing shown is still being computed, so that what
+    /// it writes is of the settings in force.
+    pub fn exports_results(&self) -> bool {
+        matches!(
+            self,
+            Self::ExportTable { .. }
+                | Self::ExportCurves(_)
+                | Self::ExportPlot(_)
+                | Self::ExportReport(_)
+                | Self::ExportImuConfig(_)
+        )
+    }
+
     /// Applies a command that changes settings only, and says what else the change asks
     /// for (nothing when the value is the one set already); `None` for any other command.
     pub fn apply_to(&self, settings: &mut Settings) -> Option<Effect> {
@@ -150,6 +166,7 @@ impl Command {
             // The drawn fits exist for every method; the table compares another pair.
             Self::SetMethod(m) => set(&mut s.fit.method, m, Effect::Retable),
             Self::SetBootstrap(n) => set(&mut s.bootstrap, n, Effect::Retable),
+            Self::SetBiasJudge(j) => set(&mut s.bias_judge, j, Effect::Retable),
             Self::SetAnalysis(a) => set(&mut s.analysis, a, Effect::Reanalyse),
             Self::SetPlot(p) => set(&mut s.plot, p, Effect::Nothing),
             Self::SetFileDefaults { dt_s, unit } => {

@@ -9,7 +9,8 @@ use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 use allan_core::fit::FitMethod;
-use allan_core::model::Term;
+use allan_core::fit::FitOptions;
+use allan_core::model::{Term, TermSet};
 use allan_core::plan::{PlanOptions, TargetStatus, target_status};
 use allan_worker::follow::{FollowStatus, Follower, SharedFollower};
 
@@ -36,8 +37,12 @@ pub struct Followed {
     pub last_growth: Instant,
     /// The record length the spectra and uncertainties shown were made on.
     pub remade_at: usize,
-    /// Each channel's targets, from its MPO fit (empty until fitted).
+    /// Each channel's targets, from its MPO fit (empty until fitted) without the terms it
+    /// does not resolve.
     pub targets: HashMap<usize, Vec<TargetStatus>>,
+    /// Each channel's terms left out of the fit its targets come from (fitted, but they
+    /// dominate no point).
+    pub unresolved: HashMap<usize, TermSet>,
     /// Each channel's last fitted curve's variances and record length: a channel is
     /// fitted again only when its curve could fit otherwise
     /// ([`allan_core::follow::fit::moved`]); its fits stand till then.
@@ -69,7 +74,7 @@ impl Model {
         self.select_first(id, channels, 1);
         let files = spec.files.clone();
         self.sources
-            .push(Source::loading(id, files, unit, visible, Some(spec)));
+            .push(Source::loading(id, files, unit, visible, Some(spec), self.settings.analysis));
         self.follows.insert(
             id,
             Followed {
@@ -80,6 +85,7 @@ impl Model {
                 last_growth: Instant::now(),
                 remade_at: 0,
                 targets: HashMap::new(),
+                unresolved: HashMap::new(),
                 fitted_on: HashMap::new(),
             },
         );
@@ -100,6 +106,7 @@ impl Model {
                 replace: Some(id),
                 import: s.import.clone(),
                 steps: s.steps.clone(),
+                analysis: self.settings.analysis,
             };
             self.status = format!(
                 "no longer following {}: the rows read analysed as a whole",
@@ -236,6 +243,7 @@ impl Model {
             unit,
             visible,
             old.import.clone(),
+            self.settings.analysis,
         );
         new.steps = old.steps.clone();
         new.take_arrived(old);
@@ -301,9 +309,33 @@ impl Model {
             method: FitMethod::Mpo,
         };
         let samples = f.status.as_ref().map_or(curve.intervals, |st| st.samples);
+        // A term the fit gave a value but that dominates no point (no tangent touches the
+        // curve for it) is not resolved: the targets come from the fit without it, so that
+        // they do not swing as it comes and goes between updates.
+        let max_error = self.settings.fit.max_error;
+        let unresolved = fit
+            .terms
+            .iter()
+            .filter(|&t| fit.coefficients.get(t).is_some_and(|v| v > 0.0))
+            .filter(|&t| allan_core::readout::tangent(curve, fit, t, max_error).is_none())
+            .fold(TermSet::EMPTY, TermSet::with);
+        let levels = if unresolved.is_empty() {
+            fit.coefficients.clone()
+        } else {
+            let options = FitOptions {
+                method: FitMethod::Mpo,
+                terms: unresolved
+                    .iter()
+                    .fold(fit.terms, TermSet::without),
+                ..self.settings.fit
+            };
+            allan_core::fit::fit_curve(curve, &options)
+                .map_or_else(|_| fit.coefficients.clone(), |f| f.coefficients)
+        };
+        f.unresolved.insert(c.channel, unresolved);
         f.targets.insert(
             c.channel,
-            target_status(&fit.coefficients, samples, &targets, &options),
+            target_status(&levels, samples, &targets, &options),
         );
     }
 

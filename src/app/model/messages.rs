@@ -10,9 +10,18 @@ impl Model {
         match message {
             Message::Part(open, part) => self.on_part(job, &open, shown_as, part),
             Message::Opened(open, Ok(unit)) => {
-                let open = Arc::unwrap_or_clone(open);
-                let replace = open.replace.or(shown_as);
-                self.add_source(open.paths, unit, replace, open.import, open.steps);
+                let mut open = Arc::unwrap_or_clone(open);
+                if open.analysis != self.settings.analysis {
+                    // Analysed with settings changed since (a new unit that was not a
+                    // source yet when they changed): analysed again, never shown as theirs.
+                    let steps = std::mem::take(&mut open.steps);
+                    let replace = open.replace.or(shown_as);
+                    return self.submit_open(open.paths, replace, open.import, steps);
+                }
+                // This job showed the unit as it arrived: its fits are of these curves.
+                let arrived = open.replace.is_none() && shown_as.is_some();
+                open.replace = open.replace.or(shown_as);
+                self.add_opened(open, unit, arrived);
             }
             Message::Opened(open, Err(e)) => {
                 // A bad file: the error panel says why; the channels shown as they arrived
@@ -46,9 +55,9 @@ impl Model {
                 self.written(&path, result.map_err(|e| e.to_string()));
             }
             Message::Followed(id, result) => self.on_followed(id, result),
-            Message::Fitted(c, result) => {
+            Message::Fitted(c, options, result) => {
                 if let Some(s) = self.source_mut(c.source) {
-                    let fits = result.map(MethodFits::from_fits);
+                    let fits = result.map(|f| MethodFits::from_fits(f, options));
                     s.fits
                         .insert((c.run, c.channel), fits.map_err(|e| e.to_string()));
                 }

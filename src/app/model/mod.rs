@@ -270,6 +270,7 @@ impl Model {
                     import: None,
                     paths,
                     steps: WindowSteps::default(),
+                    analysis: self.settings.analysis,
                 };
                 let bags = opening::bags(&open.paths, Some(topic));
                 self.jobs.open(bags, open, |_| {}, &self.settings);
@@ -291,6 +292,7 @@ impl Model {
             Command::SetFit(_)
             | Command::SetMethod(_)
             | Command::SetBootstrap(_)
+            | Command::SetBiasJudge(_)
             | Command::SetAnalysis(_)
             | Command::SetPlot(_)
             | Command::SetFileDefaults { .. }
@@ -366,6 +368,27 @@ impl Model {
             replace: None,
             import: None,
             steps: WindowSteps::default(),
+            analysis: self.settings.analysis,
+        };
+        self.jobs.run_open(open, job);
+    }
+
+    /// Analyses source `id` again by `job`, as a re-analysis with the settings in force
+    /// does (for the tests of superseded analyses, and the benchmarks).
+    pub fn reanalyse_by(
+        &mut self,
+        id: u64,
+        job: impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static,
+    ) {
+        let Some(s) = self.source(id) else {
+            return;
+        };
+        let open = OpenJob {
+            paths: s.opened.clone(),
+            replace: Some(id),
+            import: s.import.clone(),
+            steps: s.steps.clone(),
+            analysis: self.settings.analysis,
         };
         self.jobs.run_open(open, job);
     }

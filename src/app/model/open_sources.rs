@@ -73,6 +73,7 @@ impl Model {
                     replace,
                     import,
                     steps,
+                    analysis: self.settings.analysis,
                 };
                 self.jobs.open(what, open, adjust, &self.settings);
             }
@@ -100,8 +101,9 @@ impl Model {
                 let visible = Source::first_shown(channels, runs);
                 self.select_first(id, channels, runs);
                 let (paths, import) = (open.paths.clone(), open.import.clone());
-                self.sources
-                    .push(Source::loading(id, paths, *spec, visible, import));
+                let mut source = Source::loading(id, paths, *spec, visible, import, open.analysis);
+                source.steps = open.steps.clone();
+                self.sources.push(source);
                 self.jobs.show_in(job, id);
             }
             (Some(id), OpenPart::Channel { run, channel, data }) => {
@@ -120,9 +122,10 @@ impl Model {
         }
     }
 
-    /// Adds an analysed unit (as a finished open job does) and fits it; `replace` puts it
-    /// in the place of that source, keeping its id and what was shown (and, for the unit
-    /// shown while it arrived, the fits and table it has already).
+    /// Adds an analysed unit (as a followed recording's step does) and fits it; `replace`
+    /// puts it in the place of that source, keeping its id and what was shown (and, for
+    /// the unit shown while it arrived, the fits and table it has already). Its curves are
+    /// taken as made with the analysis in force.
     pub fn add_source(
         &mut self,
         opened: Vec<PathBuf>,
@@ -131,6 +134,30 @@ impl Model {
         import: Option<ImportSpec>,
         steps: WindowSteps,
     ) {
+        let arrived = replace
+            .and_then(|id| self.source(id))
+            .is_some_and(Source::is_loading);
+        let open = OpenJob {
+            paths: opened,
+            replace,
+            import,
+            steps,
+            analysis: self.settings.analysis,
+        };
+        self.add_opened(open, unit, arrived);
+    }
+
+    /// Adds the unit an open job analysed, labelled with the analysis it was made with;
+    /// `arrived`: this very job showed its channels as they arrived (its fits and table
+    /// are taken over; a re-analysis's never are).
+    pub(super) fn add_opened(&mut self, open: OpenJob, unit: LoadedUnit, arrived: bool) {
+        let OpenJob {
+            paths: opened,
+            replace,
+            import,
+            steps,
+            analysis,
+        } = open;
         let (channels, runs) = (unit.spec.channels.len(), unit.runs.len());
         let old = replace.and_then(|id| self.sources.iter().position(|s| s.id == id));
         let id = match old {
@@ -144,10 +171,10 @@ impl Model {
         };
         self.settings.note_recent(&opened);
         self.select_first(id, channels, runs);
-        let mut source = Source::new(id, opened, unit, visible, import);
+        let mut source = Source::new(id, opened, unit, visible, import, analysis);
         source.steps = steps;
         // The fits made while the channels arrived are of these very curves.
-        let arrived = old.is_some_and(|i| self.sources[i].is_loading());
+        let arrived = arrived && old.is_some();
         if arrived && let Some(i) = old {
             source.take_arrived(&mut self.sources[i]);
         }

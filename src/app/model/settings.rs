@@ -29,13 +29,14 @@ impl Settings {
         self.recent.truncate(RECENT);
     }
 
-    /// What the report tables are computed with: the fit, the chosen method and the one
-    /// beside it, the bootstrap (and the analysis the curves were made with).
-    /// What the report tables must have been computed for to be current.
+    /// What the report tables must have been computed for to be current: the analysis,
+    /// the fit and the bootstrap in force.
     pub fn report_key(&self) -> ReportKey {
         ReportKey {
+            analysis: self.analysis,
             fit: self.fit,
             bootstrap: self.bootstrap,
+            bias_judge: self.bias_judge,
         }
     }
 
@@ -231,6 +232,44 @@ pub struct Settings {
     pub vio: VioSettings,
     /// The targets a followed recording is judged by, e.g. `B=10% K=20%`.
     pub follow_targets: String,
+    /// What the tables judge a B limit against.
+    pub bias_judge: BiasJudge,
+}
+
+/// What the tables judge a bias-instability (B) limit against: as each unit says (its
+/// `B_definition`, else the coefficient), or for every unit the fitted coefficient B or the
+/// Allan deviation's minimum (what datasheets often call "in-run bias stability").
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, strum::EnumIter)]
+pub enum BiasJudge {
+    #[default]
+    AsUnit,
+    Coefficient,
+    DeviationMinimum,
+}
+
+impl BiasJudge {
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::AsUnit => "as the unit says",
+            Self::Coefficient => "the fitted B",
+            Self::DeviationMinimum => "the σ minimum",
+        }
+    }
+
+    /// `spec` with every channel's B limit judged as chosen.
+    pub fn apply(self, spec: &allan_core::unit::UnitSpec) -> allan_core::unit::UnitSpec {
+        use allan_core::unit::BiasLimit;
+        let mut out = spec.clone();
+        let limit = match self {
+            Self::AsUnit => return out,
+            Self::Coefficient => BiasLimit::Coefficient,
+            Self::DeviationMinimum => BiasLimit::DeviationMinimum,
+        };
+        for c in &mut out.channels {
+            c.bias_limit = limit;
+        }
+        out
+    }
 }
 
 /// The targets of a followed recording when none are set: B within 10 %, K within 20 %.
@@ -245,6 +284,18 @@ pub struct VioSettings {
     pub target: Target,
     pub axes: Axes,
     pub inflate: f64,
+    /// Which of the table's fits it is made from.
+    pub runs: VioRuns,
+}
+
+/// The fits an IMU config is made from: the results table's, of every run or of one.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum VioRuns {
+    /// The mean over the unit's runs (the table's mean).
+    #[default]
+    Mean,
+    /// The run of the chosen curve.
+    Chosen,
 }
 
 impl Default for VioSettings {
@@ -253,6 +304,7 @@ impl Default for VioSettings {
             target: Target::Kalibr,
             axes: Axes::Worst,
             inflate: 1.0,
+            runs: VioRuns::Mean,
         }
     }
 }
@@ -275,6 +327,7 @@ impl Default for Settings {
             figure: FigureOptions::default(),
             vio: VioSettings::default(),
             follow_targets: allan_core::plan::targets_text(&allan_core::plan::DEFAULT_TARGETS),
+            bias_judge: BiasJudge::AsUnit,
         }
     }
 }

@@ -12,21 +12,27 @@ use allan_core::mean_curve::{MeanCurveError, mean_curve};
 use allan_core::report::Report;
 use allan_core::unit::UnitSpec;
 
+use crate::app::model::settings::AnalysisSettings;
 use allan_worker::FitOf;
 use allan_worker::{ChannelRun, LoadedUnit};
 
-/// The fits of one curve, one per method.
+/// The fits of one curve, one per method, with the options they were made with.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct MethodFits {
     pub mpo: Option<Fit>,
     pub ls: Option<Fit>,
     pub wls: Option<Fit>,
+    /// The fit options (terms, bound, tau range, band-limited points) of every method.
+    pub options: FitOptions,
 }
 
 impl MethodFits {
-    /// Sorts fits into their methods.
-    pub fn from_fits(fits: Vec<Fit>) -> Self {
-        let mut out = Self::default();
+    /// Sorts fits made with `options` into their methods.
+    pub fn from_fits(fits: Vec<Fit>, options: FitOptions) -> Self {
+        let mut out = Self {
+            options,
+            ..Self::default()
+        };
         for f in fits {
             let m = f.method;
             *out.slot(m) = Some(f);
@@ -42,6 +48,14 @@ impl MethodFits {
         }
     }
 
+    /// Whether they were made with `options` (whatever the method drawn).
+    pub fn made_with(&self, options: &FitOptions) -> bool {
+        FitOptions {
+            method: options.method,
+            ..self.options
+        } == *options
+    }
+
     pub fn get(&self, m: FitMethod) -> Option<&Fit> {
         match m {
             FitMethod::Mpo => self.mpo.as_ref(),
@@ -51,11 +65,17 @@ impl MethodFits {
     }
 }
 
-/// What a report table was computed for: it is current while these equal the settings.
+/// What a report table was computed for: it is current while these equal the settings
+/// in force ([`crate::app::model::settings::Settings::report_key`]), and every export of
+/// it says these, not the settings in force.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReportKey {
+    /// The estimator and grid of the curves it was made from.
+    pub analysis: AnalysisSettings,
     pub fit: FitOptions,
     pub bootstrap: usize,
+    /// What its B limits were judged against.
+    pub bias_judge: crate::app::model::settings::BiasJudge,
 }
 
 /// What bootstrap uncertainties are computed for: the fit options (whatever the method)
@@ -95,6 +115,9 @@ pub struct Source {
     pub visible: Vec<Vec<bool>>,
     /// `fits[(run, channel)]`, or why they failed.
     pub fits: HashMap<(usize, usize), Result<MethodFits, String>>,
+    /// The estimator and grid its curves were computed with (the settings in force may
+    /// have moved on while a re-analysis runs: its results are then not current).
+    pub analysis: AnalysisSettings,
     /// The report table and what it was computed for.
     pub report: Option<(Result<Report, String>, ReportKey)>,
     /// The table shows its values while their bootstrap uncertainties are computed.
@@ -119,6 +142,7 @@ impl Source {
         unit: LoadedUnit,
         visible: Vec<Vec<bool>>,
         import: Option<crate::app::model::import_spec::ImportSpec>,
+        analysis: AnalysisSettings,
     ) -> Self {
         let means = (0..unit.spec.channels.len())
             .map(|c| {
@@ -138,6 +162,7 @@ impl Source {
             unit: Arc::new(unit),
             visible,
             fits: HashMap::new(),
+            analysis,
             report: None,
             provisional: false,
             steps: crate::app::model::steps::WindowSteps::default(),
@@ -154,6 +179,7 @@ impl Source {
         spec: UnitSpec,
         visible: Vec<Vec<bool>>,
         import: Option<crate::app::model::import_spec::ImportSpec>,
+        analysis: AnalysisSettings,
     ) -> Self {
         let arriving = vec![vec![None; spec.channels.len()]; spec.runs.len()];
         let unit = LoadedUnit {
@@ -162,7 +188,7 @@ impl Source {
         };
         Self {
             arriving: Some(arriving),
-            ..Self::new(id, opened, unit, visible, import)
+            ..Self::new(id, opened, unit, visible, import, analysis)
         }
     }
 

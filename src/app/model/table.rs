@@ -7,20 +7,28 @@
 
 use std::collections::HashMap;
 
-use allan_core::report::{RunFit, report_from_fits};
+use allan_core::report::{ReportOptions, RunFit, report_from_fits};
 use allan_worker::WorkerError;
 use allan_worker::jobs::Bootstrap;
 
 use crate::app::model::jobs::Jobs;
 use crate::app::model::settings::Settings;
-use crate::app::model::source::{BootstrapKey, Source, Uncertainties};
+use crate::app::model::source::{BootstrapKey, ReportKey, Source, Uncertainties};
 
 /// The table of `s` from its fits and the uncertainties computed so far, once every curve
 /// is analysed and fitted for the current settings (`fitting`: a fit of it still runs);
 /// the missing uncertainties are asked of the worker, and the table says so meanwhile.
 pub fn assemble(s: &mut Source, fitting: bool, jobs: &mut Jobs, settings: &Settings) {
-    let options = settings.report_options();
-    let key = settings.report_key();
+    // The table is of the curves the unit has: its key (and so every export of it) says
+    // their analysis, which is not yet the one in force while a re-analysis runs.
+    let options = ReportOptions {
+        analysis: s.analysis.options(),
+        ..settings.report_options()
+    };
+    let key = ReportKey {
+        analysis: s.analysis,
+        ..settings.report_key()
+    };
     let boot = BootstrapKey::new(options.fit, options.bootstrap);
     // Every curve in (a unit still loading may be computing its spectra: the table does
     // not wait for them).
@@ -39,6 +47,8 @@ pub fn assemble(s: &mut Source, fitting: bool, jobs: &mut Jobs, settings: &Setti
         let mut channels = Vec::with_capacity(s.channels());
         for channel in 0..s.channels() {
             let method_fits = match s.fits.get(&(run, channel)) {
+                // Made with other options: its refit is on its way.
+                Some(Ok(f)) if !f.made_with(&options.fit) => return,
                 Some(Ok(f)) => f,
                 Some(Err(e)) => {
                     let name = &s.unit.spec.channels[channel].name;
@@ -91,7 +101,8 @@ pub fn assemble(s: &mut Source, fitting: bool, jobs: &mut Jobs, settings: &Setti
             ),
         })
         .collect();
-    let report = report_from_fits(&s.unit.spec, &curves, fits, &options);
+    let spec = settings.bias_judge.apply(&s.unit.spec);
+    let report = report_from_fits(&spec, &curves, fits, &options);
     s.report = Some((Ok(report), key));
     s.provisional = !wanted.is_empty();
     if s.provisional {
@@ -117,7 +128,11 @@ pub fn on_uncertainties(
             assemble(s, false, jobs, settings);
         }
         Err(e) => {
-            s.report = Some((Err(format!("bootstrap: {e}")), settings.report_key()));
+            let key = ReportKey {
+                analysis: s.analysis,
+                ..settings.report_key()
+            };
+            s.report = Some((Err(format!("bootstrap: {e}")), key));
             s.provisional = false;
         }
     }

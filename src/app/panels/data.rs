@@ -36,6 +36,7 @@ impl DataPanel {
                 .labelled_by(l.id)
                 .on_hover_text("List only the channels whose name contains this");
             });
+            out.extend(bias_judge_ui(ui, model));
         }
         let wanted = self.filter.trim().to_lowercase();
         for (si, s) in model.sources.iter().enumerate() {
@@ -223,4 +224,31 @@ fn run_row(
                 .on_hover_text(e);
         }
     });
+}
+
+/// What the tables judge B limits against: datasheets often give the Allan deviation's
+/// minimum as "bias stability", IEEE 952's B is the flicker coefficient.
+fn bias_judge_ui(ui: &mut egui::Ui, model: &Model) -> Option<Command> {
+    use crate::app::model::settings::BiasJudge;
+    let now = model.settings.bias_judge;
+    let mut new = now;
+    ui.horizontal(|ui| {
+        let l = ui.label("B limits judged on");
+        egui::ComboBox::from_id_salt("bias-judge")
+            .selected_text(new.label())
+            .show_ui(ui, |ui| {
+                for j in <BiasJudge as strum::IntoEnumIterator>::iter() {
+                    ui.selectable_value(&mut new, j, j.label());
+                }
+            })
+            .response
+            .labelled_by(l.id)
+            .on_hover_text(
+                "What a bias-instability limit is compared with: the fitted flicker \
+                 coefficient B (IEEE 952), or the Allan deviation's minimum (what \
+                 datasheets often call in-run bias stability); \"as the unit says\": its \
+                 B_definition, else the coefficient",
+            );
+    });
+    (new != now).then_some(Command::SetBiasJudge(new))
 }

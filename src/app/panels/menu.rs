@@ -3,7 +3,7 @@
 use crate::app::model::Model;
 use crate::app::model::command::{Command, UICommand};
 use crate::app::model::settings::Rate;
-use crate::app::model::settings::VioSettings;
+use crate::app::model::settings::{VioRuns, VioSettings};
 use crate::app::widgets::NumberField;
 use crate::export::vio::{Axes, Target};
 use crate::figure::FigureOptions;
@@ -218,6 +218,13 @@ fn vio_settings(ui: &mut egui::Ui, v: &VioSettings) -> Option<Command> {
         ui.selectable_value(&mut new.axes, Axes::Worst, "worst axis")
             .on_hover_text("The largest of the three axes' values");
         ui.selectable_value(&mut new.axes, Axes::Mean, "mean of the axes");
+    });
+    ui.horizontal(|ui| {
+        ui.label("from");
+        ui.selectable_value(&mut new.runs, VioRuns::Mean, "mean of the runs")
+            .on_hover_text("The mean over the unit's runs of the table's fits (the table's mean)");
+        ui.selectable_value(&mut new.runs, VioRuns::Chosen, "the chosen run")
+            .on_hover_text("The table's fits of the run of the chosen curve");
     });
     let inflate = NumberField::new("inflate by", v.inflate, 1e-3..=1e3)
         .unit("×")

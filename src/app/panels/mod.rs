@@ -4,6 +4,7 @@
 pub(crate) mod data;
 pub(crate) mod fit_panel;
 pub(crate) mod follow;
+pub(crate) mod left_out;
 pub(crate) mod menu;
 pub(crate) mod preprocess;
 pub(crate) mod results;

@@ -11,7 +11,7 @@ use egui_extras::{Column, TableBuilder};
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
-use crate::app::model::source::Source;
+use crate::app::model::source::{ReportKey, Source};
 use crate::export::RowScale;
 use crate::export::tables::find;
 
@@ -66,11 +66,38 @@ impl ResultsPanel {
                             .weak(),
                         );
                     }
-                                        Some((_, k)) if *k == key && model.follows.contains_key(&s.id) => {
+                                        Some((_, k)) if *k == key && model.jobs.analysing(s.id) => {
+                        crate::app::widgets::busy(ui);
                         ui.label(
                             RichText::new(
-                                "following · the fits of the record so far, made again as it grows · targets from each channel's MPO fit",
+                                "analysing again (new steps or files) · the greyed values are those before",
                             )
+                            .weak(),
+                        );
+                    }
+                    Some((_, k)) if *k == key && model.follows.contains_key(&s.id) => {
+                        let left: Vec<String> = model.follows[&s.id]
+                            .unresolved
+                            .iter()
+                            .filter(|(_, t)| !t.is_empty())
+                            .filter_map(|(&c, t)| {
+                                let name = &s.unit.spec.channels.get(c)?.name;
+                                Some(format!("{name} without {t}"))
+                            })
+                            .collect();
+                        let targets = if left.is_empty() {
+                            "targets from each channel's MPO fit".to_owned()
+                        } else {
+                            format!(
+                                "targets from each channel's MPO fit less the terms it does not resolve ({})",
+                                left.join(", ")
+                            )
+                        };
+                        crate::app::widgets::elided(
+                            ui,
+                            RichText::new(format!(
+                                "following · the fits of the record so far, made again as it grows · {targets}"
+                            ))
                             .weak(),
                         );
                     }
@@ -91,21 +118,31 @@ impl ResultsPanel {
                             .weak(),
                         );
                     }
-                    _ => {
+                    Some((_, k)) => {
+                        crate::app::widgets::busy(ui);
+                        ui.label(RichText::new(stale_text(k, &key)).weak());
+                    }
+                    None => {
                         crate::app::widgets::busy(ui);
                         ui.label(RichText::new("computing for the current settings…").weak());
                     }
                 }
+                crate::app::panels::left_out::ui(ui, s);
             });
             match &s.report {
                 None => {}
                 Some((Err(e), _)) => {
                     ui.colored_label(ui.visuals().error_fg_color, e);
                 }
-                Some((Ok(r), _)) => {
+                Some((Ok(r), k)) => {
                     let targets = model.follows.get(&s.id).map(|f| &f.targets);
+                    // A table of other settings than those in force is greyed (its state
+                    // line names them): never read as the current one.
+                    let current = *k == key && !model.jobs.analysing(s.id);
                     ui.push_id(s.id, |ui| {
-                        table_ui(ui, s, r, height, self.limits_only, targets);
+                        ui.add_enabled_ui(current, |ui| {
+                            table_ui(ui, s, r, height, self.limits_only, targets);
+                        });
                     });
                 }
             }
@@ -114,6 +151,28 @@ impl ResultsPanel {
         // a table arrives.
         ui.allocate_space(ui.available_size());
         Vec::new()
+    }
+}
+
+/// The state line of a table made for other settings than those in force (`now`): what is
+/// being computed, and what the greyed values below are of.
+fn stale_text(table: &ReportKey, now: &ReportKey) -> String {
+    let label = crate::app::panels::fit_panel::estimator_label;
+    if table.analysis.estimator != now.analysis.estimator {
+        format!(
+            "computing the {} curves… · the greyed values are of the {} curves",
+            label(now.analysis.estimator),
+            label(table.analysis.estimator)
+        )
+    } else if table.analysis != now.analysis {
+        format!(
+            "computing the curves on the {} grid… · the greyed values are of the {} grid",
+            now.analysis.grid.label(),
+            table.analysis.grid.label()
+        )
+    } else {
+        "computing for the current settings… · the greyed values are of the settings before"
+            .to_owned()
     }
 }
 

@@ -12,6 +12,7 @@
 
 mod bootstrap;
 mod curve;
+mod left_out;
 mod local;
 mod mpo;
 pub(crate) mod nnls;
@@ -25,4 +26,5 @@ pub use curve::{
     MODEL_FLOOR, estimable, fit_as_allan, fit_curve, fit_points, fit_points_with, fit_selection,
     log_residual,
 };
+pub use left_out::{LeftOut, left_out};
 pub use types::{Fit, FitError, FitMethod, FitOptions};

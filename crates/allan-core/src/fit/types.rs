@@ -63,7 +63,8 @@ pub struct FitOptions {
     pub tau_range: Option<(f64, f64)>,
     /// Leave out the band-limited points ([`crate::readout::band_limited`]: the leading
     /// short-tau points below a first fit by more than their standard error, which a
-    /// sensor's low-pass filter pulls down) and fit again without them.
+    /// sensor's low-pass filter pulls down) and fit again without them. On by default: a
+    /// filtered sensor's first points would otherwise pull the fit off the rest.
     pub skip_band_limited: bool,
 }
 
@@ -74,7 +75,7 @@ impl Default for FitOptions {
             terms: TermSet::ALL,
             max_error: 0.1,
             tau_range: None,
-            skip_band_limited: false,
+            skip_band_limited: true,
         }
     }
 }

@@ -24,7 +24,7 @@ use allan_worker::{
 use crate::app::model::command::CurveId;
 use crate::app::model::import_spec::ImportSpec;
 use crate::app::model::opening::Opening;
-use crate::app::model::settings::Settings;
+use crate::app::model::settings::{AnalysisSettings, Settings};
 use crate::app::model::source::BootstrapKey;
 use crate::app::model::source::Source;
 use crate::app::model::steps::WindowSteps;
@@ -42,6 +42,9 @@ pub struct OpenJob {
     pub import: Option<ImportSpec>,
     /// The window's preprocessing, over the unit's own.
     pub steps: WindowSteps,
+    /// The estimator and grid the curves are computed with (set when it is submitted):
+    /// what the unit's results are labelled with.
+    pub analysis: AnalysisSettings,
 }
 
 /// What a running job is for (the status line, the data panel's cancel buttons, and which
@@ -90,8 +93,9 @@ pub enum Message {
     Opened(Arc<OpenJob>, Result<LoadedUnit, WorkerError>),
     Previewed(PreviewJob, Result<PerFile<Preview>, WorkerError>),
     Topics(Vec<PathBuf>, Result<PerFile<Vec<TopicInfo>>, WorkerError>),
-    /// A curve's fits, one per method, in [`FitMethod::ALL`]'s order.
-    Fitted(CurveId, Result<Vec<Fit>, WorkerError>),
+    /// A curve's fits made with these options, one per method, in [`FitMethod::ALL`]'s
+    /// order.
+    Fitted(CurveId, FitOptions, Result<Vec<Fit>, WorkerError>),
     Bootstrapped(u64, BootstrapKey, Result<Uncertainties, WorkerError>),
     /// A unit's spectra are in its channels (each with its own error, if any).
     Spectra(u64, Result<(), WorkerError>),
@@ -260,6 +264,25 @@ impl Jobs {
             .any(|j| matches!(&j.kind, JobKind::Fit(c) if c.source == source))
     }
 
+    /// Whether source `id` is being analysed again (an open job will replace its curves).
+    pub fn analysing(&self, id: u64) -> bool {
+        self.running.values().any(|j| {
+            matches!(&j.kind, JobKind::Open { replace, shown_as, .. }
+                if *replace == Some(id) || *shown_as == Some(id))
+        })
+    }
+
+    /// Whether something shown is still being computed: an analysis, a fit or the
+    /// bootstrap of a table (what exports wait for).
+    pub fn computing(&self) -> bool {
+        self.running.values().any(|j| {
+            matches!(
+                j.kind,
+                JobKind::Open { .. } | JobKind::Fit(_) | JobKind::Bootstrap { .. }
+            )
+        })
+    }
+
     /// Whether a fit of `id` is running.
     pub fn fitting(&self, id: CurveId) -> bool {
         self.running.values().any(|j| j.kind == JobKind::Fit(id))
@@ -291,10 +314,11 @@ impl Jobs {
     pub fn open(
         &mut self,
         what: Opening,
-        open: OpenJob,
+        mut open: OpenJob,
         adjust: impl FnOnce(&mut UnitSpec) + Send + 'static,
         settings: &Settings,
     ) {
+        open.analysis = settings.analysis;
         let analysis = settings.analysis.options();
         match what {
             Opening::UnitFile(path) => self.run_open(open, jobs::open_unit(path, analysis, adjust)),
@@ -306,12 +330,20 @@ impl Jobs {
     }
 
     /// Runs `job` as the open job `open` (its parts and result come back as `Part` and
-    /// `Opened`); public for the benchmarks.
+    /// `Opened`); public for the benchmarks. A re-analysis of a source supersedes every
+    /// open job of that source still running (they are cancelled, and what they would
+    /// have sent is dropped): only the newest settings' results ever reach it.
     pub fn run_open(
         &mut self,
         open: OpenJob,
         job: impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static,
     ) {
+        if let Some(id) = open.replace {
+            self.retain(|kind| {
+                !matches!(kind, JobKind::Open { replace, shown_as, .. }
+                    if *replace == Some(id) || *shown_as == Some(id))
+            });
+        }
         static LOADS: AtomicU64 = AtomicU64::new(1);
         let slot = Slot::Load(LOADS.fetch_add(1, Ordering::Relaxed));
         let kind = JobKind::Open {
@@ -336,7 +368,7 @@ impl Jobs {
         let slot = Slot::Fit(id.source, id.run, id.channel);
         let handle = self
             .worker
-            .submit(slot, job, move |r| Message::Fitted(id, r));
+            .submit(slot, job, move |r| Message::Fitted(id, options, r));
         self.track(handle, JobKind::Fit(id), "fitting");
     }
 

@@ -1,0 +1,83 @@
+//! What produced a source's numbers, gathered for its exports from what the source holds:
+//! its table's own key (the analysis its curves were made with, the fit and bootstrap of
+//! its fits), its import's interval, the steps in its curves' logs and the points each fit
+//! left out. Rendered on the worker (the files are hashed there).
+
+use std::sync::Arc;
+
+use allan_core::AllanVariance;
+
+use crate::app::model::Model;
+use crate::app::model::import_spec::Interval;
+use crate::app::model::source::Source;
+use crate::export::provenance::{IntervalSource, Provenance};
+
+/// The description of `s`'s table and curves, or why there is none yet.
+pub fn of_source(s: &Source) -> Result<Provenance, String> {
+    let (report, key) = match &s.report {
+        Some((Ok(r), k)) => (r, k),
+        Some((Err(e), _)) => return Err(format!("{}: {e}", s.name())),
+        None => return Err(format!("{}: the table is still being computed", s.name())),
+    };
+    let curves: Vec<Vec<Arc<AllanVariance>>> = (0..s.runs())
+        .map(|r| {
+            (0..s.channels())
+                .map(|c| s.analysed(r, c).cloned())
+                .collect()
+        })
+        .collect::<Result<_, String>>()?;
+    // An import's interval is what its dialog said, never "the unit file".
+    let interval = s.import.as_ref().map(|i| match i.interval {
+        Interval::Dt(_) => IntervalSource::Typed,
+        Interval::SettingsDefault(_) => IntervalSource::WindowDefault,
+        Interval::TimeColumn | Interval::Missing => IntervalSource::TimeColumn { fallback_s: None },
+    });
+    let mut p = Provenance::of_report(
+        report,
+        &curves,
+        key.analysis.options(),
+        key.fit,
+        key.bootstrap,
+        interval,
+    );
+    if s.steps.as_read {
+        p.steps
+            .insert(0, "preprocess: the unit file's steps left out (the runs as read)".into());
+    }
+    Ok(p)
+}
+
+/// The provenance of each source of `sources` with its name, or the first reason one has
+/// none.
+pub fn of_sources<'a>(
+    sources: impl IntoIterator<Item = &'a Source>,
+) -> Result<Vec<(String, Provenance)>, String> {
+    sources
+        .into_iter()
+        .map(|s| Ok((s.name().to_owned(), of_source(s)?)))
+        .collect()
+}
+
+/// Every line of every source's provenance (prefixed by its unit's name when there are
+/// several), the files hashed: run on the worker.
+pub fn lines(all: &[(String, Provenance)]) -> Result<Vec<String>, String> {
+    let mut out = Vec::new();
+    for (name, p) in all {
+        let lines = p.lines()?;
+        if all.len() > 1 {
+            out.extend(lines.into_iter().map(|l| format!("{name}: {l}")));
+        } else {
+            out.extend(lines);
+        }
+    }
+    Ok(out)
+}
+
+/// The sources of the curves shown (each once, in order).
+pub fn shown_sources(model: &Model) -> Vec<&Source> {
+    model
+        .sources
+        .iter()
+        .filter(|s| s.shown().next().is_some())
+        .collect()
+}
