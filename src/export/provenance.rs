@@ -172,8 +172,8 @@ impl Provenance {
     /// Every line, the files read and hashed (an error names the file that could not be).
     pub fn lines(&self) -> Result<Vec<String>, String> {
         let mut out = vec![format!("Allan Studio {}", env!("CARGO_PKG_VERSION"))];
-        for p in &self.files {
-            let f = RunFile::read(p).map_err(|e| format!("{}: {e}", p.display()))?;
+        for p in self.files.iter().flat_map(|p| files_of(p)) {
+            let f = RunFile::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
             out.push(format!(
                 "file {}, {} bytes, SHA-256 {}",
                 p.display(),
@@ -222,6 +222,24 @@ impl Provenance {
         });
         parts.join(" · ")
     }
+}
+
+/// The files `path` stands for: itself, or for a directory (a ROS 2 bag, an MCAP folder)
+/// the files in it, sorted.
+fn files_of(path: &std::path::Path) -> Vec<PathBuf> {
+    if !path.is_dir() {
+        return vec![path.to_path_buf()];
+    }
+    let mut files: Vec<PathBuf> = std::fs::read_dir(path)
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .map(|e| e.path())
+                .filter(|p| p.is_file())
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
 }
 
 /// Why a fit did not use its points, counted.

@@ -286,12 +286,18 @@ fn fitted(fit: &Fit, unit: &RateUnit, term: allan_core::Term) -> Option<f64> {
         .filter(|v| *v > 0.0)
 }
 
+/// Whether a tangent's read-off lies under the fitted value by more than the model's own
+/// accuracy ([`allan_core::fit::MODEL_FLOOR`], 5 %): it then bounds nothing.
+fn under(tangent: f64, fitted: f64) -> bool {
+    tangent < fitted * (1.0 - allan_core::fit::MODEL_FLOOR)
+}
+
 /// A tangent's label: `B ≤ 25.7 deg/h`, an upper bound as IEEE 952 reads it; where the
 /// tangent lies under the fitted value (the curve dips below the model there) it bounds
 /// nothing, and says so.
 fn tangent_label(term: allan_core::Term, value: f64, fitted: Option<f64>, unit: &str) -> String {
     match fitted {
-        Some(f) if value < f => format!(
+        Some(f) if under(value, f) => format!(
             "{}: tangent {} {unit}, under the fit",
             term.letter(),
             number(value)
@@ -319,7 +325,7 @@ fn readout(c: &CurveInput<'_>, style: &PanelStyle) -> Vec<String> {
         if let Some(tg) = tangent(c.curve, fit, t, style.max_error) {
             let q = to_report(c.unit, t, tg.coefficient);
             out.push(match fitted(fit, c.unit, t) {
-                Some(v) if q.value < v => format!(
+                Some(v) if under(q.value, v) => format!(
                     "    tangent {} {}: under the fit (the curve dips below the model there; no bound)",
                     number(q.value),
                     q.unit

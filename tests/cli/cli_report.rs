@@ -91,11 +91,31 @@ fn report_of_a_unit_in_every_layout() {
     let text = String::from_utf8(out.stdout).unwrap();
     // The settings first, as comment lines; then the table.
     let (head, csv): (Vec<&str>, Vec<&str>) = text.lines().partition(|l| l.starts_with("# "));
-    assert_eq!(head.len(), 6, "{text}");
-    assert!(head[2].contains("terms NB"), "{}", head[2]);
-    // The halves check, then where the sample interval came from.
-    assert!(head[4].starts_with("# stationarity, "), "{}", head[4]);
-    assert!(head[5].starts_with("# sample interval "), "{}", head[5]);
+    // What produced the numbers, in this order: the program, the files read with their
+    // hashes, where the sample interval came from, the analysis, the fit, the bootstrap,
+    // the steps, the points each fit left out, the halves check.
+    let at = |prefix: &str| {
+        head.iter()
+            .position(|l| l.starts_with(prefix))
+            .unwrap_or_else(|| panic!("no {prefix:?} line in {text}"))
+    };
+    let order = [
+        at("# Allan Studio "),
+        at("# file "),
+        at("# sample interval 0.01 s, from each run's time column"),
+        at("# estimator oavar"),
+        at("# fits MPO and LS, terms NB"),
+        at("# bootstrap "),
+        at("# preprocess: none"),
+        at("# fit points, "),
+        at("# stationarity, "),
+    ];
+    assert!(order.windows(2).all(|w| w[0] < w[1]), "{text}");
+    assert_eq!(
+        head.iter().filter(|l| l.starts_with("# file ")).count(),
+        3,
+        "two runs and the unit file: {text}"
+    );
     let csv = format!("{}\n", csv.join("\n"));
     assert!(csv.starts_with(
         "unit;channel;kind;run;method;term;value;uncertainty;report_unit;limit;verdict;uncertainty_part;fit_misfit\n"

@@ -74,6 +74,8 @@ fn svg_figure_has_axes_titles_ticks_and_one_line_per_curve() {
     // The legend names the runs and the tangents' read-off.
     assert!(has("run1") && has("run2"), "{texts:?}");
     assert!(texts.iter().any(|t| t.starts_with("Q ≤ ")), "{texts:?}");
+    // The read-off the CLI's JSON has, beside the fit.
+    assert!(texts.iter().any(|t| t.starts_with("σ min ")), "{texts:?}");
     // One fitted polynomial per curve (an opaque polyline in its colour); its points as
     // circles of that colour, as many as the curve has points shown filled.
     for run in 0..2 {

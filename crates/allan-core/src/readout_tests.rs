@@ -37,10 +37,12 @@ fn curve_and_fit(inc: Vec<f64>, grid: TauGrid) -> (crate::AllanVariance, crate::
         },
     )
     .unwrap();
+    // The fit of every point (the band-limited ones too): what the readings must cope with.
     let fit = fit_curve(
         &curve,
         &FitOptions {
             terms: "QNBK".parse::<TermSet>().unwrap(),
+            skip_band_limited: false,
             ..Default::default()
         },
     )
@@ -142,6 +144,7 @@ fn band_limited_points_can_be_left_out_of_the_fit() {
     let curve = analyze(&series, &AnalysisOptions::default()).unwrap();
     let options = FitOptions {
         terms: "QNBK".parse::<TermSet>().unwrap(),
+        skip_band_limited: false,
         ..Default::default()
     };
     let all = fit_curve(&curve, &options).unwrap();

@@ -73,6 +73,7 @@ impl ImportDialog {
             }
         }
         let default_dt_s = model.settings.file_dt_s;
+        let gyro_unit = model.settings.file_unit;
         let title = if edit.follow {
             "Follow a recording"
         } else {
@@ -86,10 +87,20 @@ impl ImportDialog {
             .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
             .show(ctx, |ui| {
                 // The buttons under the scrolled part, always in view.
-                let body_h = (ui.available_height() - 64.0).max(120.0);
+                let errors = model.errors.len().min(3) as f32 * 18.0;
+                let body_h = (ui.available_height() - 64.0 - errors).max(120.0);
                 egui::ScrollArea::both()
                     .max_height(body_h)
-                    .show(ui, |ui| edit.ui(ui, default_dt_s, &mut out));
+                    .show(ui, |ui| edit.ui(ui, default_dt_s, gyro_unit, &mut out));
+                // The errors (a file that could not be read) here, over the buttons: the
+                // Errors window waits until the dialog is closed.
+                for e in model.errors.iter().rev().take(3) {
+                    crate::app::widgets::elided(
+                        ui,
+                        egui::RichText::new(e).color(ui.visuals().error_fg_color),
+                    )
+                    .on_hover_text(e.as_str());
+                }
                 ui.separator();
                 let time_dt_s = edit.previews[0].time.as_ref().map(|t| t.dt_s);
                 edit.buttons_ui(ui, time_dt_s, &mut out);
@@ -144,6 +155,14 @@ impl Edit {
             Ok(_) => return self.layout_problem = Some("no file".into()),
             Err(e) => return self.layout_problem = Some(e),
         };
+        self.layout_problem = None;
+        self.regard(v, gyro_unit);
+    }
+
+    /// The files now read as `v`: their columns guessed anew from the first one, the user's
+    /// choices for columns it shares kept (a re-read with another layout, or the first
+    /// file removed: never the columns of a file no longer there).
+    fn regard(&mut self, v: Vec<Preview>, gyro_unit: Option<Rate>) {
         let fresh = guess(self.spec.files.clone(), &v[0], gyro_unit);
         let map = column_map(
             &self.spec.columns,
@@ -151,7 +170,12 @@ impl Edit {
             &fresh.columns,
             &v[0].names,
         );
+        // A name still the one guessed from a file no longer first is guessed anew.
+        let name_typed = self.spec.name != self.guessed.name;
         self.spec = carry(&self.spec, &self.guessed, fresh.clone(), &map);
+        if !name_typed {
+            self.spec.name = fresh.name.clone();
+        }
         self.limits = map
             .iter()
             .zip(&self.spec.columns)
@@ -162,12 +186,17 @@ impl Edit {
             .collect();
         self.guessed = fresh;
         self.problem = mismatch(&v);
-        self.layout_problem = None;
         self.previews = v;
     }
 
-    fn ui(&mut self, ui: &mut egui::Ui, default_dt_s: Option<f64>, out: &mut Vec<Command>) {
-        self.files_ui(ui);
+    fn ui(
+        &mut self,
+        ui: &mut egui::Ui,
+        default_dt_s: Option<f64>,
+        gyro_unit: Option<Rate>,
+        out: &mut Vec<Command>,
+    ) {
+        self.files_ui(ui, gyro_unit);
         ui.separator();
         self.layout_ui(ui, out);
         preview_ui(ui, &self.previews[0]);
@@ -294,7 +323,7 @@ impl Edit {
         });
     }
 
-    fn files_ui(&mut self, ui: &mut egui::Ui) {
+    fn files_ui(&mut self, ui: &mut egui::Ui, gyro_unit: Option<Rate>) {
         ui.horizontal(|ui| {
             let l = ui.label("unit name");
             ui.text_edit_singleline(&mut self.spec.name)
@@ -319,9 +348,15 @@ impl Edit {
             });
         }
         if let Some(i) = remove {
-            self.previews.remove(i);
+            let mut v = self.previews.clone();
+            v.remove(i);
             self.spec.files.remove(i);
-            self.problem = mismatch(&self.previews);
+            if v[0].names == self.previews[0].names {
+                self.previews = v;
+                self.problem = mismatch(&self.previews);
+            } else {
+                self.regard(v, gyro_unit);
+            }
         }
     }
 

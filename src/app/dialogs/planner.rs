@@ -87,7 +87,10 @@ impl PlannerWindow {
                     continue;
                 };
                 ui.label(format!("{} ({})", t.letter(), t.name()));
-                ui.label(format!("{} {}", number(c), coefficient_unit(t, &rate)));
+                // In report units, as the table and the datasheet give them.
+                let q = allan_core::units::to_report(&spec.unit, t, c);
+                ui.label(format!("{} {}", number(q.value), q.unit))
+                    .on_hover_text(format!("{} {}", number(c), coefficient_unit(t, &rate)));
                 let mut on = self.targets[t.index()].is_some();
                 if ui
                     .checkbox(&mut on, "target")

@@ -40,6 +40,9 @@ pub struct Reread {
     pub previews: Result<Vec<Preview>, String>,
 }
 
+/// Fewer data rows than this are no run (three samples give one second difference).
+pub const MIN_ROWS: usize = 3;
+
 /// A request from the previews of the files (one per file, or why it cannot be read), and
 /// the reason of every file that cannot be read.
 pub fn request(
@@ -48,11 +51,19 @@ pub fn request(
     replace: Option<u64>,
     prefill: Option<ImportSpec>,
     remembered: &[(String, ImportSpec)],
+    follow: bool,
 ) -> (Option<ImportRequest>, Vec<String>) {
     let mut previews = Vec::new();
     let mut errors = Vec::new();
     for r in results {
         match r {
+            // (A recording followed may start with a row or none.)
+            Ok(v) if v.rows < MIN_ROWS && !follow => errors.push(format!(
+                "Could not open {}: {} data row{} — an Allan variance needs at least {MIN_ROWS} samples",
+                v.path.display(),
+                v.rows,
+                if v.rows == 1 { "" } else { "s" }
+            )),
             Ok(v) => previews.push(v),
             Err(e) => errors.push(format!("Could not open: {e}")),
         }
@@ -98,7 +109,8 @@ pub fn on_previews(
     match result {
         Ok(results) => {
             let prefill = job.prefill.map(|p| *p);
-            let (mut new, errors) = request(id, results, job.replace, prefill, remembered);
+            let (mut new, errors) =
+                request(id, results, job.replace, prefill, remembered, job.follow);
             if let Some(r) = new.as_mut() {
                 r.follow = job.follow;
             }

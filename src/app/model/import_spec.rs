@@ -207,9 +207,10 @@ fn unit_from_name(name: &str, sensor: SensorKind) -> Option<Rate> {
 
 /// A guess of the whole import from the first file's preview: every channel column used,
 /// gyros and accelerometers from their names (else from their values: one near 1 g or
-/// 9.8 m/s^2 is an accelerometer), units from the names or the values (an accelerometer
-/// group whose largest mean is near 1 reads g, near 9.8 m/s^2, near 1000 mg; a static gyro
-/// whose noise is below 0.01 reads rad/s, else deg/s, unless `gyro_unit` is given), rate input (increments when every
+/// 9.8 m/s^2 is an accelerometer), units from the names or the values, one for each group
+/// (an accelerometer group whose largest mean is near 1 reads g, near 9.8 m/s^2, near 1000
+/// mg; a gyro group whose largest noise is below 0.01 reads rad/s, else deg/s, unless
+/// `gyro_unit` is given), rate input (increments when every
 /// value is a whole number), and the time column's interval when there is one (else the
 /// interval is missing: the user gives it).
 pub fn guess(files: Vec<PathBuf>, preview: &Preview, gyro_unit: Option<Rate>) -> ImportSpec {
@@ -240,6 +241,20 @@ pub fn guess(files: Vec<PathBuf>, preview: &Preview, gyro_unit: Option<Rate>) ->
     } else {
         Rate::G
     };
+    // One guess for all the gyros of a file, as for the accelerometers: from the noisiest
+    // (a static gyro whose noise stays below 0.01 reads rad/s, else deg/s).
+    let gyro_std = preview
+        .columns
+        .iter()
+        .zip(&kinds)
+        .filter(|(_, k)| **k == SensorKind::Gyro)
+        .map(|(c, _)| c.std)
+        .fold(0.0, f64::max);
+    let gyro_by_value = match gyro_unit {
+        Some(u) => u,
+        None if gyro_std < 0.01 => Rate::RadPerS,
+        None => Rate::DegPerS,
+    };
     let integers = preview.columns.iter().all(|c| c.integers);
     let columns = preview
         .columns
@@ -248,9 +263,7 @@ pub fn guess(files: Vec<PathBuf>, preview: &Preview, gyro_unit: Option<Rate>) ->
         .map(|(c, sensor)| {
             let by_value = match sensor {
                 SensorKind::Accelerometer => accel_unit,
-                SensorKind::Gyro if let Some(u) = gyro_unit => u,
-                SensorKind::Gyro if c.std < 0.01 => Rate::RadPerS,
-                SensorKind::Gyro => Rate::DegPerS,
+                SensorKind::Gyro => gyro_by_value,
             };
             ImportColumn {
                 column: c.name.clone(),
@@ -358,6 +371,30 @@ mod tests {
             unit_from_name("az_g", SensorKind::Accelerometer),
             Some(Rate::G)
         );
+    }
+
+    #[test]
+    fn the_gyros_of_a_file_get_one_unit() {
+        // gx and gz quiet (std 0.005: rad/s alone), gy noisier (0.02: deg/s alone): one
+        // guess for the three, from the noisiest.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("imu.csv");
+        let mut text = String::from("time,gx,gy,gz\n");
+        for i in 0..400 {
+            let s = if i % 2 == 0 { 1.0 } else { -1.0 };
+            text.push_str(&format!(
+                "{:.2},{},{},{}\n",
+                f64::from(i) * 0.01,
+                0.005 * s,
+                0.02 * s,
+                0.005 * s
+            ));
+        }
+        std::fs::write(&path, text).unwrap();
+        let p = allan_core::load::preview(&path, &TextOptions::default()).unwrap();
+        let g = guess(vec![path], &p, None);
+        let units: Vec<Rate> = g.columns.iter().map(|c| c.unit).collect();
+        assert_eq!(units, [Rate::DegPerS; 3]);
     }
 
     #[test]

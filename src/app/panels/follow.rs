@@ -23,8 +23,9 @@ impl FollowStrip {
             return;
         };
         ui.horizontal(|ui| {
-            crate::app::widgets::busy(ui);
-            ui.label(RichText::new("following").strong())
+            // No animation: a followed file is looked at every 2 s, and the window draws
+            // then (an idle follow costs no frames in between).
+            ui.label(RichText::new("following").strong().color(ui.visuals().warn_fg_color))
                 .on_hover_text("The file is read where it has grown every 2 s; the curves, fits, spectrum and table are of the record so far");
             if ui
                 .small_button("stop following")

@@ -20,7 +20,9 @@ impl StatusBar {
     )]
     pub fn ui(&mut self, ui: &mut egui::Ui, model: &Model) -> Vec<Command> {
         let mut out = Vec::new();
-        if !model.errors.is_empty() {
+        // While the import dialog is open it lists the errors itself (this window would
+        // cover its buttons).
+        if !model.errors.is_empty() && model.import.is_none() {
             egui::Window::new(format!("Errors ({})", model.errors.len()))
                 .id(egui::Id::unique("errors"))
                 .anchor(egui::Align2::LEFT_BOTTOM, [8.0, -36.0])

@@ -96,14 +96,53 @@ pub fn decade_marks(input: GridInput, min_points: f64) -> Vec<GridMark> {
         }
         d += step;
     }
+    // Less than two decades labelled (axis limits within a decade or two, e.g. 10 .. 100):
+    // the 2 and 5 of each decade are labelled too (every digit where there is room), so
+    // the axis never reads without numbers.
+    let labelled = out.iter().filter(|m| m.step_size >= 1.0).count();
+    if labelled < 2 && span < 2.5 {
+        let digits: &[u32] = if points_per_decade * span > 6.0 * min_points {
+            &[2, 3, 4, 5, 6, 7, 8, 9]
+        } else {
+            &[2, 5]
+        };
+        let mut d = lo.floor();
+        while d <= hi {
+            for &k in digits {
+                let v = d + f64::from(k).log10();
+                if inside(v) {
+                    out.retain(|m| (m.value - v).abs() > 1e-9);
+                    out.push(GridMark {
+                        value: v,
+                        step_size: SUB_DECADE,
+                    });
+                }
+            }
+            d += 1.0;
+        }
+    }
     out
 }
 
+/// The step size that marks a labelled mark within a decade (2 or 5 times a power of ten).
+const SUB_DECADE: f64 = 0.5;
+
 /// The label of a decade mark (none for the faint ones): 0.01 .. 1000 written out,
-/// beyond that as 1e-5 or 1e6 (the default fonts lack superscript minus).
+/// beyond that as 1e-5 or 1e6 (the default fonts lack superscript minus); a labelled mark
+/// within a decade as its value (20, 0.05, 2e-7).
 pub fn decade_label(mark: GridMark) -> String {
-    if mark.step_size < 0.5 {
+    if mark.step_size < SUB_DECADE {
         return String::new();
+    }
+    if mark.step_size < 1.0 {
+        let v = 10f64.powf(mark.value);
+        let n = mark.value.floor() as i32;
+        let digit = (v / 10f64.powi(n)).round();
+        return match n {
+            -3..=-1 => format!("{:.*}", (-n) as usize, v),
+            0..=4 => format!("{}", digit as i64 * 10i64.pow(n as u32)),
+            _ => format!("{digit}e{n}"),
+        };
     }
     crate::figure::decade_text(mark.value)
 }
@@ -157,6 +196,29 @@ mod tests {
         assert_eq!(decade_label(m(3.0, 1.0)), "1000");
         assert_eq!(decade_label(m(-7.0, 1.0)), "1e-7");
         assert_eq!(decade_label(m(0.301, 0.1)), "");
+    }
+
+    #[test]
+    fn a_span_within_two_decades_keeps_labels() {
+        // Axis limits y 10 .. 100 on 300 points: 2 and 5 (or every digit) labelled.
+        let marks = decade_marks_y(GridInput {
+            bounds: (1.0, 2.0),
+            base_step_size: 8.0 / 300.0,
+        });
+        let labels: Vec<String> = marks
+            .into_iter()
+            .map(decade_label)
+            .filter(|l| !l.is_empty())
+            .collect();
+        assert!(labels.contains(&"20".to_owned()), "{labels:?}");
+        assert!(labels.contains(&"50".to_owned()), "{labels:?}");
+        let m = |value: f64| GridMark {
+            value: value.log10(),
+            step_size: SUB_DECADE,
+        };
+        assert_eq!(decade_label(m(0.05)), "0.05");
+        assert_eq!(decade_label(m(2e-7)), "2e-7");
+        assert_eq!(decade_label(m(3000.0)), "3000");
     }
 
     #[test]

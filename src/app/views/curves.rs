@@ -15,6 +15,20 @@ use crate::app::plot::residuals::residuals_plot;
 use crate::app::views::legend;
 use crate::app::views::limits::{LimitsAsk, LimitsForm};
 
+/// What tells a unit overlaid "as read" from the same files after their steps, in the
+/// names of their curves (else nothing).
+fn overlay_tag(model: &Model, s: &crate::app::model::source::Source) -> &'static str {
+    let twin = model
+        .sources
+        .iter()
+        .any(|o| o.id != s.id && o.opened == s.opened && o.steps.as_read != s.steps.as_read);
+    match (twin, s.steps.as_read) {
+        (false, _) => "",
+        (true, true) => " (as read)",
+        (true, false) => " (after the steps)",
+    }
+}
+
 /// The curve `id` as drawn (colour from what it is, unit from the plot settings).
 pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
     let si = model.sources.iter().position(|s| s.id == id.source)?;
@@ -24,7 +38,7 @@ pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
     let k = spec.unit.to_base / shown.unit().to_base;
     Some(PlotCurve {
         id: Some(id),
-        name: format!("{} {}", spec.name, s.run_name(id.run)),
+        name: format!("{} {}{}", spec.name, s.run_name(id.run), overlay_tag(model, s)),
         color: curve_color(si, id.channel, id.run),
         curve: s.curve(id.run, id.channel)?.as_ref(),
         fits: s.fits(id.run, id.channel),

@@ -46,18 +46,37 @@ pub fn legend_ui(
 ) {
     let method = style.method.label();
     let neutral = term_color(ui.visuals());
+    // Folded where the legend is short, so that the curves' rows stay in view.
+    let tall = ui.available_height() > 560.0;
     if let Some(name) = &drawn.decorated {
-        ui.label(egui::RichText::new(format!("{name} ({method})")).strong());
-        for line in &drawn.readout {
-            // Numbers wrap, never cut.
-            ui.add(egui::Label::new(egui::RichText::new(line).small().color(neutral)).wrap());
-        }
+        egui::CollapsingHeader::new(egui::RichText::new(format!("{name} ({method})")).strong())
+            .id_salt("legend-readout")
+            .default_open(true)
+            .show(ui, |ui| {
+                for line in &drawn.readout {
+                    // Numbers wrap, never cut.
+                    ui.add(
+                        egui::Label::new(egui::RichText::new(line).small().color(neutral)).wrap(),
+                    );
+                }
+            });
         ui.separator();
     }
     let other = other_method(style.method).label();
     // The residuals' symbols are said over their plot. Means alone have no fit: their
     // points are only within the error bound or not.
     let fitted = curves.iter().any(|c| c.id.is_some());
+    egui::CollapsingHeader::new(egui::RichText::new("Symbols").strong())
+        .id_salt("legend-symbols")
+        .default_open(tall)
+        .show(ui, |ui| symbols_ui(ui, method, other, fitted, neutral));
+    ui.separator();
+    ui.strong(format!("Curves ({})", curves.len()));
+    curve_rows(ui, curves, style, out);
+}
+
+/// The symbols of the plot, explained.
+fn symbols_ui(ui: &mut egui::Ui, method: &str, other: &str, fitted: bool, neutral: egui::Color32) {
     for (key, text) in legend_key(method, other)
         .into_iter()
         .filter(|(k, _)| *k != Key::Squares)
@@ -74,9 +93,6 @@ pub fn legend_ui(
             ui.label(egui::RichText::new(text).small());
         });
     }
-    ui.separator();
-    ui.strong(format!("Curves ({})", curves.len()));
-    curve_rows(ui, curves, style, out);
 }
 
 /// One row per shown curve: swatch, name (chooses it), × (hides it).

@@ -6,7 +6,7 @@
 use allan_core::SampleKind;
 use allan_core::preprocess::Step;
 use egui::PointerButton;
-use egui_plot::{Line, Plot, PlotPoints, Polygon};
+use egui_plot::{Line, Plot, PlotPoints, Polygon, VLine};
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
@@ -65,6 +65,28 @@ impl RawView {
                 crate::app::widgets::format_value(trimmed.1)
             ));
         }
+        // Samples the outlier step replaced (or split the run at): marked in time.
+        let outliers = log.and_then(|l| Some((l.outliers.as_ref()?, l.samples_in)));
+        let marked: Vec<f64> = outliers.map_or_else(Vec::new, |(o, _)| {
+            o.positions.iter().map(|&i| i as f64 * env.dt_s).collect()
+        });
+        if let Some((o, samples)) = outliers.filter(|(o, _)| o.count > 0) {
+            let what = if o.segments.is_some() {
+                "split at"
+            } else {
+                "replaced"
+            };
+            let shown = if o.count > o.positions.len() {
+                format!(", the first {} marked", o.positions.len())
+            } else {
+                String::new()
+            };
+            notes.push(format!(
+                "red: {} outliers {what} ({:.2} % of the samples{shown})",
+                o.count,
+                100.0 * o.count as f64 / samples.max(1) as f64
+            ));
+        }
         if let Some(t) = log.and_then(|l| l.temperature.as_ref()) {
             notes.push(crate::export::preprocess::temperature_text(
                 t,
@@ -114,6 +136,14 @@ impl RawView {
             .height((ui.available_height() - below).max(120.0))
             .show(ui, |pui| {
                 trace.draw(pui, &env);
+                for &t in &marked {
+                    pui.vline(
+                        VLine::new("outliers", t)
+                            .color(OUTLIER)
+                            .width(1.0)
+                            .allow_hover(false),
+                    );
+                }
                 let pointer = pui.pointer_coordinate();
                 // The part being chosen, while the right button drags.
                 if let (Some(start), Some(p)) = (dragging, pointer) {
@@ -161,6 +191,9 @@ impl RawView {
         out
     }
 }
+
+/// The marks of the samples the outlier step replaced.
+const OUTLIER: egui::Color32 = egui::Color32::from_rgb(0xe0, 0x40, 0x40);
 
 /// The y axes' width (pt): the rate's and the temperature's plots share their time axis.
 const AXIS_WIDTH: f32 = 64.0;
