@@ -11,6 +11,7 @@
 //! on the units of the data.
 
 mod bootstrap;
+mod canonical;
 mod curve;
 mod local;
 mod mpo;

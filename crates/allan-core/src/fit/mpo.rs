@@ -16,7 +16,11 @@
 //! objective. The best two supports are finished by a fine descent, a *vertex exchange*
 //! (an L1 optimum passes exactly through as many points as it has terms; swapping one
 //! interpolated point for another walks the vertices, as the simplex method does for L1
-//! regression, and finds basins that descents miss) and a thorough polish. Normalised
+//! regression, and finds basins that descents miss) and a thorough polish. Where the
+//! objective is flat at its minimum (one term on an even number of points; a term whose
+//! best level is zero), the point reported is chosen by a stated rule, not left where the
+//! search stopped (`canonical.rs`: fewest terms among tied optima, then the median for one
+//! term, the vertex, or the middle of tied vertices). Normalised
 //! variables make the search independent of the data's units. The tests compare the result
 //! with an exhaustive vertex enumeration plus a multi-start search on 28 problems.
 
@@ -82,6 +86,8 @@ pub(crate) fn solve(prob: &Normalized) -> Vec<f64> {
         .into_iter()
         .min_by(|a, b| a.cost.total_cmp(&b.cost))
         .unwrap_or(best);
+    // Where eq. (3) is flat at its minimum, the point the data pick, not the search's path.
+    let best = super::canonical::canonical(&problem, best);
     problem.enabled.iter().map(|&n| best.d[n]).collect()
 }
 

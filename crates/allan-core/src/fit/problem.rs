@@ -133,7 +133,29 @@ impl Problem<'_> {
             .collect();
         let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
         let rhs: Vec<f64> = rows.iter().map(|&r| self.y[r].exp()).collect();
-        let x = super::nnls::lstsq(&refs, &rhs)?;
+        let mut x = super::nnls::lstsq(&refs, &rhs)?;
+        // Two steps of iterative refinement with residuals summed in twice the working
+        // precision (Ogita, Rump and Oishi's Dot2): the vertex to about 1e-16 whatever the
+        // order of its points, where the plain solve leaves the condition number times that.
+        for _ in 0..2 {
+            let residual: Vec<f64> = rows
+                .iter()
+                .zip(&rhs)
+                .map(|(&r, &b)| {
+                    let terms = support
+                        .iter()
+                        .zip(&x)
+                        .map(|(&n, &xn)| (self.powers[r][n], xn));
+                    dot2_residual(b, terms)
+                })
+                .collect();
+            let Some(dx) = super::nnls::lstsq(&refs, &residual) else {
+                break;
+            };
+            for (xi, d) in x.iter_mut().zip(dx) {
+                *xi += d;
+            }
+        }
         if x.iter().any(|&v| v.is_nan() || v <= 0.0) {
             return None;
         }
@@ -150,10 +172,20 @@ impl Problem<'_> {
     /// the graph of vertices, the nonlinear counterpart of the simplex method for L1
     /// regression). Returns `start` if no vertex beats it.
     pub(super) fn vertex_exchange(&self, start: Candidate) -> Candidate {
+        match self.best_vertex(&start) {
+            Some((c, _)) if c.cost < start.cost => c,
+            _ => start,
+        }
+    }
+
+    /// The vertex [`Self::vertex_exchange`] walks to from `start`, whether or not it beats
+    /// `start`, with the points it interpolates; `None` where no vertex on the support of
+    /// `start` has positive coefficients.
+    pub(super) fn best_vertex(&self, start: &Candidate) -> Option<(Candidate, Vec<usize>)> {
         let support = start.support();
         let (s, k) = (support.len(), self.y.len());
         if s == 0 || k <= s {
-            return start;
+            return None;
         }
         let residual = |d: &[f64; 5], r: usize| {
             let model: f64 = (0..5).map(|n| d[n] * self.powers[r][n]).sum();
@@ -162,37 +194,62 @@ impl Problem<'_> {
         let mut order: Vec<usize> = (0..k).collect();
         order.sort_by(|&a, &b| residual(&start.d, a).total_cmp(&residual(&start.d, b)));
         let mut rows: Vec<usize> = order[..s].to_vec();
-        let mut best = start;
-        if let Some(c) = self.interpolate(&support, &rows)
-            && c.cost < best.cost
-        {
-            best = c;
-        }
+        let mut best = self.interpolate(&support, &rows);
         for _ in 0..4 * k {
             let mut step: Option<(Candidate, usize, usize)> = None;
+            let bound = best.map_or(f64::INFINITY, |b| b.cost);
             for i in 0..s {
                 for j in (0..k).filter(|j| !rows.contains(j)) {
                     let mut trial = rows.clone();
                     trial[i] = j;
                     if let Some(c) = self.interpolate(&support, &trial)
-                        && c.cost < step.map_or(best.cost, |t| t.0.cost)
+                        && c.cost < step.map_or(bound, |t| t.0.cost)
                     {
                         step = Some((c, i, j));
                     }
                 }
             }
             match step {
-                Some((c, i, j)) if c.cost < best.cost * (1.0 - 1e-14) => {
-                    best = c;
+                Some((c, i, j)) if c.cost < bound * (1.0 - 1e-14) => {
+                    best = Some(c);
                     rows[i] = j;
                 }
                 _ => break,
             }
         }
-        best
+        best.map(|b| (b, rows))
     }
 
-    /// Term `n` alone at its L1-optimal level: `ln d = median(y_k - ln t_k^n)`.
+    /// The vertices next to the vertex through `rows` (one interpolated point swapped for
+    /// another) that cost at most `bound`, as (candidate, the points they interpolate).
+    pub(super) fn neighbours_within(
+        &self,
+        support: &[usize],
+        rows: &[usize],
+        bound: f64,
+    ) -> Vec<Candidate> {
+        let k = self.y.len();
+        let mut out = Vec::new();
+        for i in 0..rows.len() {
+            for j in (0..k).filter(|j| !rows.contains(j)) {
+                let mut trial = rows.to_vec();
+                trial[i] = j;
+                if let Some(c) = self.interpolate(support, &trial)
+                    && c.cost <= bound
+                {
+                    out.push(c);
+                }
+            }
+        }
+        out
+    }
+
+    /// Term `n` alone at its L1-optimal level, `ln d = median(y_k - ln t_k^n)`: with one
+    /// term every residual moves one for one with `ln d`, so eq. (3) is the sum of the
+    /// distances of `ln d` to the points' levels `a_k = y_k - ln t_k^n`, least anywhere
+    /// between the two middle levels when there is an even number of them. The middle of
+    /// that stretch is taken, `(a_(k/2) + a_(k/2+1)) / 2` of the sorted levels (the median),
+    /// so the result moves with the data and not with the search's path.
     pub(super) fn single_term(&self, n: usize) -> Candidate {
         let mut r: Vec<f64> = self
             .powers
@@ -201,10 +258,32 @@ impl Problem<'_> {
             .map(|(pw, &y)| y - pw[n].ln())
             .collect();
         r.sort_by(f64::total_cmp);
+        let m = r.len() / 2;
+        let median = if r.len() % 2 == 1 {
+            r[m]
+        } else {
+            0.5 * (r[m - 1] + r[m])
+        };
         let mut d = [0.0; 5];
-        d[n] = r[r.len() / 2].exp();
+        d[n] = median.exp();
         self.candidate(d)
     }
+}
+
+/// `b - sum_i p_i` summed in about twice the working precision: each product split into
+/// its rounded value and error by a fused multiply-add, each sum by Knuth's TwoSum (Ogita,
+/// Rump and Oishi, SIAM J. Sci. Comput. 26 (2005) 1955, algorithm Dot2).
+fn dot2_residual(b: f64, products: impl Iterator<Item = (f64, f64)>) -> f64 {
+    let (mut sum, mut err) = (b, 0.0);
+    for (p, x) in products {
+        let h = -p * x;
+        let h_err = (-p).mul_add(x, -h);
+        let t = sum + h;
+        let z = t - sum;
+        err += (sum - (t - z)) + (h - z) + h_err;
+        sum = t;
+    }
+    sum + err
 }
 
 #[cfg(test)]
