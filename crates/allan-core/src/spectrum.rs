@@ -194,76 +194,107 @@ impl WhiteReading {
 pub const LOG_BINS_PER_DECADE: f64 = 10.0;
 
 /// The white level of `psd` over the flat part of [`white_band`] of `c`. The band is cut
-/// into log-spaced bins (their levels the mean of the Welch bins inside, so every decade
-/// weighs the same, not the highest one most), each less the fit's other terms there; from
-/// the band's low end the stretch grows bin by bin while each bin's level stays within
-/// three of its standard errors and 5 % of the stretch's mean so far: a sensor's roll-off
-/// (or a rise) ends it.
+/// into log-spaced bins, [`LOG_BINS_PER_DECADE`] a decade (their levels the mean of the
+/// Welch bins inside, so every decade weighs the same, not the highest one most), each less
+/// the fit's other terms there. The stretch read is the **longest run of consecutive log
+/// bins that all agree with their common level**: each bin within three of its standard
+/// errors plus [`FLAT_TOLERANCE`] of the run's mean (of equal-weight bins), the run with the
+/// smallest sum of squared deviations (in standard errors) among the longest. A roll-off or
+/// a rise at either end leaves it out; a bin that happens to read low at the band's edge
+/// does not end the stretch (growing from the low end did: on the sample unit's FOG1 it
+/// stopped after one log bin, 0.55-0.69 Hz, 3.8 % below the fit, in a band flat from 0.55
+/// to 100 Hz). The level is the stretch's mean, `N = sqrt(S / 2)` by [`noise_density`].
 pub fn read_white(psd: &Psd, c: &Coefficients, dt_s: f64) -> Option<WhiteReading> {
     let (lo_hz, hi_hz) = white_band(psd, c, dt_s)?;
     let per_bin = 0.95 * psd.segments as f64;
-    // (low edge, high edge, mean level, Welch bins) of each log bin that holds a bin.
+    let log_bins = log_bins(psd, c, dt_s, lo_hz, hi_hz);
+    let se = |b: &LogBin| 1.0 / (per_bin * b.count as f64).sqrt();
+    // (first, last, sum of squared deviations) of the best run so far.
+    let mut best: Option<(usize, usize, f64)> = None;
+    for i in 0..log_bins.len() {
+        for j in i..log_bins.len() {
+            let run = &log_bins[i..=j];
+            let mean = run.iter().map(|b| b.level).sum::<f64>() / run.len() as f64;
+            if mean.is_nan() || mean <= 0.0 {
+                continue;
+            }
+            let mut dev2 = 0.0;
+            let agree = run.iter().all(|b| {
+                let d = (b.level / mean - 1.0).abs();
+                dev2 += (d / se(b)).powi(2);
+                d <= 3.0 * se(b) + FLAT_TOLERANCE
+            });
+            let better = best.is_none_or(|(a, z, v)| j - i > z - a || (j - i == z - a && dev2 < v));
+            if agree && better {
+                best = Some((i, j, dev2));
+            }
+        }
+    }
+    let (i, j, _) = best?;
+    let flat = &log_bins[i..=j];
+    let kept = flat.len();
+    let level = flat.iter().map(|b| b.level).sum::<f64>() / kept as f64;
+    let bins: usize = flat.iter().map(|b| b.count).sum();
+    // Var of the equal-weight mean of the log bins' means.
+    let var: f64 = flat.iter().map(|b| se(b).powi(2)).sum::<f64>() / (kept * kept) as f64;
+    let (first, last) = (flat[0], flat[kept - 1]);
+    Some(WhiteReading {
+        lo_hz: first.lo_hz,
+        hi_hz: last.top_bin_hz,
+        level,
+        bins,
+        rel_error: var.sqrt(),
+    })
+}
+
+/// How far a log bin may stand from the flat stretch's level beyond three of its standard
+/// errors in [`read_white`] (the method's 5 % model accuracy, docs/method.md §4).
+pub const FLAT_TOLERANCE: f64 = 0.05;
+
+/// A log-spaced bin of [`read_white`].
+#[derive(Debug, Clone, Copy)]
+struct LogBin {
+    /// The lowest and the highest Welch bin inside (Hz).
+    lo_hz: f64,
+    top_bin_hz: f64,
+    /// Mean one-sided PSD of its Welch bins less the fit's other terms at its centre.
+    level: f64,
+    /// Welch bins inside.
+    count: usize,
+}
+
+/// The band `lo_hz..=hi_hz` cut into log bins that each hold a Welch bin.
+fn log_bins(psd: &Psd, c: &Coefficients, dt_s: f64, lo_hz: f64, hi_hz: f64) -> Vec<LogBin> {
     let step = 10f64.powf(1.0 / LOG_BINS_PER_DECADE);
-    let mut log_bins: Vec<(f64, f64, f64, usize)> = Vec::new();
+    let mut out = Vec::new();
     let mut edge = lo_hz;
     while edge <= hi_hz {
         let top = (edge * step).min(hi_hz * (1.0 + 1e-12));
-        let inside: Vec<f64> = psd
+        let inside: Vec<(f64, f64)> = psd
             .freq_hz
             .iter()
             .zip(&psd.psd)
             .filter(|(f, _)| **f >= edge && (**f < top || (top >= hi_hz && **f <= top)))
-            .map(|(_, s)| *s)
+            .map(|(f, s)| (*f, *s))
             .collect();
-        if !inside.is_empty() {
+        if let (Some(first), Some(last)) = (inside.first(), inside.last()) {
             // Less the fit's other terms (one-sided: twice the two-sided PSD) at the bin's
             // centre, so that flicker at the band's low end does not lift the level.
             let rest = 2.0 * term_psd(c, (edge * top).sqrt(), dt_s).1;
-            let mean = inside.iter().sum::<f64>() / inside.len() as f64 - rest;
-            log_bins.push((edge, top, mean, inside.len()));
+            let mean = inside.iter().map(|x| x.1).sum::<f64>() / inside.len() as f64;
+            out.push(LogBin {
+                lo_hz: first.0.max(edge),
+                top_bin_hz: last.0,
+                level: mean - rest,
+                count: inside.len(),
+            });
         }
         edge = top;
         if top >= hi_hz {
             break;
         }
     }
-    let mut kept = 0;
-    let mut sum = 0.0;
-    for &(_, _, level, n) in &log_bins {
-        if kept > 0 {
-            let running = sum / kept as f64;
-            let se = 1.0 / (per_bin * n as f64).sqrt();
-            if (level / running - 1.0).abs() > 3.0 * se + 0.05 {
-                break;
-            }
-        }
-        sum += level;
-        kept += 1;
-    }
-    let flat = &log_bins[..kept];
-    let first = flat.first()?;
-    let last = flat.last()?;
-    let level = sum / kept as f64;
-    let bins: usize = flat.iter().map(|b| b.3).sum();
-    // Var of the equal-weight mean of the log bins' means.
-    let var: f64 = flat
-        .iter()
-        .map(|b| 1.0 / (per_bin * b.3 as f64))
-        .sum::<f64>()
-        / (kept * kept) as f64;
-    let hi = psd
-        .freq_hz
-        .iter()
-        .copied()
-        .filter(|&f| f >= last.0 && f <= last.1)
-        .fold(last.0, f64::max);
-    Some(WhiteReading {
-        lo_hz: first.0,
-        hi_hz: hi,
-        level,
-        bins,
-        rel_error: var.sqrt(),
-    })
+    out
 }
 
 /// How much white noise must exceed the other terms in [`white_band`].

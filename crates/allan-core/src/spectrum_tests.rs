@@ -133,3 +133,40 @@ fn bad_input_is_an_error() {
     v[7] = f64::NAN;
     assert_eq!(welch(&v, 0.1, 16), Err(SpectrumError::NonFinite(7)));
 }
+
+/// White rate noise and a rate random walk of known N and K: the white level is read over
+/// the whole band where N leads (from where K^2 / (2 pi f)^2 = N^2 / 10 up to 0.8 of the
+/// Nyquist frequency, over three decades), and gives the true N within 2 %, as the fit does.
+#[test]
+fn the_white_level_is_read_over_the_whole_flat_band() {
+    let (n, k, dt) = (0.02, 2e-3, 0.004);
+    let spec = NoiseSpec {
+        n,
+        k,
+        ..NoiseSpec::default()
+    };
+    let f_k = 10f64.sqrt() * k / (2.0 * std::f64::consts::PI * n);
+    for seed in 0..3 {
+        let inc = simulate(&spec, dt, 1 << 20, 40 + seed);
+        let series = crate::Series::new(inc.clone(), dt, crate::SampleKind::Increments).unwrap();
+        let curve = crate::analyze(&series, &crate::AnalysisOptions::default()).unwrap();
+        let fit = crate::fit_curve(&curve, &crate::FitOptions::default()).unwrap();
+        let fit_n = fit.coefficients.get(Term::N).unwrap();
+        let rate: Vec<f64> = inc.iter().map(|x| x / dt).collect();
+        let p = welch(&rate, dt, segment_for(rate.len())).unwrap();
+        let w = read_white(&p, &fit.coefficients, dt).unwrap();
+        println!(
+            "seed {seed}: spectrum N {:.5e}, fit N {fit_n:.5e}, truth {n:e}, over {:.3}..{:.2} Hz",
+            w.n(),
+            w.lo_hz,
+            w.hi_hz
+        );
+        assert!(
+            w.lo_hz < 2.0 * f_k && w.hi_hz > 0.75 / dt * 0.5,
+            "{w:?}, f_k {f_k}"
+        );
+        assert!((w.n() / n - 1.0).abs() < 0.02, "seed {seed}: {w:?}");
+        assert!((fit_n / n - 1.0).abs() < 0.02, "seed {seed}: fit N {fit_n}");
+        assert!((w.n() / fit_n - 1.0).abs() < 0.02, "seed {seed}");
+    }
+}

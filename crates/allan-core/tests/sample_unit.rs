@@ -106,3 +106,37 @@ fn mpo_fits_do_not_move_on_a_last_bit_change() {
         );
     }
 }
+
+/// The spectrum's white level (Welch, read over the flat band) and the MPO fit's N agree
+/// within 2 % for every gyro of every run; FOG1's run 1 read 3.8 % low over one log bin
+/// (0.55-0.69 Hz) before the stretch was the longest flat one.
+#[test]
+fn the_spectrum_and_the_fit_give_the_same_white_noise() {
+    use allan_core::spectrum::read_white;
+    for ch in sample_unit() {
+        let Some(psd) = &ch.psd else { continue };
+        let fit = allan_core::fit_curve(&ch.curve, &FitOptions::default()).unwrap();
+        let fit_n = fit.coefficients.get(allan_core::Term::N).unwrap();
+        let w = read_white(psd, &fit.coefficients, ch.curve.dt_s).unwrap();
+        let dph = 3600.0 * ch.to_deg_s;
+        println!(
+            "run {} {}: spectrum N {:.4e}, fit N {:.4e} deg/h/sqrt(Hz), over {:.3}..{:.2} Hz",
+            ch.run + 1,
+            ch.name,
+            w.n() * dph,
+            fit_n * dph,
+            w.lo_hz,
+            w.hi_hz
+        );
+        assert!(
+            (w.n() / fit_n - 1.0).abs() < 0.02,
+            "run {} {}: {w:?} vs {fit_n}",
+            ch.run + 1,
+            ch.name
+        );
+        if ch.run == 0 && ch.name == "FOG1" {
+            // Its band, where the fitted N leads tenfold, runs from 0.55 to 100 Hz.
+            assert!(w.hi_hz / w.lo_hz > 10.0, "{w:?}");
+        }
+    }
+}
