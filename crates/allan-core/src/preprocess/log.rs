@@ -7,9 +7,15 @@ use super::spec::{Detrend, GapMode};
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OutlierLog {
     pub count: usize,
+    /// The samples the step tested (those kept by the trim): the denominator of
+    /// [`OutlierLog::fraction`].
+    pub tested: usize,
     /// The first [`OutlierLog::LISTED`] outliers, as sample indices of the run as read
-    /// (0-based, before trimming).
+    /// (0-based, before trimming): what the JSON and the text list.
     pub positions: Vec<usize>,
+    /// Every outlier, as sample indices of the run as read (0-based, before trimming), in
+    /// increasing order, not capped (`count` of them): what the window marks.
+    pub all_positions: Vec<usize>,
     /// Where the run was split at them (each left out): the segments analysed together
     /// then, a gap's boundaries included; `None` where they were replaced.
     pub segments: Option<usize>,
@@ -17,6 +23,76 @@ pub struct OutlierLog {
 
 impl OutlierLog {
     pub const LISTED: usize = 100;
+
+    /// The share of the tested samples above which the step is taken to have met
+    /// contamination, not outliers: 1 %. Outliers in Hampel's sense are rare isolated
+    /// samples; a run where more than one sample in a hundred is replaced (by the window's
+    /// median, which holds no noise) has had its noise taken out with them: a real gyro
+    /// with 5.4 % replaced read an N 30 % low.
+    pub const CONTAMINATION_FRACTION: f64 = 0.01;
+
+    /// `count / tested`, the share of the tested samples found to be outliers (0 when none
+    /// were tested).
+    pub fn fraction(&self) -> f64 {
+        if self.tested == 0 {
+            0.0
+        } else {
+            self.count as f64 / self.tested as f64
+        }
+    }
+
+    /// Whether more than [`Self::CONTAMINATION_FRACTION`] of the samples were outliers.
+    pub fn is_contamination(&self) -> bool {
+        self.fraction() > Self::CONTAMINATION_FRACTION
+    }
+
+    /// The contamination, where [`Self::is_contamination`]: what the CLI and the window
+    /// warn of (its `Display` is the warning's text).
+    pub fn contamination(&self) -> Option<Contamination> {
+        self.is_contamination().then(|| Contamination {
+            count: self.count,
+            tested: self.tested,
+            split: self.segments.is_some(),
+        })
+    }
+
+    /// The warning's text, where [`Self::is_contamination`].
+    pub fn warning(&self) -> Option<String> {
+        self.contamination().map(|c| c.to_string())
+    }
+}
+
+/// More than [`OutlierLog::CONTAMINATION_FRACTION`] of a run's samples found to be
+/// outliers ([`OutlierLog::contamination`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Contamination {
+    pub count: usize,
+    pub tested: usize,
+    /// Whether the run was split at them (left out) rather than they were replaced.
+    pub split: bool,
+}
+
+impl Contamination {
+    /// `count / tested`.
+    pub fn fraction(&self) -> f64 {
+        self.count as f64 / self.tested.max(1) as f64
+    }
+}
+
+impl std::fmt::Display for Contamination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} of {} samples ({:.1} %) {} as outliers, above {} %: this is contamination, \
+             not outliers, and the noise read from the run is not the sensor's (look at the \
+             raw run, or raise the outlier factor)",
+            self.count,
+            self.tested,
+            100.0 * self.fraction(),
+            if self.split { "left out" } else { "replaced" },
+            100.0 * OutlierLog::CONTAMINATION_FRACTION
+        )
+    }
 }
 
 /// What the drift step removed: `c[0] + c[1] t + c[2] t^2`, t in s from the first sample

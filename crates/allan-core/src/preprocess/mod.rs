@@ -43,7 +43,9 @@ mod tests;
 mod text;
 
 pub use gaps::{RateGap, Segments, rate_gaps};
-pub use log::{AverageLog, DetrendLog, GapLog, OutlierLog, PreprocessLog, TemperatureLog};
+pub use log::{
+    AverageLog, Contamination, DetrendLog, GapLog, OutlierLog, PreprocessLog, TemperatureLog,
+};
 pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, Step, TempComp};
 pub use steps::{average, detrend, detrend_segments, detrend_with_temperature, outliers, trim};
 pub use text::StepsText;
@@ -166,13 +168,16 @@ pub fn preprocess(run: Run, p: &Preprocess) -> Result<Prepared, PreprocessError>
         for &(i, k) in &spanning {
             rate[i] *= k;
         }
+        let all_positions: Vec<usize> = found.iter().map(|&i| i + start).collect();
         log.outliers = Some(OutlierLog {
             count: found.len(),
-            positions: found
+            tested: rate.len(),
+            positions: all_positions
                 .iter()
                 .take(OutlierLog::LISTED)
-                .map(|&i| i + start)
+                .copied()
                 .collect(),
+            all_positions,
             segments: None,
         });
         if o.split {
