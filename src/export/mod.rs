@@ -4,8 +4,8 @@
 
 pub mod curves;
 pub mod html;
-pub mod provenance;
 mod paper;
+pub mod provenance;
 pub mod rounding;
 pub mod spectrum;
 pub mod tables;

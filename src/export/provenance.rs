@@ -37,11 +37,7 @@ impl IntervalSource {
     /// Where a unit spec's interval comes from, as far as the spec says (a unit file's
     /// `dt`, else the time columns; bags from their stamps).
     pub fn of_unit(unit: &UnitSpec) -> Self {
-        if unit
-            .runs
-            .iter()
-            .any(|p| allan_core::load::bag::is_bag(p))
-        {
+        if unit.runs.iter().any(|p| allan_core::load::bag::is_bag(p)) {
             Self::BagStamps
         } else if unit.dt_s.is_some() {
             Self::UnitFile
@@ -320,7 +316,8 @@ pub fn points_lines<C: Borrow<AllanVariance>>(
     report: &Report,
     curves: &[Vec<C>],
     fit: &FitOptions,
-) -> Vec<String> {    let mut groups: Vec<(String, Vec<String>)> = Vec::new();
+) -> Vec<String> {
+    let mut groups: Vec<(String, Vec<String>)> = Vec::new();
     let mut count = 0;
     for (run, row) in report.fits.iter().enumerate() {
         for (channel, methods) in row.iter().enumerate() {

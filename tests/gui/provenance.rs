@@ -139,13 +139,13 @@ fn a_superseded_analysis_never_reaches_the_table() {
     let mut h = opened(&unit, settings());
     let id = h.state().model.sources[0].id;
     // MTOT chosen; its analysis made slow (it still runs when HTOT is chosen), then HTOT.
-    command_now(&mut h, Command::SetAnalysis(analysis(Estimator::ModifiedTotal)));
-    let path = unit.clone();
-    let mtot = allan_worker::jobs::open_unit(
-        path,
-        analysis(Estimator::ModifiedTotal).options(),
-        |_| {},
+    command_now(
+        &mut h,
+        Command::SetAnalysis(analysis(Estimator::ModifiedTotal)),
     );
+    let path = unit.clone();
+    let mtot =
+        allan_worker::jobs::open_unit(path, analysis(Estimator::ModifiedTotal).options(), |_| {});
     // It ends only once HTOT's results are in (or after 20 s): its own would come last.
     let release = Arc::new(AtomicBool::new(false));
     let released = release.clone();
@@ -156,7 +156,10 @@ fn a_superseded_analysis_never_reaches_the_table() {
         }
         mtot(ctx)
     });
-    command_now(&mut h, Command::SetAnalysis(analysis(Estimator::HadamardTotal)));
+    command_now(
+        &mut h,
+        Command::SetAnalysis(analysis(Estimator::HadamardTotal)),
+    );
     // While HTOT computes, the table is not the current one and says what it is of.
     assert!(h.state().model.jobs.analysing(id));
     settle(&mut h);
@@ -202,7 +205,10 @@ fn an_export_during_a_computation_writes_the_settings_of_its_numbers() {
     );
     settle(&mut h);
     let text = std::fs::read_to_string(&csv).unwrap();
-    assert!(text.contains("# estimator totvar, tau grid octave"), "{text}");
+    assert!(
+        text.contains("# estimator totvar, tau grid octave"),
+        "{text}"
+    );
     assert!(!text.contains("estimator oavar"), "{text}");
     // The numbers are TOTVAR's: every MPO value of each run as the engine gives it (the
     // CSV keeps five significant digits).
@@ -214,7 +220,11 @@ fn an_export_during_a_computation_writes_the_settings_of_its_numbers() {
     let mut compared = 0;
     for (channel, term, runs) in engine_values(&unit, Estimator::Total) {
         let name = &spec.channels[channel].name;
-        for (run, want) in runs.iter().enumerate().filter_map(|(r, w)| Some((r, (*w)?))) {
+        for (run, want) in runs
+            .iter()
+            .enumerate()
+            .filter_map(|(r, w)| Some((r, (*w)?)))
+        {
             let row = rows
                 .iter()
                 .find(|r| {
@@ -270,7 +280,11 @@ fn every_export_states_the_steps_the_points_left_out_and_the_interval() {
     ] {
         command(&mut h, c);
     }
-    assert!(h.state().model.errors.is_empty(), "{:?}", h.state().model.errors);
+    assert!(
+        h.state().model.errors.is_empty(),
+        "{:?}",
+        h.state().model.errors
+    );
     for name in ["t.csv", "t.md", "c.csv", "f.svg", "r.html"] {
         let text = std::fs::read_to_string(out(name)).unwrap();
         let has = |s: &str| assert!(text.contains(s), "{name} lacks {s:?}:\n{text}");
@@ -289,7 +303,9 @@ fn every_export_states_the_steps_the_points_left_out_and_the_interval() {
     // The SVG also says it under the figure, in words people read.
     let svg = std::fs::read_to_string(out("f.svg")).unwrap();
     assert!(svg.contains("<metadata>"));
-    assert!(svg.contains("band-limited points left out</text>") || svg.contains("band-limited points"));
+    assert!(
+        svg.contains("band-limited points left out</text>") || svg.contains("band-limited points")
+    );
 }
 
 #[test]
@@ -352,7 +368,11 @@ fn the_imu_config_of_six_runs_is_the_tables_mean() {
     let mut h = opened(&unit, settings());
     let yaml_path = dir.path().join("imu.yaml");
     command(&mut h, Command::ExportImuConfig(yaml_path.clone()));
-    assert!(h.state().model.errors.is_empty(), "{:?}", h.state().model.errors);
+    assert!(
+        h.state().model.errors.is_empty(),
+        "{:?}",
+        h.state().model.errors
+    );
     let text = std::fs::read_to_string(&yaml_path).unwrap();
     assert!(text.contains("the mean over its 6 runs"), "{text}");
     assert!(text.contains("band-limited points left out"), "{text}");

@@ -116,6 +116,10 @@ pub fn steps(l: &PreprocessLog, rate_unit: &str) -> Vec<String> {
             ),
             None => format!("{} outliers replaced{at}", o.count),
         });
+        // Above 1 % of the samples: contamination, said wherever the log is.
+        if let Some(w) = o.warning() {
+            parts.push(format!("WARNING: {w}"));
+        }
     }
     if let Some(t) = &l.temperature {
         parts.push(temperature_text(t, rate_unit));

@@ -137,6 +137,20 @@ fn the_spectrum_and_the_fit_give_the_same_white_noise() {
         if ch.run == 0 && ch.name == "FOG1" {
             // Its band, where the fitted N leads tenfold, runs from 0.55 to 100 Hz.
             assert!(w.hi_hz / w.lo_hz > 10.0, "{w:?}");
+            // README's figure is this one (five digits).
+            let readme = std::fs::read_to_string(
+                std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../README.md"),
+            )
+            .unwrap();
+            let claim = format!(
+                "(FOG1 run1: {:.4e} deg/h/√Hz against the fit's {:.4e})",
+                w.n() * dph,
+                fit_n * dph
+            );
+            assert!(
+                readme.replace("\n   ", " ").contains(&claim),
+                "README should say {claim}"
+            );
         }
     }
 }

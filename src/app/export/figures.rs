@@ -7,6 +7,7 @@ use std::sync::Arc;
 
 use allan_core::AllanVariance;
 
+use crate::app::export::provenance;
 use crate::app::model::Model;
 use crate::app::model::command::CurveId;
 use crate::app::model::jobs::Render;
@@ -14,7 +15,6 @@ use crate::app::model::settings::{View, other_method};
 use crate::app::plot::drawn::panel;
 use crate::app::views::curves::{drawn_curves, plot_style, shown_ids};
 use crate::export::html::{HtmlOptions, RunFile, html_report};
-use crate::app::export::provenance;
 use crate::figure::{Figure, FigurePanel, png, svg};
 
 /// The panel of `ids` drawn as the window draws them (`decorated` gets the term lines and

@@ -41,8 +41,10 @@ pub fn of_source(s: &Source) -> Result<Provenance, String> {
         interval,
     );
     if s.steps.as_read {
-        p.steps
-            .insert(0, "preprocess: the unit file's steps left out (the runs as read)".into());
+        p.steps.insert(
+            0,
+            "preprocess: the unit file's steps left out (the runs as read)".into(),
+        );
     }
     Ok(p)
 }

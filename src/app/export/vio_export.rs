@@ -45,9 +45,7 @@ pub fn table_axis(
         v.map(|v| v.iter().sum::<f64>() / v.len() as f64)
     };
     let n = mean(Term::N).ok_or_else(|| {
-        format!(
-            "{name}: the white noise N is not resolved in every run: no noise density to write"
-        )
+        format!("{name}: the white noise N is not resolved in every run: no noise density to write")
     })?;
     let k = match mean(Term::K) {
         Some(k) => Coefficient::Fitted(k),
@@ -71,7 +69,10 @@ pub fn table_axis(
                 };
                 bound = bound.max(value);
             }
-            Coefficient::Bound(bound, "the largest over the runs of the fitted K and the +1/2 tangent bound")
+            Coefficient::Bound(
+                bound,
+                "the largest over the runs of the fitted K and the +1/2 tangent bound",
+            )
         }
     };
     Ok(AxisNoise {
@@ -113,7 +114,11 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
     let method = report.methods.first().map_or("", |m| m.label());
     let names: Vec<String> = runs.iter().map(|&r| s.run_name(r)).collect();
     let sources = vec![match runs.len() {
-        1 => format!("{}: the {method} fits of run {} as in the results table", s.name(), names[0]),
+        1 => format!(
+            "{}: the {method} fits of run {} as in the results table",
+            s.name(),
+            names[0]
+        ),
         n => format!(
             "{}: the mean over its {n} runs ({}) of the {method} fits, as in the results table",
             s.name(),

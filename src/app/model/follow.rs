@@ -73,8 +73,14 @@ impl Model {
         let visible = Source::first_shown(channels, 1);
         self.select_first(id, channels, 1);
         let files = spec.files.clone();
-        self.sources
-            .push(Source::loading(id, files, unit, visible, Some(spec), self.settings.analysis));
+        self.sources.push(Source::loading(
+            id,
+            files,
+            unit,
+            visible,
+            Some(spec),
+            self.settings.analysis,
+        ));
         self.follows.insert(
             id,
             Followed {
@@ -324,9 +330,7 @@ impl Model {
         } else {
             let options = FitOptions {
                 method: FitMethod::Mpo,
-                terms: unresolved
-                    .iter()
-                    .fold(fit.terms, TermSet::without),
+                terms: unresolved.iter().fold(fit.terms, TermSet::without),
                 ..self.settings.fit
             };
             allan_core::fit::fit_curve(curve, &options)

@@ -44,12 +44,11 @@ pub fn ui(ui: &mut egui::Ui, s: &Source) {
         .iter()
         .map(|(name, runs)| {
             let most = runs.iter().map(Vec::len).max().unwrap_or(0);
-            let longest = runs
-                .iter()
-                .flatten()
-                .copied()
-                .fold(0.0f64, f64::max);
-            format!("{name} ({most} point{}, τ ≤ {longest:.3} s)", if most == 1 { "" } else { "s" })
+            let longest = runs.iter().flatten().copied().fold(0.0f64, f64::max);
+            format!(
+                "{name} ({most} point{}, τ ≤ {longest:.3} s)",
+                if most == 1 { "" } else { "s" }
+            )
         })
         .collect();
     let mut tip = String::from(
@@ -62,13 +61,21 @@ pub fn ui(ui: &mut egui::Ui, s: &Source) {
             tip.push_str(&format!(
                 "\n{name}, {}: {}",
                 s.run_name(r),
-                if t.is_empty() { "none".to_owned() } else { format!("τ = {} s", t.join(", ")) }
+                if t.is_empty() {
+                    "none".to_owned()
+                } else {
+                    format!("τ = {} s", t.join(", "))
+                }
             ));
         }
     }
     crate::app::widgets::elided(
         ui,
-        RichText::new(format!("· band-limited points left out: {}", short.join(", "))).weak(),
+        RichText::new(format!(
+            "· band-limited points left out: {}",
+            short.join(", ")
+        ))
+        .weak(),
     )
     .on_hover_text(tip);
 }

@@ -38,7 +38,12 @@ pub fn plot_curve(model: &Model, id: CurveId) -> Option<PlotCurve<'_>> {
     let k = spec.unit.to_base / shown.unit().to_base;
     Some(PlotCurve {
         id: Some(id),
-        name: format!("{} {}{}", spec.name, s.run_name(id.run), overlay_tag(model, s)),
+        name: format!(
+            "{} {}{}",
+            spec.name,
+            s.run_name(id.run),
+            overlay_tag(model, s)
+        ),
         color: curve_color(si, id.channel, id.run),
         curve: s.curve(id.run, id.channel)?.as_ref(),
         fits: s.fits(id.run, id.channel),

@@ -68,24 +68,24 @@ impl RawView {
         // Samples the outlier step replaced (or split the run at): marked in time.
         let outliers = log.and_then(|l| Some((l.outliers.as_ref()?, l.samples_in)));
         let marked: Vec<f64> = outliers.map_or_else(Vec::new, |(o, _)| {
-            o.positions.iter().map(|&i| i as f64 * env.dt_s).collect()
+            o.all_positions
+                .iter()
+                .map(|&i| i as f64 * env.dt_s)
+                .collect()
         });
-        if let Some((o, samples)) = outliers.filter(|(o, _)| o.count > 0) {
+        let mut contamination = None;
+        if let Some((o, _)) = outliers.filter(|(o, _)| o.count > 0) {
             let what = if o.segments.is_some() {
                 "split at"
             } else {
                 "replaced"
             };
-            let shown = if o.count > o.positions.len() {
-                format!(", the first {} marked", o.positions.len())
-            } else {
-                String::new()
-            };
             notes.push(format!(
-                "red: {} outliers {what} ({:.2} % of the samples{shown})",
+                "red: {} outliers {what} ({:.2} % of the samples)",
                 o.count,
-                100.0 * o.count as f64 / samples.max(1) as f64
+                100.0 * o.fraction()
             ));
+            contamination = o.warning();
         }
         if let Some(t) = log.and_then(|l| l.temperature.as_ref()) {
             notes.push(crate::export::preprocess::temperature_text(
@@ -94,6 +94,11 @@ impl RawView {
             ));
         }
         crate::app::widgets::elided(ui, egui::RichText::new(notes.join(" · ")).weak());
+        if let Some(w) = contamination {
+            ui.add(
+                egui::Label::new(egui::RichText::new(w).color(ui.visuals().warn_fg_color)).wrap(),
+            );
+        }
         let width = ui.available_width().max(100.0) as usize;
         let duration = env.duration_s();
         let shade = ui.visuals().weak_text_color().gamma_multiply(0.35);
