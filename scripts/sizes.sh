@@ -23,7 +23,7 @@ for size in 1000x700 1400x900 1920x1080; do
     "$bin" "$unit" &
   app=$!
   win=""
-  for _ in $(seq 100); do
+  for _ in $(seq 300); do
     win=$(xdotool search --name "Allan Studio" 2> /dev/null | head -1 || true)
     [ -n "$win" ] && break
     sleep 0.2

@@ -72,7 +72,7 @@ def test_fit_of_a_curve_is_the_fit_analyze_gives():
     for method in ("mpo", "ls"):
         got = allan_studio.fit(curve, method=method)
         want = allan_studio.analyze(FOG, dt=0.004, scale=1e-7, unit="deg/s", method=method)[0]
-        expected = dict(want["fit"], fit_used=want["fit_used"], readouts=want["readouts"],
+        expected = dict(want["fit"], fit_used=want["fit_used"], band_limited=want["band_limited"], readouts=want["readouts"],
                         tangents=want["tangents"])
         assert got == expected
         assert set(got["report"]) == set("QNBKR") and got["report"]["N"]["unit"] == "deg/sqrt(h)"

@@ -6,7 +6,7 @@
 use allan_core::SampleKind;
 use allan_core::preprocess::Step;
 use egui::PointerButton;
-use egui_plot::{Line, Plot, PlotPoints, Polygon, VLine};
+use egui_plot::{Line, MarkerShape, Plot, PlotPoints, Points, Polygon};
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
@@ -81,7 +81,7 @@ impl RawView {
                 "replaced"
             };
             notes.push(format!(
-                "red: {} outliers {what} ({:.2} % of the samples)",
+                "red marks along the foot: {} outliers {what} ({:.2} % of the samples)",
                 o.count,
                 100.0 * o.fraction()
             ));
@@ -107,6 +107,7 @@ impl RawView {
             duration,
             trimmed,
             shade,
+            color: ui.visuals().text_color(),
         };
         // The temperature below the rate, on the same time axis (zoomed and hovered
         // together), a third of the height.
@@ -141,14 +142,7 @@ impl RawView {
             .height((ui.available_height() - below).max(120.0))
             .show(ui, |pui| {
                 trace.draw(pui, &env);
-                for &t in &marked {
-                    pui.vline(
-                        VLine::new("outliers", t)
-                            .color(OUTLIER)
-                            .width(1.0)
-                            .allow_hover(false),
-                    );
-                }
+                mark_outliers(pui, &marked);
                 let pointer = pui.pointer_coordinate();
                 // The part being chosen, while the right button drags.
                 if let (Some(start), Some(p)) = (dragging, pointer) {
@@ -200,6 +194,25 @@ impl RawView {
 /// The marks of the samples the outlier step replaced.
 const OUTLIER: egui::Color32 = egui::Color32::from_rgb(0xe0, 0x40, 0x40);
 
+/// The samples the outlier step replaced (times `t_s`), as red ticks along the foot of the
+/// plot: thousands stay readable as a density, the trace stays in view.
+fn mark_outliers(pui: &mut egui_plot::PlotUi<'_>, t_s: &[f64]) {
+    if t_s.is_empty() {
+        return;
+    }
+    let b = pui.plot_bounds();
+    let y = b.min()[1] + 0.015 * (b.max()[1] - b.min()[1]);
+    let points: Vec<[f64; 2]> = t_s.iter().map(|&t| [t, y]).collect();
+    pui.points(
+        Points::new("replaced samples", points)
+            .shape(MarkerShape::Up)
+            .radius(3.5)
+            .color(OUTLIER)
+            .filled(true)
+            .allow_hover(false),
+    );
+}
+
 /// The y axes' width (pt): the rate's and the temperature's plots share their time axis.
 const AXIS_WIDTH: f32 = 64.0;
 
@@ -210,6 +223,8 @@ struct Trace {
     duration: f64,
     trimmed: (f64, f64),
     shade: egui::Color32,
+    /// The trace's colour (the theme's text: the outliers' red marks stand apart).
+    color: egui::Color32,
 }
 
 impl Trace {
@@ -232,7 +247,7 @@ impl Trace {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
                 (lo.min(p[1]), hi.max(p[1]))
             });
-        pui.line(Line::new("", points).width(1.0));
+        pui.line(Line::new("", points).width(1.0).color(self.color));
         if y1 > y0 {
             let pad = 0.05 * (y1 - y0);
             pui.set_plot_bounds_y(y0 - pad..=y1 + pad);
