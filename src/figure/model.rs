@@ -271,7 +271,7 @@ fn marks(
                 .iter()
                 .map(|&x| [x, y(x)])
                 .collect(),
-            text: tangent_label(term, r.value, fitted(fit, c.unit, term), &r.unit),
+            text: tangent_label(term, r.value, fitted(fit, c.unit, term), r.unit),
             candidates,
         });
     }

@@ -75,8 +75,11 @@ pub fn gather(model: &Model, command: &Command) -> Option<(PathBuf, Result<Rende
     })
 }
 
+/// Each source's name with its provenance.
+type Named = Vec<(String, Provenance)>;
+
 /// Every source's complete report (copied) with its provenance, or why one is not there.
-fn reports(model: &Model) -> Result<(Vec<Report>, Vec<(String, Provenance)>), String> {
+fn reports(model: &Model) -> Result<(Vec<Report>, Named), String> {
     if model.sources.is_empty() {
         return Err("nothing to export: open a unit or data files first".into());
     }

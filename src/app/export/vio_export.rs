@@ -47,33 +47,31 @@ pub fn table_axis(
     let n = mean(Term::N).ok_or_else(|| {
         format!("{name}: the white noise N is not resolved in every run: no noise density to write")
     })?;
-    let k = match mean(Term::K) {
-        Some(k) => Coefficient::Fitted(k),
-        None => {
-            let mut bound = 0.0f64;
-            for &(r, f) in &fits {
-                let value = match got(f, Term::K) {
-                    Some(k) => k,
-                    None => {
-                        let curve = s.analysed(r, channel)?;
-                        let max_error = s.report.as_ref().map_or(0.1, |(_, k)| k.fit.max_error);
-                        allan_core::readout::upper_bound(curve, f, Term::K, max_error)
-                            .ok_or_else(|| {
-                                format!(
-                                    "{name}, {}: K is not resolved and no point bounds it",
-                                    s.run_name(r)
-                                )
-                            })?
-                            .coefficient
-                    }
-                };
-                bound = bound.max(value);
-            }
-            Coefficient::Bound(
-                bound,
-                "the largest over the runs of the fitted K and the +1/2 tangent bound",
-            )
+    let k = if let Some(k) = mean(Term::K) {
+        Coefficient::Fitted(k)
+    } else {
+        let max_error = s.report.as_ref().map_or(0.1, |(_, k)| k.fit.max_error);
+        let mut bound = 0.0f64;
+        for &(r, f) in &fits {
+            let value = if let Some(k) = got(f, Term::K) {
+                k
+            } else {
+                let curve = s.analysed(r, channel)?;
+                allan_core::readout::upper_bound(curve, f, Term::K, max_error)
+                    .ok_or_else(|| {
+                        format!(
+                            "{name}, {}: K is not resolved and no point bounds it",
+                            s.run_name(r)
+                        )
+                    })?
+                    .coefficient
+            };
+            bound = bound.max(value);
         }
+        Coefficient::Bound(
+            bound,
+            "the largest over the runs of the fitted K and the +1/2 tangent bound",
+        )
     };
     Ok(AxisNoise {
         n,

@@ -326,15 +326,14 @@ impl Model {
             .filter(|&t| allan_core::readout::tangent(curve, fit, t, max_error).is_none())
             .fold(TermSet::EMPTY, TermSet::with);
         let levels = if unresolved.is_empty() {
-            fit.coefficients.clone()
+            fit.coefficients
         } else {
             let options = FitOptions {
                 method: FitMethod::Mpo,
                 terms: unresolved.iter().fold(fit.terms, TermSet::without),
                 ..self.settings.fit
             };
-            allan_core::fit::fit_curve(curve, &options)
-                .map_or_else(|_| fit.coefficients.clone(), |f| f.coefficients)
+            allan_core::fit::fit_curve(curve, &options).map_or(fit.coefficients, |f| f.coefficients)
         };
         f.unresolved.insert(c.channel, unresolved);
         f.targets.insert(

@@ -8,5 +8,6 @@ pub(crate) mod left_out;
 pub(crate) mod menu;
 pub(crate) mod preprocess;
 pub(crate) mod results;
+pub(crate) mod results_state;
 pub(crate) mod status;
 pub(crate) mod steps_form;

@@ -11,7 +11,7 @@ use egui_extras::{Column, TableBuilder};
 
 use crate::app::model::Model;
 use crate::app::model::command::Command;
-use crate::app::model::source::{ReportKey, Source};
+use crate::app::model::source::Source;
 use crate::export::RowScale;
 use crate::export::tables::find;
 
@@ -55,78 +55,7 @@ impl ResultsPanel {
             ui.horizontal(|ui| {
                 ui.set_min_height(LINE_H);
                 ui.strong(s.name());
-                match &s.report {
-                    _ if s.report.is_none() && s.is_loading() => {
-                        crate::app::widgets::busy(ui);
-                        let (done, all) = (s.curves_in(), s.runs() * s.channels());
-                        ui.label(
-                            RichText::new(format!(
-                                "the table follows once every curve is analysed ({done} of {all})"
-                            ))
-                            .weak(),
-                        );
-                    }
-                                        Some((_, k)) if *k == key && model.jobs.analysing(s.id) => {
-                        crate::app::widgets::busy(ui);
-                        ui.label(
-                            RichText::new(
-                                "analysing again (new steps or files) · the greyed values are those before",
-                            )
-                            .weak(),
-                        );
-                    }
-                    Some((_, k)) if *k == key && model.follows.contains_key(&s.id) => {
-                        let left: Vec<String> = model.follows[&s.id]
-                            .unresolved
-                            .iter()
-                            .filter(|(_, t)| !t.is_empty())
-                            .filter_map(|(&c, t)| {
-                                let name = &s.unit.spec.channels.get(c)?.name;
-                                Some(format!("{name} without {t}"))
-                            })
-                            .collect();
-                        let targets = if left.is_empty() {
-                            "targets from each channel's MPO fit".to_owned()
-                        } else {
-                            format!(
-                                "targets from each channel's MPO fit less the terms it does not resolve ({})",
-                                left.join(", ")
-                            )
-                        };
-                        crate::app::widgets::elided(
-                            ui,
-                            RichText::new(format!(
-                                "following · the fits of the record so far, made again as it grows · {targets}"
-                            ))
-                            .weak(),
-                        );
-                    }
-                    Some((_, k)) if *k == key && s.provisional => {
-                        crate::app::widgets::busy(ui);
-                        ui.label(
-                            RichText::new(
-                                "values in · the uncertainties (±) follow from the bootstrap",
-                            )
-                            .weak(),
-                        );
-                    }
-                    Some((_, k)) if *k == key => {
-                        ui.label(
-                            RichText::new(
-                                "up to date · * not resolved in some runs (hover the value)",
-                            )
-                            .weak(),
-                        );
-                    }
-                    Some((_, k)) => {
-                        crate::app::widgets::busy(ui);
-                        ui.label(RichText::new(stale_text(k, &key)).weak());
-                    }
-                    None => {
-                        crate::app::widgets::busy(ui);
-                        ui.label(RichText::new("computing for the current settings…").weak());
-                    }
-                }
+                crate::app::panels::results_state::state_ui(ui, model, s, &key);
                 crate::app::panels::left_out::ui(ui, s);
             });
             match &s.report {
@@ -151,28 +80,6 @@ impl ResultsPanel {
         // a table arrives.
         ui.allocate_space(ui.available_size());
         Vec::new()
-    }
-}
-
-/// The state line of a table made for other settings than those in force (`now`): what is
-/// being computed, and what the greyed values below are of.
-fn stale_text(table: &ReportKey, now: &ReportKey) -> String {
-    let label = crate::app::panels::fit_panel::estimator_label;
-    if table.analysis.estimator != now.analysis.estimator {
-        format!(
-            "computing the {} curves… · the greyed values are of the {} curves",
-            label(now.analysis.estimator),
-            label(table.analysis.estimator)
-        )
-    } else if table.analysis != now.analysis {
-        format!(
-            "computing the curves on the {} grid… · the greyed values are of the {} grid",
-            now.analysis.grid.label(),
-            table.analysis.grid.label()
-        )
-    } else {
-        "computing for the current settings… · the greyed values are of the settings before"
-            .to_owned()
     }
 }
 
