@@ -3,7 +3,6 @@
 //! SVG or PNG; the HTML report of the chosen curve's unit.
 
 use std::path::Path;
-use std::sync::Arc;
 
 use allan_core::AllanVariance;
 
@@ -130,13 +129,7 @@ pub fn report_render(model: &Model) -> Result<Render, String> {
         .chosen_source()
         .ok_or("nothing to report: open a unit or data files first")?;
     let report = s.complete_report()?.clone();
-    let curves: Vec<Vec<Arc<AllanVariance>>> = (0..s.runs())
-        .map(|r| {
-            (0..s.channels())
-                .map(|c| s.analysed(r, c).cloned())
-                .collect()
-        })
-        .collect::<Result<_, String>>()?;
+    let curves = s.all_curves()?;
     let runs = s.unit.spec.runs.clone();
     let options = HtmlOptions {
         quantity: model.settings.plot.quantity,

@@ -3,10 +3,6 @@
 //! its fits), its import's interval, the steps in its curves' logs and the points each fit
 //! left out. Rendered on the worker (the files are hashed there).
 
-use std::sync::Arc;
-
-use allan_core::AllanVariance;
-
 use crate::app::model::Model;
 use crate::app::model::import_spec::Interval;
 use crate::app::model::source::Source;
@@ -19,13 +15,7 @@ pub fn of_source(s: &Source) -> Result<Provenance, String> {
         Some((Err(e), _)) => return Err(format!("{}: {e}", s.name())),
         None => return Err(format!("{}: the table is still being computed", s.name())),
     };
-    let curves: Vec<Vec<Arc<AllanVariance>>> = (0..s.runs())
-        .map(|r| {
-            (0..s.channels())
-                .map(|c| s.analysed(r, c).cloned())
-                .collect()
-        })
-        .collect::<Result<_, String>>()?;
+    let curves = s.all_curves()?;
     // An import's interval is what its dialog said, never "the unit file".
     let interval = s.import.as_ref().map(|i| match i.interval {
         Interval::Dt(_) => IntervalSource::Typed,

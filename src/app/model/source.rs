@@ -282,6 +282,17 @@ impl Source {
             .ok_or_else(|| format!("{}: still being analysed", self.name()))
     }
 
+    /// Every curve, `curves[run][channel]` (shared), or why one is not there yet.
+    pub fn all_curves(&self) -> Result<Vec<Vec<Arc<AllanVariance>>>, String> {
+        (0..self.runs())
+            .map(|r| {
+                (0..self.channels())
+                    .map(|c| self.analysed(r, c).cloned())
+                    .collect()
+            })
+            .collect()
+    }
+
     /// The variance curve of `(run, channel)`, once analysed.
     pub fn curve(&self, run: usize, channel: usize) -> Option<&Arc<AllanVariance>> {
         self.channel_run(run, channel).map(|c| &c.curve)
