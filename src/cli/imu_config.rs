@@ -166,6 +166,7 @@ pub fn run(a: &ImuConfigArgs) -> anyhow::Result<()> {
         rate_hz: dts.len() as f64 / dts.iter().sum::<f64>(),
         sources: a.files.iter().map(|p| p.display().to_string()).collect(),
         rate_from: rate_from.into(),
+        method: allan_core::FitMethod::Mpo.label(),
         provenance: Vec::new(),
         axes: mean_axes(&all),
     };

@@ -216,7 +216,7 @@ pub fn html_report<C: Borrow<AllanVariance>>(
         font_face()
     );
     s.push_str(&format!(
-        "<p>{} channels, {} runs. Each table cell: the mean over the runs ± the half-width of its 68 % interval (the larger of the runs' own parametric-bootstrap uncertainty and their scatter s/√n, with Student's t; for a single run, its bootstrap standard uncertainty), rounded to two digits of it, in the row's unit and scale; then the spread between the runs. <i>not resolved</i>: a run's fit set the term to zero (an upper bound only, not judged against the limit).</p>\n",
+        "<p>{} channels, {} runs. Each table cell: the mean over the runs ± the half-width of its 68 % interval (the larger of the runs' own parametric-bootstrap uncertainty and their scatter s/√n, with Student's t; for a single run, its bootstrap uncertainty with Student's t of the refits), rounded to two digits of it, in the row's unit and scale; then the spread between the runs. <i>not resolved</i>: a run's fit set the term to zero (an upper bound only, not judged against the limit).</p>\n",
         report.unit.channels.len(),
         report.unit.runs.len()
     ));

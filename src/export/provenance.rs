@@ -85,6 +85,8 @@ pub struct Provenance {
     pub points: Vec<String>,
     /// What this export adds (e.g. which fits an IMU config took).
     pub notes: Vec<String>,
+    /// When the files were read for these numbers (a file changed since is said to be).
+    pub read_at: Option<std::time::SystemTime>,
 }
 
 impl Provenance {
@@ -115,6 +117,7 @@ impl Provenance {
             steps: super::preprocess::unit_lines(unit, curves),
             points: points_lines(report, curves, &fit),
             notes: bias_lines(unit),
+            read_at: None,
         }
     }
 
@@ -170,8 +173,15 @@ impl Provenance {
         let mut out = vec![format!("Allan Studio {}", env!("CARGO_PKG_VERSION"))];
         for p in self.files.iter().flat_map(|p| files_of(p)) {
             let f = RunFile::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let modified = std::fs::metadata(&p).and_then(|m| m.modified()).ok();
+            let changed = match (modified, self.read_at) {
+                (Some(m), Some(r)) if m > r => {
+                    ": CHANGED since it was read for these numbers (a recording still written?); the size and hash are of the file now"
+                }
+                _ => "",
+            };
             out.push(format!(
-                "file {}, {} bytes, SHA-256 {}",
+                "file {}, {} bytes, SHA-256 {}{changed}",
                 p.display(),
                 f.bytes,
                 f.sha256
@@ -211,11 +221,17 @@ impl Provenance {
                 "band-limited points included".to_owned()
             },
         ];
-        parts.push(match self.steps.len() {
-            0 => "no preprocessing".to_owned(),
-            1 => self.steps[0].clone(),
-            n => format!("preprocessing on {n} curves (see the table export)"),
-        });
+        // Every step with its counts (at most six curves' worth: a caption stays a caption).
+        if self.steps.is_empty() {
+            parts.push("no preprocessing".to_owned());
+        }
+        parts.extend(self.steps.iter().take(CAPTION_STEPS).cloned());
+        if self.steps.len() > CAPTION_STEPS {
+            parts.push(format!(
+                "and {} more curves preprocessed",
+                self.steps.len() - CAPTION_STEPS
+            ));
+        }
         parts.join(" · ")
     }
 }
@@ -237,6 +253,9 @@ fn files_of(path: &std::path::Path) -> Vec<PathBuf> {
     files.sort();
     files
 }
+
+/// The steps' lines a figure's caption gives whole.
+const CAPTION_STEPS: usize = 6;
 
 /// Why a fit did not use its points, counted.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -90,6 +90,8 @@ pub struct ImuNoise {
     pub sources: Vec<String>,
     /// Where the rate comes from, for its comment (e.g. `from the header stamps`).
     pub rate_from: String,
+    /// The fit method the values are of (`MPO`).
+    pub method: &'static str,
     /// What produced the values, as comment lines at the head (the window's provenance).
     pub provenance: Vec<String>,
     /// gyro x y z, then accel x y z.
@@ -263,7 +265,8 @@ pub fn config_text(
     }
     let _ = writeln!(
         s,
-        "# {program}: IMU noise from the MPO fit of the Allan variance of each axis"
+        "# {program}: IMU noise from the {} fit of the Allan variance of each axis",
+        noise.method
     );
     let _ = writeln!(s, "# of {}", noise.sources.join(", "));
     for l in &noise.provenance {

@@ -10,6 +10,7 @@ pub mod labels;
 mod legend;
 pub mod model;
 mod numfmt;
+mod readoff;
 mod render;
 mod residuals;
 mod style;

@@ -8,7 +8,7 @@ use allan_core::fit::Fit;
 use allan_core::units::{RateUnit, to_report};
 use serde::{Deserialize, Serialize};
 
-use super::numfmt::number;
+use super::readoff::{fitted, overshoots, readout, tangent_label};
 use super::tangent::tangent;
 
 /// The plotted quantity.
@@ -271,90 +271,14 @@ fn marks(
                 .iter()
                 .map(|&x| [x, y(x)])
                 .collect(),
-            text: tangent_label(term, r.value, fitted(fit, c.unit, term), r.unit),
+            text: tangent_label(
+                term,
+                r.value,
+                overshoots(c.curve, &tg, fitted(fit, c.unit, term), r.value),
+                r.unit,
+            ),
             candidates,
         });
-    }
-    out
-}
-
-/// The fitted value of `term` in report units, where the fit resolved it.
-fn fitted(fit: &Fit, unit: &RateUnit, term: allan_core::Term) -> Option<f64> {
-    fit.coefficients
-        .get(term)
-        .map(|v| to_report(unit, term, v).value)
-        .filter(|v| *v > 0.0)
-}
-
-/// Whether a tangent's read-off lies under the fitted value by more than the model's own
-/// accuracy ([`allan_core::fit::MODEL_FLOOR`], 5 %): it then bounds nothing.
-fn under(tangent: f64, fitted: f64) -> bool {
-    tangent < fitted * (1.0 - allan_core::fit::MODEL_FLOOR)
-}
-
-/// A tangent's label: `B ≤ 25.7 deg/h`, an upper bound as IEEE 952 reads it; where the
-/// tangent lies under the fitted value (the curve dips below the model there) it bounds
-/// nothing, and says so.
-fn tangent_label(term: allan_core::Term, value: f64, fitted: Option<f64>, unit: &str) -> String {
-    match fitted {
-        Some(f) if under(value, f) => format!(
-            "{}: tangent {} {unit}, under the fit",
-            term.letter(),
-            number(value)
-        ),
-        _ => format!("{} ≤ {} {unit}", term.letter(), number(value)),
-    }
-}
-
-/// The decorated curve's read-off: per term the fitted value ("not resolved" when the fit
-/// set it to zero) and the tangent's bound.
-fn readout(c: &CurveInput<'_>, style: &PanelStyle) -> Vec<String> {
-    let Some(fit) = c.fits[0] else {
-        return Vec::new();
-    };
-    let mut out = Vec::new();
-    for t in fit.terms.iter() {
-        out.push(
-            match fit.coefficients.get(t).map(|v| to_report(c.unit, t, v)) {
-                Some(q) if q.value > 0.0 => {
-                    format!("{} = {} {}", t.letter(), number(q.value), q.unit)
-                }
-                _ => format!("{} not resolved", t.letter()),
-            },
-        );
-        if let Some(tg) = tangent(c.curve, fit, t, style.max_error) {
-            let q = to_report(c.unit, t, tg.coefficient);
-            out.push(match fitted(fit, c.unit, t) {
-                Some(v) if under(q.value, v) => format!(
-                    "    tangent {} {}: under the fit (the curve dips below the model there; no bound)",
-                    number(q.value),
-                    q.unit
-                ),
-                _ => format!("    tangent ≤ {} {}", number(q.value), q.unit),
-            });
-        }
-    }
-    // The classic readings beside the fit (what the CLI's JSON has as `readouts`).
-    let r = allan_core::readout::readouts(c.curve, fit, style.max_error);
-    let q = |t: allan_core::Term, v: f64| {
-        let q = to_report(c.unit, t, v);
-        format!("{} {}", number(q.value), q.unit)
-    };
-    if let (Some(m), Some(tau)) = (r.adev_min, r.tau_adev_min_s) {
-        out.push(format!(
-            "σ min {} at τ = {} s",
-            q(allan_core::Term::B, m),
-            number(tau)
-        ));
-        if let Some(b) = r.b_from_min {
-            out.push(format!("    B from it {}", q(allan_core::Term::B, b)));
-        }
-    }
-    if let Some(n) = r.n_at_1s {
-        out.push(format!("N at 1 s {}", q(allan_core::Term::N, n)));
-    }
-    if let Some(k) = r.k_at_3s {
-        out.push(format!("K at 3 s {}", q(allan_core::Term::K, k)));
     }
     out
 }

@@ -4,6 +4,7 @@ use allan_core::fit::{FitOptions, fit_curve};
 use allan_core::{AllanPoint, Estimator, SampleKind, Term};
 
 use super::*;
+use crate::figure::number;
 
 /// sigma^2 = N^2 / tau + B-floor, exactly, on an octave grid; the last two points beyond
 /// the eq. (1) bound.

@@ -268,3 +268,69 @@ fn tab_out_of_dt_then_a_click_elsewhere_keeps_the_typed_dt() {
     assert_eq!(s.import.as_ref().unwrap().interval, Interval::Dt(0.02));
     assert_eq!(s.unit.runs[0].dt_s, 0.02);
 }
+
+#[test]
+fn removing_the_first_file_takes_the_columns_of_the_one_left() {
+    let dir = tempfile::tempdir().unwrap();
+    let first = csv(dir.path(), "gyros.csv", ",", false, true);
+    // Another file with other columns (a, b): not a run of the same unit.
+    let mut text = String::from("time,a,b\n");
+    for (i, r) in rates(4000).iter().enumerate() {
+        text += &format!("{:.2},{:.6e},{:.6e}\n", i as f64 * 0.01, r[0], r[1]);
+    }
+    let other = dir.path().join("ab.csv");
+    std::fs::write(&other, text).unwrap();
+    let mut h = harness();
+    command(&mut h, Command::Open(vec![first, other.clone()]));
+    h.get_by_label_contains("files are runs of one unit only when their columns match");
+    assert!(!enabled(&h, "Analyse"));
+    // × of run 1: what is left is ab.csv, with its own columns and name.
+    h.get_all_by_label("×")
+        .next()
+        .expect("a × per file")
+        .click();
+    settle(&mut h);
+    assert!(
+        h.query_by_label_contains("files are runs of one unit only")
+            .is_none(),
+        "the mismatch is gone"
+    );
+    assert_eq!(value(&h, "unit name"), "ab");
+    assert_eq!(value(&h, "channel name of a"), "a");
+    assert!(h.query_by_label_contains("channel name of gx").is_none());
+    assert!(enabled(&h, "Analyse"));
+    h.get_by_label("Analyse").click();
+    settle(&mut h);
+    assert!(
+        h.state().model.errors.is_empty(),
+        "{:?}",
+        h.state().model.errors
+    );
+    let s = &h.state().model.sources[0];
+    let names: Vec<&str> = s
+        .unit
+        .spec
+        .channels
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(names, ["a", "b"]);
+    assert_eq!(s.unit.spec.runs, vec![other]);
+}
+
+#[test]
+fn a_file_of_one_row_is_refused_before_the_dialog() {
+    let dir = tempfile::tempdir().unwrap();
+    let one = dir.path().join("one.csv");
+    std::fs::write(&one, "time,gx\n0.0,0.1\n").unwrap();
+    let mut h = harness();
+    command(&mut h, Command::Open(vec![one]));
+    assert!(h.state().model.import.is_none(), "no dialog for one row");
+    let errors = &h.state().model.errors;
+    assert!(
+        errors
+            .iter()
+            .any(|e| e.contains("one.csv") && e.contains("1 data row")),
+        "{errors:?}"
+    );
+}

@@ -7,6 +7,8 @@ mod common;
 mod arrival;
 mod bag_window;
 mod cancel;
+mod exports;
+mod fixtures;
 mod follow;
 mod import;
 mod import_dialog;

@@ -53,10 +53,16 @@ pub fn gather(model: &Model, command: &Command) -> Option<(PathBuf, Result<Rende
             });
             (path.clone(), render)
         }
-        Command::ExportSpectrum(path) => (
-            path.clone(),
-            text(crate::app::views::spectrum::export_text(model)),
-        ),
+        Command::ExportSpectrum(path) => {
+            let render = crate::app::views::spectrum::export_text(model).and_then(|csv| {
+                let s = model.chosen_source().ok_or("nothing to export")?;
+                let provenance = provenance::of_source(s)?;
+                Ok(Box::new(move || {
+                    Ok(crate::export::with_comments(&provenance.lines()?, &csv).into_bytes())
+                }) as Render)
+            });
+            (path.clone(), render)
+        }
         Command::SaveSession(path) => (
             path.clone(),
             text(session_text(&model.sources, &model.settings, path)),

@@ -16,6 +16,22 @@ pub fn of_source(s: &Source) -> Result<Provenance, String> {
         None => return Err(format!("{}: the table is still being computed", s.name())),
     };
     let curves = s.all_curves()?;
+    // A followed recording's fits stand while its curves grow: when a curve has points its
+    // fit never saw, the numbers are not one analysis (the next update fits them).
+    for (run, row) in report.fits.iter().enumerate() {
+        for (channel, fits) in row.iter().enumerate() {
+            let points = curves[run][channel].points.len();
+            if fits.iter().any(|f| f.fit.used.len() != points) {
+                return Err(format!(
+                    "{}: the fit of {} {} is of a shorter record than its curve (the recording \
+                     grows): export after its next update, or stop following",
+                    s.name(),
+                    s.unit.spec.channels[channel].name,
+                    s.run_name(run)
+                ));
+            }
+        }
+    }
     // An import's interval is what its dialog said, never "the unit file".
     let interval = s.import.as_ref().map(|i| match i.interval {
         Interval::Dt(_) => IntervalSource::Typed,
@@ -30,6 +46,7 @@ pub fn of_source(s: &Source) -> Result<Provenance, String> {
         key.bootstrap,
         interval,
     );
+    p.read_at = Some(s.read_at);
     if s.steps.as_read {
         p.steps.insert(
             0,

@@ -111,7 +111,7 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
     };
     let method = report.methods.first().map_or("", |m| m.label());
     let names: Vec<String> = runs.iter().map(|&r| s.run_name(r)).collect();
-    let sources = vec![match runs.len() {
+    let mut sources = vec![match runs.len() {
         1 => format!(
             "{}: the {method} fits of run {} as in the results table",
             s.name(),
@@ -123,6 +123,11 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
             names.join(", ")
         ),
     }];
+    sources.push(
+        "(each value the mean of the runs' fitted values; a run that leaves N unresolved is \
+         refused, B is given where every run resolves it, an unresolved K is bounded)"
+            .to_owned(),
+    );
     let noise: Vec<AxisNoise> = g
         .into_iter()
         .chain(a)
@@ -152,6 +157,7 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
         rate_hz,
         sources,
         rate_from,
+        method: report.methods.first().map_or("MPO", |m| m.label()),
         provenance: Vec::new(),
         axes: noise.try_into().map_err(|_| "six axes".to_owned())?,
     };

@@ -144,6 +144,7 @@ impl Command {
             self,
             Self::ExportTable { .. }
                 | Self::ExportCurves(_)
+                | Self::ExportSpectrum(_)
                 | Self::ExportPlot(_)
                 | Self::ExportReport(_)
                 | Self::ExportImuConfig(_)

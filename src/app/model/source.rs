@@ -82,13 +82,16 @@ pub struct ReportKey {
 /// and the number of refits. Uncertainties of another key are dropped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BootstrapKey {
+    /// The estimator and grid of the curves refitted.
+    pub analysis: AnalysisSettings,
     pub fit: FitOptions,
     pub replicates: usize,
 }
 
 impl BootstrapKey {
-    pub fn new(fit: FitOptions, replicates: usize) -> Self {
+    pub fn new(analysis: AnalysisSettings, fit: FitOptions, replicates: usize) -> Self {
         Self {
+            analysis,
             fit: FitOptions {
                 method: FitMethod::Mpo,
                 ..fit
@@ -118,6 +121,9 @@ pub struct Source {
     /// The estimator and grid its curves were computed with (the settings in force may
     /// have moved on while a re-analysis runs: its results are then not current).
     pub analysis: AnalysisSettings,
+    /// When its analysed unit came in (its files were read before): an export says so of a
+    /// file changed since.
+    pub read_at: std::time::SystemTime,
     /// The report table and what it was computed for.
     pub report: Option<(Result<Report, String>, ReportKey)>,
     /// The table shows its values while their bootstrap uncertainties are computed.
@@ -163,6 +169,7 @@ impl Source {
             visible,
             fits: HashMap::new(),
             analysis,
+            read_at: std::time::SystemTime::now(),
             report: None,
             provisional: false,
             steps: crate::app::model::steps::WindowSteps::default(),

@@ -25,11 +25,8 @@ pub fn assemble(s: &mut Source, fitting: bool, jobs: &mut Jobs, settings: &Setti
         analysis: s.analysis.options(),
         ..settings.report_options()
     };
-    let key = ReportKey {
-        analysis: s.analysis,
-        ..settings.report_key()
-    };
-    let boot = BootstrapKey::new(options.fit, options.bootstrap);
+    let key = table_key(s, settings);
+    let boot = BootstrapKey::new(s.analysis, options.fit, options.bootstrap);
     // Every curve in (a unit still loading may be computing its spectra: the table does
     // not wait for them).
     if s.curves_in() < s.runs() * s.channels() || fitting {
@@ -128,12 +125,17 @@ pub fn on_uncertainties(
             assemble(s, false, jobs, settings);
         }
         Err(e) => {
-            let key = ReportKey {
-                analysis: s.analysis,
-                ..settings.report_key()
-            };
-            s.report = Some((Err(format!("bootstrap: {e}")), key));
+            s.report = Some((Err(format!("bootstrap: {e}")), table_key(s, settings)));
             s.provisional = false;
         }
+    }
+}
+
+/// The key of a table of `s` made now: the settings in force, for the analysis its curves
+/// were made with.
+fn table_key(s: &Source, settings: &Settings) -> ReportKey {
+    ReportKey {
+        analysis: s.analysis,
+        ..settings.report_key()
     }
 }

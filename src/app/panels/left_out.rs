@@ -1,13 +1,13 @@
 //! The points the fits left out as band-limited, counted and named beside a unit's table:
 //! `band-limited points left out: G2 (2 per run, tau ≤ 0.02 s)`, each curve's taus on hover.
 
-use allan_core::fit::{LeftOut, left_out};
+use allan_core::fit::{FitMethod, LeftOut, left_out};
 use egui::RichText;
 
 use crate::app::model::source::Source;
 
 /// Per channel with any: its name, the band-limited points of each run (taus, s).
-pub fn band_limited(s: &Source) -> Vec<(String, Vec<Vec<f64>>)> {
+pub fn band_limited(s: &Source, method: FitMethod) -> Vec<(String, Vec<Vec<f64>>)> {
     (0..s.channels())
         .filter_map(|c| {
             let runs: Vec<Vec<f64>> = (0..s.runs())
@@ -15,7 +15,7 @@ pub fn band_limited(s: &Source) -> Vec<(String, Vec<Vec<f64>>)> {
                     let (Some(curve), Some(fits)) = (s.curve(r, c), s.fits(r, c)) else {
                         return Vec::new();
                     };
-                    let Some(fit) = fits.get(fits.options.method) else {
+                    let Some(fit) = fits.get(method) else {
                         return Vec::new();
                     };
                     curve
@@ -34,9 +34,9 @@ pub fn band_limited(s: &Source) -> Vec<(String, Vec<Vec<f64>>)> {
         .collect()
 }
 
-/// The note on the state line (nothing when no fit left a point out as band-limited).
-pub fn ui(ui: &mut egui::Ui, s: &Source) {
-    let found = band_limited(s);
+/// The note on the state line of `s` for the fits of `method` (the one drawn and judged).
+pub fn ui(ui: &mut egui::Ui, s: &Source, method: FitMethod) {
+    let found = band_limited(s, method);
     if found.is_empty() {
         return;
     }

@@ -56,7 +56,7 @@ impl ResultsPanel {
                 ui.set_min_height(LINE_H);
                 ui.strong(s.name());
                 crate::app::panels::results_state::state_ui(ui, model, s, &key);
-                crate::app::panels::left_out::ui(ui, s);
+                crate::app::panels::left_out::ui(ui, s, model.settings.fit.method);
             });
             match &s.report {
                 None => {}

@@ -180,13 +180,12 @@ impl Jobs {
         self.analysis_of(id).is_some()
     }
 
-    /// The open job analysing source `id` again, if one runs: its curves done so far and
-    /// its stage.
+    /// The open job analysing source `id` again (not the one showing it as it first
+    /// arrives), if one runs: its curves done so far and its stage.
     pub fn analysis_of(&self, id: u64) -> Option<&Job> {
-        self.running.values().find(|j| {
-            matches!(&j.kind, JobKind::Open { replace, shown_as, .. }
-                if *replace == Some(id) || *shown_as == Some(id))
-        })
+        self.running
+            .values()
+            .find(|j| matches!(&j.kind, JobKind::Open { replace, .. } if *replace == Some(id)))
     }
 
     /// Whether something shown is still being computed: an analysis, a fit or the
