@@ -13,7 +13,7 @@ use crate::app::dialogs::planner::PlannerWindow;
 use crate::app::export::screenshot::Screenshot;
 use crate::app::model::Model;
 use crate::app::model::command::{Command, UICommand};
-use crate::app::model::settings::{PlotSettings, RunsDrawn, View};
+use crate::app::model::settings::View;
 use crate::app::panels::data::DataPanel;
 use crate::app::panels::fit_panel::FitPanel;
 use crate::app::panels::menu::{MenuBar, SettingsWindow};
@@ -192,7 +192,7 @@ impl Studio {
                     self.curves.toolbar_ui(ui, model);
                 }
                 if matches!(model.settings.view, View::Curves | View::Compare) {
-                    commands.extend(runs_drawn_ui(ui, model));
+                    commands.extend(crate::app::views::runs_drawn::runs_drawn_ui(ui, model));
                 }
                 // Cut to the width left, so that the row never widens the views.
                 let hint = match model.settings.view {
@@ -375,28 +375,4 @@ impl Studio {
             }
         }
     }
-}
-
-/// The choice of drawing each run, the runs' mean, or both.
-fn runs_drawn_ui(ui: &mut egui::Ui, model: &Model) -> Option<Command> {
-    let plot = &model.settings.plot;
-    let mut runs = plot.runs;
-    egui::ComboBox::from_id_salt("runs-drawn")
-        .selected_text(runs.label())
-        .show_ui(ui, |ui| {
-            for r in <RunsDrawn as strum::IntoEnumIterator>::iter() {
-                ui.selectable_value(&mut runs, r, r.label());
-            }
-        })
-        .response
-        .on_hover_text(
-            "A channel's runs, or their mean curve with its interval (the runs' noise and \
-             their scatter), or both",
-        );
-    (runs != plot.runs).then(|| {
-        Command::SetPlot(PlotSettings {
-            runs,
-            ..plot.clone()
-        })
-    })
 }

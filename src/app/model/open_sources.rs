@@ -194,6 +194,26 @@ impl Model {
         }
     }
 
+    /// Analyses source `id` again by `job`, as a re-analysis with the settings in force
+    /// does (for the tests of superseded analyses, and the benchmarks).
+    pub fn reanalyse_by(
+        &mut self,
+        id: u64,
+        job: impl FnOnce(&Context<OpenPart>) -> Result<LoadedUnit, WorkerError> + Send + 'static,
+    ) {
+        let Some(s) = self.source(id) else {
+            return;
+        };
+        let open = OpenJob {
+            paths: s.opened.clone(),
+            replace: Some(id),
+            import: s.import.clone(),
+            steps: s.steps.clone(),
+            analysis: self.settings.analysis,
+        };
+        self.jobs.run_open(open, job);
+    }
+
     pub(super) fn take_source_id(&mut self) -> u64 {
         self.next_source += 1;
         self.next_source - 1

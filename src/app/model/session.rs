@@ -9,7 +9,7 @@ use allan_core::fit::FitOptions;
 use serde::{Deserialize, Serialize};
 
 use crate::app::model::import_spec::SessionSource;
-use crate::app::model::settings::{AnalysisSettings, PlotSettings, Rate, Settings};
+use crate::app::model::settings::{AnalysisSettings, BiasJudge, PlotSettings, Rate, Settings};
 use crate::app::model::source::Source;
 
 /// The settings a session carries.
@@ -22,6 +22,9 @@ pub struct SessionSettings {
     pub file_dt_s: Option<f64>,
     pub file_unit: Option<Rate>,
     pub decimal_comma: bool,
+    /// What the tables judge B limits against (sessions of before: as each unit says).
+    #[serde(default)]
+    pub bias_judge: BiasJudge,
 }
 
 impl SessionSettings {
@@ -34,6 +37,7 @@ impl SessionSettings {
             file_dt_s: s.file_dt_s,
             file_unit: s.file_unit,
             decimal_comma: s.decimal_comma,
+            bias_judge: s.bias_judge,
         }
     }
 
@@ -46,6 +50,7 @@ impl SessionSettings {
         s.file_dt_s = self.file_dt_s;
         s.file_unit = self.file_unit;
         s.decimal_comma = self.decimal_comma;
+        s.bias_judge = self.bias_judge;
     }
 }
 

@@ -6,6 +6,7 @@ pub(crate) mod curves;
 pub(crate) mod legend;
 pub(crate) mod limits;
 pub(crate) mod raw;
+pub(crate) mod runs_drawn;
 pub(crate) mod spectrum;
 pub(crate) mod stationarity;
 
