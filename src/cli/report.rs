@@ -153,7 +153,9 @@ pub fn run(a: &ReportArgs) -> anyhow::Result<()> {
         }
         (ReportFormat::Svg | ReportFormat::Png, _) => {
             let mut fig = unit_figure(&report, &curves, &a.channel, a.max_error)?;
-            fig.caption = provenance.caption();
+            fig.caption = provenance
+                .caption_with_files()
+                .map_err(anyhow::Error::msg)?;
             fig.metadata = settings.clone();
             if a.format == ReportFormat::Svg {
                 svg(&fig, &figure)?

@@ -114,7 +114,7 @@ impl Provenance {
             fit,
             methods: report.methods.clone(),
             bootstrap,
-            steps: super::preprocess::unit_lines(unit, curves),
+            steps: steps_lines(unit, curves),
             points: points_lines(report, curves, &fit),
             notes: bias_lines(unit),
             read_at: None,
@@ -159,10 +159,10 @@ impl Provenance {
                     .map_or("none".to_owned(), |c| format!("{:.2} %", 100.0 * c))
             ),
             format!(
-                "fits {}, terms {}, eq. (1) bound {}, {range}, {band}",
+                "fits {}, terms {}, {}, {range}, {band}",
                 methods.join(" and "),
                 f.terms,
-                f.max_error
+                bound_text(a.estimator, f.max_error)
             ),
             format!("bootstrap {} refits per fit", self.bootstrap),
         ]
@@ -198,6 +198,21 @@ impl Provenance {
         Ok(out)
     }
 
+    /// [`Self::caption`] with the files read: each one's name and the start of its
+    /// SHA-256 (a PNG has no room for more, and no metadata).
+    pub fn caption_with_files(&self) -> Result<String, String> {
+        let mut files = Vec::new();
+        for p in self.files.iter().flat_map(|p| files_of(p)) {
+            let f = RunFile::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let name = p.file_name().map_or_else(
+                || p.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            files.push(format!("{name} (SHA-256 {}…)", &f.sha256[..12]));
+        }
+        Ok(format!("{} · files {}", self.caption(), files.join(", ")))
+    }
+
     /// One line for under a figure: the estimator, the fit, the steps (counted) and the
     /// band-limited points.
     pub fn caption(&self) -> String {
@@ -208,10 +223,10 @@ impl Provenance {
             format!("{}, {} grid", self.analysis.estimator, self.analysis.grid),
             self.interval_line(),
             format!(
-                "{} fit of {}, bound {}{}",
+                "{} fit of {}, {}{}",
                 methods.join("/"),
                 f.terms,
-                f.max_error,
+                bound_text(self.analysis.estimator, f.max_error),
                 f.tau_range
                     .map_or(String::new(), |(lo, hi)| format!(", tau {lo} .. {hi} s"))
             ),
@@ -307,7 +322,7 @@ impl LeftOut {
         }
         if let Some(lo) = self.bound.iter().copied().reduce(f64::min) {
             why.push(format!(
-                "{} beyond the eq. (1) bound (tau from {} s)",
+                "{} beyond the reliability bound (tau from {} s)",
                 self.bound.len(),
                 plain_digits(lo, 4)
             ));
@@ -329,7 +344,7 @@ impl LeftOut {
 
 /// A line for each way the fits of `report` used their points, with the curves and methods
 /// it holds for (`curves[run][channel]`): `fit points, MPO and LS of every curve: 17 of 21
-/// points used; left out 1 band-limited (tau 0.004 s), 3 beyond the eq. (1) bound (tau from
+/// points used; left out 1 band-limited (tau 0.004 s), 3 beyond the reliability bound (tau from
 /// 655.4 s)`.
 pub fn points_lines<C: Borrow<AllanVariance>>(
     report: &Report,
@@ -393,4 +408,35 @@ fn bias_lines(unit: &UnitSpec) -> Vec<String> {
         (!names.is_empty()).then(|| format!("B limits judged against {text}: {}", names.join(", ")))
     })
     .collect()
+}
+
+/// The fits' reliability bound in words: eq. (1)'s relative error for the Allan family,
+/// `1/sqrt(2 EDF)` for the total and Theo estimators (what the window calls the EDF bound).
+fn bound_text(estimator: allan_core::Estimator, max_error: f64) -> String {
+    use allan_core::Estimator as E;
+    let which = match estimator {
+        E::Total | E::ModifiedTotal | E::HadamardTotal | E::Theo1 | E::TheoBr | E::TheoH => {
+            "EDF bound 1/sqrt(2 EDF) <="
+        }
+        _ => "eq. (1) bound <=",
+    };
+    format!("{which} {} %", plain_digits(100.0 * max_error, 6))
+}
+
+/// The steps in force as set (the unit's, each run's own), then what each did to each
+/// curve (its log).
+fn steps_lines<C: Borrow<AllanVariance>>(unit: &UnitSpec, curves: &[Vec<C>]) -> Vec<String> {
+    use allan_core::preprocess::StepsText;
+    let mut out: Vec<String> = StepsText::of(&unit.preprocess)
+        .map(|t| format!("preprocess steps of every run: {t}"))
+        .into_iter()
+        .collect();
+    for (run, own) in unit.run_preprocess.iter().enumerate() {
+        if let Some(t) = StepsText::of(own) {
+            let name = crate::figure::run_label(&unit.runs[run], run);
+            out.push(format!("preprocess steps of {name}: {t}"));
+        }
+    }
+    out.extend(super::preprocess::unit_lines(unit, curves));
+    out
 }

@@ -92,7 +92,16 @@ pub(super) fn readout(c: &CurveInput<'_>, style: &PanelStyle) -> Vec<String> {
             number(tau)
         ));
         if let Some(b) = r.b_from_min {
-            out.push(format!("    B from it {}", q(allan_core::Term::B, b)));
+            // Where the fit resolves no flicker floor the minimum is only the deepest point
+            // reached: B from it is then an upper bound.
+            if fitted(fit, c.unit, allan_core::Term::B).is_some() {
+                out.push(format!("    B from it {}", q(allan_core::Term::B, b)));
+            } else {
+                out.push(format!(
+                    "    B from it ≤ {} (no flicker floor fitted: a bound)",
+                    q(allan_core::Term::B, b)
+                ));
+            }
         }
     }
     if let Some(n) = r.n_at_1s {

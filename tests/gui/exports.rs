@@ -46,6 +46,7 @@ fn every_export_states_the_steps_the_points_left_out_and_the_interval() {
         let text = std::fs::read_to_string(out(name)).unwrap();
         let has = |s: &str| assert!(text.contains(s), "{name} lacks {s:?}:\n{text}");
         // The spikes the fixture put in, replaced in both runs.
+        has("preprocess steps of every run: outliers = mad:6");
         has("preprocess r1.csv, G1: 4 outliers replaced (samples 2500, 7500, 12500, 17500)");
         has("preprocess r2.csv, G1: 4 outliers replaced (samples 2500, 7500, 12500, 17500)");
         has("sample interval 0.01 s, given in the unit file");

@@ -112,7 +112,7 @@ fn export_writes_the_table() {
     assert!(text.starts_with("# Allan Studio "), "{text}");
     assert!(text.contains("# estimator oavar, tau grid octave, intervals at 68.27 %\n"));
     assert!(text.contains(
-        "# fits MPO and LS, terms QNBKR, eq. (1) bound 0.1, all taus, band-limited points left out\n"
+        "# fits MPO and LS, terms QNBKR, eq. (1) bound <= 10 %, all taus, band-limited points left out\n"
     ));
     assert!(text.contains("# bootstrap 40 refits per fit\n"));
     let mut reader = csv::ReaderBuilder::new()

@@ -37,7 +37,13 @@ fn spectrum_csv_is_the_runs_own_psd() {
     command(&mut h, Command::ExportSpectrum(path.clone()));
     let text = std::fs::read_to_string(&path).unwrap();
     let notes: Vec<&str> = text.lines().filter(|l| l.starts_with('#')).collect();
-    assert!(notes[0].contains("FOG1"), "{}", notes[0]);
+    // What produced it first (the provenance of every export), then the view's own notes.
+    assert!(notes[0].starts_with("# Allan Studio "), "{}", notes[0]);
+    assert!(
+        notes.iter().any(|n| n.starts_with("# estimator oavar")),
+        "{notes:?}"
+    );
+    assert!(notes.iter().any(|n| n.contains("FOG1")), "{notes:?}");
     // The reference: the run read again, as rate in deg/s, its Welch PSD shown in deg/h.
     let s = &h.state().model.sources[0];
     let spec = &s.unit.spec;

@@ -99,20 +99,24 @@ pub fn figure_render(model: &Model, path: &Path) -> Result<Render, String> {
         _ => provenance::shown_sources(model),
     };
     let provenance = provenance::of_sources(sources)?;
-    fig.caption = provenance
-        .iter()
-        .map(|(name, p)| match provenance.len() {
-            1 => p.caption(),
-            _ => format!("{name}: {}", p.caption()),
-        })
-        .collect::<Vec<_>>()
-        .join(" | ");
     let o = model.settings.figure;
     let is_svg = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("svg"));
     Ok(Box::new(move || {
         fig.metadata = provenance::lines(&provenance)?;
+        fig.caption = provenance
+            .iter()
+            .map(|(name, p)| {
+                let c = p.caption_with_files()?;
+                Ok(if provenance.len() == 1 {
+                    c
+                } else {
+                    format!("{name}: {c}")
+                })
+            })
+            .collect::<Result<Vec<_>, String>>()?
+            .join(" | ");
         if is_svg {
             svg(&fig, &o).map(String::into_bytes)
         } else {

@@ -19,6 +19,10 @@ use super::*;
 /// How often a followed recording is looked at.
 pub const FOLLOW_EVERY: Duration = Duration::from_secs(2);
 
+/// How often once it has not grown for three looks (it is followed again at
+/// [`FOLLOW_EVERY`] as soon as it grows).
+pub const FOLLOW_IDLE_EVERY: Duration = Duration::from_secs(10);
+
 /// Growth of the record after which a followed unit's spectra and bootstrap uncertainties
 /// are made again (till then those of the shorter record are shown, said so in the panel).
 pub const REMAKE_GROWTH: f64 = 0.1;
@@ -181,7 +185,15 @@ impl Model {
             return; // no longer followed
         };
         f.stepping = false;
-        f.next = Instant::now() + FOLLOW_EVERY;
+        // A file that has not grown for a while is looked at less often (each look wakes
+        // the window for a frame): idle following costs next to nothing.
+        let quiet = f.last_growth.elapsed() > 3 * FOLLOW_EVERY;
+        f.next = Instant::now()
+            + if quiet {
+                FOLLOW_IDLE_EVERY
+            } else {
+                FOLLOW_EVERY
+            };
         let (unit, status) = match result {
             Ok(Some(update)) => update,
             Ok(None) | Err(WorkerError::Cancelled) => return,
@@ -205,6 +217,7 @@ impl Model {
         let samples = status.samples;
         f.status = Some(status);
         f.last_growth = Instant::now();
+        f.next = f.last_growth + FOLLOW_EVERY;
         let Some(i) = self.sources.iter().position(|s| s.id == id) else {
             return;
         };
@@ -336,10 +349,17 @@ impl Model {
             allan_core::fit::fit_curve(curve, &options).map_or(fit.coefficients, |f| f.coefficients)
         };
         f.unresolved.insert(c.channel, unresolved);
-        f.targets.insert(
-            c.channel,
-            target_status(&levels, samples, &targets, &options),
-        );
+        // A term the table's fit does not resolve (set to zero) has no target either,
+        // whatever the fit without the unresolved terms made of it: the table and its
+        // targets never contradict each other.
+        let mut status = target_status(&levels, samples, &targets, &options);
+        for t in &mut status {
+            if !fit.coefficients.get(t.term).is_some_and(|v| v > 0.0) {
+                t.now = None;
+                t.samples_needed = None;
+            }
+        }
+        f.targets.insert(c.channel, status);
     }
 
     /// The targets of every channel of every followed unit again (the targets changed).

@@ -26,7 +26,7 @@ impl FollowStrip {
             // No animation: a followed file is looked at every 2 s, and the window draws
             // then (an idle follow costs no frames in between).
             ui.label(RichText::new("following").strong().color(ui.visuals().warn_fg_color))
-                .on_hover_text("The file is read where it has grown every 2 s; the curves, fits, spectrum and table are of the record so far");
+                .on_hover_text("The file is read where it has grown every 2 s (every 10 s once it has not grown for 6 s); the curves, fits, spectrum and table are of the record so far");
             if ui
                 .small_button("stop following")
                                 .on_hover_text("Stop reading the file as it grows, and analyse every whole row written so far once more, as opening the file does")

@@ -79,3 +79,38 @@ pub fn ui(ui: &mut egui::Ui, s: &Source, method: FitMethod) {
     )
     .on_hover_text(tip);
 }
+
+/// The channels whose outlier step replaced more than 1 % of a run's samples: named on the
+/// state line in the warning colour (the Raw view shows where), so that a contaminated
+/// run's numbers never read as clean.
+pub fn contamination_ui(ui: &mut egui::Ui, s: &Source) {
+    let mut named: Vec<String> = Vec::new();
+    let mut tip = String::new();
+    for run in 0..s.runs() {
+        for channel in 0..s.channels() {
+            let Some(w) = s
+                .curve(run, channel)
+                .and_then(|c| c.preprocess.as_ref()?.outliers.as_ref()?.contamination())
+            else {
+                continue;
+            };
+            let name = &s.unit.spec.channels[channel].name;
+            if !named.contains(name) {
+                named.push(name.clone());
+            }
+            tip.push_str(&format!("{name}, {}: {w}\n", s.run_name(run)));
+        }
+    }
+    if named.is_empty() {
+        return;
+    }
+    crate::app::widgets::elided(
+        ui,
+        RichText::new(format!(
+            "· contamination (over 1 % replaced as outliers): {}",
+            named.join(", ")
+        ))
+        .color(ui.visuals().warn_fg_color),
+    )
+    .on_hover_text(tip.trim_end());
+}

@@ -56,6 +56,7 @@ impl ResultsPanel {
                 ui.set_min_height(LINE_H);
                 ui.strong(s.name());
                 crate::app::panels::results_state::state_ui(ui, model, s, &key);
+                crate::app::panels::left_out::contamination_ui(ui, s);
                 crate::app::panels::left_out::ui(ui, s, model.settings.fit.method);
             });
             match &s.report {
@@ -331,10 +332,14 @@ fn fitted_cells(e: &Entry, other: Option<&Entry>, provisional: bool) -> Vec<Cell
     });
     cells.push(match (e.limit, e.judged) {
         (Some(l), Some(j)) => (
-            RichText::new(format!("{} (σ min {})", sc.format_short(l), sc.format(j))),
+            RichText::new(format!("{} vs σ min {}", sc.format_short(l), sc.format(j))),
             Some(format!(
-                "The unit file gives this limit as the Allan deviation's minimum (B_definition = \"adev_min\"): the runs' measured minimum, {} on average, is judged against it, not the fitted B",
-                sc.format_short(j)
+                "This limit is a bias stability as datasheets give it, the Allan deviation's \
+                 minimum (the unit file's B_definition = \"adev_min\", or \"B limits judged on: \
+                 the σ minimum\" in the data panel): the runs' measured minimum, {} {} on \
+                 average, is judged against it, not the fitted B of the mean column",
+                sc.format(j),
+                sc.unit(e.unit)
             )),
         ),
         (l, _) => plain(l.map_or(String::new(), |l| sc.format_short(l))),

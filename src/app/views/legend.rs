@@ -49,17 +49,22 @@ pub fn legend_ui(
     // Folded where the legend is short, so that the curves' rows stay in view.
     let tall = ui.available_height() > 560.0;
     if let Some(name) = &drawn.decorated {
-        egui::CollapsingHeader::new(egui::RichText::new(format!("{name} ({method})")).strong())
-            .id_salt("legend-readout")
-            .default_open(true)
-            .show(ui, |ui| {
-                for line in &drawn.readout {
-                    // Numbers wrap, never cut.
-                    ui.add(
-                        egui::Label::new(egui::RichText::new(line).small().color(neutral)).wrap(),
-                    );
-                }
-            });
+        // The estimator named with the fit: the curves drawn are of it.
+        let estimator = curves
+            .iter()
+            .find(|c| c.id.is_some() && c.id == style.decorated)
+            .map_or(String::new(), |c| format!(", {}", c.curve.estimator));
+        egui::CollapsingHeader::new(
+            egui::RichText::new(format!("{name} ({method}{estimator})")).strong(),
+        )
+        .id_salt("legend-readout")
+        .default_open(true)
+        .show(ui, |ui| {
+            for line in &drawn.readout {
+                // Numbers wrap, never cut.
+                ui.add(egui::Label::new(egui::RichText::new(line).small().color(neutral)).wrap());
+            }
+        });
         ui.separator();
     }
     let other = other_method(style.method).label();
