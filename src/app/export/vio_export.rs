@@ -80,8 +80,9 @@ pub fn table_axis(
     })
 }
 
-/// The config text of the chosen curve's unit (else the first), as the settings say.
-pub fn imu_config_render(model: &Model) -> Result<Render, String> {
+/// The unit an IMU config is made of (the chosen curve's, else the first) with its three
+/// gyro and three accelerometer channels, or why there is none.
+pub fn imu_axes(model: &Model) -> Result<(&Source, Vec<usize>, Vec<usize>), String> {
     let s = model
         .chosen_source()
         .ok_or("nothing to export: open an IMU recording first")?;
@@ -98,6 +99,13 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
             a.len()
         ));
     }
+    Ok((s, g, a))
+}
+
+/// The config text of the chosen curve's unit (else the first), as the settings say.
+pub fn imu_config_render(model: &Model) -> Result<Render, String> {
+    let (s, g, a) = imu_axes(model)?;
+    let chans = &s.unit.spec.channels;
     let report = s.complete_report()?;
     let v = model.settings.vio;
     let runs: Vec<usize> = match v.runs {

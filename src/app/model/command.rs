@@ -371,11 +371,23 @@ impl UICommand {
 
     /// A menu entry for this command, with its shortcut; true when clicked.
     pub fn menu_button(self, ui: &mut egui::Ui) -> bool {
+        self.menu_button_if(ui, Ok(()))
+    }
+
+    /// [`Self::menu_button`], greyed with the reason when `can` is one (no file dialog
+    /// is opened for what cannot be written).
+    pub fn menu_button_if(self, ui: &mut egui::Ui, can: Result<(), String>) -> bool {
         let mut button = egui::Button::new(self.label());
         if let Some(s) = self.shortcut() {
             button = button.shortcut_text(ui.ctx().format_shortcut(&s));
         }
-        ui.add(button).on_hover_text(self.tooltip()).clicked()
+        match can {
+            Ok(()) => ui.add(button).on_hover_text(self.tooltip()).clicked(),
+            Err(why) => {
+                ui.add_enabled(false, button).on_disabled_hover_text(why);
+                false
+            }
+        }
     }
 
     /// The commands whose shortcut was pressed this frame (consumed).

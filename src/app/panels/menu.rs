@@ -51,7 +51,13 @@ impl MenuBar {
                     UICommand::ExportImuConfig,
                     UICommand::SaveSession,
                 ] {
-                    if c.menu_button(ui) {
+                    let can = match c {
+                        UICommand::ExportImuConfig => {
+                            crate::app::export::vio_export::imu_axes(model).map(|_| ())
+                        }
+                        _ => Ok(()),
+                    };
+                    if c.menu_button_if(ui, can) {
                         actions.push(c);
                     }
                 }
