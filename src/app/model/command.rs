@@ -136,9 +136,8 @@ pub enum Effect {
 }
 
 impl Command {
-    /// Whether it exports results that are computed (tables, curves, figures, reports,
-    /// IMU configs): it waits until nothing shown is still being computed, so that what
-    /// it writes is of the settings in force.
+    /// Whether it exports computed results (tables, curves, spectra, figures, reports, IMU
+    /// configs): it waits till nothing shown is computed, to write the settings in force.
     pub fn exports_results(&self) -> bool {
         matches!(
             self,
@@ -374,17 +373,17 @@ impl UICommand {
         self.menu_button_if(ui, Ok(()))
     }
 
-    /// [`Self::menu_button`], greyed with the reason when `can` is one (no file dialog
-    /// is opened for what cannot be written).
+    /// [`Self::menu_button`], greyed with the reason `can` gives (no dialog for no file).
     pub fn menu_button_if(self, ui: &mut egui::Ui, can: Result<(), String>) -> bool {
         let mut button = egui::Button::new(self.label());
         if let Some(s) = self.shortcut() {
             button = button.shortcut_text(ui.ctx().format_shortcut(&s));
         }
+        let r = ui.add_enabled(can.is_ok(), button);
         match can {
-            Ok(()) => ui.add(button).on_hover_text(self.tooltip()).clicked(),
+            Ok(()) => r.on_hover_text(self.tooltip()).clicked(),
             Err(why) => {
-                ui.add_enabled(false, button).on_disabled_hover_text(why);
+                r.on_disabled_hover_text(why);
                 false
             }
         }

@@ -9,6 +9,7 @@
 pub(crate) mod bags;
 pub mod command;
 pub mod follow;
+mod follow_targets;
 pub(crate) mod import;
 pub(crate) mod import_carry;
 pub mod import_spec;
