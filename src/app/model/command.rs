@@ -1,6 +1,5 @@
-//! What the user can do. [`UICommand`] is the one table of user actions (label, tooltip,
-//! shortcut) behind the menus, buttons and keys; [`Command`] is what changes the model,
-//! applied by `Model::apply` after a frame is drawn.
+//! What the user can do: [`UICommand`], the one table of actions (label, tooltip, shortcut)
+//! behind menus, buttons and keys; [`Command`], the model's changes, applied after a frame.
 
 use std::path::PathBuf;
 
