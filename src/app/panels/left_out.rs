@@ -107,7 +107,7 @@ pub fn contamination_ui(ui: &mut egui::Ui, s: &Source) {
     crate::app::widgets::elided(
         ui,
         RichText::new(format!(
-            "· contamination (over 1 % replaced as outliers): {}",
+            "· contamination: {} (over 1 % replaced as outliers)",
             named.join(", ")
         ))
         .color(ui.visuals().warn_fg_color),
