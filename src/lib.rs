@@ -1,7 +1,5 @@
 //! Allan Studio: Allan-variance noise analysis of gyros and accelerometers — the desktop
-//! application (`app`) and the command-line subcommands (`cli`).
+//! window (`app`). The subcommands live in `allan-cli`, what leaves the program (tables,
+//! figures, VIO configs) in `allan-report`.
 
 pub mod app;
-pub mod cli;
-pub mod export;
-pub mod figure;

@@ -15,7 +15,7 @@ mod widgets;
 
 use std::path::PathBuf;
 
-pub use crate::figure::number;
+pub use allan_report::figure::number;
 pub use model::Model;
 pub use model::command::{Command, CurveId, UICommand};
 use model::import_spec::SessionSource;

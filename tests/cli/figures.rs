@@ -8,9 +8,9 @@ use std::sync::OnceLock;
 use allan_core::AllanVariance;
 use allan_core::report::{Report, ReportOptions, analyze_unit, report_from_curves};
 use allan_core::unit::read_unit;
-use allan_studio::export::html::{HtmlOptions, RunFile, html_report};
-use allan_studio::export::provenance::Provenance;
-use allan_studio::figure::{Figure, FigureOptions, Quantity, channel_panel, curve_rgb, png, svg};
+use allan_report::figure::{Figure, FigureOptions, Quantity, channel_panel, curve_rgb, png, svg};
+use allan_report::html::{HtmlOptions, RunFile, html_report};
+use allan_report::provenance::Provenance;
 
 const UNIT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/sample_data/bins/unit.toml");
 

@@ -7,7 +7,7 @@ use crate::common::cli::{bag_data, run, run_ok, yaml_value};
 use allan_core::fit::FitOptions;
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{AnalysisOptions, SampleKind, analyze_samples};
-use allan_studio::export::vio::{Coefficient, axis_noise};
+use allan_report::vio::{Coefficient, axis_noise};
 
 /// `analyze` of the bag as JSON.
 fn analyze_json(path: &Path) -> serde_json::Value {

@@ -97,7 +97,7 @@ fn the_imu_config_export_matches_the_cli() {
     settle(&mut h);
     let dir = tempfile::tempdir().unwrap();
     let mut vio = h.state().model.settings.vio;
-    vio.target = allan_studio::export::vio::Target::OpenVins;
+    vio.target = allan_report::vio::Target::OpenVins;
     command(&mut h, Command::SetVio(vio));
     let path = dir.path().join("kalibr_imu_chain.yaml");
     command(&mut h, Command::ExportImuConfig(path.clone()));

@@ -81,7 +81,7 @@ fn switching_mpo_to_ls_changes_the_table() {
     let u = ls.uncertainty.unwrap();
     // The row's scale is that of the measured values.
     let measured = ls.mean.max(ls.per_run[0]).max(ls.per_run[1]);
-    let shown = allan_studio::export::RowScale::new(measured, ls.mean, Some(u));
+    let shown = allan_report::RowScale::new(measured, ls.mean, Some(u));
     // A fit that misses its points is marked "!" (LS on MA1's quantization-dominated curve).
     let mark = if ls.misses_points() { " !" } else { "" };
     h.get_by_label(&format!(

@@ -47,7 +47,7 @@ pub fn emit(
     inputs: &[std::path::PathBuf],
 ) -> anyhow::Result<()> {
     if let Some(p) = path {
-        Ok(crate::atomic::write_atomic(p, bytes, inputs)?)
+        Ok(allan_report::write_atomic(p, bytes, inputs)?)
     } else {
         use std::io::Write;
         let mut out = std::io::stdout().lock();

@@ -1,17 +1,24 @@
-//! The command line's analyses that need no window, shared by the `allan-studio` binary
-//! and the Python package: the `analyze` arguments and how they read, analyse and fit
-//! files; its JSON and text outputs; `spectrum`, `plan`, `topics` and `--follow`; the
-//! text of preprocessing logs; atomic file writing.
+//! The command line of Allan Studio, every subcommand: `analyze` (how it reads, analyses
+//! and fits files; its JSON contract and text outputs; `--follow`), `report`,
+//! `imu-config`, `spectrum`, `dynamic`, `plan`, `topics`, `simulate` and `sample-unit`;
+//! the preprocessing flags. Shared by the `allan-studio` binary (which adds the window)
+//! and the Python package. Tables, figures and atomic writing come from `allan-report`.
 
 pub mod analyze;
 pub mod analyze_json;
 pub mod args;
-pub mod atomic;
+mod command;
+pub mod dynamic;
 pub mod follow;
+pub mod imu_config;
 pub mod output;
 pub mod plan;
 pub mod preprocess_args;
-pub mod preprocess_text;
 pub mod readout_json;
+pub mod report;
+pub mod sample_unit;
+pub mod simulate;
 pub mod spectrum;
 pub mod topics;
+
+pub use command::{Command, run};

@@ -161,7 +161,7 @@ fn header(r: &ChannelResult) -> String {
         r.name,
         r.samples,
         r.curve.kind,
-        crate::preprocess_text::plain_digits(r.curve.dt_s, 12),
+        allan_report::preprocess_text::plain_digits(r.curve.dt_s, 12),
         r.curve.estimator,
         r.fit.method.as_str().to_uppercase(),
         r.fit.terms,

@@ -8,7 +8,7 @@ use allan_core::preprocess::{
 };
 use clap::Args;
 
-use crate::preprocess_text::{DRIFT_NOTE, drift_units, line, plain, temperature_unit};
+use allan_report::preprocess_text::{DRIFT_NOTE, drift_units, line, plain, temperature_unit};
 use serde::Serialize;
 
 #[derive(Debug, Clone, Default, Args)]

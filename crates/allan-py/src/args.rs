@@ -44,7 +44,7 @@ const NOT_HERE: [(&str, &str); 7] = [
 ];
 
 /// One path (str, bytes or os.PathLike) as the OS spells it.
-fn path_of(p: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+pub fn path_of(p: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
     let os = p.py().import("os")?;
     os.call_method1("fsdecode", (p,))
         .and_then(|s| s.extract::<PathBuf>())

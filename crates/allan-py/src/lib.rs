@@ -2,7 +2,7 @@
 //!
 //! The variance curve of NumPy samples and its fit ([`curve`]), whole files analysed as
 //! `allan-studio analyze` and `spectrum` do, their samples read ([`files`]), and record
-//! lengths planned ([`plan`]). The computations run with the GIL released. Arguments that
+//! lengths planned ([`plan`]), a unit's report and figure ([`report`]). The computations run with the GIL released. Arguments that
 //! are not understood raise `ValueError`; a file that cannot be read or analysed raises
 //! [`errors::DataError`] (an `OSError`) with the engine's message, which names the file
 //! and the line, topic or column.
@@ -12,6 +12,7 @@ mod curve;
 mod errors;
 mod files;
 mod plan;
+mod report;
 
 use pyo3::prelude::*;
 
@@ -19,7 +20,8 @@ use pyo3::prelude::*;
 ///
 /// allan_variance(x, dt, ...) and fit(curve, ...) on NumPy arrays; analyze(path,
 /// **options), spectrum(path, **options) and read(path, **options) of files with the
-/// CLI's options as keywords; plan(dt, ...) of a record length. Bad arguments raise
+/// CLI's options as keywords; plan(dt, ...) of a record length; report(unit_file, ...) and
+/// figure(unit_file, ...) of a unit. Bad arguments raise
 /// ValueError, bad files DataError (an OSError); doubts about a result are
 /// AnalysisWarning warnings, what was read and done goes to the 'allan_studio' logger.
 #[pymodule]
@@ -38,5 +40,7 @@ fn allan_studio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(files::spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(files::read, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(report::report, m)?)?;
+    m.add_function(wrap_pyfunction!(report::figure, m)?)?;
     Ok(())
 }

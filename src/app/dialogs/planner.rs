@@ -9,7 +9,7 @@ use allan_core::{Coefficients, Term};
 use crate::app::model::Model;
 use crate::app::model::command::Command;
 use crate::app::widgets::NumberField;
-use crate::figure::number;
+use allan_report::figure::number;
 
 /// The window and its targets (relative standard uncertainty per term; `None`: no target).
 pub struct PlannerWindow {

@@ -13,8 +13,8 @@ use crate::app::model::jobs::Render;
 use crate::app::model::settings::{View, other_method};
 use crate::app::plot::drawn::panel;
 use crate::app::views::curves::{drawn_curves, plot_style, shown_ids};
-use crate::export::html::{HtmlOptions, RunFile, html_report};
-use crate::figure::{Figure, FigurePanel, png, svg};
+use allan_report::figure::{Figure, FigurePanel, png, svg};
+use allan_report::html::{HtmlOptions, RunFile, html_report};
 
 /// The panel of `ids` drawn as the window draws them (`decorated` gets the term lines and
 /// tangents when `marks`).

@@ -22,9 +22,9 @@ use crate::app::model::Model;
 use crate::app::model::command::Command;
 use crate::app::model::jobs::Render;
 use crate::app::model::session::session_text;
-use crate::export::curves::{CurveRows, curves_csv};
-use crate::export::provenance::Provenance;
-use crate::export::{Style, long, paper};
+use allan_report::curves::{CurveRows, curves_csv};
+use allan_report::provenance::Provenance;
+use allan_report::{Style, long, paper};
 
 /// The file `command` exports and the work that makes its bytes, gathered from `model`;
 /// `None` when `command` is no export.
@@ -58,7 +58,7 @@ pub fn gather(model: &Model, command: &Command) -> Option<(PathBuf, Result<Rende
                 let s = model.chosen_source().ok_or("nothing to export")?;
                 let provenance = provenance::of_source(s)?;
                 Ok(Box::new(move || {
-                    Ok(crate::export::with_comments(&provenance.lines()?, &csv).into_bytes())
+                    Ok(allan_report::with_comments(&provenance.lines()?, &csv).into_bytes())
                 }) as Render)
             });
             (path.clone(), render)

@@ -6,7 +6,7 @@
 use crate::app::model::Model;
 use crate::app::model::import_spec::Interval;
 use crate::app::model::source::Source;
-use crate::export::provenance::{IntervalSource, Provenance};
+use allan_report::provenance::{IntervalSource, Provenance};
 
 /// The description of `s`'s table and curves, or why there is none yet.
 pub fn of_source(s: &Source) -> Result<Provenance, String> {

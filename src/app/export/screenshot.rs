@@ -1,6 +1,6 @@
 //! The screenshot of the window for `--screenshot PATH`: the whole window once the analysis
 //! is shown, then the window closes. (Figures are drawn for print, not screenshots: see
-//! `crate::figure`.)
+//! `allan_report::figure`.)
 
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, PoisonError};
@@ -36,7 +36,7 @@ impl Screenshot {
             if let Some(path) = self.window_png.take() {
                 // Written here, not on the worker: the window closes right after.
                 let written = png_bytes(&image).and_then(|b| {
-                    crate::export::write_atomic(&path, &b, &model.inputs())
+                    allan_report::write_atomic(&path, &b, &model.inputs())
                         .map_err(|e| e.to_string())
                 });
                 if let Err(e) = written {

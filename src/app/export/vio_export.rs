@@ -14,7 +14,7 @@ use crate::app::model::Model;
 use crate::app::model::jobs::Render;
 use crate::app::model::settings::VioRuns;
 use crate::app::model::source::Source;
-use crate::export::vio::{AxisNoise, Coefficient, ImuNoise, config_text};
+use allan_report::vio::{AxisNoise, Coefficient, ImuNoise, config_text};
 
 /// Multiplies a coefficient of a rate in `unit` into SI (rad/s or m/s^2 based).
 fn si_factor(unit: &RateUnit) -> f64 {

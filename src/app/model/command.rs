@@ -105,7 +105,7 @@ pub enum Command {
     /// Write the one-file HTML report of the chosen curve's unit.
     ExportReport(PathBuf),
     /// Size and resolution of exported figures.
-    SetFigure(crate::figure::FigureOptions),
+    SetFigure(allan_report::figure::FigureOptions),
     /// Write the IMU noise block of a VIO config (the target of the settings).
     ExportImuConfig(PathBuf),
     /// The IMU config export's settings.

@@ -342,7 +342,7 @@ impl Model {
         let (target, inputs) = (path.clone(), self.inputs());
         self.jobs.export(path, move || {
             let bytes = render().map_err(WorkerError::job)?;
-            crate::export::write_atomic(&target, &bytes, &inputs).map_err(|e| WorkerError::Job {
+            allan_report::write_atomic(&target, &bytes, &inputs).map_err(|e| WorkerError::Job {
                 message: e.to_string(),
                 file: Some(target.clone()),
             })

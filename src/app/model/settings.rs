@@ -9,12 +9,12 @@ use allan_core::units::{RateUnit, SensorKind};
 use allan_core::{AnalysisOptions, Estimator, TauGrid};
 use serde::{Deserialize, Serialize};
 
-use crate::export::vio::{Axes, Target};
-use crate::figure::FigureOptions;
+use allan_report::figure::FigureOptions;
+use allan_report::vio::{Axes, Target};
 
 pub use crate::app::model::rate::Rate;
 use crate::app::model::source::ReportKey;
-pub use crate::figure::Quantity;
+pub use allan_report::figure::Quantity;
 
 /// Recent files kept.
 const RECENT: usize = 10;

@@ -340,7 +340,7 @@ impl Source {
 
     /// A short name of a run: its file name without `.gz`, `.csv`, `.txt` or `.dat`.
     pub fn run_name(&self, run: usize) -> String {
-        crate::figure::run_label(&self.unit.spec.runs[run], run)
+        allan_report::figure::run_label(&self.unit.spec.runs[run], run)
     }
 
     /// The report, when one is computed and did not fail (its uncertainties may still be

@@ -5,8 +5,8 @@ use crate::app::model::command::{Command, UICommand};
 use crate::app::model::settings::Rate;
 use crate::app::model::settings::{VioRuns, VioSettings};
 use crate::app::widgets::NumberField;
-use crate::export::vio::{Axes, Target};
-use crate::figure::FigureOptions;
+use allan_report::figure::FigureOptions;
+use allan_report::vio::{Axes, Target};
 
 #[derive(Default)]
 pub struct MenuBar;

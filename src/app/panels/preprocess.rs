@@ -191,7 +191,7 @@ fn log_ui(ui: &mut egui::Ui, model: &Model, id: crate::app::model::command::Curv
     let lines = curve
         .preprocess
         .as_ref()
-        .map(|log| crate::export::preprocess::steps(log, &spec.unit.label))
+        .map(|log| allan_report::preprocess_text::steps(log, &spec.unit.label))
         .unwrap_or_default();
     if lines.is_empty() {
         ui.label(egui::RichText::new("analysed as read").weak());

@@ -12,8 +12,8 @@ use egui_extras::{Column, TableBuilder};
 use crate::app::model::Model;
 use crate::app::model::command::Command;
 use crate::app::model::source::Source;
-use crate::export::RowScale;
-use crate::export::tables::find;
+use allan_report::RowScale;
+use allan_report::tables::find;
 
 const PASS: Color32 = Color32::from_rgb(0x3c, 0xa0, 0x50);
 const FAIL: Color32 = Color32::from_rgb(0xe0, 0x40, 0x40);

@@ -144,7 +144,7 @@ pub fn decade_label(mark: GridMark) -> String {
             _ => format!("{digit}e{n}"),
         };
     }
-    crate::figure::decade_text(mark.value)
+    allan_report::figure::decade_text(mark.value)
 }
 
 /// Tick marks of a linear axis (the residuals): about five, at least 24 points apart, at
@@ -160,7 +160,7 @@ pub fn linear_marks(input: GridInput) -> Vec<GridMark> {
     }
     let span = hi - lo;
     let raw = (span / 5.0).max(24.0 * input.base_step_size.max(1e-12) / GRID_SPACING_MIN);
-    let step = crate::figure::nice_step(raw);
+    let step = allan_report::figure::nice_step(raw);
     // Whole multiples of the step (no summed rounding: 0 is 0, never -1e-17).
     let (first, last) = ((lo / step).ceil() as i64, (hi / step).floor() as i64);
     (first..=last)

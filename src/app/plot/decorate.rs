@@ -5,8 +5,8 @@
 use egui::Color32;
 use egui_plot::{Line, LineStyle, PlotPoint};
 
-use crate::figure::labels::{Placer, text_size};
-use crate::figure::{MarkKind, Panel};
+use allan_report::figure::labels::{Placer, text_size};
+use allan_report::figure::{MarkKind, Panel};
 
 /// Text height of `egui_plot`'s labels (points): the model's label offsets are in these.
 const LINE_H: f32 = 16.0;

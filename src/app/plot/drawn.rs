@@ -9,7 +9,7 @@ use egui::Color32;
 use crate::app::model::command::CurveId;
 use crate::app::model::settings::{Quantity, other_method};
 use crate::app::model::source::MethodFits;
-use crate::figure::{CurveInput, Panel, PanelStyle};
+use allan_report::figure::{CurveInput, Panel, PanelStyle};
 
 /// One curve as drawn.
 pub struct PlotCurve<'a> {

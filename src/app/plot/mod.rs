@@ -18,7 +18,7 @@ use crate::app::plot::axes::log_log;
 use crate::app::plot::colors::term_color;
 use crate::app::plot::drawn::{PlotCurve, PlotStyle};
 use crate::app::plot::limits::AxisLimits;
-use crate::figure::{Panel, Trace};
+use allan_report::figure::{Panel, Trace};
 
 /// What the user did on the plot.
 pub struct PlotOutput {

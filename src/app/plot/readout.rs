@@ -6,7 +6,7 @@ use egui_plot::{PlotPoint, PlotTransform};
 
 use crate::app::model::settings::Quantity;
 use crate::app::plot::drawn::{PlotCurve, PlotStyle};
-use crate::figure::number;
+use allan_report::figure::number;
 
 /// Shows the nearest measured point (within 24 px of the pointer) of any curve: tau, m,
 /// the value, its interval, the eq. (1) error and the residual of the drawn fit.

@@ -8,7 +8,7 @@ use crate::app::plot::axes::{
     decade_label, decade_marks_x, linear_label, linear_marks, zoom_on_wheel,
 };
 use crate::app::plot::drawn::Y_AXIS_WIDTH;
-use crate::figure::Panel;
+use allan_report::figure::Panel;
 
 pub fn residuals_plot(ui: &mut egui::Ui, link: &str, panel: &Panel, height: f32, reset: bool) {
     let link = egui::Id::unique(("plot-link", link));

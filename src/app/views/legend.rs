@@ -8,8 +8,8 @@ use crate::app::model::settings::other_method;
 use crate::app::plot::colors::term_color;
 use crate::app::plot::drawn::{PlotCurve, PlotStyle};
 use crate::app::widgets;
-use crate::figure::Panel;
-use crate::figure::key::{Key, legend_key};
+use allan_report::figure::Panel;
+use allan_report::figure::key::{Key, legend_key};
 
 /// Why a channel asked to be drawn as its mean has none (its runs are drawn instead).
 pub fn mean_notes(model: &Model, ids: &[CurveId]) -> Vec<String> {

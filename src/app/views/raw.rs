@@ -88,7 +88,7 @@ impl RawView {
             contamination = o.warning();
         }
         if let Some(t) = log.and_then(|l| l.temperature.as_ref()) {
-            notes.push(crate::export::preprocess::temperature_text(
+            notes.push(allan_report::preprocess_text::temperature_text(
                 t,
                 &spec.unit.label,
             ));

@@ -12,7 +12,7 @@ use crate::app::model::Model;
 use crate::app::model::command::Command;
 use crate::app::plot::axes::log_log;
 use crate::app::plot::colors::term_color;
-use crate::figure::number;
+use allan_report::figure::number;
 
 #[derive(Default)]
 pub struct SpectrumView;
@@ -118,7 +118,7 @@ pub fn export_text(model: &Model) -> Result<String, String> {
         sel.method,
     ));
     let psd: Vec<f64> = sel.view.psd.psd.iter().map(|s| s * sel.view.k2).collect();
-    Ok(crate::export::spectrum::spectrum_csv(
+    Ok(allan_report::spectrum::spectrum_csv(
         &sel.view.psd.freq_hz,
         &psd,
         &sel.view.shown.label,

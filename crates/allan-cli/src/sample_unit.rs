@@ -112,7 +112,7 @@ pub fn run(a: &SampleUnitArgs) -> anyhow::Result<()> {
         }
         let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
         gz.write_all(text.as_bytes())?;
-        crate::export::write_atomic(&a.dir.join(format!("run{run}.csv.gz")), &gz.finish()?, &[])?;
+        allan_report::write_atomic(&a.dir.join(format!("run{run}.csv.gz")), &gz.finish()?, &[])?;
     }
     let mut toml = format!(
         "# Synthetic strapdown unit, written by `allan-studio sample-unit` ({} min runs at 250 Hz).\n\
@@ -131,6 +131,6 @@ pub fn run(a: &SampleUnitArgs) -> anyhow::Result<()> {
             c.name, c.name, c.code
         ));
     }
-    crate::export::write_atomic(&a.dir.join("unit.toml"), toml.as_bytes(), &[])?;
+    allan_report::write_atomic(&a.dir.join("unit.toml"), toml.as_bytes(), &[])?;
     Ok(())
 }

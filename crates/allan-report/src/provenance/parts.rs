@@ -10,7 +10,7 @@ use allan_core::fit::{Fit, FitOptions, LeftOut as Why, left_out};
 use allan_core::report::Report;
 use allan_core::unit::UnitSpec;
 
-use crate::export::preprocess::plain_digits;
+use crate::preprocess_text::plain_digits;
 
 /// The files `path` stands for: itself, or for a directory (a ROS 2 bag, an MCAP folder)
 /// the files in it, sorted.
@@ -201,6 +201,6 @@ pub(super) fn steps_lines<C: Borrow<AllanVariance>>(
             out.push(format!("preprocess steps of {name}: {t}"));
         }
     }
-    out.extend(crate::export::preprocess::unit_lines(unit, curves));
+    out.extend(crate::preprocess_text::unit_lines(unit, curves));
     out
 }

@@ -343,12 +343,12 @@ where
 {
     let to = |q: [f64; 2]| {
         let (x, y) = chart.backend_coord(&(q[0], q[1]));
-        egui::pos2(x as f32, y as f32)
+        emath::pos2(x as f32, y as f32)
     };
     let (xr, yr) = chart.plotting_area().get_pixel_range();
-    let area = egui::Rect::from_min_max(
-        egui::pos2(xr.start as f32, yr.start as f32),
-        egui::pos2(xr.end as f32, yr.end as f32),
+    let area = emath::Rect::from_min_max(
+        emath::pos2(xr.start as f32, yr.start as f32),
+        emath::pos2(xr.end as f32, yr.end as f32),
     );
     let (cx, cy) = cell.get_base_pixel();
     let mut placer = Placer::new(
@@ -363,14 +363,14 @@ where
             .estimate_text_size(&m.text, &font.clone().into_text_style(cell))
             .map_err(err)?;
         // 12 % wider than set in Ubuntu Light: an SVG viewer without it sets a wider font.
-        let size = egui::vec2(
+        let size = emath::vec2(
             tw as f32 * 1.12 + s.px(3.0) as f32,
             th as f32 + s.px(1.5) as f32,
         );
-        let centres: Vec<egui::Pos2> = m
+        let centres: Vec<emath::Pos2> = m
             .candidates
             .iter()
-            .map(|&(q, dy)| to(q) + egui::vec2(0.0, dy * line_h))
+            .map(|&(q, dy)| to(q) + emath::vec2(0.0, dy * line_h))
             .collect();
         let Some(r) = placer.place(size, &centres) else {
             continue;

@@ -1,43 +1,8 @@
-//! Command-line subcommands.
+//! The subcommand table: every subcommand and the function that runs it.
 
-mod dynamic;
-mod imu_config;
-mod report;
-mod sample_unit;
-mod simulate;
+use clap::Subcommand;
 
-// The subcommands and pieces that need no window live in `allan-cli` (shared with the
-// Python package).
-use allan_cli::{analyze, args, output, plan, preprocess_args, spectrum, topics};
-
-use clap::{Parser, Subcommand};
-
-#[derive(Debug, Parser)]
-#[command(
-    name = "allan-studio",
-    version,
-    about = "Allan-variance noise analysis of gyros and accelerometers"
-)]
-#[command(args_conflicts_with_subcommands = true)]
-pub struct Cli {
-    #[command(subcommand)]
-    pub command: Option<Command>,
-    /// Data files or unit files (.toml) to open in the window; none opens the bundled
-    /// sample unit.
-    pub files: Vec<std::path::PathBuf>,
-    /// A recording a logger is still writing, to follow in the window: the import dialog
-    /// opens on it, then its curves, fits, spectrum and table update as rows arrive.
-    #[arg(long, value_name = "PATH")]
-    pub follow: Option<std::path::PathBuf>,
-    /// Writes a PNG of the window once the analysis is shown, then exits (smoke tests,
-    /// README figures).
-    #[arg(long, value_name = "PATH")]
-    pub screenshot: Option<std::path::PathBuf>,
-    /// Prints to stderr when, after launch, the window first drew itself, the first shown
-    /// curve with its fit, every shown curve with its fit, and the report table.
-    #[arg(long)]
-    pub timing: bool,
-}
+use crate::{analyze, dynamic, imu_config, plan, report, sample_unit, simulate, spectrum, topics};
 
 #[derive(Debug, Subcommand)]
 pub enum Command {

@@ -17,7 +17,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = 1 << 18)]
     samples: usize,
     #[command(flatten)]
-    levels: super::args::Levels,
+    levels: crate::args::Levels,
     /// Constant rate added to every sample (u/s), e.g. the Earth rate seen by a gyro.
     #[arg(long, default_value_t = 0.0)]
     bias: f64,
@@ -157,5 +157,5 @@ pub fn run(a: &SimulateArgs) -> anyhow::Result<()> {
         w.write_record(&row)?;
     }
     let out = String::from_utf8(w.into_inner()?)?;
-    super::args::emit(out.as_bytes(), a.output.as_deref(), &[])
+    crate::args::emit(out.as_bytes(), a.output.as_deref(), &[])
 }

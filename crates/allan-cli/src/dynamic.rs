@@ -9,17 +9,17 @@ use anyhow::{Context, bail};
 use clap::Args;
 use serde::Serialize;
 
-use super::analyze::{AnalyzeArgs, Format, analyze_files};
-use super::output::ChannelResult;
+use crate::analyze::{AnalyzeArgs, Format, analyze_files};
+use crate::output::ChannelResult;
 
 #[derive(Debug, Args)]
 pub struct DynamicArgs {
     /// Length of the sliding window: a time (30min, 600s) or samples (50000samples);
     /// default an eighth of the run.
-    #[arg(long, value_parser = super::args::parse_from_str::<Span>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<Span>)]
     pub window: Option<Span>,
     /// How far the window moves each time, as --window; default a quarter of the window.
-    #[arg(long, value_parser = super::args::parse_from_str::<Span>)]
+    #[arg(long, value_parser = crate::args::parse_from_str::<Span>)]
     pub step: Option<Span>,
     #[command(flatten)]
     pub analyze: AnalyzeArgs,
@@ -38,7 +38,7 @@ struct JsonChannel<'a> {
     windows: Vec<JsonWindow>,
     halves: JsonHalves,
     #[serde(skip_serializing_if = "Option::is_none")]
-    preprocess: Option<super::preprocess_args::JsonPreprocess>,
+    preprocess: Option<crate::preprocess_args::JsonPreprocess>,
 }
 
 #[derive(Serialize)]
@@ -74,7 +74,7 @@ pub fn run(a: &DynamicArgs) -> anyhow::Result<()> {
     if !matches!(format, Format::Json | Format::Csv) {
         bail!("dynamic writes --format json or csv");
     }
-    let results = analyze_files(args, true, &super::analyze::to_stderr)?;
+    let results = analyze_files(args, true, &crate::analyze::to_stderr)?;
     let options = allan_core::AnalysisOptions {
         estimator: args.estimator,
         grid: args.taus.clone(),
@@ -110,7 +110,7 @@ pub fn run(a: &DynamicArgs) -> anyhow::Result<()> {
         Format::Csv => csv(&results, &maps),
         _ => json(&results, &maps)?,
     };
-    super::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
+    crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
 fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
@@ -124,7 +124,7 @@ fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
                 file: &r.file,
                 name: &r.name,
                 dt,
-                rate_unit: super::output::rate_label(r.unit.as_ref()),
+                rate_unit: crate::output::rate_label(r.unit.as_ref()),
                 window_s: m.window as f64 * dt,
                 step_s: m.step as f64 * dt,
                 windows: m
@@ -147,11 +147,11 @@ fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    super::output::channels_json(channels)
+    crate::output::channels_json(channels)
 }
 
 fn csv(results: &[ChannelResult], maps: &[Map]) -> String {
-    let mut s = super::preprocess_args::comment_lines(results, "# ");
+    let mut s = crate::preprocess_args::comment_lines(results, "# ");
     for (r, m) in results.iter().zip(maps) {
         s.push_str(&format!(
             "# {} '{}': {}\n",

@@ -2,7 +2,7 @@
 //! label offers candidate places in order of preference, and takes the first that stays in
 //! the plot and clear of the labels already placed — off the data points too, where it can.
 
-use egui::{Pos2, Rect, Vec2};
+use emath::{Pos2, Rect, Vec2};
 
 /// Label size estimate for `egui_plot`'s text (the body font): width per character, height.
 pub fn text_size(text: &str) -> Vec2 {

@@ -20,8 +20,8 @@ mod parts;
 pub use parts::points_lines;
 use parts::{CAPTION_STEPS, bias_lines, bound_text, files_of, steps_lines};
 
-use crate::export::html::RunFile;
-use crate::export::preprocess::plain_digits;
+use crate::html::RunFile;
+use crate::preprocess_text::plain_digits;
 
 /// Where the runs' sample interval came from.
 #[derive(Debug, Clone, Copy, PartialEq)]

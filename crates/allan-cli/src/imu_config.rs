@@ -15,7 +15,7 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 
-use crate::export::vio::{Axes, AxisNoise, Coefficient, ImuNoise, Target, axis_noise, config_text};
+use allan_report::vio::{Axes, AxisNoise, Coefficient, ImuNoise, Target, axis_noise, config_text};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum TargetArg {
@@ -55,7 +55,7 @@ pub struct ImuConfigArgs {
     #[arg(long)]
     ignore_gaps: bool,
     #[command(flatten)]
-    preprocess: super::preprocess_args::PreprocessArgs,
+    preprocess: crate::preprocess_args::PreprocessArgs,
     /// Write there (atomically) instead of stdout.
     #[arg(long, short)]
     output: Option<PathBuf>,
@@ -66,7 +66,7 @@ fn recording(
     path: &Path,
     a: &ImuConfigArgs,
 ) -> anyhow::Result<([AxisNoise; 6], f64, Option<String>)> {
-    let format = super::args::input_format(path, a.topic.as_deref(), None)?;
+    let format = crate::args::input_format(path, a.topic.as_deref(), None)?;
     let text = TextOptions {
         ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
         temperature_column: a.preprocess.temperature_column.clone(),
@@ -109,11 +109,11 @@ fn recording(
                 .map_err(anyhow::Error::from)
                 .inspect(|curve| {
                     if let Some(log) = &curve.preprocess {
-                        let unit = allan_cli::analyze::bag_unit(&name);
+                        let unit = crate::analyze::bag_unit(&name);
                         eprintln!(
                             "allan-studio: {}: {name}: {}",
                             path.display(),
-                            crate::export::preprocess::line(log, unit)
+                            allan_report::preprocess_text::line(log, unit)
                         );
                     }
                 })
@@ -185,5 +185,5 @@ pub fn run(a: &ImuConfigArgs) -> anyhow::Result<()> {
     for w in &warnings {
         eprintln!("allan-studio: warning: {w}");
     }
-    super::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
+    crate::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
 }

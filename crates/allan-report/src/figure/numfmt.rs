@@ -1,4 +1,4 @@
-//! Readouts: four significant digits (the tables round by `crate::export::rounding`).
+//! Readouts: four significant digits (the tables round by `crate::rounding`).
 
 /// A value for readouts: 4 significant digits, exponent form when needed.
 pub fn number(v: f64) -> String {
