@@ -198,7 +198,7 @@ pub fn analyze_files(
     let settings = Settings::of(a)?;
     let mut results = Vec::new();
     for path in &a.files {
-        results.extend(analyze_file(a, path, &settings, with_rate, report)?);
+        results.extend(analyze_file(path, &settings, with_rate, report)?);
     }
     Ok(results)
 }
@@ -212,8 +212,28 @@ pub fn bag_unit(channel: &str) -> &'static str {
     }
 }
 
-/// How the arguments read files, analyse and fit them.
+/// How a file's channels are read: which, at what interval, as what samples.
+#[derive(Debug, Clone)]
+pub struct ReadSettings {
+    /// The sample interval given (s); `None`: from the time column or the stamps.
+    pub dt_s: Option<f64>,
+    pub input: SampleKind,
+    /// Columns by header name or 1-based index (empty: all).
+    pub columns: Vec<String>,
+    /// Physical units per code.
+    pub scale: f64,
+    /// The rate unit of the scaled samples (a bag's are SI whatever this says).
+    pub unit: Option<RateUnit>,
+    pub binary: Option<BinaryFormat>,
+    /// The `sensor_msgs/Imu` topic of a bag (default: its only one).
+    pub topic: Option<String>,
+}
+
+/// How files are read, analysed and fitted: what every front end (the CLI's arguments,
+/// Python's keywords, `imu-config`) turns its options into, once checked.
+#[derive(Debug, Clone)]
 pub struct Settings {
+    pub read: ReadSettings,
     pub text: TextOptions,
     pub analysis: AnalysisOptions,
     pub fit: FitOptions,
@@ -273,6 +293,15 @@ impl Settings {
             confidence: Some(a.confidence),
         };
         Ok(Self {
+            read: ReadSettings {
+                dt_s: a.dt,
+                input: a.input,
+                columns: a.columns.clone(),
+                scale: a.scale,
+                unit: a.unit.clone(),
+                binary: a.binary,
+                topic: a.topic.clone(),
+            },
             text,
             analysis: options,
             fit: fit_options,
@@ -282,15 +311,16 @@ impl Settings {
     }
 }
 
-/// Every channel of the file at `path`, analysed and fitted as `a` asks; notes to `report`.
+/// Every channel of the file at `path`, analysed and fitted as `settings` ask; notes to
+/// `report`.
 pub fn analyze_file(
-    a: &AnalyzeArgs,
     path: &std::path::Path,
     settings: &Settings,
     with_rate: bool,
     report: Report<'_>,
 ) -> anyhow::Result<Vec<ChannelResult>> {
     let Settings {
+        read: a,
         text,
         analysis: options,
         fit: fit_options,
@@ -312,11 +342,12 @@ pub fn analyze_file(
         for note in &table.notes {
             report(format!("{file}: {note}"));
         }
-        let (dt, _) = sample_interval(a.dt, &table, None)?;
+        let (dt, _) = sample_interval(a.dt_s, &table, None)?;
         let allan_core::load::Table {
             columns,
             gaps,
             temperature,
+            topic,
             ..
         } = table;
         let (gaps, temperature) = (&gaps, temperature.as_ref());
@@ -368,6 +399,7 @@ pub fn analyze_file(
             }
             Ok(ChannelResult {
                 file: file.clone(),
+                topic: topic.clone(),
                 name: col.name,
                 // The samples analysed (the preprocessing log has those read).
                 samples: preprocess

@@ -160,7 +160,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         whole_lines: !ends_a_line(path),
         ..settings
     };
-    let results = analyze_file(a, path, &settings, false, &crate::analyze::to_stderr)?;
+    let results = analyze_file(path, &settings, false, &crate::analyze::to_stderr)?;
     let samples = results.first().map_or(0, |r| r.samples);
     let dt = results.first().map_or(f64::NAN, |r| r.curve.dt_s);
     let status = results
@@ -238,6 +238,7 @@ fn results_now(
             let fit: Fit = followed.fit(&curve, &settings.fit, samples)?.clone();
             Ok(ChannelResult {
                 file: file.clone(),
+                topic: None,
                 name,
                 samples,
                 curve,

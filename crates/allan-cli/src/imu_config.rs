@@ -8,12 +8,13 @@ use std::path::{Path, PathBuf};
 use allan_core::confidence::ONE_SIGMA;
 use allan_core::fit::FitOptions;
 use allan_core::load::bag::CHANNELS;
-use allan_core::load::{TextOptions, load, sample_interval};
-use allan_core::prepare::{ChannelSamples, analyze_channel_samples};
+use allan_core::load::TextOptions;
 use allan_core::{AnalysisOptions, SampleKind};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
+
+use crate::analyze::{ReadSettings, Settings, analyze_file, to_stderr};
 
 use allan_report::vio::{Axes, AxisNoise, Coefficient, ImuNoise, Target, axis_noise, config_text};
 
@@ -61,64 +62,51 @@ pub struct ImuConfigArgs {
     output: Option<PathBuf>,
 }
 
-/// The six axes of one recording and its sample interval.
+/// How `imu-config` reads and analyses a recording: its six IMU channels as rates (SI
+/// units), OAVAR with 68 % intervals, the default fit; the preprocessing flags given.
+fn settings(a: &ImuConfigArgs) -> Settings {
+    Settings {
+        read: ReadSettings {
+            dt_s: None,
+            input: SampleKind::Rate,
+            columns: CHANNELS.iter().map(|c| (*c).to_owned()).collect(),
+            scale: 1.0,
+            unit: None,
+            binary: None,
+            topic: a.topic.clone(),
+        },
+        text: TextOptions {
+            ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
+            temperature_column: a.preprocess.temperature_column.clone(),
+            ..Default::default()
+        },
+        analysis: AnalysisOptions {
+            confidence: Some(ONE_SIGMA),
+            ..Default::default()
+        },
+        fit: FitOptions::default(),
+        steps: a.preprocess.steps(),
+        whole_lines: false,
+    }
+}
+
+/// The six axes of one recording (read and analysed as `analyze` does, on its one path)
+/// and its sample interval.
 fn recording(
     path: &Path,
     a: &ImuConfigArgs,
+    settings: &Settings,
 ) -> anyhow::Result<([AxisNoise; 6], f64, Option<String>)> {
-    let format = crate::args::input_format(path, a.topic.as_deref(), None)?;
-    let text = TextOptions {
-        ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
-        temperature_column: a.preprocess.temperature_column.clone(),
-        ..Default::default()
-    };
-    let steps = a.preprocess.steps();
-    let columns: Vec<String> = CHANNELS.iter().map(|c| c.to_string()).collect();
-    let table = load(path, &format, &text, &columns, None)?;
-    for note in &table.notes {
-        eprintln!("allan-studio: {}: {note}", path.display());
-    }
-    let (dt_s, _) = sample_interval(None, &table, None)?;
-    let topic = table.topic.clone();
-    let analysis = AnalysisOptions {
-        confidence: Some(ONE_SIGMA),
-        ..Default::default()
-    };
-    let fit = FitOptions::default();
+    let channels = analyze_file(path, settings, false, &to_stderr)?;
+    let dt_s = channels.first().map_or(f64::NAN, |c| c.curve.dt_s);
+    let topic = channels.first().and_then(|c| c.topic.clone());
     // The six axes in parallel (each one's fit and bootstrap alone); results in order.
-    let allan_core::load::Table {
-        columns,
-        gaps,
-        temperature,
-        ..
-    } = table;
-    let axes: Vec<AxisNoise> = columns
-        .into_par_iter()
+    let axes: Vec<AxisNoise> = channels
+        .par_iter()
         .map(|c| {
-            let name = c.name.clone();
-            let samples = ChannelSamples {
-                values: c.values,
-                dt_s,
-                kind: SampleKind::Rate,
-                scale: 1.0,
-                gaps: &gaps,
-                temperature: temperature.as_ref(),
-            };
-            analyze_channel_samples(samples, &steps, &analysis, false)
-                .map(|(curve, _)| curve)
-                .map_err(anyhow::Error::from)
-                .inspect(|curve| {
-                    if let Some(log) = &curve.preprocess {
-                        let unit = crate::analyze::bag_unit(&name);
-                        eprintln!(
-                            "allan-studio: {}: {name}: {}",
-                            path.display(),
-                            allan_report::preprocess_text::line(log, unit)
-                        );
-                    }
-                })
-                .and_then(|curve| axis_noise(&curve, &fit, a.bootstrap).map_err(anyhow::Error::msg))
-                .with_context(|| format!("{}: {name}", path.display()))
+            axis_noise(&c.curve, &settings.fit, a.bootstrap)
+                .map_err(anyhow::Error::msg)
+                .with_context(|| format!("{}: {}", path.display(), c.name))
         })
         .collect::<anyhow::Result<_>>()?;
     let axes: [AxisNoise; 6] = axes.try_into().map_err(|_| anyhow::anyhow!("six axes"))?;
@@ -147,11 +135,12 @@ pub fn run(a: &ImuConfigArgs) -> anyhow::Result<()> {
     if !(a.inflate.is_finite() && a.inflate > 0.0) {
         bail!("--inflate {} must be a number > 0", a.inflate);
     }
+    let settings = settings(a);
     let mut all = Vec::new();
     let mut dts = Vec::new();
     let mut topic = a.topic.clone();
     for path in &a.files {
-        let (axes, dt_s, read) = recording(path, a)?;
+        let (axes, dt_s, read) = recording(path, a, &settings)?;
         all.push(axes);
         dts.push(dt_s);
         topic = topic.or(read);

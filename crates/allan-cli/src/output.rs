@@ -10,6 +10,8 @@ use allan_core::{AllanVariance, Fit};
 /// One analysed channel.
 pub struct ChannelResult {
     pub file: String,
+    /// The bag topic the channel was read from (a text or binary file: `None`).
+    pub topic: Option<String>,
     pub name: String,
     pub samples: usize,
     pub curve: AllanVariance,

@@ -300,6 +300,7 @@ pub fn fit<'py>(
         let notes = allan_cli::analyze::fit_notes("fit()", &curve.curve, &fit);
         let text = allan_cli::analyze_json::fit_json(&ChannelResult {
             file: String::new(),
+            topic: None,
             name: String::new(),
             samples: curve.samples,
             curve: curve.curve.clone(),
