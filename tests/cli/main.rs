@@ -16,5 +16,6 @@ mod figures;
 mod follow;
 mod gaps;
 mod imu_config;
+mod layout;
 mod preprocess;
 mod sample_unit;

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use allan_core::confidence::ONE_SIGMA;
 use allan_core::fit::FitOptions;
-use allan_core::load::bag::CHANNELS;
 use allan_core::load::TextOptions;
+use allan_core::load::bag::CHANNELS;
 use allan_core::{AnalysisOptions, SampleKind};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
