@@ -17,8 +17,9 @@ use std::path::PathBuf;
 
 pub use allan_report::figure::number;
 pub use model::Model;
-pub use model::command::{Command, CurveId, UICommand};
+pub use model::command::{Command, UICommand};
 use model::import_spec::SessionSource;
+pub use model::keys::CurveId;
 pub use model::settings::Settings;
 pub use plot::limits::AxisLimits;
 pub use studio::Studio;

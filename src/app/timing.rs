@@ -79,7 +79,7 @@ impl Timing {
 
 /// Whether `model`, as drawn, shows `stage`.
 fn shows(model: &Model, stage: Stage) -> bool {
-    let fitted = |id: &crate::app::model::command::CurveId| {
+    let fitted = |id: &crate::app::model::keys::CurveId| {
         model
             .sources
             .iter()

@@ -8,7 +8,7 @@ use std::sync::OnceLock;
 use allan_core::AllanVariance;
 use allan_core::report::{Report, ReportOptions, analyze_unit, report_from_curves};
 use allan_core::unit::read_unit;
-use allan_report::figure::{Figure, FigureOptions, Quantity, channel_panel, curve_rgb, png, svg};
+use allan_report::figure::{Figure, FigureOptions, Plotted, channel_panel, curve_rgb, png, svg};
 use allan_report::html::{HtmlOptions, RunFile, html_report};
 use allan_report::provenance::Provenance;
 
@@ -36,7 +36,7 @@ fn ma1_figure() -> Figure {
         curves,
         0,
         0,
-        Quantity::Variance,
+        Plotted::Variance,
         options.fit.max_error,
     );
     Figure {
@@ -185,7 +185,7 @@ fn html_report_holds_every_channel_both_methods_and_the_hashes() {
         )
         .settings_lines(),
         &HtmlOptions {
-            quantity: Quantity::Variance,
+            quantity: Plotted::Variance,
             max_error: options.fit.max_error,
             figure: FigureOptions::default(),
         },

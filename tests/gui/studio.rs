@@ -205,7 +205,7 @@ fn every_view_draws_and_a_session_reopens() {
     h.run_steps(3);
     assert_eq!(
         h.state().model.settings.plot.quantity,
-        allan_studio::app::model::settings::Quantity::Deviation
+        allan_report::figure::Plotted::Deviation
     );
     let dir = tempfile::tempdir().unwrap();
     let session = dir.path().join("session.json");

@@ -4,20 +4,18 @@
 use std::path::PathBuf;
 
 use allan_core::confidence::ONE_SIGMA;
-use allan_core::load::{
-    BinaryFormat, Delimiter, Format as FileFormat, TextOptions, load, sample_interval,
-};
-use allan_core::prepare::{ChannelSamples, analyze_channel_samples};
+use allan_core::load::{BinaryFormat, Delimiter, TextOptions};
 use allan_core::units::RateUnit;
 use allan_core::{
-    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, TermSet, fit_curve,
+    AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, Term, TermSet,
 };
-use anyhow::{Context, bail};
+use anyhow::bail;
 use clap::{Args, ValueEnum};
-use rayon::prelude::*;
 
-use crate::output::{self, ChannelResult};
-use crate::preprocess_args::{PreprocessArgs, Preprocessed, summary};
+use crate::files::{ReadSettings, Report, Settings, analyze_file, to_stderr};
+use crate::output;
+use crate::preprocess_args::PreprocessArgs;
+use crate::result::ChannelResult;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
@@ -118,10 +116,30 @@ pub struct AnalyzeArgs {
     #[command(flatten)]
     pub preprocess: PreprocessArgs,
     #[command(flatten)]
-    pub follow: crate::follow::FollowArgs,
+    pub follow: FollowArgs,
     /// Input files (CSV with a header row, one column per channel; binary; ROS bags).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
+}
+
+/// How `--follow` follows a recording still being written (`follow.rs`).
+#[derive(Debug, Args)]
+pub struct FollowArgs {
+    /// Follow a recording still being written (text or raw binary): one JSON line an update
+    /// as rows arrive (--format jsonl), until it has not grown for --idle seconds or Ctrl+C;
+    /// the last line is the analysis of the whole file.
+    #[arg(long)]
+    pub follow: bool,
+    /// With --follow: seconds without growth after which the recording is taken as finished.
+    #[arg(long, default_value_t = 30.0, requires = "follow")]
+    pub idle: f64,
+    /// With --follow: seconds between looks at the file (an update each time it grew).
+    #[arg(long, default_value_t = 2.0, requires = "follow")]
+    pub every: f64,
+    /// With --follow: a target TERM=U for a coefficient's relative uncertainty, e.g. B=0.1
+    /// or K=20% (repeat for several; default B=0.1 and K=0.2).
+    #[arg(long = "target", value_parser = allan_core::plan::parse_target, requires = "follow")]
+    pub targets: Vec<(Term, f64)>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -133,59 +151,15 @@ pub enum DelimiterArg {
 }
 
 pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
-    if a.follow.follow {
-        return crate::follow::run(a);
-    }
     let results = analyze_files(a, false, &to_stderr)?;
     let text = match a.format.unwrap_or(Format::Table) {
-        Format::Json => output::json(&results)?,
+        Format::Json => crate::analyze_json::json(&results)?,
         Format::Jsonl => crate::analyze_json::json_line(&results, None)?,
         Format::Csv => output::csv(&results),
         Format::Md => output::markdown(&results),
         Format::Table => output::table(&results),
     };
     crate::args::emit(text.as_bytes(), a.output.as_deref(), &a.files)
-}
-
-/// Where the notes of an analysis go (what was worked around, what to doubt): the CLI's
-/// standard error, or the Python module's warnings. Called from the channels' threads.
-pub type Report<'a> = &'a (dyn Fn(String) + Sync);
-
-/// The CLI's [`Report`]: each note on standard error after the program's name.
-#[allow(clippy::needless_pass_by_value)] // a `Report`
-pub fn to_stderr(note: String) {
-    eprintln!("allan-studio: {note}");
-}
-
-/// What to say of a fit of the curve at `where_`: terms the estimator cannot give, a fit
-/// that misses its points, fewer points than terms (`warning: ` before the doubts).
-pub fn fit_notes(
-    where_: &str,
-    curve: &allan_core::AllanVariance,
-    fit: &allan_core::Fit,
-) -> Vec<String> {
-    let mut notes = Vec::new();
-    if !fit.not_estimable.is_empty() {
-        notes.push(format!(
-            "{where_}: {} not estimable with {} (no coefficient given)",
-            fit.not_estimable, curve.estimator
-        ));
-    }
-    if fit.misses_points() {
-        notes.push(format!(
-            "warning: {where_}: the {} fit misses its points (a point lies {:.1} standard errors from the fitted curve)",
-            fit.method.label(),
-            fit.misfit
-        ));
-    }
-    let used = fit.used.iter().filter(|u| **u).count();
-    if used < fit.terms.len() {
-        notes.push(format!(
-            "warning: {where_}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
-            fit.terms.len()
-        ));
-    }
-    notes
 }
 
 /// Every channel of every file of `a` analysed and fitted, in file and column order; with
@@ -201,45 +175,6 @@ pub fn analyze_files(
         results.extend(analyze_file(path, &settings, with_rate, report)?);
     }
     Ok(results)
-}
-
-/// The SI unit of a ROS bag's channel: `gyro_*` rad/s, `accel_*` m/s^2.
-pub fn bag_unit(channel: &str) -> &'static str {
-    if channel.starts_with("gyro") {
-        "rad/s"
-    } else {
-        "m/s^2"
-    }
-}
-
-/// How a file's channels are read: which, at what interval, as what samples.
-#[derive(Debug, Clone)]
-pub struct ReadSettings {
-    /// The sample interval given (s); `None`: from the time column or the stamps.
-    pub dt_s: Option<f64>,
-    pub input: SampleKind,
-    /// Columns by header name or 1-based index (empty: all).
-    pub columns: Vec<String>,
-    /// Physical units per code.
-    pub scale: f64,
-    /// The rate unit of the scaled samples (a bag's are SI whatever this says).
-    pub unit: Option<RateUnit>,
-    pub binary: Option<BinaryFormat>,
-    /// The `sensor_msgs/Imu` topic of a bag (default: its only one).
-    pub topic: Option<String>,
-}
-
-/// How files are read, analysed and fitted: what every front end (the CLI's arguments,
-/// Python's keywords, `imu-config`) turns its options into, once checked.
-#[derive(Debug, Clone)]
-pub struct Settings {
-    pub read: ReadSettings,
-    pub text: TextOptions,
-    pub analysis: AnalysisOptions,
-    pub fit: FitOptions,
-    pub steps: allan_core::preprocess::Preprocess,
-    /// Text files are read to their last whole line (a recording followed).
-    pub whole_lines: bool,
 }
 
 impl Settings {
@@ -309,116 +244,4 @@ impl Settings {
             whole_lines: false,
         })
     }
-}
-
-/// Every channel of the file at `path`, analysed and fitted as `settings` ask; notes to
-/// `report`.
-pub fn analyze_file(
-    path: &std::path::Path,
-    settings: &Settings,
-    with_rate: bool,
-    report: Report<'_>,
-) -> anyhow::Result<Vec<ChannelResult>> {
-    let Settings {
-        read: a,
-        text,
-        analysis: options,
-        fit: fit_options,
-        steps,
-        ..
-    } = settings;
-    let mut results = Vec::new();
-    {
-        let file = path.display().to_string();
-        let file_format = crate::args::input_format(path, a.topic.as_deref(), a.binary)?;
-        let bag = matches!(file_format, FileFormat::Bag { .. });
-        // A recording still being written is read to its last whole line.
-        let table = match file_format {
-            FileFormat::Text if settings.whole_lines => {
-                allan_core::load::load_whole_lines(path, text, &a.columns)?
-            }
-            _ => load(path, &file_format, text, &a.columns, None)?,
-        };
-        for note in &table.notes {
-            report(format!("{file}: {note}"));
-        }
-        let (dt, _) = sample_interval(a.dt_s, &table, None)?;
-        let allan_core::load::Table {
-            columns,
-            gaps,
-            temperature,
-            topic,
-            ..
-        } = table;
-        let (gaps, temperature) = (&gaps, temperature.as_ref());
-        // A bag's IMU gives rates in SI units, whatever --input and --unit say.
-        let (input, scale) = if bag {
-            (SampleKind::Rate, 1.0)
-        } else {
-            (a.input, a.scale)
-        };
-        // Channels in parallel (each one's taus are parallel too); results in column order.
-        let channel = |col: allan_core::load::Column| -> anyhow::Result<ChannelResult> {
-            let where_ = || format!("{file}: column '{}'", col.name);
-            let samples = col.values.len();
-            let unit = if bag {
-                bag_unit(&col.name).parse::<RateUnit>().ok()
-            } else {
-                a.unit.clone()
-            };
-            // Preprocessed: the rate after the steps, analysed as a rate.
-            let channel = ChannelSamples {
-                values: col.values,
-                dt_s: dt,
-                kind: input,
-                scale,
-                gaps,
-                temperature,
-            };
-            let (curve, rate) =
-                analyze_channel_samples(channel, steps, options, with_rate).with_context(where_)?;
-            if with_rate && rate.is_none() {
-                bail!(
-                    "{}: a run split (at its gaps or outliers) is not one series: give --gaps fill, and --outliers without :split, for this",
-                    where_()
-                );
-            }
-            let preprocess = curve.preprocess.clone().map(|log| Preprocessed {
-                log,
-                input,
-                dt_in_s: dt,
-                samples_read: samples,
-                rate_unit: output::rate_label(unit.as_ref()),
-            });
-            if let Some(done) = &preprocess {
-                report(format!("{}: {}", where_(), summary(done)));
-            }
-            let fit = fit_curve(&curve, fit_options).with_context(where_)?;
-            for note in fit_notes(&where_(), &curve, &fit) {
-                report(note);
-            }
-            Ok(ChannelResult {
-                file: file.clone(),
-                topic: topic.clone(),
-                name: col.name,
-                // The samples analysed (the preprocessing log has those read).
-                samples: preprocess
-                    .as_ref()
-                    .filter(|p| p.log.changes_samples())
-                    .map_or(samples, |p| p.log.samples_out),
-                curve,
-                fit,
-                unit,
-                fit_options: *fit_options,
-                rate,
-                preprocess,
-            })
-        };
-        let done: Vec<anyhow::Result<ChannelResult>> =
-            columns.into_par_iter().map(channel).collect();
-        for r in done {
-            results.push(r?);
-        }
-    }
-    Ok(results)
 }

@@ -4,7 +4,7 @@
 use allan_core::units::report_unit;
 use serde::Serialize;
 
-use crate::output::{ChannelResult, coefficient_rows, rate_label};
+use crate::result::{ChannelResult, coefficient_rows, rate_label};
 
 /// `{"channels": [...]}`, pretty, with a final newline: the JSON of `analyze`, `spectrum`
 /// and `dynamic`.

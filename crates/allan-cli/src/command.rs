@@ -2,7 +2,9 @@
 
 use clap::Subcommand;
 
-use crate::{analyze, dynamic, imu_config, plan, report, sample_unit, simulate, spectrum, topics};
+use crate::{
+    analyze, dynamic, follow, imu_config, plan, report, sample_unit, simulate, spectrum, topics,
+};
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
@@ -34,6 +36,7 @@ pub enum Command {
 /// Runs a subcommand.
 pub fn run(command: Command) -> anyhow::Result<()> {
     match command {
+        Command::Analyze(args) if args.follow.follow => follow::run(&args),
         Command::Analyze(args) => analyze::run(&args),
         Command::Report(args) => report::run(&args),
         Command::SampleUnit(args) => sample_unit::run(&args),

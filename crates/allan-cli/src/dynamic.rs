@@ -10,7 +10,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::analyze::{AnalyzeArgs, Format, analyze_files};
-use crate::output::ChannelResult;
+use crate::result::ChannelResult;
 
 #[derive(Debug, Args)]
 pub struct DynamicArgs {
@@ -74,7 +74,7 @@ pub fn run(a: &DynamicArgs) -> anyhow::Result<()> {
     if !matches!(format, Format::Json | Format::Csv) {
         bail!("dynamic writes --format json or csv");
     }
-    let results = analyze_files(args, true, &crate::analyze::to_stderr)?;
+    let results = analyze_files(args, true, &crate::files::to_stderr)?;
     let options = allan_core::AnalysisOptions {
         estimator: args.estimator,
         grid: args.taus.clone(),
@@ -124,7 +124,7 @@ fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
                 file: &r.file,
                 name: &r.name,
                 dt,
-                rate_unit: crate::output::rate_label(r.unit.as_ref()),
+                rate_unit: crate::result::rate_label(r.unit.as_ref()),
                 window_s: m.window as f64 * dt,
                 step_s: m.step as f64 * dt,
                 windows: m
@@ -147,11 +147,11 @@ fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    crate::output::channels_json(channels)
+    crate::analyze_json::channels_json(channels)
 }
 
 fn csv(results: &[ChannelResult], maps: &[Map]) -> String {
-    let mut s = crate::preprocess_args::comment_lines(results, "# ");
+    let mut s = crate::result::comment_lines(results, "# ");
     for (r, m) in results.iter().zip(maps) {
         s.push_str(&format!(
             "# {} '{}': {}\n",

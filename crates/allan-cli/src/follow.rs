@@ -13,30 +13,11 @@ use allan_core::follow::{FollowSpec, FollowedFit, Growing};
 use allan_core::plan::{PlanOptions, target_status};
 use allan_core::{Fit, Term};
 use anyhow::bail;
-use clap::Args;
 
-use crate::analyze::{AnalyzeArgs, Format, Settings, analyze_file};
+use crate::analyze::{AnalyzeArgs, Format};
 use crate::analyze_json::{JsonFollow, JsonTarget, json_line};
-use crate::output::ChannelResult;
-
-#[derive(Debug, Args)]
-pub struct FollowArgs {
-    /// Follow a recording still being written (text or raw binary): one JSON line an update
-    /// as rows arrive (--format jsonl), until it has not grown for --idle seconds or Ctrl+C;
-    /// the last line is the analysis of the whole file.
-    #[arg(long)]
-    pub follow: bool,
-    /// With --follow: seconds without growth after which the recording is taken as finished.
-    #[arg(long, default_value_t = 30.0, requires = "follow")]
-    pub idle: f64,
-    /// With --follow: seconds between looks at the file (an update each time it grew).
-    #[arg(long, default_value_t = 2.0, requires = "follow")]
-    pub every: f64,
-    /// With --follow: a target TERM=U for a coefficient's relative uncertainty, e.g. B=0.1
-    /// or K=20% (repeat for several; default B=0.1 and K=0.2).
-    #[arg(long = "target", value_parser = allan_core::plan::parse_target, requires = "follow")]
-    pub targets: Vec<(Term, f64)>,
-}
+use crate::files::{Settings, analyze_file};
+use crate::result::ChannelResult;
 
 pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
     let [path] = &a.files[..] else {
@@ -160,7 +141,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         whole_lines: !ends_a_line(path),
         ..settings
     };
-    let results = analyze_file(path, &settings, false, &crate::analyze::to_stderr)?;
+    let results = analyze_file(path, &settings, false, &crate::files::to_stderr)?;
     let samples = results.first().map_or(0, |r| r.samples);
     let dt = results.first().map_or(f64::NAN, |r| r.curve.dt_s);
     let status = results

@@ -14,7 +14,7 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 
-use crate::analyze::{ReadSettings, Settings, analyze_file, to_stderr};
+use crate::files::{ReadSettings, Settings, analyze_file, to_stderr};
 
 use allan_report::vio::{Axes, AxisNoise, Coefficient, ImuNoise, Target, axis_noise, config_text};
 

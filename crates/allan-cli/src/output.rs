@@ -4,37 +4,10 @@
 use std::fmt::Write;
 
 use allan_core::Term;
-use allan_core::units::{Quantity, RateUnit, coefficient_unit, to_report};
-use allan_core::{AllanVariance, Fit};
 
-/// One analysed channel.
-pub struct ChannelResult {
-    pub file: String,
-    /// The bag topic the channel was read from (a text or binary file: `None`).
-    pub topic: Option<String>,
-    pub name: String,
-    pub samples: usize,
-    pub curve: AllanVariance,
-    pub fit: Fit,
-    /// The rate unit of the scaled samples, when known (the coefficients in report units).
-    pub unit: Option<RateUnit>,
-    /// The options of the fit: its bound (the readings take the points within it), tau
-    /// range and band-limited points (what it left out, and why).
-    pub fit_options: allan_core::fit::FitOptions,
-    /// The rate samples (unit/s, after preprocessing), kept only for the spectrum.
-    pub rate: Option<Vec<f64>>,
-    /// What preprocessing did (none asked: `None`).
-    pub preprocess: Option<crate::preprocess_args::Preprocessed>,
-}
+use allan_core::Fit;
 
-const GENERIC_RATE: &str = "u/s";
-
-/// The rate unit's label (`u/s` without `--unit`).
-pub fn rate_label(unit: Option<&RateUnit>) -> String {
-    unit.map_or(GENERIC_RATE.to_owned(), |u| u.label.clone())
-}
-
-pub use crate::analyze_json::{channels_json, json};
+use crate::result::{ChannelResult, coefficient_rows};
 
 /// A coefficient that has no value: switched off, or not estimable with the estimator.
 fn absent(r: &ChannelResult, term: Term) -> &'static str {
@@ -62,34 +35,8 @@ fn opt(v: Option<f64>) -> String {
     v.map_or(String::new(), |x| format!("{x:.6e}"))
 }
 
-/// One coefficient: its value for the rate unit, that unit, and the report-unit value.
-pub struct CoefficientRow {
-    pub term: Term,
-    pub value: Option<f64>,
-    pub unit: String,
-    pub report: Option<Quantity>,
-}
-
-pub fn coefficient_rows(r: &ChannelResult) -> Vec<CoefficientRow> {
-    let unit = r.unit.as_ref();
-    let rate = rate_label(unit);
-    Term::ALL
-        .iter()
-        .map(|&term| {
-            let value = r.fit.coefficients.get(term);
-            let report = unit.and_then(|u| value.map(|x| to_report(u, term, x)));
-            CoefficientRow {
-                term,
-                value,
-                unit: coefficient_unit(term, &rate),
-                report,
-            }
-        })
-        .collect()
-}
-
 pub fn csv(results: &[ChannelResult]) -> String {
-    let mut s = crate::preprocess_args::comment_lines(results, "# ");
+    let mut s = crate::result::comment_lines(results, "# ");
     s.push_str(
         "file,name,tau_s,avar,adev,terms,rel_error,alpha,edf,ci_low,ci_high,fit_used,residual,averaged\n",
     );

@@ -236,20 +236,3 @@ pub fn summary(p: &Preprocessed) -> String {
         plain(p.dt_in_s)
     )
 }
-
-/// A `prefix`ed line per preprocessed channel of `results` saying what was done (none when
-/// nothing was): the settings lines above a CSV.
-pub fn comment_lines(results: &[crate::output::ChannelResult], prefix: &str) -> String {
-    results
-        .iter()
-        .filter_map(|r| {
-            let p = r.preprocess.as_ref()?;
-            Some(format!(
-                "{prefix}preprocess {} '{}': {}\n",
-                r.file,
-                r.name,
-                summary(p)
-            ))
-        })
-        .collect()
-}

@@ -10,7 +10,7 @@ use clap::Args;
 use serde::Serialize;
 
 use crate::analyze::{AnalyzeArgs, Format, analyze_files};
-use crate::output::ChannelResult;
+use crate::result::ChannelResult;
 
 #[derive(Debug, Args)]
 pub struct SpectrumArgs {
@@ -53,13 +53,13 @@ struct JsonWhite {
 
 pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     let args = &a.analyze;
-    let text = document(args, &crate::analyze::to_stderr)?;
+    let text = document(args, &crate::files::to_stderr)?;
     crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
 /// The spectra of the files of `args`, in their `--format` (json unless csv is asked);
 /// notes to `report`.
-pub fn document(args: &AnalyzeArgs, report: crate::analyze::Report<'_>) -> anyhow::Result<String> {
+pub fn document(args: &AnalyzeArgs, report: crate::files::Report<'_>) -> anyhow::Result<String> {
     let format = args.format.unwrap_or(Format::Json);
     if !matches!(format, Format::Json | Format::Csv) {
         bail!("spectrum writes --format json or csv");
@@ -84,7 +84,7 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
         .iter()
         .zip(spectra)
         .map(|(r, p)| {
-            let rate = crate::output::rate_label(r.unit.as_ref());
+            let rate = crate::result::rate_label(r.unit.as_ref());
             let white = read_white(p, &r.fit.coefficients, r.curve.dt_s).map(|w| JsonWhite {
                 n: w.n(),
                 n_unit: format!("{rate}/sqrt(Hz)"),
@@ -108,11 +108,11 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    crate::output::channels_json(channels)
+    crate::analyze_json::channels_json(channels)
 }
 
 fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
-    let mut s = crate::preprocess_args::comment_lines(results, "# ");
+    let mut s = crate::result::comment_lines(results, "# ");
     s.push_str("file,name,freq_hz,psd,sqrt_half_psd\n");
     for (r, p) in results.iter().zip(spectra) {
         if let Some(w) = read_white(p, &r.fit.coefficients, r.curve.dt_s) {
@@ -121,7 +121,7 @@ fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {
                 r.file,
                 r.name,
                 w.n(),
-                crate::output::rate_label(r.unit.as_ref()),
+                crate::result::rate_label(r.unit.as_ref()),
                 w.lo_hz,
                 w.hi_hz
             ));

@@ -31,6 +31,7 @@ pub mod readout;
 mod reduce;
 pub mod report;
 pub mod response;
+mod response_at;
 pub mod segments;
 pub mod series;
 pub mod sim;

@@ -251,7 +251,7 @@ pub fn analyze_args(
         call.args.taus = TauGrid::List(ms);
     }
     let args = call.args;
-    allan_cli::analyze::Settings::of(&args).map_err(|e| value_error(format!("{e:#}")))?;
+    allan_cli::files::Settings::of(&args).map_err(|e| value_error(format!("{e:#}")))?;
     for file in files {
         allan_cli::args::input_format(file, args.topic.as_deref(), args.binary)
             .map_err(|e| value_error(format!("{e:#}")))?;

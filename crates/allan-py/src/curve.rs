@@ -1,7 +1,7 @@
 //! `allan_variance(x, dt, ...)`: the variance curve of samples in memory, and `fit(curve)`:
 //! its noise polynomial, with the readings the CLI's JSON gives beside it.
 
-use allan_cli::output::ChannelResult;
+use allan_cli::result::ChannelResult;
 use allan_core::confidence::ONE_SIGMA;
 use allan_core::units::RateUnit;
 use allan_core::{
@@ -297,7 +297,7 @@ pub fn fit<'py>(
     };
     let done = py.detach(|| -> anyhow::Result<(String, Vec<String>)> {
         let fit = fit_curve(&curve.curve, &options)?;
-        let notes = allan_cli::analyze::fit_notes("fit()", &curve.curve, &fit);
+        let notes = allan_cli::files::fit_notes("fit()", &curve.curve, &fit);
         let text = allan_cli::analyze_json::fit_json(&ChannelResult {
             file: String::new(),
             topic: None,

@@ -4,8 +4,9 @@
 
 use std::path::Path;
 
-use allan_cli::analyze::{Format, Settings, analyze_files};
+use allan_cli::analyze::{Format, analyze_files};
 use allan_cli::args::input_format;
+use allan_cli::files::Settings;
 use allan_core::load::{Table, load, sample_interval};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -73,7 +74,8 @@ pub fn analyze<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let args = analyze_args("analyze", &paths(path)?, options, None)?;
     let notes = Notes::default();
-    let text = py.detach(|| allan_cli::output::json(&analyze_files(&args, false, &notes.sink())?));
+    let text =
+        py.detach(|| allan_cli::analyze_json::json(&analyze_files(&args, false, &notes.sink())?));
     notes.emit(py, options, &args)?;
     channels(py, &text.map_err(data_error)?)
 }
@@ -201,7 +203,7 @@ pub fn read<'py>(
     let mut names = Vec::new();
     for c in table.columns {
         if bag {
-            units.set_item(&c.name, allan_cli::analyze::bag_unit(&c.name))?;
+            units.set_item(&c.name, allan_cli::files::bag_unit(&c.name))?;
         }
         channels.set_item(&c.name, PyArray1::from_vec(py, c.values))?;
         names.push(c.name);

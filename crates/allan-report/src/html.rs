@@ -16,7 +16,7 @@ use super::paper::paper;
 use super::rounding::RowScale;
 use super::tables::{Style, escape, find};
 use crate::figure::{
-    FAMILY, FONT, Figure, FigureError, FigureOptions, Quantity, channel_panel, svg,
+    FAMILY, FONT, Figure, FigureError, FigureOptions, Plotted, channel_panel, svg,
 };
 
 /// One run's file as read for the report.
@@ -55,7 +55,7 @@ impl RunFile {
 /// How the report draws its figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HtmlOptions {
-    pub quantity: Quantity,
+    pub quantity: Plotted,
     /// Eq. (1) bound (the tangents touch points within it).
     pub max_error: f64,
     pub figure: FigureOptions,

@@ -11,7 +11,7 @@ use allan_core::report::{Report, ReportOptions, analyze_unit_checked, report_fro
 use allan_core::unit::UnitSpec;
 use serde_json::json;
 
-use crate::figure::{Figure, FigureError, FigureOptions, Quantity, channel_panel, png, svg};
+use crate::figure::{Figure, FigureError, FigureOptions, Plotted, channel_panel, png, svg};
 use crate::html::{HtmlOptions, RunFile, html_report};
 use crate::provenance::Provenance;
 use crate::{Style, long, paper};
@@ -127,7 +127,7 @@ pub fn unit_report(unit: &UnitSpec, o: &UnitReportOptions) -> Result<Vec<u8>, Un
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             let html = HtmlOptions {
-                quantity: Quantity::Variance,
+                quantity: Plotted::Variance,
                 max_error,
                 figure: o.figure,
             };
@@ -176,7 +176,7 @@ fn unit_figure(
     }
     let panels = (0..channels.len())
         .filter(|&c| names.is_empty() || names.contains(&channels[c].name))
-        .map(|c| channel_panel(report, curves, c, 0, Quantity::Variance, max_error))
+        .map(|c| channel_panel(report, curves, c, 0, Plotted::Variance, max_error))
         .collect();
     let runs = report.unit.runs.len();
     Ok(Figure {

@@ -8,8 +8,8 @@ use allan_core::AllanVariance;
 
 use crate::app::export::provenance;
 use crate::app::model::Model;
-use crate::app::model::command::CurveId;
 use crate::app::model::jobs::Render;
+use crate::app::model::keys::CurveId;
 use crate::app::model::settings::{View, other_method};
 use crate::app::plot::drawn::panel;
 use crate::app::views::curves::{drawn_curves, plot_style, shown_ids};

@@ -8,15 +8,8 @@ use egui::{Key, KeyboardShortcut, Modifiers};
 
 use allan_core::fit::FitOptions;
 
+use crate::app::model::keys::CurveId;
 use crate::app::model::settings::{AnalysisSettings, PlotSettings, Settings, View};
-
-/// One curve: a run of a channel of an open source.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub struct CurveId {
-    pub source: u64,
-    pub channel: usize,
-    pub run: usize,
-}
 
 /// A change of the model.
 #[derive(Debug, Clone, PartialEq)]

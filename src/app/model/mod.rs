@@ -14,6 +14,7 @@ pub(crate) mod import;
 pub(crate) mod import_carry;
 pub mod import_spec;
 pub(crate) mod jobs;
+pub mod keys;
 mod messages;
 mod open_sources;
 pub(crate) mod opening;
@@ -32,13 +33,15 @@ use std::sync::Arc;
 use allan_worker::{Context, JobId, LoadedUnit, OpenPart, WorkerError};
 
 use crate::app::model::bags::BagRequest;
-use crate::app::model::command::{Command, CurveId, Effect};
+use crate::app::model::command::{Command, Effect};
 use crate::app::model::import::ImportRequest;
 use crate::app::model::import_spec::ImportSpec;
 use crate::app::model::jobs::{Arrival, JobKind, Jobs, Message, OpenJob, Render};
+use crate::app::model::keys::CurveId;
+use crate::app::model::keys::ReportKey;
 use crate::app::model::opening::{names, open_error};
 use crate::app::model::settings::Settings;
-use crate::app::model::source::{MethodFits, ReportKey, Source};
+use crate::app::model::source::{MethodFits, Source};
 use crate::app::model::steps::WindowSteps;
 
 /// Everything the window shows.
@@ -104,7 +107,7 @@ impl Model {
 
     /// What the report tables must have been computed for to be current.
     pub fn report_key(&self) -> ReportKey {
-        self.settings.report_key()
+        ReportKey::of(&self.settings)
     }
 
     /// Rebuilds the tables of every source (or of `only`) whose curves are all fitted

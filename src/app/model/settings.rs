@@ -13,8 +13,7 @@ use allan_report::figure::FigureOptions;
 use allan_report::vio::{Axes, Target};
 
 pub use crate::app::model::rate::Rate;
-use crate::app::model::source::ReportKey;
-pub use allan_report::figure::Quantity;
+use allan_report::figure::Plotted;
 
 /// Recent files kept.
 const RECENT: usize = 10;
@@ -27,17 +26,6 @@ impl Settings {
             self.recent.insert(0, p.clone());
         }
         self.recent.truncate(RECENT);
-    }
-
-    /// What the report tables must have been computed for to be current: the analysis,
-    /// the fit and the bootstrap in force.
-    pub fn report_key(&self) -> ReportKey {
-        ReportKey {
-            analysis: self.analysis,
-            fit: self.fit,
-            bootstrap: self.bootstrap,
-            bias_judge: self.bias_judge,
-        }
     }
 
     pub fn report_options(&self) -> ReportOptions {
@@ -115,7 +103,7 @@ impl AnalysisSettings {
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct PlotSettings {
-    pub quantity: Quantity,
+    pub quantity: Plotted,
     /// Rate unit the gyro curves are drawn in.
     pub gyro_unit: Rate,
     /// Rate unit the accelerometer curves are drawn in.
@@ -160,7 +148,7 @@ impl RunsDrawn {
 impl Default for PlotSettings {
     fn default() -> Self {
         Self {
-            quantity: Quantity::Variance,
+            quantity: Plotted::Variance,
             gyro_unit: Rate::DegPerH,
             accel_unit: Rate::MPerS2,
             show_terms: true,

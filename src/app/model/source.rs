@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use allan_core::AllanVariance;
 
-use crate::app::model::command::CurveId;
+use crate::app::model::keys::{BootstrapKey, CurveId, ReportKey};
 use allan_core::fit::{Fit, FitMethod, FitOptions};
 use allan_core::mean_curve::{MeanCurveError, mean_curve};
 use allan_core::report::Report;
@@ -61,42 +61,6 @@ impl MethodFits {
             FitMethod::Mpo => self.mpo.as_ref(),
             FitMethod::Ls => self.ls.as_ref(),
             FitMethod::Wls => self.wls.as_ref(),
-        }
-    }
-}
-
-/// What a report table was computed for: it is current while these equal the settings
-/// in force ([`crate::app::model::settings::Settings::report_key`]), and every export of
-/// it says these, not the settings in force.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ReportKey {
-    /// The estimator and grid of the curves it was made from.
-    pub analysis: AnalysisSettings,
-    pub fit: FitOptions,
-    pub bootstrap: usize,
-    /// What its B limits were judged against.
-    pub bias_judge: crate::app::model::settings::BiasJudge,
-}
-
-/// What bootstrap uncertainties are computed for: the fit options (whatever the method)
-/// and the number of refits. Uncertainties of another key are dropped.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BootstrapKey {
-    /// The estimator and grid of the curves refitted.
-    pub analysis: AnalysisSettings,
-    pub fit: FitOptions,
-    pub replicates: usize,
-}
-
-impl BootstrapKey {
-    pub fn new(analysis: AnalysisSettings, fit: FitOptions, replicates: usize) -> Self {
-        Self {
-            analysis,
-            fit: FitOptions {
-                method: FitMethod::Mpo,
-                ..fit
-            },
-            replicates,
         }
     }
 }

@@ -12,8 +12,9 @@ use allan_worker::WorkerError;
 use allan_worker::jobs::Bootstrap;
 
 use crate::app::model::jobs::Jobs;
+use crate::app::model::keys::{BootstrapKey, ReportKey};
 use crate::app::model::settings::Settings;
-use crate::app::model::source::{BootstrapKey, ReportKey, Source, Uncertainties};
+use crate::app::model::source::{Source, Uncertainties};
 
 /// The table of `s` from its fits and the uncertainties computed so far, once every curve
 /// is analysed and fitted for the current settings (`fitting`: a fit of it still runs);
@@ -136,6 +137,6 @@ pub fn on_uncertainties(
 fn table_key(s: &Source, settings: &Settings) -> ReportKey {
     ReportKey {
         analysis: s.analysis,
-        ..settings.report_key()
+        ..ReportKey::of(settings)
     }
 }

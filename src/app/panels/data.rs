@@ -5,8 +5,9 @@
 use allan_core::load::bag::is_bag;
 
 use crate::app::model::Model;
-use crate::app::model::command::{Command, CurveId};
+use crate::app::model::command::Command;
 use crate::app::model::jobs::JobKind;
+use crate::app::model::keys::CurveId;
 use crate::app::model::opening::names;
 use crate::app::model::source::Source;
 use crate::app::plot::colors::curve_color;

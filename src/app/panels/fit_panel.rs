@@ -7,10 +7,11 @@ use allan_core::{Estimator, Term};
 
 use crate::app::model::Model;
 use crate::app::model::command::{Command, UICommand};
-use crate::app::model::settings::{GridDensity, Quantity, Rate};
+use crate::app::model::settings::{GridDensity, Rate};
 use crate::app::widgets::NumberField;
 use allan_core::fit::FitOptions;
 use allan_core::units::SensorKind;
+use allan_report::figure::Plotted;
 
 #[derive(Default)]
 pub struct FitPanel;
@@ -124,9 +125,9 @@ impl FitPanel {
         let mut p = model.settings.plot.clone();
         ui.horizontal(|ui| {
             ui.label("plot");
-            ui.selectable_value(&mut p.quantity, Quantity::Variance, "σ²")
+            ui.selectable_value(&mut p.quantity, Plotted::Variance, "σ²")
                 .on_hover_text("Allan variance; slopes −2 .. +2");
-            ui.selectable_value(&mut p.quantity, Quantity::Deviation, "σ")
+            ui.selectable_value(&mut p.quantity, Plotted::Deviation, "σ")
                 .on_hover_text("Allan deviation; slopes −1 .. +1");
         });
         ui.horizontal(|ui| {

@@ -178,7 +178,7 @@ impl PreprocessPanel {
 }
 
 /// What was done to the chosen run of the channel.
-fn log_ui(ui: &mut egui::Ui, model: &Model, id: crate::app::model::command::CurveId) {
+fn log_ui(ui: &mut egui::Ui, model: &Model, id: crate::app::model::keys::CurveId) {
     let Some(s) = model.source(id.source) else {
         return;
     };

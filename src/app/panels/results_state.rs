@@ -5,7 +5,8 @@
 use egui::RichText;
 
 use crate::app::model::Model;
-use crate::app::model::source::{ReportKey, Source};
+use crate::app::model::keys::ReportKey;
+use crate::app::model::source::Source;
 
 /// What the table of `s` is, against the settings in force `key`.
 pub fn state_ui(ui: &mut egui::Ui, model: &Model, s: &Source, key: &ReportKey) {

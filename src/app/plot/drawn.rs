@@ -6,9 +6,10 @@ use allan_core::fit::FitMethod;
 use allan_core::units::RateUnit;
 use egui::Color32;
 
-use crate::app::model::command::CurveId;
-use crate::app::model::settings::{Quantity, other_method};
+use crate::app::model::keys::CurveId;
+use crate::app::model::settings::other_method;
 use crate::app::model::source::MethodFits;
+use allan_report::figure::Plotted;
 use allan_report::figure::{CurveInput, Panel, PanelStyle};
 
 /// One curve as drawn.
@@ -29,7 +30,7 @@ pub struct PlotCurve<'a> {
 
 /// How the plot is drawn.
 pub struct PlotStyle<'a> {
-    pub quantity: Quantity,
+    pub quantity: Plotted,
     pub method: FitMethod,
     pub max_error: f64,
     pub tau_range: Option<(f64, f64)>,

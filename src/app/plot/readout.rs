@@ -4,8 +4,8 @@
 
 use egui_plot::{PlotPoint, PlotTransform};
 
-use crate::app::model::settings::Quantity;
 use crate::app::plot::drawn::{PlotCurve, PlotStyle};
+use allan_report::figure::Plotted;
 use allan_report::figure::number;
 
 /// Shows the nearest measured point (within 24 px of the pointer) of any curve: tau, m,
@@ -40,17 +40,17 @@ pub fn hover_readout(
     let u = c.shown_unit;
     let mut s = format!("{}\nτ = {} s (m = {})\n", c.name, number(p.tau_s), p.m);
     match style.quantity {
-        Quantity::Variance => s += &format!("σ² = {} ({u})²", number(p.avar * c.k2)),
-        Quantity::Deviation => s += &format!("σ = {} {u}", number((p.avar * c.k2).sqrt())),
+        Plotted::Variance => s += &format!("σ² = {} ({u})²", number(p.avar * c.k2)),
+        Plotted::Deviation => s += &format!("σ = {} {u}", number((p.avar * c.k2).sqrt())),
     }
     if let Some((lo, hi)) = p.ci {
         s += &match style.quantity {
-            Quantity::Variance => format!(
+            Plotted::Variance => format!(
                 "\ninterval {} .. {} ({u})²",
                 number(lo * c.k2),
                 number(hi * c.k2)
             ),
-            Quantity::Deviation => format!(
+            Plotted::Deviation => format!(
                 "\ninterval {} .. {} {u}",
                 number((lo * c.k2).sqrt()),
                 number((hi * c.k2).sqrt())

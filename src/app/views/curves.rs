@@ -5,8 +5,9 @@
 use allan_core::fit::FitOptions;
 
 use crate::app::model::Model;
-use crate::app::model::command::{Command, CurveId};
-use crate::app::model::settings::{Quantity, other_method};
+use crate::app::model::command::Command;
+use crate::app::model::keys::CurveId;
+use crate::app::model::settings::other_method;
 use crate::app::plot::colors::{curve_color, mean_color};
 use crate::app::plot::curves_plot;
 use crate::app::plot::drawn::{PlotCurve, PlotStyle, panel};
@@ -14,6 +15,7 @@ use crate::app::plot::limits::AxisLimits;
 use crate::app::plot::residuals::residuals_plot;
 use crate::app::views::legend;
 use crate::app::views::limits::{LimitsAsk, LimitsForm};
+use allan_report::figure::Plotted;
 
 /// What tells a unit overlaid "as read" from the same files after their steps, in the
 /// names of their curves (else nothing).
@@ -105,7 +107,7 @@ fn mean_curve(model: &Model, source: u64, channel: usize) -> Option<PlotCurve<'_
 }
 
 /// The y-axis label for `curves`: the quantity and the units they are drawn in.
-pub fn y_label(curves: &[PlotCurve<'_>], quantity: Quantity) -> String {
+pub fn y_label(curves: &[PlotCurve<'_>], quantity: Plotted) -> String {
     let units: Vec<&str> = curves.iter().map(|c| c.shown_unit).collect();
     quantity.axis_title(&units)
 }

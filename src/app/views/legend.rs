@@ -3,7 +3,8 @@
 //! no mean curve where one was asked for.
 
 use crate::app::model::Model;
-use crate::app::model::command::{Command, CurveId};
+use crate::app::model::command::Command;
+use crate::app::model::keys::CurveId;
 use crate::app::model::settings::other_method;
 use crate::app::plot::colors::term_color;
 use crate::app::plot::drawn::{PlotCurve, PlotStyle};

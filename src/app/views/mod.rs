@@ -13,7 +13,7 @@ pub(crate) mod stationarity;
 use allan_worker::ChannelRun;
 
 use crate::app::model::Model;
-use crate::app::model::command::CurveId;
+use crate::app::model::keys::CurveId;
 use crate::app::model::source::Source;
 
 /// The chosen run of a channel with its unit, or what to say instead.

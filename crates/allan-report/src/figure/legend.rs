@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::key::{Key, legend_key};
-use super::render::{FigureError, FigurePanel};
+use super::page::{FigureError, FigurePanel};
 use super::style::{INK, Scale, err, rgb};
 
 /// Beside the plot: a swatch and name per curve, the symbols, and the decorated curve's

@@ -5,11 +5,13 @@
 mod axis;
 mod clip;
 mod colors;
+mod input;
 pub mod key;
 pub mod labels;
 mod legend;
 pub mod model;
 mod numfmt;
+mod page;
 mod readoff;
 mod render;
 mod residuals;
@@ -19,9 +21,11 @@ mod unit;
 
 pub use axis::{decade_text, nice_step};
 pub use colors::{curve_rgb, mean_rgb};
-pub use model::{CurveInput, Mark, MarkKind, Panel, PanelStyle, Quantity, Trace};
+pub use input::{CurveInput, PanelStyle, Plotted};
+pub use model::{Mark, MarkKind, Panel, Trace};
 pub use numfmt::number;
-pub use render::{Figure, FigureError, FigureOptions, FigurePanel, png, svg};
+pub use page::{Figure, FigureError, FigureOptions, FigurePanel};
+pub use render::{png, svg};
 pub use style::{FAMILY, FONT};
 pub use tangent::{Tangent, tangent};
 pub use unit::{channel_panel, run_label};

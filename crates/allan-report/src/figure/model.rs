@@ -4,77 +4,11 @@
 //! plot coordinates: x = log10 tau (s), y = log10 sigma^2 or log10 sigma in the drawn unit.
 
 use allan_core::AllanVariance;
-use allan_core::fit::Fit;
-use allan_core::units::{RateUnit, to_report};
-use serde::{Deserialize, Serialize};
+use allan_core::units::to_report;
 
+use super::input::{CurveInput, PanelStyle, Plotted};
 use super::readoff::{fitted, overshoots, readout, tangent_label};
 use super::tangent::tangent;
-
-/// The plotted quantity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Quantity {
-    /// Allan variance sigma^2, slopes -2 .. +2.
-    Variance,
-    /// Allan deviation sigma, slopes -1 .. +1.
-    Deviation,
-}
-
-impl Quantity {
-    /// The drawn y of a variance: log10 sigma^2, or log10 sigma.
-    pub fn y(self, avar: f64) -> f64 {
-        self.slope_factor() * avar.log10()
-    }
-
-    /// Drawn slope per variance slope: 1 for sigma^2, 1/2 for sigma.
-    pub fn slope_factor(self) -> f64 {
-        match self {
-            Self::Variance => 1.0,
-            Self::Deviation => 0.5,
-        }
-    }
-
-    /// The y-axis title for curves drawn in the rate units `units` (one title per unit).
-    pub fn axis_title(self, units: &[&str]) -> String {
-        let mut units: Vec<&str> = units.to_vec();
-        units.sort_unstable();
-        units.dedup();
-        match self {
-            Self::Variance if units.len() == 1 => format!("σ² (({})²)", units[0]),
-            Self::Variance => {
-                let squared: Vec<String> = units.iter().map(|u| format!("({u})²")).collect();
-                format!("σ² ({})", squared.join(", "))
-            }
-            Self::Deviation => format!("σ ({})", units.join(", ")),
-        }
-    }
-}
-
-/// One curve to draw.
-pub struct CurveInput<'a> {
-    pub name: String,
-    pub rgb: [u8; 3],
-    pub curve: &'a AllanVariance,
-    /// The fits of the drawn method and of the method beside it (its residuals only).
-    pub fits: [Option<&'a Fit>; 2],
-    /// The channel's rate unit (report units of the tangents' read-off).
-    pub unit: &'a RateUnit,
-    /// sigma^2 in the channel's unit times this is sigma^2 in the drawn unit.
-    pub k2: f64,
-}
-
-/// What is drawn.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PanelStyle {
-    pub quantity: Quantity,
-    /// Eq. (1) bound of the points the tangents may touch (and, without a fit, are used).
-    pub max_error: f64,
-    pub intervals: bool,
-    pub terms: bool,
-    pub tangents: bool,
-    /// The index of the curve whose term lines and tangents are drawn.
-    pub decorated: Option<usize>,
-}
 
 /// One curve as drawn.
 #[derive(Debug, Clone, PartialEq)]
@@ -135,7 +69,7 @@ fn x_bounds<'a>(curves: impl IntoIterator<Item = &'a AllanVariance>) -> Option<(
     (lo < hi).then_some((lo - 0.3, hi + 0.3))
 }
 
-fn y_bounds(curves: &[CurveInput<'_>], q: Quantity) -> Option<(f64, f64)> {
+fn y_bounds(curves: &[CurveInput<'_>], q: Plotted) -> Option<(f64, f64)> {
     let values = curves.iter().flat_map(|c| {
         c.curve.points.iter().flat_map(move |p| {
             let (lo, hi) = p.ci.unwrap_or((p.avar, p.avar));

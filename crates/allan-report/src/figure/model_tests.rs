@@ -1,9 +1,11 @@
 //! The plot model of a curve made by hand, against what it must hold.
 
 use allan_core::fit::{FitOptions, fit_curve};
+use allan_core::units::RateUnit;
 use allan_core::{AllanPoint, Estimator, SampleKind, Term};
 
 use super::*;
+use crate::figure::input::{CurveInput, PanelStyle, Plotted};
 use crate::figure::number;
 
 /// sigma^2 = N^2 / tau + B-floor, exactly, on an octave grid; the last two points beyond
@@ -54,7 +56,7 @@ fn panel_holds_the_points_fit_terms_and_tangents_as_computed_by_hand() {
         k2: 4.0,
     };
     let style = PanelStyle {
-        quantity: Quantity::Deviation,
+        quantity: Plotted::Deviation,
         max_error: 0.1,
         intervals: true,
         terms: true,

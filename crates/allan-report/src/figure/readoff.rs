@@ -6,7 +6,7 @@ use allan_core::AllanVariance;
 use allan_core::fit::Fit;
 use allan_core::units::{RateUnit, to_report};
 
-use super::model::{CurveInput, PanelStyle};
+use super::input::{CurveInput, PanelStyle};
 use super::numfmt::number;
 use super::tangent::{Tangent, tangent};
 

@@ -11,69 +11,10 @@ use super::axis::{Axis, decade_text, decades};
 use super::clip::{clip_polyline, inside};
 use super::labels::Placer;
 use super::legend::draw_legend;
-use super::model::{MarkKind, Panel};
+use super::model::MarkKind;
+use super::page::{Figure, FigureError, FigureOptions, FigurePanel};
 use super::residuals::draw_residuals;
 use super::style::{GRID, GRID_MINOR, INK, Scale, err, register_font, rgb};
-
-/// A figure's size and resolution.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[serde(default)]
-pub struct FigureOptions {
-    pub width_mm: f64,
-    pub height_mm: f64,
-    /// Pixels per inch of a PNG (an SVG is laid out at the CSS 96 per inch).
-    pub dpi: f64,
-    /// The residual panel under each plot.
-    pub residuals: bool,
-}
-
-impl Default for FigureOptions {
-    fn default() -> Self {
-        Self {
-            width_mm: 170.0,
-            height_mm: 110.0,
-            dpi: 300.0,
-            residuals: true,
-        }
-    }
-}
-
-impl FigureOptions {
-    /// Pixel size at `dpi`.
-    pub fn pixels(&self, dpi: f64) -> (u32, u32) {
-        let px = |mm: f64| (mm / 25.4 * dpi).round().clamp(16.0, 20_000.0) as u32;
-        (px(self.width_mm), px(self.height_mm))
-    }
-}
-
-/// One plot of a figure.
-pub struct FigurePanel {
-    pub title: String,
-    pub y_label: String,
-    pub panel: Panel,
-    /// Names of the drawn method and the one beside it (legend, residual key).
-    pub methods: [String; 2],
-}
-
-/// A figure: a title over a grid of panels, a caption under them.
-pub struct Figure {
-    pub title: String,
-    pub panels: Vec<FigurePanel>,
-    /// What produced its numbers in a line or two, printed under the panels (empty: none).
-    pub caption: String,
-    /// What produced its numbers in full: an SVG's `<metadata>` (PNG: the caption only).
-    pub metadata: Vec<String>,
-}
-
-#[derive(Debug, thiserror::Error)]
-#[error("cannot draw the figure: {0}")]
-pub struct FigureError(String);
-
-impl FigureError {
-    pub(super) fn new(message: String) -> Self {
-        Self(message)
-    }
-}
 
 /// The figure as an SVG document.
 pub fn svg(fig: &Figure, o: &FigureOptions) -> Result<String, FigureError> {
@@ -95,7 +36,7 @@ pub fn svg(fig: &Figure, o: &FigureOptions) -> Result<String, FigureError> {
         let at = out
             .find("<svg")
             .and_then(|i| out[i..].find('>').map(|j| i + j + 1))
-            .ok_or_else(|| err("no <svg> element"))?;
+            .ok_or(FigureError::NoSvgElement)?;
         out.insert_str(at, &format!("\n<metadata>\n{meta}\n</metadata>"));
     }
     Ok(out)
@@ -118,13 +59,15 @@ pub fn png(fig: &Figure, o: &FigureOptions) -> Result<Vec<u8>, FigureError> {
         draw(&root, fig, o, o.dpi / 72.0)?;
         root.present().map_err(err)?;
     }
-    let img = image::RgbImage::from_raw(w, h, rgb).ok_or_else(|| err("buffer size"))?;
+    let img = image::RgbImage::from_raw(w, h, rgb).ok_or(FigureError::Buffer {
+        width: w,
+        height: h,
+    })?;
     let mut bytes = Vec::new();
     img.write_to(
         &mut std::io::Cursor::new(&mut bytes),
         image::ImageFormat::Png,
-    )
-    .map_err(err)?;
+    )?;
     Ok(bytes)
 }
 

@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::axis::{Axis, decade_text, linear_ticks};
-use super::render::{FigureError, FigurePanel};
+use super::page::{FigureError, FigurePanel};
 use super::style::{GRID, INK, Scale, err, rgb};
 
 pub fn draw_residuals<DB: DrawingBackend>(

@@ -4,7 +4,7 @@
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
-use super::render::FigureError;
+use super::page::FigureError;
 
 /// The figures' font: registered under this name for plotters' layout, and written as the
 /// SVG's `font-family`, a CSS list: egui's Ubuntu Light (embedded by the HTML report),
@@ -45,6 +45,7 @@ pub fn rgb(c: [u8; 3]) -> RGBColor {
     RGBColor(c[0], c[1], c[2])
 }
 
-pub fn err<E: std::fmt::Debug>(e: E) -> FigureError {
-    FigureError::new(format!("{e:?}"))
+/// A drawing step's error as a [`FigureError`].
+pub fn err<E: std::fmt::Display>(e: E) -> FigureError {
+    FigureError::Draw(e.to_string())
 }

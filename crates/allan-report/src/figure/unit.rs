@@ -8,8 +8,9 @@ use allan_core::AllanVariance;
 use allan_core::report::Report;
 
 use super::colors::curve_rgb;
-use super::model::{CurveInput, Panel, PanelStyle, Quantity};
-use super::render::FigurePanel;
+use super::input::{CurveInput, PanelStyle, Plotted};
+use super::model::Panel;
+use super::page::FigurePanel;
 
 /// A run's short name: its file name without the data extensions.
 pub fn run_label(path: &Path, run: usize) -> String {
@@ -32,7 +33,7 @@ pub fn channel_panel<C: Borrow<AllanVariance>>(
     curves: &[Vec<C>],
     channel: usize,
     method: usize,
-    quantity: Quantity,
+    quantity: Plotted,
     max_error: f64,
 ) -> FigurePanel {
     let spec = &report.unit.channels[channel];

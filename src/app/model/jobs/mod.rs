@@ -20,10 +20,10 @@ use allan_worker::{
     Context, Event, JobHandle, JobId, LoadedUnit, OpenPart, Slot, Worker, WorkerError, jobs,
 };
 
-use crate::app::model::command::CurveId;
+use crate::app::model::keys::BootstrapKey;
+use crate::app::model::keys::CurveId;
 use crate::app::model::opening::Opening;
 use crate::app::model::settings::Settings;
-use crate::app::model::source::BootstrapKey;
 use crate::app::model::source::Source;
 use allan_core::unit::UnitSpec;
 

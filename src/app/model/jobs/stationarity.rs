@@ -3,7 +3,7 @@
 use allan_worker::Slot;
 
 use super::{JobKind, Jobs, Message};
-use crate::app::model::command::CurveId;
+use crate::app::model::keys::CurveId;
 use crate::app::model::source::Source;
 
 impl Jobs {

@@ -10,10 +10,10 @@ use allan_core::load::bag::TopicInfo;
 use allan_worker::{JobHandle, JobId, LoadedUnit, OpenPart, PerFile, Uncertainties, WorkerError};
 
 use super::PreviewJob;
-use crate::app::model::command::CurveId;
 use crate::app::model::import_spec::ImportSpec;
+use crate::app::model::keys::BootstrapKey;
+use crate::app::model::keys::CurveId;
 use crate::app::model::settings::AnalysisSettings;
-use crate::app::model::source::BootstrapKey;
 use crate::app::model::steps::WindowSteps;
 
 /// An open job: the files, the source they re-analyse (its id is kept) and the import
