@@ -233,3 +233,42 @@ def plan(
     Returns dt; with targets samples_needed, seconds_needed and uncertainty (per term at
     that length); with samples, uncertainty_at_samples.
     """
+
+def report(
+    unit_file: Union[str, bytes, "os.PathLike[str]"],
+    format: str = "md",
+    *,
+    layout: str = "paper",
+    terms: str = "QNBKR",
+    max_error: float = 0.1,
+    taus: str = "octave",
+    bootstrap: int = 40,
+    include_band_limited: bool = False,
+    decimal_comma: bool = False,
+) -> str:
+    """The report of a unit file (TOML) as `allan-studio report` writes it: each
+    characteristic per channel averaged over the runs, MPO beside LS, against the datasheet
+    limits, with what produced it (files and their SHA-256, settings, steps).
+
+    format: 'md', 'csv', 'json' or 'html'; layout: 'paper' or 'long'. Raises ValueError for
+    options, DataError for files.
+    """
+
+def figure(
+    unit_file: Union[str, bytes, "os.PathLike[str]"],
+    format: str = "svg",
+    *,
+    channels: Optional[Sequence[str]] = None,
+    width_mm: Optional[float] = None,
+    height_mm: Optional[float] = None,
+    dpi: Optional[float] = None,
+    residuals: bool = True,
+    terms: str = "QNBKR",
+    max_error: float = 0.1,
+    taus: str = "octave",
+) -> Union[str, bytes]:
+    """The curves figure of a unit file as `allan-studio report --format svg|png` draws it:
+    one log-log panel per channel (every run, intervals, the MPO fit and its terms,
+    residuals below) and a caption naming the files. 'svg' gives a str, 'png' bytes.
+    Raises ValueError for options, DataError for files.
+    """

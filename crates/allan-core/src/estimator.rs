@@ -226,7 +226,7 @@ impl fmt::Display for Estimator {
 }
 
 impl FromStr for Estimator {
-    type Err = String;
+    type Err = crate::ParseError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         // The deviations' names (oadev, mdev, ...) are accepted too.
         crate::util::by_name(
@@ -235,8 +235,12 @@ impl FromStr for Estimator {
             &s.to_ascii_lowercase().replace("dev", "var"),
         )
         .ok_or_else(|| {
-            format!(
-                "unknown estimator '{s}' (expected oavar, avar, mvar, ohvar, hvar, totvar, mtotvar, htotvar, theo1, theobr or theoh)"
+            crate::ParseError::new(
+                crate::Parsed::Estimator,
+                s,
+                format!(
+                    "unknown estimator '{s}' (expected oavar, avar, mvar, ohvar, hvar, totvar, mtotvar, htotvar, theo1, theobr or theoh)"
+                ),
             )
         })
     }

@@ -83,8 +83,8 @@ impl fmt::Display for Term {
 pub struct TermSet(u8);
 
 impl TryFrom<String> for TermSet {
-    type Error = String;
-    fn try_from(s: String) -> Result<Self, String> {
+    type Error = crate::ParseError;
+    fn try_from(s: String) -> Result<Self, crate::ParseError> {
         s.parse()
     }
 }
@@ -135,24 +135,27 @@ impl fmt::Display for TermSet {
 }
 
 impl FromStr for TermSet {
-    type Err = String;
+    type Err = crate::ParseError;
     /// Letters of `QNBKR` in any order and case, e.g. `QNB`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let error = |message| crate::ParseError::new(crate::Parsed::TermSet, s, message);
         let mut set = Self::EMPTY;
         for ch in s.trim().chars() {
             let t = Term::ALL
                 .into_iter()
                 .find(|t| t.letter() == ch.to_ascii_uppercase())
                 .ok_or_else(|| {
-                    format!("'{ch}' in '{s}' is not a noise term (use letters of QNBKR)")
+                    error(format!(
+                        "'{ch}' in '{s}' is not a noise term (use letters of QNBKR)"
+                    ))
                 })?;
             if set.contains(t) {
-                return Err(format!("term {t} appears twice in '{s}'"));
+                return Err(error(format!("term {t} appears twice in '{s}'")));
             }
             set = set.with(t);
         }
         if set.is_empty() {
-            return Err("no noise term given (use letters of QNBKR)".into());
+            return Err(error("no noise term given (use letters of QNBKR)".into()));
         }
         Ok(set)
     }

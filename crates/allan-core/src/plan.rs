@@ -38,6 +38,8 @@ pub struct PlanOptions {
 /// Why no plan could be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
+    #[error(transparent)]
+    Parse(#[from] crate::ParseError),
     #[error("the sample interval dt = {0} s must be a finite number > 0")]
     Interval(f64),
     #[error("the reliability bound {0} must be a number > 0")]
@@ -332,19 +334,20 @@ pub fn target_status_with(
 
 /// A target `TERM=U`: a term letter and a relative standard uncertainty, as a fraction
 /// (`B=0.1`) or in per cent (`K=20%`).
-pub fn parse_target(s: &str) -> Result<(Term, f64), String> {
+pub fn parse_target(s: &str) -> Result<(Term, f64), crate::ParseError> {
+    let error = |message| crate::ParseError::new(crate::Parsed::Target, s, message);
     let (letter, value) = s
         .split_once('=')
-        .ok_or_else(|| format!("'{s}' is not TERM=UNCERTAINTY, e.g. B=0.1"))?;
+        .ok_or_else(|| error(format!("'{s}' is not TERM=UNCERTAINTY, e.g. B=0.1")))?;
     let set: crate::model::TermSet = letter.parse()?;
     let [term] = set.iter().collect::<Vec<_>>()[..] else {
-        return Err(format!("'{letter}' is not one term letter of QNBKR"));
+        return Err(error(format!("'{letter}' is not one term letter of QNBKR")));
     };
     let u: f64 = value
         .trim()
         .trim_end_matches('%')
         .parse()
-        .map_err(|_| format!("'{value}' is not a number"))?;
+        .map_err(|_| error(format!("'{value}' is not a number")))?;
     Ok((
         term,
         if value.trim().ends_with('%') {
@@ -356,14 +359,14 @@ pub fn parse_target(s: &str) -> Result<(Term, f64), String> {
 }
 
 /// Targets separated by spaces or commas (`B=10% K=20%`); each in (0, 1).
-pub fn parse_targets(s: &str) -> Result<Vec<(Term, f64)>, String> {
+pub fn parse_targets(s: &str) -> Result<Vec<(Term, f64)>, PlanError> {
     let targets = s
         .split(|c: char| c.is_whitespace() || c == ',' || c == ';')
         .filter(|t| !t.is_empty())
         .map(parse_target)
         .collect::<Result<Vec<_>, _>>()?;
     for &(t, u) in &targets {
-        check_target(t, u).map_err(|e| e.to_string())?;
+        check_target(t, u)?;
     }
     Ok(targets)
 }

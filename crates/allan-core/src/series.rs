@@ -38,10 +38,15 @@ impl fmt::Display for SampleKind {
 }
 
 impl FromStr for SampleKind {
-    type Err = String;
+    type Err = crate::ParseError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        crate::util::by_name(&Self::ALL, Self::as_str, s)
-            .ok_or_else(|| format!("unknown input kind '{s}' (expected increments, rate or angle)"))
+        crate::util::by_name(&Self::ALL, Self::as_str, s).ok_or_else(|| {
+            crate::ParseError::new(
+                crate::Parsed::SampleKind,
+                s,
+                format!("unknown input kind '{s}' (expected increments, rate or angle)"),
+            )
+        })
     }
 }
 

@@ -54,7 +54,7 @@ pub struct RateUnit {
 const G0: f64 = 9.806_65;
 
 impl FromStr for RateUnit {
-    type Err = String;
+    type Err = crate::ParseError;
     /// `deg/s`, `deg/h`, `rad/s`, `arcsec/s`, `mrad/s`, `m/s^2`, `g`, `mg`, `ug`.
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         let label = s.trim().to_owned();
@@ -69,8 +69,12 @@ impl FromStr for RateUnit {
             "mg" => (SensorKind::Accelerometer, G0 * 1e-3),
             "ug" | "µg" => (SensorKind::Accelerometer, G0 * 1e-6),
             _ => {
-                return Err(format!(
-                    "unknown rate unit '{s}' (expected deg/s, deg/h, rad/s, mrad/s, arcsec/s, m/s^2, g, mg or ug)"
+                return Err(crate::ParseError::new(
+                    crate::Parsed::RateUnit,
+                    s,
+                    format!(
+                        "unknown rate unit '{s}' (expected deg/s, deg/h, rad/s, mrad/s, arcsec/s, m/s^2, g, mg or ug)"
+                    ),
                 ));
             }
         };

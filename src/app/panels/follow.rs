@@ -52,7 +52,7 @@ impl FollowStrip {
                         let r = ui.add(edit).labelled_by(l.id);
             let r = match &parsed {
                 Ok(_) => r.on_hover_text("The relative uncertainty wanted of each coefficient: TERM=U, e.g. B=10% K=20%; the table says when each is met, or the time still needed"),
-                Err(e) => r.on_hover_text(e.as_str()),
+                Err(e) => r.on_hover_text(e.to_string()),
             };
             if r.changed()
                 && allan_core::plan::parse_targets(typed).is_ok()

@@ -44,10 +44,15 @@ impl fmt::Display for FitMethod {
 }
 
 impl FromStr for FitMethod {
-    type Err = String;
+    type Err = crate::ParseError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        crate::util::by_name(&Self::ALL, Self::as_str, s)
-            .ok_or_else(|| format!("unknown fit method '{s}' (expected mpo, ls or wls)"))
+        crate::util::by_name(&Self::ALL, Self::as_str, s).ok_or_else(|| {
+            crate::ParseError::new(
+                crate::Parsed::FitMethod,
+                s,
+                format!("unknown fit method '{s}' (expected mpo, ls or wls)"),
+            )
+        })
     }
 }
 

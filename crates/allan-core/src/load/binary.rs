@@ -56,12 +56,13 @@ impl std::fmt::Display for BinaryFormat {
 }
 
 impl FromStr for BinaryFormat {
-    type Err = String;
+    type Err = crate::ParseError;
     fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let error = |message| crate::ParseError::new(crate::Parsed::BinaryFormat, s, message);
         let bad = || {
-            format!(
+            error(format!(
                 "'{s}' is not a binary layout: write TYPE:CHANNELS[:HEADER_BYTES] with TYPE one of i16le i32le i64le f32le f64le (or ..be), e.g. i32le:8:0"
-            )
+            ))
         };
         let parts: Vec<&str> = s.trim().split(':').collect();
         if !(2..=3).contains(&parts.len()) {
@@ -85,9 +86,9 @@ impl FromStr for BinaryFormat {
         };
         let channels: usize = parts[1].parse().map_err(|_| bad())?;
         if channels == 0 || channels > 4096 {
-            return Err(format!(
+            return Err(error(format!(
                 "'{s}': the number of channels must be between 1 and 4096"
-            ));
+            )));
         }
         let header_bytes: u64 = parts
             .get(2)

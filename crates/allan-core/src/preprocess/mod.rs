@@ -48,7 +48,7 @@ pub use log::{
 };
 pub use spec::{Detrend, GapMode, Outliers, Preprocess, PreprocessError, Span, Step, TempComp};
 pub use steps::{average, detrend, detrend_segments, detrend_with_temperature, outliers, trim};
-pub use text::StepsText;
+pub use text::{StepError, StepsText};
 
 use crate::load::{Column, Gap};
 use crate::series::SampleKind;

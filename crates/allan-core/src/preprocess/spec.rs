@@ -132,13 +132,17 @@ pub enum Detrend {
 }
 
 impl FromStr for Detrend {
-    type Err = String;
+    type Err = crate::ParseError;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.trim() {
             "linear" => Ok(Self::Linear),
             "quadratic" => Ok(Self::Quadratic),
-            _ => Err(format!("'{s}' is not a drift: give linear or quadratic")),
+            _ => Err(crate::ParseError::new(
+                crate::Parsed::Drift,
+                s,
+                format!("'{s}' is not a drift: give linear or quadratic"),
+            )),
         }
     }
 }
@@ -194,14 +198,16 @@ pub enum GapMode {
 }
 
 impl FromStr for GapMode {
-    type Err = String;
+    type Err = crate::ParseError;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.trim() {
             "split" => Ok(Self::Split),
             "fill" => Ok(Self::Fill),
-            _ => Err(format!(
-                "'{s}' is not a way to treat gaps: give split or fill"
+            _ => Err(crate::ParseError::new(
+                crate::Parsed::GapMode,
+                s,
+                format!("'{s}' is not a way to treat gaps: give split or fill"),
             )),
         }
     }
@@ -224,13 +230,15 @@ pub enum TempComp {
 }
 
 impl FromStr for TempComp {
-    type Err = String;
+    type Err = crate::ParseError;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.trim() {
             "linear" => Ok(Self::Linear),
-            _ => Err(format!(
-                "'{s}' is not a temperature compensation: give linear"
+            _ => Err(crate::ParseError::new(
+                crate::Parsed::TemperatureModel,
+                s,
+                format!("'{s}' is not a temperature compensation: give linear"),
             )),
         }
     }
@@ -334,6 +342,8 @@ impl Preprocess {
 /// Why preprocessing cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PreprocessError {
+    #[error(transparent)]
+    Parse(#[from] crate::ParseError),
     #[error(
         "'{0}' is not a length: give a time (600s, 10min, 1.5h) or a sample count (5000samples)"
     )]

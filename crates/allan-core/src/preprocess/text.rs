@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::spec::Preprocess;
+use super::spec::{Preprocess, PreprocessError};
 
 /// The steps as text, each optional, as the CLI's flags and a unit file's `[preprocess]`
 /// write them (`trim_start = "10min"`, `outliers = "mad:6"`, `average = 4`): what a unit
@@ -53,12 +53,37 @@ impl std::fmt::Display for StepsText {
     }
 }
 
-fn parsed<T: std::str::FromStr>(key: &str, value: Option<&String>) -> Result<Option<T>, String>
+/// A step of [`StepsText`] that does not read: its key, the text and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key} = \"{value}\": {source}")]
+pub struct StepError {
+    pub key: &'static str,
+    pub value: String,
+    pub source: PreprocessError,
+}
+
+/// The `StepError` as text, for the window's messages.
+impl From<StepError> for String {
+    fn from(e: StepError) -> Self {
+        e.to_string()
+    }
+}
+
+fn parsed<T: std::str::FromStr>(
+    key: &'static str,
+    value: Option<&String>,
+) -> Result<Option<T>, StepError>
 where
-    T::Err: std::fmt::Display,
+    T::Err: Into<PreprocessError>,
 {
     value
-        .map(|v| v.parse::<T>().map_err(|e| format!("{key} = \"{v}\": {e}")))
+        .map(|v| {
+            v.parse::<T>().map_err(|e| StepError {
+                key,
+                value: v.clone(),
+                source: e.into(),
+            })
+        })
         .transpose()
 }
 
@@ -69,9 +94,13 @@ impl StepsText {
     }
 
     /// The steps, or the first one that does not read (with its key).
-    pub fn steps(&self) -> Result<Preprocess, String> {
+    pub fn steps(&self) -> Result<Preprocess, StepError> {
         if self.average == Some(0) {
-            return Err("average = 0: the averaging factor must be at least 1".into());
+            return Err(StepError {
+                key: "average",
+                value: "0".into(),
+                source: PreprocessError::AverageZero,
+            });
         }
         Ok(Preprocess {
             trim_start: parsed("trim_start", self.trim_start.as_ref())?,

@@ -199,8 +199,8 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
         .runs
         .iter()
         .map(steps::RawRun::steps)
-        .collect::<Result<_, _>>()
-        .map_err(invalid)?;
+        .collect::<Result<_, steps::RunStepError>>()
+        .map_err(|e| invalid(e.to_string()))?;
     // Gaps are read on over where they are split or filled.
     let gap_mode = preprocess.gaps.is_some() || run_preprocess.iter().any(|p| p.gaps.is_some());
     #[cfg(feature = "bags")]
@@ -208,7 +208,9 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
     #[cfg(not(feature = "bags"))]
     let bags = false;
     let input = match &raw.input {
-        Some(s) => s.parse::<SampleKind>().map_err(invalid)?,
+        Some(s) => s
+            .parse::<SampleKind>()
+            .map_err(|e| invalid(e.to_string()))?,
         // A bag's IMU messages are rates.
         None if bags => SampleKind::Rate,
         None => SampleKind::Increments,
@@ -231,7 +233,10 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
                 "'binary' and bag runs ('topic') exclude each other".into(),
             ));
         }
-        Some(b) => Format::Binary(b.parse::<BinaryFormat>().map_err(invalid)?),
+        Some(b) => Format::Binary(
+            b.parse::<BinaryFormat>()
+                .map_err(|e| invalid(e.to_string()))?,
+        ),
         #[cfg(feature = "bags")]
         None if bags => Format::Bag {
             topic: raw.topic.clone(),
@@ -259,7 +264,9 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
             other => return Err(at(format!("kind '{other}' is not gyro or accelerometer"))),
         };
         let unit: RateUnit = match &c.unit {
-            Some(u) => u.parse().map_err(at)?,
+            Some(u) => u
+                .parse()
+                .map_err(|e: crate::ParseError| at(e.to_string()))?,
             None => (if sensor == SensorKind::Gyro {
                 "deg/s"
             } else {

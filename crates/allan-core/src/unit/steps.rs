@@ -19,6 +19,14 @@ pub(super) enum RawRun {
     },
 }
 
+/// A run's own `[preprocess]` step that does not read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("run '{run}': preprocess: {source}")]
+pub struct RunStepError {
+    pub run: String,
+    pub source: crate::preprocess::StepError,
+}
+
 impl RawRun {
     pub fn file(&self) -> &str {
         match self {
@@ -27,14 +35,15 @@ impl RawRun {
     }
 
     /// The run's own steps (none given: empty).
-    pub fn steps(&self) -> Result<Preprocess, String> {
+    pub fn steps(&self) -> Result<Preprocess, RunStepError> {
         match self {
             Self::WithSteps {
                 preprocess: Some(s),
                 file,
-            } => s
-                .steps()
-                .map_err(|e| format!("run '{file}': preprocess: {e}")),
+            } => s.steps().map_err(|source| RunStepError {
+                run: file.clone(),
+                source,
+            }),
             _ => Ok(Preprocess::default()),
         }
     }
