@@ -1,5 +1,5 @@
 //! The total variances and Theo1 against naive implementations written from NIST SP 1065's
-//! formulas, and against Stable32 results and SP 1065 Table 31 (shared/reference).
+//! formulas, and against Stable32 results and SP 1065 Table 31 (`tests/data/allantools`).
 
 mod common;
 
@@ -220,7 +220,7 @@ fn stable32_phase_dat() {
 
 #[test]
 fn stable32_total_deviation_other_sets() {
-    let y: Vec<f64> = read_values("ocxo/ocxo_frequency.txt", 0)
+    let y: Vec<f64> = read_values("ocxo/ocxo_frequency.txt.gz", 0)
         .into_iter()
         .map(|f| (f - 1e7) / 1e7)
         .collect();
@@ -231,7 +231,7 @@ fn stable32_total_deviation_other_sets() {
         1.0,
         false,
     );
-    let pink = read_values("pink_frequency/pink_frequency.txt", 0);
+    let pink = read_values("pink_frequency/pink_frequency.txt.gz", 0);
     check_against(
         &rate_series(pink, 42.0),
         Estimator::Total,

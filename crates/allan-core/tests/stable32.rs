@@ -1,5 +1,5 @@
 //! The estimators, term counts and confidence bounds against Stable32 results and the
-//! NIST SP 1065 tables (public reference data, `shared/reference/allantools`).
+//! NIST SP 1065 tables (public reference data in `tests/data/allantools`).
 
 mod common;
 
@@ -119,7 +119,7 @@ fn phase_dat_octave_with_confidence() {
 
 #[test]
 fn ocxo_all_tau() {
-    let y: Vec<f64> = read_values("ocxo/ocxo_frequency.txt", 0)
+    let y: Vec<f64> = read_values("ocxo/ocxo_frequency.txt.gz", 0)
         .iter()
         .map(|f| (f - 1e7) / 1e7)
         .collect();
@@ -137,7 +137,7 @@ fn ocxo_all_tau() {
 
 #[test]
 fn pink_frequency_all_tau() {
-    let series = rate_series(read_values("pink_frequency/pink_frequency.txt", 0), 42.0);
+    let series = rate_series(read_values("pink_frequency/pink_frequency.txt.gz", 0), 42.0);
     for (est, name) in ESTIMATORS {
         check_against(
             &series,
@@ -184,7 +184,7 @@ fn gps_octave_with_confidence() {
 #[test]
 fn keysight_all_tau_and_octave() {
     let series = phase_series(read_values(
-        "Keysight53230A_ti_noise_floor/tic_phase.txt",
+        "Keysight53230A_ti_noise_floor/tic_phase.txt.gz",
         0,
     ));
     check_against(

@@ -1,4 +1,5 @@
-//! Readers for the public reference data in `shared/reference/allantools` (see its README).
+//! Readers for the public reference data in `tests/data/allantools` (taken from
+//! aewallin/allantools; its README says where each file comes from and how it is laid out).
 #![allow(dead_code)]
 
 pub mod pieces;
@@ -8,9 +9,10 @@ use std::path::PathBuf;
 
 use allan_core::{AnalysisOptions, Estimator, SampleKind, Series, TauGrid, analyze};
 
+/// A file of the reference data, by its path under `tests/data/allantools`.
 pub fn reference(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/reference/allantools")
+        .join("tests/data/allantools")
         .join(rel)
 }
 
@@ -26,7 +28,7 @@ fn read_text(rel: &str) -> String {
     } else {
         bytes
     };
-    // Latin-1 headers: lossy is fine, the numbers are ASCII.
+    // Non-ASCII header bytes (the ê of Theo1): lossy is fine, the numbers are ASCII.
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
