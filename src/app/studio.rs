@@ -249,17 +249,14 @@ impl Studio {
             match c {
                 Command::ChooseUnitFile(spec) => {
                     let name = format!("{}.toml", spec.name);
-                    let mut more = Vec::new();
                     self.browser.save(
                         "Save the unit file",
                         &[("unit file", "toml")],
                         &name,
                         SaveFor::UnitFile(spec),
-                        &mut more,
                     );
-                    for c in more {
-                        self.model.apply(c);
-                    }
+                    // The browser asks the desktop in the next frame.
+                    ctx.request_repaint();
                 }
                 c if c.exports_results() && self.model.jobs.computing() => {
                     // Never the results of settings no longer in force, nor a mix.
@@ -284,8 +281,8 @@ impl Studio {
     /// A user action: a dialog, or a command.
     fn action(&mut self, a: UICommand, out: &mut Vec<Command>) {
         match a {
-            UICommand::Open => self.browser.open(out),
-            UICommand::Follow => self.browser.follow(out),
+            UICommand::Open => self.browser.open(),
+            UICommand::Follow => self.browser.follow(),
             UICommand::ExportTable => {
                 let filters = [
                     ("CSV (long layout)", "csv"),
@@ -296,7 +293,6 @@ impl Studio {
                     &filters,
                     "report.csv",
                     SaveFor::Table,
-                    out,
                 );
             }
             UICommand::ExportCurves => {
@@ -306,7 +302,6 @@ impl Studio {
                     &filters,
                     "curves.csv",
                     SaveFor::Curves,
-                    out,
                 );
             }
             UICommand::ExportPlot => {
@@ -315,7 +310,6 @@ impl Studio {
                     &[("SVG (vector)", "svg"), ("PNG", "png")],
                     "curves.svg",
                     SaveFor::Plot,
-                    out,
                 );
             }
             UICommand::ExportReport => {
@@ -324,7 +318,6 @@ impl Studio {
                     &[("HTML", "html")],
                     "report.html",
                     SaveFor::Report,
-                    out,
                 );
             }
             UICommand::ExportImuConfig => {
@@ -334,7 +327,6 @@ impl Studio {
                     &[("YAML", "yaml")],
                     t.file_name(),
                     SaveFor::ImuConfig,
-                    out,
                 );
             }
             UICommand::SaveSession => {
@@ -344,7 +336,6 @@ impl Studio {
                     &filters,
                     "session.json",
                     SaveFor::Session,
-                    out,
                 );
             }
             UICommand::Settings => self.settings_window.open = true,
@@ -365,7 +356,6 @@ impl Studio {
                     &[("CSV", "csv")],
                     "spectrum.csv",
                     SaveFor::Spectrum,
-                    out,
                 );
             }
             UICommand::ResetPlot => {

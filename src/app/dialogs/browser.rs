@@ -1,10 +1,10 @@
-//! The file dialogs: the desktop's own (rfd), and an in-app file browser when the desktop
-//! shows none (no portal, no zenity: rfd then returns at once with nothing), said once in
-//! the status line.
+//! The file dialogs: the desktop's own (rfd, on a thread of its own: [`super::desktop`]),
+//! and an in-app file browser where the desktop has none (decided from what is installed,
+//! never from how soon the dialog returned), said once in the status line.
 
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
 
+use super::desktop::{Kind, Outcome, Pending, Request};
 use crate::app::model::command::Command;
 
 /// What a chosen save path is for.
@@ -40,9 +40,6 @@ impl SaveFor {
     }
 }
 
-/// A dialog that returned within this did not show (a person takes longer to cancel).
-const NOT_SHOWN: Duration = Duration::from_millis(150);
-
 /// The in-app browser's state.
 enum Mode {
     /// Files to open; with `follow`, the one recording to follow.
@@ -54,6 +51,17 @@ enum Mode {
         name: String,
         purpose: SaveFor,
     },
+}
+
+impl Mode {
+    /// The command for what the desktop's dialog gave (`paths` not empty).
+    fn command(self, mut paths: Vec<PathBuf>) -> Command {
+        match self {
+            Self::Open { follow: true, .. } => Command::FollowFile(paths.remove(0)),
+            Self::Open { .. } => Command::Open(paths),
+            Self::Save { purpose, .. } => purpose.command(paths.remove(0)),
+        }
+    }
 }
 
 /// A folder's entries (folders first, then files, each by name), read once per visit.
@@ -96,8 +104,11 @@ pub struct FileBrowser {
     dir_text: String,
     /// A save path that exists, waiting for "Replace".
     confirm: Option<PathBuf>,
-    /// The desktop showed no dialog once: go straight to the browser.
-    fallback: bool,
+    /// The desktop's dialog asked for, with the browser's mode should there be none, and
+    /// its answer to wait for once asked (by `ui`, which has the context to repaint).
+    asked: Option<(Request, Mode, Option<Pending>)>,
+    /// The browser was said in the status line.
+    said: bool,
     pub notice: Option<String>,
 }
 
@@ -118,99 +129,100 @@ impl FileBrowser {
         self.listing = Listing::read(dir);
     }
 
-    fn no_desktop(&mut self, started: Instant) -> bool {
-        if !self.fallback && started.elapsed() < NOT_SHOWN {
-            self.fallback = true;
-            self.notice = Some("The desktop shows no file dialog here (no portal or zenity): using Allan Studio's own".into());
-        }
-        self.fallback
-    }
-
     /// Files to open, from the desktop's dialog or (when there is none) the browser.
-    pub fn open(&mut self, out: &mut Vec<Command>) {
-        self.pick(false, out);
+    pub fn open(&mut self) {
+        // The files asked for first (the dialog shows its first filter), then all.
+        let exts = ["toml", "csv", "txt", "dat", "gz", "json"];
+        let filters = [("unit, data or session", &exts[..]), ("all files", &["*"])];
+        let mode = Mode::Open {
+            selected: Vec::new(),
+            follow: false,
+        };
+        self.ask(
+            Kind::OpenMany,
+            "Open unit files, data files or a session",
+            &filters,
+            mode,
+        );
     }
 
     /// A recording to follow as it grows (one file), the same way.
-    pub fn follow(&mut self, out: &mut Vec<Command>) {
-        self.pick(true, out);
-    }
-
-    /// Files to open (`follow`: the one recording to follow) from the desktop's dialog, or
-    /// the browser when the desktop shows none.
-    fn pick(&mut self, follow: bool, out: &mut Vec<Command>) {
-        if !self.fallback {
-            let started = Instant::now();
-            // The files asked for first (the dialog shows its first filter), then all.
-            let (title, kinds, exts): (&str, &str, &[&str]) = if follow {
-                (
-                    "Follow a recording a logger is still writing",
-                    "text data",
-                    &["csv", "txt", "dat"],
-                )
-            } else {
-                (
-                    "Open unit files, data files or a session",
-                    "unit, data or session",
-                    &["toml", "csv", "txt", "dat", "gz", "json"],
-                )
-            };
-            let dialog = rfd::FileDialog::new()
-                .set_title(title)
-                .add_filter(kinds, exts)
-                .add_filter("all files", &["*"]);
-            let picked = if follow {
-                dialog.pick_file().map(Command::FollowFile)
-            } else {
-                dialog.pick_files().map(Command::Open)
-            };
-            if let Some(c) = picked {
-                out.push(c);
-                return;
-            }
-            if !self.no_desktop(started) {
-                return;
-            }
-        }
-        self.start(Mode::Open {
+    pub fn follow(&mut self) {
+        let filters = [
+            ("text data", &["csv", "txt", "dat"][..]),
+            ("all files", &["*"]),
+        ];
+        let mode = Mode::Open {
             selected: Vec::new(),
-            follow,
-        });
+            follow: true,
+        };
+        let title = "Follow a recording a logger is still writing";
+        self.ask(Kind::OpenOne, title, &filters, mode);
     }
 
     /// A file to write, for `purpose`.
-    pub fn save(
-        &mut self,
-        title: &str,
-        filters: &[(&str, &str)],
-        name: &str,
-        purpose: SaveFor,
-        out: &mut Vec<Command>,
-    ) {
-        if !self.fallback {
-            let started = Instant::now();
-            let dialog = filters
-                .iter()
-                .fold(rfd::FileDialog::new().set_title(title), |d, (n, e)| {
-                    d.add_filter(*n, &[*e])
-                })
-                .set_file_name(name);
-            if let Some(path) = dialog.save_file() {
-                out.push(purpose.command(path));
-                return;
-            }
-            if !self.no_desktop(started) {
-                return;
-            }
-        }
-        self.start(Mode::Save {
+    pub fn save(&mut self, title: &str, filters: &[(&str, &str)], name: &str, purpose: SaveFor) {
+        let filters: Vec<(&str, &[&str])> = filters
+            .iter()
+            .map(|(n, e)| (*n, std::slice::from_ref(e)))
+            .collect();
+        let mode = Mode::Save {
             name: name.to_owned(),
             purpose,
-        });
+        };
+        self.ask(Kind::Save(name.into()), title, &filters, mode);
+    }
+
+    fn ask(&mut self, kind: Kind, title: &str, filters: &[(&str, &[&str])], mode: Mode) {
+        if self.mode.is_some() || self.asked.is_some() {
+            self.notice = Some("A file dialog is open already".into());
+            return;
+        }
+        let filters = filters
+            .iter()
+            .map(|(n, e)| ((*n).into(), e.iter().map(|e| (*e).into()).collect()))
+            .collect();
+        let dir = Some(self.listing.dir.clone()).filter(|d| !d.as_os_str().is_empty());
+        let request = Request {
+            kind,
+            title: title.into(),
+            filters,
+            dir,
+        };
+        self.asked = Some((request, mode, None));
+    }
+
+    /// The desktop's answer, once in; the browser when the desktop has none.
+    fn desktop(&mut self, ctx: &egui::Context, out: &mut Vec<Command>) {
+        let Some((request, mode, pending)) = self.asked.take() else {
+            return;
+        };
+        let pending = pending.unwrap_or_else(|| Pending::ask(request.clone(), ctx));
+        match pending.poll() {
+            None => self.asked = Some((request, mode, Some(pending))),
+            Some(Outcome::Chosen(paths)) => {
+                if let Some(d) = paths[0].parent() {
+                    self.listing.dir = d.to_path_buf();
+                }
+                out.push(mode.command(paths));
+            }
+            Some(Outcome::Cancelled) => {}
+            Some(Outcome::NoDesktopDialog) => {
+                if !std::mem::replace(&mut self.said, true) {
+                    self.notice = Some(
+                        "The desktop shows no file dialog here (no portal or zenity): \
+                         using Allan Studio's own"
+                            .into(),
+                    );
+                }
+                self.start(mode);
+            }
+        }
     }
 
     pub fn ui(&mut self, ctx: &egui::Context) -> Vec<Command> {
         let mut out = Vec::new();
+        self.desktop(ctx, &mut out);
         let Some(mode) = &mut self.mode else {
             return out;
         };
