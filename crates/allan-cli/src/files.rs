@@ -12,43 +12,84 @@ use rayon::prelude::*;
 use crate::preprocess_args::{Preprocessed, summary};
 use crate::result::{ChannelResult, rate_label};
 
-/// Where the notes of an analysis go (what was worked around, what to doubt): the CLI's
-/// standard error, or the Python module's warnings. Called from the channels' threads.
-pub type Report<'a> = &'a (dyn Fn(String) + Sync);
+/// How much a note weighs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Severity {
+    /// What was read and done (the CLI's standard error, Python's log).
+    Info,
+    /// A doubt about a result (the CLI's `warning: `, Python's `AnalysisWarning`).
+    Warning,
+}
+
+/// A note of an analysis: what was worked around, or what to doubt.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Note {
+    pub severity: Severity,
+    pub text: String,
+}
+
+impl Note {
+    pub fn info(text: String) -> Self {
+        Self {
+            severity: Severity::Info,
+            text,
+        }
+    }
+
+    pub fn warning(text: String) -> Self {
+        Self {
+            severity: Severity::Warning,
+            text,
+        }
+    }
+}
+
+impl std::fmt::Display for Note {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.severity {
+            Severity::Info => f.write_str(&self.text),
+            Severity::Warning => write!(f, "warning: {}", self.text),
+        }
+    }
+}
+
+/// Where the notes of an analysis go: the CLI's standard error, or the Python module's
+/// warnings and log. Called from the channels' threads.
+pub type Report<'a> = &'a (dyn Fn(Note) + Sync);
 
 /// The CLI's [`Report`]: each note on standard error after the program's name.
 #[allow(clippy::needless_pass_by_value)] // a `Report`
-pub fn to_stderr(note: String) {
+pub fn to_stderr(note: Note) {
     eprintln!("allan-studio: {note}");
 }
 
 /// What to say of a fit of the curve at `where_`: terms the estimator cannot give, a fit
-/// that misses its points, fewer points than terms (`warning: ` before the doubts).
+/// that misses its points, fewer points than terms (these two are warnings).
 pub fn fit_notes(
     where_: &str,
     curve: &allan_core::AllanVariance,
     fit: &allan_core::Fit,
-) -> Vec<String> {
+) -> Vec<Note> {
     let mut notes = Vec::new();
     if !fit.not_estimable.is_empty() {
-        notes.push(format!(
+        notes.push(Note::info(format!(
             "{where_}: {} not estimable with {} (no coefficient given)",
             fit.not_estimable, curve.estimator
-        ));
+        )));
     }
     if fit.misses_points() {
-        notes.push(format!(
-            "warning: {where_}: the {} fit misses its points (a point lies {:.1} standard errors from the fitted curve)",
+        notes.push(Note::warning(format!(
+            "{where_}: the {} fit misses its points (a point lies {:.1} standard errors from the fitted curve)",
             fit.method.label(),
             fit.misfit
-        ));
+        )));
     }
     let used = fit.used.iter().filter(|u| **u).count();
     if used < fit.terms.len() {
-        notes.push(format!(
-            "warning: {where_}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
+        notes.push(Note::warning(format!(
+            "{where_}: the fit uses {used} points for {} terms; the data do not determine the coefficients",
             fit.terms.len()
-        ));
+        )));
     }
     notes
 }
@@ -121,7 +162,7 @@ pub fn analyze_file(
             _ => load(path, &file_format, text, &a.columns, None)?,
         };
         for note in &table.notes {
-            report(format!("{file}: {note}"));
+            report(Note::info(format!("{file}: {note}")));
         }
         let (dt, _) = sample_interval(a.dt_s, &table, None)?;
         let allan_core::load::Table {
@@ -172,7 +213,7 @@ pub fn analyze_file(
                 rate_unit: rate_label(unit.as_ref()),
             });
             if let Some(done) = &preprocess {
-                report(format!("{}: {}", where_(), summary(done)));
+                report(Note::info(format!("{}: {}", where_(), summary(done))));
             }
             let fit = fit_curve(&curve, fit_options).with_context(where_)?;
             for note in fit_notes(&where_(), &curve, &fit) {

@@ -295,7 +295,7 @@ pub fn fit<'py>(
         tau_range,
         skip_band_limited,
     };
-    let done = py.detach(|| -> anyhow::Result<(String, Vec<String>)> {
+    let done = py.detach(|| -> anyhow::Result<(String, Vec<allan_cli::files::Note>)> {
         let fit = fit_curve(&curve.curve, &options)?;
         let notes = allan_cli::files::fit_notes("fit()", &curve.curve, &fit);
         let text = allan_cli::analyze_json::fit_json(&ChannelResult {

@@ -1,5 +1,6 @@
 //! The module's exceptions: `ValueError` for arguments, [`DataError`] for files.
 
+use allan_cli::files::{Note, Severity};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 
@@ -17,10 +18,9 @@ pyo3::create_exception!(
     "A doubt about a result: a fit that misses its points, fewer points than terms, samples read as increments because no input was given."
 );
 
-/// The notes of an analysis in Python: the doubts (the CLI's `warning: ` notes) as
-/// [`AnalysisWarning`]s, the rest (what was read and done) to the `allan_studio` logger at
-/// INFO level.
-pub fn emit_notes(py: Python<'_>, notes: Vec<String>) -> PyResult<()> {
+/// The notes of an analysis in Python: the doubts (warnings) as [`AnalysisWarning`]s, the
+/// rest (what was read and done) to the `allan_studio` logger at INFO level.
+pub fn emit_notes(py: Python<'_>, notes: Vec<Note>) -> PyResult<()> {
     if notes.is_empty() {
         return Ok(());
     }
@@ -30,12 +30,15 @@ pub fn emit_notes(py: Python<'_>, notes: Vec<String>) -> PyResult<()> {
         .call_method1("getLogger", ("allan_studio",))?;
     let category = py.get_type::<AnalysisWarning>();
     for note in notes {
-        if let Some(doubt) = note.strip_prefix("warning: ") {
-            let kwargs = pyo3::types::PyDict::new(py);
-            kwargs.set_item("stacklevel", 1)?;
-            warnings.call_method("warn", (doubt, &category), Some(&kwargs))?;
-        } else {
-            logger.call_method1("info", (note,))?;
+        match note.severity {
+            Severity::Warning => {
+                let kwargs = pyo3::types::PyDict::new(py);
+                kwargs.set_item("stacklevel", 1)?;
+                warnings.call_method("warn", (note.text, &category), Some(&kwargs))?;
+            }
+            Severity::Info => {
+                logger.call_method1("info", (note.text,))?;
+            }
         }
     }
     Ok(())

@@ -12,15 +12,17 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+use allan_cli::files::Note;
+
 use crate::args::{analyze_args, paths};
 use crate::errors::{data_error, from_json};
 
 /// The notes of an analysis, gathered on the engine's threads, said once the GIL is back.
 #[derive(Default)]
-struct Notes(std::sync::Mutex<Vec<String>>);
+struct Notes(std::sync::Mutex<Vec<Note>>);
 
 impl Notes {
-    fn sink(&self) -> impl Fn(String) + Sync + '_ {
+    fn sink(&self) -> impl Fn(Note) + Sync + '_ {
         |note| {
             self.0
                 .lock()
@@ -45,7 +47,7 @@ impl Notes {
         if !given && args.files.iter().any(|f| !allan_core::load::bag::is_bag(f)) {
             notes.insert(
                 0,
-                "warning: no input given: the samples are read as increments (u per sample), the CLI's default; give input='rate' for rates (u/s) or input='angle'".to_owned(),
+                Note::warning("no input given: the samples are read as increments (u per sample), the CLI's default; give input='rate' for rates (u/s) or input='angle'".to_owned()),
             );
         }
         crate::errors::emit_notes(py, notes)
