@@ -12,7 +12,7 @@ use allan_core::{
 use anyhow::bail;
 use clap::{Args, ValueEnum};
 
-use crate::files::{ReadSettings, Report, Settings, analyze_file, to_stderr};
+use crate::files::{NoteSink, ReadSettings, Settings, analyze_file, to_stderr};
 use crate::output;
 use crate::preprocess_args::PreprocessArgs;
 use crate::result::ChannelResult;
@@ -167,7 +167,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
 pub fn analyze_files(
     a: &AnalyzeArgs,
     with_rate: bool,
-    report: Report<'_>,
+    report: NoteSink<'_>,
 ) -> anyhow::Result<Vec<ChannelResult>> {
     let settings = Settings::of(a)?;
     let mut results = Vec::new();

@@ -1,4 +1,4 @@
-//! The JSON of `analyze` (the stable contract `check-analyze-contract.py` checks), and the
+//! The JSON of `analyze` (the stable contract, `docs/analyze.schema.json`), and the
 //! `{"channels": [...]}` document `spectrum` and `dynamic` share.
 
 use allan_core::units::report_unit;

@@ -55,10 +55,10 @@ impl std::fmt::Display for Note {
 
 /// Where the notes of an analysis go: the CLI's standard error, or the Python module's
 /// warnings and log. Called from the channels' threads.
-pub type Report<'a> = &'a (dyn Fn(Note) + Sync);
+pub type NoteSink<'a> = &'a (dyn Fn(Note) + Sync);
 
-/// The CLI's [`Report`]: each note on standard error after the program's name.
-#[allow(clippy::needless_pass_by_value)] // a `Report`
+/// The CLI's [`NoteSink`]: each note on standard error after the program's name.
+#[allow(clippy::needless_pass_by_value)] // a `NoteSink`
 pub fn to_stderr(note: Note) {
     eprintln!("allan-studio: {note}");
 }
@@ -139,7 +139,7 @@ pub fn analyze_file(
     path: &std::path::Path,
     settings: &Settings,
     with_rate: bool,
-    report: Report<'_>,
+    report: NoteSink<'_>,
 ) -> anyhow::Result<Vec<ChannelResult>> {
     let Settings {
         read: a,

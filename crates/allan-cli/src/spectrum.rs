@@ -59,7 +59,7 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
 
 /// The spectra of the files of `args`, in their `--format` (json unless csv is asked);
 /// notes to `report`.
-pub fn document(args: &AnalyzeArgs, report: crate::files::Report<'_>) -> anyhow::Result<String> {
+pub fn document(args: &AnalyzeArgs, report: crate::files::NoteSink<'_>) -> anyhow::Result<String> {
     let format = args.format.unwrap_or(Format::Json);
     if !matches!(format, Format::Json | Format::Csv) {
         bail!("spectrum writes --format json or csv");

@@ -189,7 +189,7 @@ fn analyze_unit_with(
 pub fn load_run(
     unit: &UnitSpec,
     run: usize,
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
 ) -> Result<RunSamples, ReportError> {
     let columns: Vec<String> = unit.channels.iter().map(|c| c.column.clone()).collect();
     let path = &unit.runs[run];

@@ -4,7 +4,7 @@
 
 use std::io::Write;
 
-use allan_core::analysis::AllanVariance;
+use allan_core::AllanVariance;
 use allan_core::follow::{FollowSpec, Growing, GrowingCurve, Restart};
 use allan_core::load::{Format, TextOptions, load};
 use allan_core::sim::{NoiseSpec, simulate};

@@ -2,7 +2,7 @@
 //! load -> analyze -> fit) on adversarial series: a result whose every number is finite, or
 //! a typed error; never a panic, never a NaN or infinity in a result.
 
-use allan_core::analysis::AnalysisError;
+use allan_core::AnalysisError;
 use allan_core::load::{Format, TextOptions, load};
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{

@@ -65,7 +65,7 @@ fn naive(est: Estimator, y: &[f64], m: usize) -> f64 {
 fn allan_family() -> impl Iterator<Item = Estimator> {
     Estimator::ALL
         .into_iter()
-        .filter(|e| e.family() == allan_core::estimator::Family::Allan)
+        .filter(|e| e.family() == allan_core::Family::Allan)
 }
 
 #[test]

@@ -2,7 +2,7 @@
 //! averaged over runs, and the verdicts follow the limits.
 
 use allan_core::FitMethod;
-use allan_core::model::Term;
+use allan_core::Term;
 use allan_core::report::{ReportOptions, build_report};
 use allan_core::sim::{NoiseSpec, quantize, simulate};
 use allan_core::unit::read_unit;

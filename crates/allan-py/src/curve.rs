@@ -295,23 +295,25 @@ pub fn fit<'py>(
         tau_range,
         skip_band_limited,
     };
-    let done = py.detach(|| -> anyhow::Result<(String, Vec<allan_cli::files::Note>)> {
-        let fit = fit_curve(&curve.curve, &options)?;
-        let notes = allan_cli::files::fit_notes("fit()", &curve.curve, &fit);
-        let text = allan_cli::analyze_json::fit_json(&ChannelResult {
-            file: String::new(),
-            topic: None,
-            name: String::new(),
-            samples: curve.samples,
-            curve: curve.curve.clone(),
-            fit,
-            unit: curve.unit.clone(),
-            fit_options: options,
-            rate: None,
-            preprocess: None,
-        })?;
-        Ok((text, notes))
-    });
+    let done = py.detach(
+        || -> anyhow::Result<(String, Vec<allan_cli::files::Note>)> {
+            let fit = fit_curve(&curve.curve, &options)?;
+            let notes = allan_cli::files::fit_notes("fit()", &curve.curve, &fit);
+            let text = allan_cli::analyze_json::fit_json(&ChannelResult {
+                file: String::new(),
+                topic: None,
+                name: String::new(),
+                samples: curve.samples,
+                curve: curve.curve.clone(),
+                fit,
+                unit: curve.unit.clone(),
+                fit_options: options,
+                rate: None,
+                preprocess: None,
+            })?;
+            Ok((text, notes))
+        },
+    );
     let (text, notes) = done.map_err(value_error)?;
     crate::errors::emit_notes(py, notes)?;
     from_json(py, &text)

@@ -8,8 +8,8 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use allan_core::AllanVariance;
+use allan_core::SampleKind;
 use allan_core::report::Report;
-use allan_core::series::SampleKind;
 use sha2::{Digest, Sha256};
 
 use super::paper::paper;

@@ -9,8 +9,8 @@ use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 use allan_core::fit::FitMethod;
-use allan_core::model::{Term, TermSet};
 use allan_core::plan::TargetStatus;
+use allan_core::{Term, TermSet};
 use allan_worker::follow::{FollowStatus, Follower, SharedFollower};
 
 use super::*;

@@ -2,8 +2,8 @@
 //! needed, from its MPO fit without the terms it does not resolve, called on when a fit of
 //! a followed unit comes in and when the targets change.
 
+use allan_core::TermSet;
 use allan_core::fit::{FitMethod, FitOptions};
-use allan_core::model::TermSet;
 use allan_core::plan::{PlanOptions, target_status};
 
 use super::*;

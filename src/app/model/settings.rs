@@ -261,7 +261,7 @@ impl BiasJudge {
 }
 
 /// The targets of a followed recording when none are set: B within 10 %, K within 20 %.
-pub fn default_targets() -> Vec<(allan_core::model::Term, f64)> {
+pub fn default_targets() -> Vec<(allan_core::Term, f64)> {
     allan_core::plan::DEFAULT_TARGETS.to_vec()
 }
 

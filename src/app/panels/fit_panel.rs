@@ -2,7 +2,7 @@
 //! what the plots show; the estimator and tau grid (these re-analyse the open units).
 //! Every change goes out as a command; nothing here changes the model.
 
-use allan_core::estimator::Family;
+use allan_core::Family;
 use allan_core::{Estimator, Term};
 
 use crate::app::model::Model;

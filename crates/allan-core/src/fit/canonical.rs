@@ -33,7 +33,7 @@ pub(super) fn tie_tolerance(cost: f64) -> f64 {
 }
 
 /// The point the rule of this module picks among the optima tied with `best`.
-pub(super) fn canonical(problem: &Problem, best: Candidate) -> Candidate {
+pub(super) fn canonical(problem: &Problem<'_>, best: Candidate) -> Candidate {
     let best = fewest_terms(problem, best);
     let support = best.support();
     let tol = tie_tolerance(best.cost);
@@ -71,7 +71,7 @@ pub(super) fn canonical(problem: &Problem, best: Candidate) -> Candidate {
 
 /// Drops, one at a time, each term whose removal does not raise the cost beyond the tie
 /// tolerance (the point without it finished as the search's finalists are).
-fn fewest_terms(problem: &Problem, mut best: Candidate) -> Candidate {
+fn fewest_terms(problem: &Problem<'_>, mut best: Candidate) -> Candidate {
     loop {
         let support = best.support();
         if support.len() <= 1 {

@@ -40,7 +40,7 @@ pub(super) const THOROUGH: Effort = Effort {
 
 /// Nelder-Mead on the support of `start`, restarted with shrinking simplices until a run
 /// no longer improves; terms that end up negligible everywhere are dropped.
-pub(super) fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Candidate {
+pub(super) fn polish(problem: &Problem<'_>, start: Candidate, effort: Effort) -> Candidate {
     let support = start.support();
     if support.is_empty() || (start.polished && effort.rounds <= QUICK.rounds) {
         return start;
@@ -101,7 +101,7 @@ pub(super) fn polish(problem: &Problem, start: Candidate, effort: Effort) -> Can
 /// least squares (weights `1 / sqrt(r_k^2 + eps^2)`, eps shrinking), each step accepted
 /// only if it lowers the true L1 objective. Fast and accurate to about 1e-9; the final
 /// answer is polished by [`polish`].
-pub(super) fn descend(problem: &Problem, start: Candidate, eps_min: f64) -> Candidate {
+pub(super) fn descend(problem: &Problem<'_>, start: Candidate, eps_min: f64) -> Candidate {
     let support = start.support();
     let s = support.len();
     if s == 0 {

@@ -100,7 +100,7 @@ impl Visited {
         self.0.iter().find(|(s, _)| s == support).map(|(_, c)| *c)
     }
 
-    fn descend(&mut self, problem: &Problem, start: Candidate) -> Candidate {
+    fn descend(&mut self, problem: &Problem<'_>, start: Candidate) -> Candidate {
         let support = start.support();
         // A support is descended again only from a start already better than what it gave.
         if let Some(c) = self.get(&support)
@@ -124,7 +124,7 @@ impl Visited {
 }
 
 /// Adds or drops one term at a time while that lowers the objective.
-fn support_search(problem: &Problem, mut best: Candidate, visited: &mut Visited) -> Candidate {
+fn support_search(problem: &Problem<'_>, mut best: Candidate, visited: &mut Visited) -> Candidate {
     for _ in 0..10 {
         let support = best.support();
         // Dropping a term starts from the current point without it (cached per support);

@@ -138,7 +138,7 @@ pub(super) fn read(
     path: &Path,
     f: &BinaryFormat,
     columns: &[String],
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
 ) -> Result<Table, LoadError> {
     let pb = || path.to_path_buf();
     let header: Vec<String> = (1..=f.channels).map(|i| format!("ch{i}")).collect();

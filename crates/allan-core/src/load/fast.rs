@@ -22,7 +22,7 @@ pub(super) struct FastRow {
 }
 
 impl FastRow {
-    pub fn new(p: &RowParser) -> Self {
+    pub fn new(p: &RowParser<'_>) -> Self {
         let delim = match p.delimiter {
             Delimiter::Comma => b',',
             Delimiter::Semicolon => b';',

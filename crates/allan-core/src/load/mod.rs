@@ -136,7 +136,7 @@ pub fn load(
     format: &Format,
     text: &TextOptions,
     columns: &[String],
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
 ) -> Result<Table, LoadError> {
     let meta = check_kind(path)?;
     let directory = || LoadError::Directory {

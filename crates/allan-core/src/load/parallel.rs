@@ -46,7 +46,7 @@ const TEXT_SHARE: u64 = 3;
 /// or decoded text beyond a third of the memory available, is an error.
 fn read_blocks(
     reader: &mut dyn BufRead,
-    parser: &RowParser,
+    parser: &RowParser<'_>,
     first_line: u64,
 ) -> Result<Vec<Vec<u8>>, LoadError> {
     let mut blocks: Vec<Vec<u8>> = Vec::new();
@@ -113,11 +113,11 @@ fn cut_blocks(bytes: &[u8]) -> Vec<Cow<'_, [u8]>> {
 /// Parses the lines of `rest` (the first being line `first_line`) into `sink` after the
 /// rows it holds. The first error by line wins; nothing is kept on an error.
 pub(super) fn parse_parallel(
-    parser: &RowParser,
+    parser: &RowParser<'_>,
     rest: Rest<'_>,
     first_line: u64,
     sink: &mut Sink,
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
 ) -> Result<(), LoadError> {
     let blocks: Vec<Cow<'_, [u8]>> = match rest {
         Rest::Stream(reader) => read_blocks(reader, parser, first_line)?
@@ -214,9 +214,9 @@ pub(super) fn parse_parallel(
 /// Parses one block into its slots; returns the rows written (blank and comment lines
 /// write none).
 fn parse_block(
-    parser: &RowParser,
+    parser: &RowParser<'_>,
     job: Block<'_, '_>,
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
 ) -> Result<usize, LoadError> {
     let Block {
         bytes,

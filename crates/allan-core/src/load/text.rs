@@ -74,7 +74,7 @@ pub(super) fn read(
     path: &Path,
     opts: &TextOptions,
     columns: &[String],
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
 ) -> Result<Table, LoadError> {
     read_from(path, opts, columns, progress, None)
 }
@@ -93,7 +93,7 @@ fn read_from(
     path: &Path,
     opts: &TextOptions,
     columns: &[String],
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
     head: Option<u64>,
 ) -> Result<Table, LoadError> {
     let Rows {
@@ -137,7 +137,7 @@ pub(super) fn read_rows(
     path: &Path,
     opts: &TextOptions,
     columns: &[String],
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
 ) -> Result<Rows, LoadError> {
     read_rows_from(path, opts, columns, progress, None)
 }
@@ -156,7 +156,7 @@ fn read_rows_from(
     path: &Path,
     opts: &TextOptions,
     columns: &[String],
-    progress: Option<&Progress>,
+    progress: Option<&Progress<'_>>,
     head: Option<u64>,
 ) -> Result<Rows, LoadError> {
     let pb = || path.to_path_buf();

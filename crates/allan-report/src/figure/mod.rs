@@ -1,5 +1,5 @@
 //! Figures of the variance curves: the plot model the window and the print figures both
-//! draw (`model`), the tangent read-off, label placement, and the print renderer (SVG and
+//! draw (`plot`), the tangent read-off, label placement, and the print renderer (SVG and
 //! PNG through plotters).
 
 mod axis;
@@ -9,9 +9,9 @@ mod input;
 pub mod key;
 pub mod labels;
 mod legend;
-pub mod model;
 mod numfmt;
 mod page;
+pub mod plot;
 mod readoff;
 mod render;
 mod residuals;
@@ -22,9 +22,9 @@ mod unit;
 pub use axis::{decade_text, nice_step};
 pub use colors::{curve_rgb, mean_rgb};
 pub use input::{CurveInput, PanelStyle, Plotted};
-pub use model::{Mark, MarkKind, Panel, Trace};
 pub use numfmt::number;
 pub use page::{Figure, FigureError, FigureOptions, FigurePanel};
+pub use plot::{Mark, MarkKind, Panel, Trace};
 pub use render::{png, svg};
 pub use style::{FAMILY, FONT};
 pub use tangent::{Tangent, tangent};

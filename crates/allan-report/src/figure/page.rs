@@ -1,7 +1,7 @@
 //! What a print figure is: its panels, title, caption and metadata, its size and
 //! resolution, and why one could not be drawn.
 
-use super::model::Panel;
+use super::plot::Panel;
 
 /// A figure's size and resolution.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

@@ -11,8 +11,8 @@ use super::axis::{Axis, decade_text, decades};
 use super::clip::{clip_polyline, inside};
 use super::labels::Placer;
 use super::legend::draw_legend;
-use super::model::MarkKind;
 use super::page::{Figure, FigureError, FigureOptions, FigurePanel};
+use super::plot::MarkKind;
 use super::residuals::draw_residuals;
 use super::style::{GRID, GRID_MINOR, INK, Scale, err, register_font, rgb};
 

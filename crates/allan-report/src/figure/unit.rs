@@ -9,8 +9,8 @@ use allan_core::report::Report;
 
 use super::colors::curve_rgb;
 use super::input::{CurveInput, PanelStyle, Plotted};
-use super::model::Panel;
 use super::page::FigurePanel;
+use super::plot::Panel;
 
 /// A run's short name: its file name without the data extensions.
 pub fn run_label(path: &Path, run: usize) -> String {

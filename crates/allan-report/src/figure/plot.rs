@@ -268,5 +268,5 @@ impl Panel {
 }
 
 #[cfg(test)]
-#[path = "model_tests.rs"]
+#[path = "plot_tests.rs"]
 mod tests;
