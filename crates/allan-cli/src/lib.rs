@@ -4,6 +4,10 @@
 //! the preprocessing flags. Shared by the `allan-studio` binary (which adds the window)
 //! and the Python package. Tables, figures and atomic writing come from `allan-report`.
 
+// The arguments' doc comments are the command line's --help too, where [:X] is an optional
+// part, not a link.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 pub mod analyze;
 pub mod analyze_json;
 pub mod args;

@@ -79,7 +79,7 @@ pub struct AllanPoint {
     /// Bounds of the variance at the requested confidence.
     pub ci: Option<(f64, f64)>,
     /// Samples the rate was pre-averaged over for this point (1: the full data; see
-    /// [`crate::reduce`]).
+    /// `crate::reduce`).
     pub averaged: usize,
     /// The estimator's expectation of each noise term (Q N B K R) over the Allan
     /// polynomial's term at this tau ([`crate::response`]): 1 for OAVAR; 0 for a term the

@@ -42,7 +42,7 @@ pub(crate) fn chi2_quantiles(edf: f64, level: f64) -> Option<(f64, f64)> {
     (lo_q > 0.0 && hi_q > 0.0).then_some((lo_q, hi_q))
 }
 
-/// The least EDF whose quantiles [`carry_quantile`] carries (below it they are cheap).
+/// The least EDF whose quantiles `carry_quantile` carries (below it they are cheap).
 pub const CARRY_MIN_EDF: f64 = 1e4;
 
 /// A quantile `q` of the chi-squared distribution with `k` degrees of freedom carried to

@@ -56,9 +56,9 @@ pub enum Estimator {
 pub enum Family {
     /// Differences of the plain phase (this file).
     Allan,
-    /// Differences of the phase reflected at its ends ([`crate::total`]).
+    /// Differences of the phase reflected at its ends (`crate::total`).
     Total,
-    /// Theo1 and its bias-removed forms ([`crate::theo`]).
+    /// Theo1 and its bias-removed forms (`crate::theo`).
     Theo,
 }
 
@@ -120,7 +120,7 @@ impl Estimator {
     }
 
     /// `tau / (m dt)`: 0.75 for Theo1, `TheoBR` and `TheoH`'s Theo points (`TheoH`'s Allan points
-    /// are computed as [`Estimator::Overlapping`], 1; see [`crate::theo`]), 1 otherwise.
+    /// are computed as [`Estimator::Overlapping`], 1; see `crate::theo`), 1 otherwise.
     pub fn tau_ratio(self) -> f64 {
         match self {
             Self::Theo1 | Self::TheoBr | Self::TheoH => 0.75,

@@ -38,7 +38,7 @@
 //!
 //! The entry points: [`Series`] and [`analyze`] (or [`analyze_samples`] from raw
 //! samples) give an [`AllanVariance`]; [`fit_curve`] its [`Fit`]; [`units`] converts the
-//! coefficients to report units; [`load`] reads files, [`unit`] unit files, [`report`] a
+//! coefficients to report units; [`load`] reads files, [`unit`](mod@unit) unit files, [`report`] a
 //! unit's table, [`plan`] the length to record, [`sim`] simulates the terms.
 
 mod analysis;

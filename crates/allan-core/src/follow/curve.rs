@@ -3,7 +3,7 @@
 //!
 //! For a phase `p_0 .. p_L` and averaging factor `m` the estimator is
 //! `S_m / (2 m^2 tau^2 n_m)` with `S_m = sum_{k < n_m} (p_{k+2m} - 2 p_{k+m} + p_k)^2` and
-//! `n_m = L + 1 - 2m` (see [`crate::estimator`]). When `a` samples arrive, `n_m` grows by
+//! `n_m = L + 1 - 2m` (see `crate::estimator`). When `a` samples arrive, `n_m` grows by
 //! `a` and `S_m` by exactly the `a` new terms; a factor that the longer run admits for the
 //! first time (an octave reached) is summed once over the whole phase, which happens
 //! `log2 L` times in a run. The phase is integrated with a constant taken out, the mean of
@@ -11,7 +11,7 @@
 //! difference cancels any constant exactly, so the two differ by rounding only).
 //!
 //! The noise type of each point (the lag-1 autocorrelation of up to
-//! [`ID_MAX_VALUES`] averages, which picks the EDF) is identified again when its number
+//! `ID_MAX_VALUES` averages, which picks the EDF) is identified again when its number
 //! of averages has grown by [`ID_REFRESH`] since it was last identified, so that its cost
 //! too stays in proportion to the samples added; so are the chi-squared quantiles of its
 //! interval when its EDF has grown by [`CI_REFRESH`].
@@ -35,7 +35,7 @@ pub const ID_REFRESH: f64 = 1.0 / 16.0;
 
 /// Relative growth of a point's EDF after which the chi-squared quantiles of its interval
 /// are computed again (statrs' quantile costs about a millisecond at an EDF of a million);
-/// in between, from an EDF of [`CARRY_MIN_EDF`] on, they are carried ([`carry_quantile`]:
+/// in between, from an EDF of [`CARRY_MIN_EDF`] on, they are carried (`carry_quantile`:
 /// a relative error below 1e-7).
 pub const CI_REFRESH: f64 = 1.0 / 1000.0;
 

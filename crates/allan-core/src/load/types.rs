@@ -32,7 +32,7 @@ pub struct TextOptions {
     /// one (temp, temperature, `T_degC`, ...) if there is one and it is not asked for as a
     /// channel.
     pub temperature_column: Option<String>,
-    /// Longest line read (bytes); `None`: [`MAX_LINE_BYTES`]. A longer one is an error: a
+    /// Longest line read (bytes); `None`: `MAX_LINE_BYTES`. A longer one is an error: a
     /// line without an end is never buffered whole.
     pub max_line_bytes: Option<usize>,
 }
