@@ -33,7 +33,7 @@ def test_report_json_carries_the_unit():
     channels = {e["channel"] for e in doc["entries"]}
     assert len(doc["runs"]) == 2 and len(channels) == 8
     # Every N of the MPO column is a positive number in its report unit.
-    ns = [e for e in doc["entries"] if e["term"] == "N" and e["method"] == "MPO"]
+    ns = [e for e in doc["entries"] if e["term"] == "N" and e["method"] == "mpo"]
     assert len(ns) == 8 and all(e["mean"] > 0 and e["unit"] for e in ns)
 
 
