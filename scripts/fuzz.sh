@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../fuzz"
 secs=${1:-600}
 shift || true
-targets=${*:-text binary unit bag pipeline session}
+targets=${*:-text binary unit bag pipeline session growing steps settings}
 export RUSTC_BOOTSTRAP=1
 # The readers take a share of the available memory; libFuzzer stops a run above 2 GB RSS,
 # so the readers are told of 1 GB (as a machine with that much free would be).
