@@ -6,7 +6,7 @@ use std::io::Write;
 
 use allan_core::analysis::AllanVariance;
 use allan_core::follow::{FollowSpec, Growing, GrowingCurve, Restart};
-use allan_core::load::{Format, TextOptions, load};
+use allan_core::load::{Format, GrowingRows, TextOptions, load, load_whole_lines};
 use allan_core::sim::{NoiseSpec, simulate};
 use allan_core::{AnalysisOptions, SampleKind, TauGrid, analyze_samples};
 
@@ -335,4 +335,115 @@ fn a_followed_fit_is_made_again_when_it_could_differ() {
     );
     assert!(refits < updates, "{refits} fits in {updates} updates");
     assert!(worst <= jitter, "{worst} against {jitter}");
+}
+
+/// The rows a growing reader gives for `text` fed in pieces of `piece` bytes.
+fn grown_rows(
+    path: &std::path::Path,
+    text: impl AsRef<[u8]>,
+    piece: usize,
+) -> Result<Vec<Vec<f64>>, String> {
+    let mut g = GrowingRows::new(path, &Format::Text, &TextOptions::default(), &[]).unwrap();
+    let (mut pending, mut out) = (Vec::new(), Vec::<Vec<f64>>::new());
+    let bytes = text.as_ref();
+    let ends = (piece..bytes.len()).step_by(piece).chain([bytes.len()]);
+    let mut at = 0;
+    for (end, last) in ends.map(|e| (e, false)).chain([(bytes.len(), true)]) {
+        pending.extend_from_slice(&bytes[at..end]);
+        at = end;
+        let new = g.decode(&mut pending, last).map_err(|e| e.to_string())?;
+        if out.is_empty() {
+            out = new;
+        } else {
+            out.iter_mut().zip(new).for_each(|(a, b)| a.extend(b));
+        }
+    }
+    Ok(out)
+}
+
+#[test]
+fn a_growing_file_is_laid_out_from_its_first_lines_as_the_batch_reader_does() {
+    // (seen while writing the growing fuzz target's comparison) Fifty rows with a semicolon between
+    // fields and no decimal comma, then a row with one: the batch reader judges the
+    // layout from the first 50 lines (no decimal comma: '0,5' is not a number); a growing
+    // reader handed the whole file at once judged it from all its lines (a decimal comma),
+    // so that the same bytes read differently as they arrived in one piece or in several.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.csv");
+    let mut text = String::from("time;x\n");
+    for i in 0..60 {
+        text.push_str(&format!("{i};{}\n", if i == 55 { "0,5" } else { "1" }));
+    }
+    std::fs::write(&path, &text).unwrap();
+    let batch = load_whole_lines(&path, &TextOptions::default(), &[])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        batch.contains("line 57") && batch.contains("'0,5' is not a number"),
+        "{batch}"
+    );
+    for piece in [1, 7, 100, text.len()] {
+        assert_eq!(
+            grown_rows(&path, &text, piece),
+            Err(batch.clone()),
+            "pieces of {piece}"
+        );
+    }
+    // Without the odd row, every cut gives the batch reader's rows.
+    let text = text.replace("0,5", "1");
+    std::fs::write(&path, &text).unwrap();
+    let batch = load_whole_lines(&path, &TextOptions::default(), &[]).unwrap();
+    for piece in [1, 7, 100, text.len()] {
+        let rows = grown_rows(&path, &text, piece).unwrap();
+        assert_eq!(
+            rows,
+            vec![batch.columns[0].values.clone()],
+            "pieces of {piece}"
+        );
+    }
+}
+
+#[test]
+fn a_growing_file_gives_its_first_bad_line() {
+    // (found by the growing fuzz target) A bad number on line 50 and a line that is not
+    // text on line 51, handed over in one piece: the growing reader read every line of the
+    // piece before it decoded any and named line 51; the batch reader names line 50, the
+    // first bad one, and so does the growing reader now, however the file is cut.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.csv");
+    let mut bytes = b"time,x\n".to_vec();
+    for i in 0..48 {
+        bytes.extend_from_slice(format!("{i},1\n").as_bytes());
+    }
+    bytes.extend_from_slice(b"48,x\n49,\xff\n");
+    for i in 50..60 {
+        bytes.extend_from_slice(format!("{i},1\n").as_bytes());
+    }
+    std::fs::write(&path, &bytes).unwrap();
+    let batch = load_whole_lines(&path, &TextOptions::default(), &[])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        batch.contains("line 50") && batch.contains("'x' is not a number"),
+        "{batch}"
+    );
+    for piece in [1, 7, 100, bytes.len()] {
+        assert_eq!(
+            grown_rows(&path, &bytes, piece),
+            Err(batch.clone()),
+            "pieces of {piece}"
+        );
+    }
+    // An unfinished last line already past the line limit is named after the bad lines
+    // before it.
+    let options = TextOptions {
+        max_line_bytes: Some(64),
+        ..TextOptions::default()
+    };
+    let mut g = GrowingRows::new(&path, &Format::Text, &options, &[]).unwrap();
+    let line_50_end = bytes.windows(5).position(|w| w == b"48,x\n").unwrap() + 5;
+    let mut pending = bytes[..line_50_end].to_vec();
+    pending.extend_from_slice(&[b'7'; 100]);
+    let e = g.decode(&mut pending, false).unwrap_err().to_string();
+    assert!(e.contains("line 50"), "{e}");
 }

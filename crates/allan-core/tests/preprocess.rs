@@ -279,3 +279,17 @@ fn chain_with_a_temperature_term_and_a_gap(mode: GapMode, split_outliers: bool) 
         "without the chain the fit is off by {without}"
     );
 }
+
+#[test]
+fn a_length_is_finite_in_seconds() {
+    // (seen while writing the steps fuzz target's round trip) `1e308h` is a finite number of hours
+    // but not of seconds: it read as an infinite length, written back as `infs`, which does
+    // not read. It is refused as any length that is not one.
+    for s in ["1e308h", "1e307min", "3e306h"] {
+        assert!(s.parse::<Span>().is_err(), "{s}");
+    }
+    let long: Span = "1e300h".parse().unwrap();
+    assert_eq!(long, Span::Seconds(1e300 * 3600.0));
+    assert_eq!(long.to_string().parse::<Span>().unwrap(), long);
+    assert_eq!("10min".parse::<Span>().unwrap(), Span::Seconds(600.0));
+}

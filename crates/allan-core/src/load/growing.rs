@@ -193,34 +193,44 @@ impl GrowingRows {
         };
         let limit = options.line_limit();
         let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
-        if bytes.len() - complete > limit {
-            return Err(LoadError::LineTooLong {
-                path: self.path.clone(),
-                line: *line_no
-                    + 1
-                    + bytes[..complete].iter().filter(|&&b| b == b'\n').count() as u64,
-                limit,
-            });
-        }
+        // An error reading the lines (an unfinished last line already too long, a line not
+        // text) is given after the rows before it are decoded: in line order, as the batch
+        // reader finds them.
+        let mut stop = (bytes.len() - complete > limit).then(|| LoadError::LineTooLong {
+            path: self.path.clone(),
+            line: *line_no + 1 + bytes[..complete].iter().filter(|&&b| b == b'\n').count() as u64,
+            limit,
+        });
         let mut lines: Vec<(u64, String)> = Vec::new();
         {
             let mut reader: &[u8] = &bytes[..complete];
             let mut buf = Vec::new();
-            while let Some((n, text)) =
-                next_line(&mut reader, &mut buf, line_no, &self.path, limit)?
-            {
-                lines.push((n, text.to_owned()));
+            loop {
+                match next_line(&mut reader, &mut buf, line_no, &self.path, limit) {
+                    Ok(Some((n, text))) => lines.push((n, text.to_owned())),
+                    Ok(None) => break,
+                    Err(e) => {
+                        stop = Some(e);
+                        break;
+                    }
+                }
             }
         }
         bytes.drain(..complete);
         if layout.is_none() {
             first.append(&mut lines);
-            // Laid out from its first lines, or (at the end) from the few it has.
+            // Laid out from its first lines, or (at the end, or at an error) from the few
+            // it has.
             let short_for_now = !at_end || first.is_empty();
-            if first.len() < SNIFF_LINES && short_for_now {
-                return Ok(Vec::new());
+            if first.len() < SNIFF_LINES && (short_for_now || stop.is_some()) {
+                // (the batch reader meets the error while it reads the lines it lays out from)
+                return stop.map_or(Ok(Vec::new()), Err);
             }
-            let l = Layout::new(first, options, columns, &self.path)?;
+            // From the first lines only, as the batch reader judges them: a layout from
+            // more (all those of a large first piece) would depend on where the file was
+            // cut, and differ from the batch read's.
+            let sniffed = &first[..first.len().min(SNIFF_LINES)];
+            let l = Layout::new(sniffed, options, columns, &self.path)?;
             let channels = l.chosen.len() - l.temperature_index.is_some() as usize;
             self.names = Some(
                 l.chosen[..channels]
@@ -249,6 +259,9 @@ impl GrowingRows {
                 times.push(row.time);
                 time_lines.push(*n);
             }
+        }
+        if let Some(e) = stop {
+            return Err(e);
         }
         if l.time_index.is_some() && !times.is_empty() {
             self.track_times(&times, &time_lines)?;

@@ -50,10 +50,12 @@ impl FromStr for Span {
             _ => return Err(bad()),
         };
         let v: f64 = number.parse().map_err(|_| bad())?;
-        if !(v.is_finite() && v >= 0.0) {
+        // (checked in seconds: `1e308h` is a finite number of hours, not of seconds)
+        let seconds = v * seconds_per;
+        if !(v.is_finite() && v >= 0.0 && seconds.is_finite()) {
             return Err(bad());
         }
-        Ok(Self::Seconds(v * seconds_per))
+        Ok(Self::Seconds(seconds))
     }
 }
 
