@@ -1,5 +1,5 @@
 //! The command line's typed settings: the input split at whitespace into arguments (bytes
-//! as the OS would pass them, not necessarily UTF-8), a file name appended, parsed by clap
+//! as the OS would pass them, not necessarily UTF-8) after a file name, parsed by clap
 //! as `analyze`'s options (`AnalyzeArgs`, as the CLI and Python's keywords parse them),
 //! then checked by `Settings::of`. Neither panics; settings that are made agree with what
 //! was asked: an interval finite and > 0, a confidence strictly inside (0, 1), a fit bound
@@ -24,13 +24,14 @@ struct Call {
 }
 
 fuzz_target!(|data: &[u8]| {
-    let argv: Vec<OsString> = std::iter::once(b"analyze".to_vec())
+    // (the file first: after the arguments, an option left without its value would take it)
+    let argv: Vec<OsString> = [b"analyze".to_vec(), b"fuzz.csv".to_vec()]
+        .into_iter()
         .chain(
             data.split(|b| b.is_ascii_whitespace())
                 .filter(|a| !a.is_empty())
                 .map(<[u8]>::to_vec),
         )
-        .chain([b"fuzz.csv".to_vec()])
         .map(OsString::from_vec)
         .collect();
     let Ok(call) = Call::try_parse_from(&argv) else {
@@ -87,7 +88,7 @@ fuzz_target!(|data: &[u8]| {
         );
     }
     assert_eq!(
-        a.files.last().map(|f| f.as_os_str()),
+        a.files.first().map(|f| f.as_os_str()),
         Some("fuzz.csv".as_ref())
     );
 });
