@@ -11,7 +11,8 @@
 use std::ffi::OsString;
 use std::os::unix::ffi::OsStringExt;
 
-use allan_cli::analyze::{AnalyzeArgs, Settings};
+use allan_cli::analyze::AnalyzeArgs;
+use allan_cli::files::Settings;
 use allan_core::preprocess::Span;
 use clap::Parser;
 use libfuzzer_sys::fuzz_target;
