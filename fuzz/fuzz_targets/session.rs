@@ -2,7 +2,7 @@
 //! an error; never a panic.
 #![no_main]
 
-use allan_studio::app::session::read_session;
+use allan_studio::app::model::session::read_session;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
