@@ -266,6 +266,7 @@ def figure(
     terms: str = "QNBKR",
     max_error: float = 0.1,
     taus: str = "octave",
+    bootstrap: int = 40,
 ) -> Union[str, bytes]:
     """The curves figure of a unit file as `allan-studio report --format svg|png` draws it:
     one log-log panel per channel (every run, intervals, the MPO fit and its terms,

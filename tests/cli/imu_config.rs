@@ -239,3 +239,61 @@ fn kalibr_n_and_k_are_analyzes_report_values_in_si() {
     let n = yaml_value(&yaml, "gyroscope_noise_density");
     assert!((n / 1e-4 - 1.0).abs() < 0.05, "{n}");
 }
+
+#[test]
+fn averaging_leaves_the_imu_rate_as_recorded() {
+    // Ten minutes at 100 Hz of white rate noise on six axes (a time column gives dt);
+    // `--average 4` analyses 25 Hz means, but the estimator still receives 100 Hz
+    // samples: update_rate stays 100, and N is the same white level within its scatter.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("imu.csv");
+    let spec = NoiseSpec {
+        q: 0.0,
+        n: 1e-3,
+        b: 0.0,
+        k: 0.0,
+        r: 0.0,
+    };
+    let dt = 0.01;
+    let axes: Vec<Vec<f64>> = (1..=6)
+        .map(|seed| simulate(&spec, dt, 60_000, seed))
+        .collect();
+    let mut text = String::from("time,gyro_x,gyro_y,gyro_z,accel_x,accel_y,accel_z\n");
+    for i in 0..60_000 {
+        text.push_str(&format!("{:.2}", i as f64 * dt));
+        for a in &axes {
+            text.push_str(&format!(",{:e}", a[i] / dt));
+        }
+        text.push('\n');
+    }
+    std::fs::write(&path, text).unwrap();
+    let config = |extra: &[&str]| {
+        let mut args = vec![
+            "imu-config",
+            path.to_str().unwrap(),
+            "--target",
+            "kalibr",
+            "--bootstrap",
+            "0",
+        ];
+        args.extend_from_slice(extra);
+        let out = run(&args);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let (plain, averaged) = (config(&[]), config(&["--average", "4"]));
+    assert_eq!(yaml_value(&plain, "update_rate"), 100.0);
+    assert_eq!(yaml_value(&averaged, "update_rate"), 100.0);
+    let (n1, n4) = (
+        yaml_value(&plain, "gyroscope_noise_density"),
+        yaml_value(&averaged, "gyroscope_noise_density"),
+    );
+    assert!(
+        (n4 / n1 - 1.0).abs() < 0.1,
+        "N {n1} plain, {n4} averaged by 4"
+    );
+}

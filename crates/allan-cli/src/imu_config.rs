@@ -98,7 +98,11 @@ fn recording(
     settings: &Settings,
 ) -> anyhow::Result<([AxisNoise; 6], f64, Option<String>)> {
     let channels = analyze_file(path, settings, false, &to_stderr)?;
-    let dt_s = channels.first().map_or(f64::NAN, |c| c.curve.dt_s);
+    // The interval the recording was read at (the VIO's IMU rate), not the curve's after
+    // an --average.
+    let dt_s = channels.first().map_or(f64::NAN, |c| {
+        c.preprocess.as_ref().map_or(c.curve.dt_s, |p| p.dt_in_s)
+    });
     let topic = channels.first().and_then(|c| c.topic.clone());
     // The six axes in parallel (each one's fit and bootstrap alone); results in order.
     let axes: Vec<AxisNoise> = channels

@@ -112,10 +112,11 @@ pub fn report(
 ///
 /// format: 'svg' (a str) or 'png' (bytes at dpi pixels per inch). channels: names of the
 /// channels to draw (None: every channel). width_mm, height_mm: the figure's size;
-/// residuals: the residual panels. terms, max_error, taus: as report(). Raises ValueError
+/// residuals: the residual panels. terms, max_error, taus, bootstrap: as report() (the
+/// bootstrap is named in the SVG's metadata, as the CLI's). Raises ValueError
 /// for options, DataError for files.
 #[pyfunction]
-#[pyo3(signature = (unit_file, format="svg", *, channels=None, width_mm=None, height_mm=None, dpi=None, residuals=true, terms="QNBKR", max_error=0.1, taus="octave"))]
+#[pyo3(signature = (unit_file, format="svg", *, channels=None, width_mm=None, height_mm=None, dpi=None, residuals=true, terms="QNBKR", max_error=0.1, taus="octave", bootstrap=40))]
 #[allow(clippy::too_many_arguments)] // Python keywords
 pub fn figure<'py>(
     py: Python<'py>,
@@ -129,6 +130,7 @@ pub fn figure<'py>(
     terms: &str,
     max_error: f64,
     taus: &str,
+    bootstrap: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let format: ReportFormat = choice("format", format)?;
     if !matches!(format, ReportFormat::Svg | ReportFormat::Png) {
@@ -153,7 +155,7 @@ pub fn figure<'py>(
         }
     }
     let o = UnitReportOptions {
-        report: report_options(terms, max_error, taus, 0, false)?,
+        report: report_options(terms, max_error, taus, bootstrap, false)?,
         format,
         channels: channels.unwrap_or_default(),
         figure,

@@ -38,13 +38,13 @@ def test_report_json_carries_the_unit():
 
 
 def test_figure_svg_equals_the_cli():
-    svg = a.figure(UNIT, "svg", channels=["FOG1"], residuals=False)
+    svg = a.figure(UNIT, "svg", channels=["FOG1"], residuals=False, bootstrap=0)
     assert svg.startswith("<svg") and "<metadata>" in svg
     assert svg.encode() == cli_bytes("--format", "svg", "--channel", "FOG1", "--no-residuals", "--bootstrap", "0")
 
 
 def test_figure_png_has_the_size_asked():
-    png = a.figure(UNIT, "png", channels=["MA1", "FOG1"], width_mm=100.0, height_mm=50.8, dpi=100.0)
+    png = a.figure(UNIT, "png", channels=["MA1", "FOG1"], width_mm=100.0, height_mm=50.8, dpi=100.0, bootstrap=0)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     width, height = struct.unpack(">II", png[16:24])
     assert (width, height) == (round(100 / 25.4 * 100), 200)

@@ -55,11 +55,11 @@ impl std::fmt::Display for StepsText {
 
 /// A step of [`StepsText`] that does not read: its key, the text and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{key} = \"{value}\": {source}")]
+#[error("{key} = \"{value}\": {reason}")]
 pub struct StepError {
     pub key: &'static str,
     pub value: String,
-    pub source: PreprocessError,
+    pub reason: PreprocessError,
 }
 
 /// The `StepError` as text, for the window's messages.
@@ -81,7 +81,7 @@ where
             v.parse::<T>().map_err(|e| StepError {
                 key,
                 value: v.clone(),
-                source: e.into(),
+                reason: e.into(),
             })
         })
         .transpose()
@@ -99,7 +99,7 @@ impl StepsText {
             return Err(StepError {
                 key: "average",
                 value: "0".into(),
-                source: PreprocessError::AverageZero,
+                reason: PreprocessError::AverageZero,
             });
         }
         Ok(Preprocess {

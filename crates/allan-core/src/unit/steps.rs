@@ -21,10 +21,10 @@ pub(super) enum RawRun {
 
 /// A run's own `[preprocess]` step that does not read.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("run '{run}': preprocess: {source}")]
+#[error("run '{run}': preprocess: {step}")]
 pub struct RunStepError {
     pub run: String,
-    pub source: crate::preprocess::StepError,
+    pub step: crate::preprocess::StepError,
 }
 
 impl RawRun {
@@ -40,9 +40,9 @@ impl RawRun {
             Self::WithSteps {
                 preprocess: Some(s),
                 file,
-            } => s.steps().map_err(|source| RunStepError {
+            } => s.steps().map_err(|step| RunStepError {
                 run: file.clone(),
-                source,
+                step,
             }),
             _ => Ok(Preprocess::default()),
         }
