@@ -1,5 +1,6 @@
 //! How long to record: the uncertainty of each fitted coefficient predicted from the EDF of
-//! the points the fit uses, and the recording length that brings it under a target.
+//! the points the fit uses, and the recording length that brings it under a target (one
+//! concern, the planner; at 400 lines with the target parser).
 //!
 //! On a record of `L` samples the curve's points are the octave grid up to the estimator's
 //! limit, kept where their reliability (eq. (1), or `1 / sqrt(2 edf)`) is within the fit's

@@ -1,6 +1,7 @@
 //! A run followed as it grows against the batch analysis of the same samples: the
 //! incremental curve at several lengths, and a file written in pieces (a line split across
-//! two writes, a truncation, a replacement) read through the follower.
+//! two writes, a truncation, a replacement) read through the follower. One concern (the
+//! follower against the batch read), over 400 lines with the growing reader's two fuzz cases.
 
 use std::io::Write;
 

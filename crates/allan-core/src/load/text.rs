@@ -1,6 +1,7 @@
 //! Delimited text as bench software writes it: `,` `;` tab or runs of spaces between
 //! fields (detected), decimal commas (detected), a header row or none, `#` comment lines,
-//! a UTF-8 byte-order mark, CRLF line ends, and gzip compression (`.gz`).
+//! a UTF-8 byte-order mark, CRLF line ends, and gzip compression (`.gz`). One concern, the
+//! text reader (its layout detection, rows and errors), a few lines over 400.
 
 use std::path::Path;
 
