@@ -102,11 +102,39 @@ class AllanCurve:
     def intervals(self) -> int:
         """Intervals L of the series (the samples; one fewer for an angle)."""
     def __len__(self) -> int: ...
+    def model(
+        self, fit: Dict[str, Any], tau: Optional[npt.ArrayLike] = None, terms: bool = False
+    ) -> Union[npt.NDArray[np.float64], Dict[str, npt.NDArray[np.float64]]]:
+        """The fitted model at ``tau`` (s; None: the curve's taus) as this curve's
+        estimator sees it: each term times the estimator's response at tau (1 for the
+        Allan variance; MVAR, TOTVAR, Theo1, ... differ), interpolated between the
+        points. ``fit``: the dict ``fit()`` returns, or a dict of coefficients by letter.
+        terms=True gives each term's part, a dict by letter. In (u/s)^2."""
+    def to_pandas(self) -> Any:
+        """The points as a pandas DataFrame: tau_s, m, avar, adev, ci_low, ci_high, edf,
+        rel_error, alpha, terms (needs pandas)."""
+    def plot(
+        self, ax: Any = None, fit: Optional[Dict[str, Any]] = None, deviation: bool = False, terms: bool = True
+    ) -> Any:
+        """Draws the curve on log-log matplotlib axes (a new figure when ``ax`` is None):
+        the points with their intervals, with ``fit`` the model and (terms=True) each
+        term dashed; deviation=True draws sigma, else sigma^2. Returns the axes."""
+    def _repr_html_(self) -> str:
+        """The settings and the points as HTML (what Jupyter shows)."""
+
+def model(
+    fit: Dict[str, Any], tau: npt.ArrayLike, terms: bool = False
+) -> Union[npt.NDArray[np.float64], Dict[str, npt.NDArray[np.float64]]]:
+    """The noise polynomial at ``tau`` (s) as the overlapping Allan variance sees it:
+    sigma^2(tau) = 3 Q^2/tau^2 + N^2/tau + (2 ln2/pi) B^2 + K^2 tau/3 + R^2 tau^2/2, in
+    (u/s)^2. ``fit``: the dict ``fit()`` returns, or a dict of coefficients by letter (Q in
+    u, N in u/sqrt(s), B in u/s, K in u/s^1.5, R in u/s^2; None or absent: off).
+    terms=True gives each term's part, a dict by letter. Raises ValueError."""
 
 def allan_variance(
     x: npt.ArrayLike,
     dt: float,
-    input: str = "rate",
+    input: Optional[str] = None,
     estimator: str = "oavar",
     taus: Union[str, int, Sequence[int], npt.NDArray[np.integer], None] = None,
     confidence: Optional[float] = 0.6826894921370859,
@@ -118,8 +146,9 @@ def allan_variance(
     x: the samples (real numbers); a contiguous float64 array is taken without a NumPy
         copy (other arrays and lists are converted first; complex, object and text arrays
         are refused). The engine makes its one working copy, the cumulative sum.
-    input: 'rate' (u/s, the default here; the CLI's default is 'increments'),
-        'increments' (u per sample) or 'angle' (cumulative u).
+    input: 'increments' (u per sample: the default, as for the CLI and unit files; an
+        AnalysisWarning says so when it is not given), 'rate' (u/s) or 'angle'
+        (cumulative u).
     estimator: oavar, avar, mvar, ohvar, hvar, totvar, mtotvar, htotvar, theo1, theobr,
         theoh.
     taus: None or 'octave' (m = 1, 2, 4, ...), 'decade', 'all', a number of points per

@@ -9,7 +9,6 @@ use allan_core::units::RateUnit;
 use allan_core::{
     AnalysisOptions, Estimator, FitMethod, FitOptions, SampleKind, TauGrid, Term, TermSet,
 };
-use anyhow::bail;
 use clap::{Args, ValueEnum};
 
 use crate::files::{NoteSink, ReadSettings, Settings, analyze_file, to_stderr};
@@ -33,7 +32,7 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub dt: Option<f64>,
     /// What a sample is: increments (per sample), rate (unit/s) or angle (cumulative).
-    #[arg(long, default_value = "increments", value_parser = crate::args::parse_from_str::<SampleKind>)]
+    #[arg(long, default_value_t = SampleKind::default(), value_parser = crate::args::parse_from_str::<SampleKind>)]
     pub input: SampleKind,
     /// Columns to analyse, by header name or 1-based index, comma-separated (default: all).
     #[arg(long, value_delimiter = ',')]
@@ -168,7 +167,7 @@ pub fn analyze_files(
     a: &AnalyzeArgs,
     with_rate: bool,
     report: NoteSink<'_>,
-) -> anyhow::Result<Vec<ChannelResult>> {
+) -> Result<Vec<ChannelResult>, AnalyzeError> {
     let settings = Settings::of(a)?;
     let mut results = Vec::new();
     for path in &a.files {
@@ -177,13 +176,41 @@ pub fn analyze_files(
     Ok(results)
 }
 
+/// Options that make no settings (checked before any file is read).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    /// `--dt` not a positive number of seconds.
+    #[error("--dt {0} must be a number of seconds > 0")]
+    Dt(f64),
+    /// `--confidence` outside (0, 1).
+    #[error("--confidence {0} must lie strictly between 0 and 1")]
+    Confidence(f64),
+    /// A bound or tau range the fit refuses.
+    #[error(transparent)]
+    Fit(#[from] allan_core::FitError),
+    /// `--scale` zero or not finite.
+    #[error("--scale {0} must be a finite number other than 0")]
+    Scale(f64),
+}
+
+/// Why files could not be analysed: the options, or a file.
+#[derive(Debug, thiserror::Error)]
+pub enum AnalyzeError {
+    /// The options make no settings.
+    #[error(transparent)]
+    Settings(#[from] SettingsError),
+    /// A file could not be read or analysed.
+    #[error(transparent)]
+    File(#[from] crate::files::FileError),
+}
+
 impl Settings {
     /// The settings of `a` (checked).
-    pub fn of(a: &AnalyzeArgs) -> anyhow::Result<Self> {
+    pub fn of(a: &AnalyzeArgs) -> Result<Self, SettingsError> {
         if let Some(dt) = a.dt
             && !(dt.is_finite() && dt > 0.0)
         {
-            bail!("--dt {dt} must be a number of seconds > 0");
+            return Err(SettingsError::Dt(dt));
         }
         let text = TextOptions {
             delimiter: a.delimiter.map(|d| match d {
@@ -201,10 +228,7 @@ impl Settings {
             max_line_bytes: a.max_line_bytes,
         };
         if !(a.confidence > 0.0 && a.confidence < 1.0) {
-            bail!(
-                "--confidence {} must lie strictly between 0 and 1",
-                a.confidence
-            );
+            return Err(SettingsError::Confidence(a.confidence));
         }
         let tau_range = match (a.tau_min, a.tau_max) {
             (None, None) => None,
@@ -220,7 +244,7 @@ impl Settings {
         // Checked before any file is read (the bound, the tau range, the scale factor).
         fit_options.validate()?;
         if !(a.scale.is_finite() && a.scale != 0.0) {
-            bail!("--scale {} must be a finite number other than 0", a.scale);
+            return Err(SettingsError::Scale(a.scale));
         }
         let options = AnalysisOptions {
             estimator: a.estimator,

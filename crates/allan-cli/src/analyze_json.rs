@@ -8,7 +8,7 @@ use crate::result::{ChannelResult, coefficient_rows, rate_label};
 
 /// `{"channels": [...]}`, pretty, with a final newline: the JSON of `analyze`, `spectrum`
 /// and `dynamic`.
-pub fn channels_json<T: Serialize>(channels: Vec<T>) -> anyhow::Result<String> {
+pub fn channels_json<T: Serialize>(channels: Vec<T>) -> serde_json::Result<String> {
     #[derive(Serialize)]
     struct JsonDoc<T> {
         channels: Vec<T>,
@@ -124,8 +124,14 @@ struct JsonQuantity {
     unit: &'static str,
 }
 
-pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
+pub fn json(results: &[ChannelResult]) -> serde_json::Result<String> {
     channels_json(json_channels(results, None))
+}
+
+/// The list `channels` of [`json`] as a value (the numbers the text would spell, without
+/// the text: Python's `analyze`).
+pub fn channels_value(results: &[ChannelResult]) -> serde_json::Result<serde_json::Value> {
+    serde_json::to_value(json_channels(results, None))
 }
 
 /// One document on one line (the channels of [`json`]), with a followed recording's
@@ -133,7 +139,7 @@ pub fn json(results: &[ChannelResult]) -> anyhow::Result<String> {
 pub fn json_line(
     results: &[ChannelResult],
     follow: Option<(Vec<Vec<JsonTarget>>, JsonFollow)>,
-) -> anyhow::Result<String> {
+) -> serde_json::Result<String> {
     #[derive(Serialize)]
     struct Line<'a> {
         channels: Vec<JsonChannel<'a>>,
@@ -151,20 +157,21 @@ pub fn json_line(
 
 /// One channel's fit as its `analyze --format json` document has it: the fields of `fit`,
 /// with the channel's `fit_used`, `readouts` and `tangents` beside them.
-pub fn fit_json(r: &ChannelResult) -> anyhow::Result<String> {
+pub fn fit_json(r: &ChannelResult) -> serde_json::Result<serde_json::Value> {
+    use serde::ser::Error;
     let channel = json_channels(std::slice::from_ref(r), None).remove(0);
     let serde_json::Value::Object(mut all) = serde_json::to_value(channel)? else {
-        anyhow::bail!("a channel's JSON is an object");
+        return Err(serde_json::Error::custom("a channel's JSON is an object"));
     };
     let Some(serde_json::Value::Object(mut fit)) = all.remove("fit") else {
-        anyhow::bail!("a channel's JSON has its fit");
+        return Err(serde_json::Error::custom("a channel's JSON has its fit"));
     };
     for key in ["fit_used", "band_limited", "readouts", "tangents"] {
         if let Some(v) = all.remove(key) {
             fit.insert(key.to_owned(), v);
         }
     }
-    Ok(serde_json::to_string(&fit)?)
+    Ok(serde_json::Value::Object(fit))
 }
 
 fn json_channels(

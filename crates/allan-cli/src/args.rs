@@ -57,13 +57,21 @@ pub fn emit(
     }
 }
 
+/// A `--topic` given for a file that is not a ROS bag.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{}: --topic is for ROS bags (.bag, .db3, .mcap)", path.display())]
+pub struct TopicNotABag {
+    /// The file.
+    pub path: std::path::PathBuf,
+}
+
 /// How `path` is read: a ROS bag (`topic`, or its only Imu topic) when it is one, else
 /// `binary` or text; `--topic` on a file that is not a bag is refused.
 pub fn input_format(
     path: &std::path::Path,
     topic: Option<&str>,
     binary: Option<allan_core::load::BinaryFormat>,
-) -> anyhow::Result<allan_core::load::Format> {
+) -> Result<allan_core::load::Format, TopicNotABag> {
     use allan_core::load::Format;
     if allan_core::load::bag::is_bag(path) {
         return Ok(Format::Bag {
@@ -71,10 +79,9 @@ pub fn input_format(
         });
     }
     if topic.is_some() {
-        anyhow::bail!(
-            "{}: --topic is for ROS bags (.bag, .db3, .mcap)",
-            path.display()
-        );
+        return Err(TopicNotABag {
+            path: path.to_path_buf(),
+        });
     }
     Ok(binary.map_or(Format::Text, Format::Binary))
 }

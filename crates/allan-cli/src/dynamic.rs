@@ -147,7 +147,7 @@ fn json(results: &[ChannelResult], maps: &[Map]) -> anyhow::Result<String> {
             }
         })
         .collect();
-    crate::analyze_json::channels_json(channels)
+    Ok(crate::analyze_json::channels_json(channels)?)
 }
 
 fn csv(results: &[ChannelResult], maps: &[Map]) -> String {

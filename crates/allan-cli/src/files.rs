@@ -2,11 +2,11 @@
 //! into (the CLI's arguments, Python's keywords, `imu-config`), and the one path a file
 //! takes through them (`analyze_file`).
 
+use allan_core::load::LoadError;
 use allan_core::load::{BinaryFormat, Format as FileFormat, TextOptions, load, sample_interval};
 use allan_core::prepare::{ChannelSamples, analyze_channel_samples};
 use allan_core::units::RateUnit;
 use allan_core::{AnalysisOptions, FitOptions, SampleKind, fit_curve};
-use anyhow::{Context, bail};
 use rayon::prelude::*;
 
 use crate::preprocess_args::{Preprocessed, summary};
@@ -103,6 +103,62 @@ pub fn bag_unit(channel: &str) -> &'static str {
     }
 }
 
+/// Why a file's channels could not be analysed. Every message names the file (and the
+/// column where it is about one).
+#[derive(Debug, thiserror::Error)]
+pub enum FileError {
+    /// `--topic` for a file that is not a bag.
+    #[error(transparent)]
+    Topic(#[from] crate::args::TopicNotABag),
+    /// The file could not be read, or gives no sample interval.
+    #[error(transparent)]
+    Load(#[from] LoadError),
+    /// A column's preprocessing or analysis failed.
+    #[error("{}: column '{column}': {source}", path.display())]
+    Analysis {
+        path: std::path::PathBuf,
+        column: String,
+        source: allan_core::prepare::PrepareError,
+    },
+    /// A column's curve could not be fitted.
+    #[error("{}: column '{column}': {source}", path.display())]
+    Fit {
+        path: std::path::PathBuf,
+        column: String,
+        source: allan_core::FitError,
+    },
+    /// The rate was asked for (a spectrum) of a run split at its gaps or outliers.
+    #[error(
+        "{}: column '{column}': a run split (at its gaps or outliers) is not one series: give --gaps fill, and --outliers without :split, for this",
+        path.display()
+    )]
+    NotOneSeries {
+        path: std::path::PathBuf,
+        column: String,
+    },
+}
+
+impl FileError {
+    /// The file the error is about.
+    pub fn path(&self) -> &std::path::Path {
+        match self {
+            Self::Topic(e) => &e.path,
+            Self::Load(e) => e.path(),
+            Self::Analysis { path, .. }
+            | Self::Fit { path, .. }
+            | Self::NotOneSeries { path, .. } => path,
+        }
+    }
+
+    /// The operating system's error number, when the system refused the file.
+    pub fn os_error(&self) -> Option<i32> {
+        match self {
+            Self::Load(LoadError::Io { source, .. }) => source.raw_os_error(),
+            _ => None,
+        }
+    }
+}
+
 /// How a file's channels are read: which, at what interval, as what samples.
 #[derive(Debug, Clone)]
 pub struct ReadSettings {
@@ -140,7 +196,7 @@ pub fn analyze_file(
     settings: &Settings,
     with_rate: bool,
     report: NoteSink<'_>,
-) -> anyhow::Result<Vec<ChannelResult>> {
+) -> Result<Vec<ChannelResult>, FileError> {
     let Settings {
         read: a,
         text,
@@ -180,7 +236,7 @@ pub fn analyze_file(
             (a.input, a.scale)
         };
         // Channels in parallel (each one's taus are parallel too); results in column order.
-        let channel = |col: allan_core::load::Column| -> anyhow::Result<ChannelResult> {
+        let channel = |col: allan_core::load::Column| -> Result<ChannelResult, FileError> {
             let where_ = || format!("{file}: column '{}'", col.name);
             let samples = col.values.len();
             let unit = if bag {
@@ -197,13 +253,17 @@ pub fn analyze_file(
                 gaps,
                 temperature,
             };
-            let (curve, rate) =
-                analyze_channel_samples(channel, steps, options, with_rate).with_context(where_)?;
+            let (curve, rate) = analyze_channel_samples(channel, steps, options, with_rate)
+                .map_err(|source| FileError::Analysis {
+                    path: path.to_path_buf(),
+                    column: col.name.clone(),
+                    source,
+                })?;
             if with_rate && rate.is_none() {
-                bail!(
-                    "{}: a run split (at its gaps or outliers) is not one series: give --gaps fill, and --outliers without :split, for this",
-                    where_()
-                );
+                return Err(FileError::NotOneSeries {
+                    path: path.to_path_buf(),
+                    column: col.name,
+                });
             }
             let preprocess = curve.preprocess.clone().map(|log| Preprocessed {
                 log,
@@ -215,7 +275,11 @@ pub fn analyze_file(
             if let Some(done) = &preprocess {
                 report(Note::info(format!("{}: {}", where_(), summary(done))));
             }
-            let fit = fit_curve(&curve, fit_options).with_context(where_)?;
+            let fit = fit_curve(&curve, fit_options).map_err(|source| FileError::Fit {
+                path: path.to_path_buf(),
+                column: col.name.clone(),
+                source,
+            })?;
             for note in fit_notes(&where_(), &curve, &fit) {
                 report(note);
             }
@@ -236,7 +300,7 @@ pub fn analyze_file(
                 preprocess,
             })
         };
-        let done: Vec<anyhow::Result<ChannelResult>> =
+        let done: Vec<Result<ChannelResult, FileError>> =
             columns.into_par_iter().map(channel).collect();
         for r in done {
             results.push(r?);

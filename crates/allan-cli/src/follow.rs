@@ -193,7 +193,7 @@ impl FollowState {
             restarts: std::mem::take(&mut self.restarts),
             fit_samples,
         };
-        json_line(results, Some((status, follow)))
+        Ok(json_line(results, Some((status, follow)))?)
     }
 }
 

@@ -109,7 +109,6 @@ fn recording(
         .par_iter()
         .map(|c| {
             axis_noise(&c.curve, &settings.fit, a.bootstrap)
-                .map_err(anyhow::Error::msg)
                 .with_context(|| format!("{}: {}", path.display(), c.name))
         })
         .collect::<anyhow::Result<_>>()?;

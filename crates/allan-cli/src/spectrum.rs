@@ -5,7 +5,6 @@
 
 use allan_core::Term;
 use allan_core::spectrum::{Psd, read_white, segment_for, welch};
-use anyhow::{Context, bail};
 use clap::Args;
 use serde::Serialize;
 
@@ -57,29 +56,58 @@ pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
+/// Why the spectra of files could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum SpectrumDocError {
+    /// A format other than JSON or CSV.
+    #[error("spectrum writes --format json or csv")]
+    Format,
+    /// The files could not be analysed.
+    #[error(transparent)]
+    Analyze(#[from] crate::analyze::AnalyzeError),
+    /// A channel's rate gives no spectrum.
+    #[error("{file}: column '{column}': {source}")]
+    Spectrum {
+        file: String,
+        column: String,
+        source: allan_core::spectrum::SpectrumError,
+    },
+    /// The JSON could not be written.
+    #[error(transparent)]
+    Json(#[from] serde_json::Error),
+}
+
 /// The spectra of the files of `args`, in their `--format` (json unless csv is asked);
 /// notes to `report`.
-pub fn document(args: &AnalyzeArgs, report: crate::files::NoteSink<'_>) -> anyhow::Result<String> {
+pub fn document(
+    args: &AnalyzeArgs,
+    report: crate::files::NoteSink<'_>,
+) -> Result<String, SpectrumDocError> {
     let format = args.format.unwrap_or(Format::Json);
     if !matches!(format, Format::Json | Format::Csv) {
-        bail!("spectrum writes --format json or csv");
+        return Err(SpectrumDocError::Format);
     }
     let results = analyze_files(args, true, report)?;
     let spectra: Vec<Psd> = results
         .iter()
         .map(|r| {
             let rate = r.rate.as_deref().unwrap_or_default();
-            welch(rate, r.curve.dt_s, segment_for(rate.len()))
-                .with_context(|| format!("{}: column '{}'", r.file, r.name))
+            welch(rate, r.curve.dt_s, segment_for(rate.len())).map_err(|source| {
+                SpectrumDocError::Spectrum {
+                    file: r.file.clone(),
+                    column: r.name.clone(),
+                    source,
+                }
+            })
         })
-        .collect::<anyhow::Result<_>>()?;
+        .collect::<Result<_, _>>()?;
     Ok(match format {
         Format::Csv => csv(&results, &spectra),
         _ => json(&results, &spectra)?,
     })
 }
 
-fn json(results: &[ChannelResult], spectra: &[Psd]) -> anyhow::Result<String> {
+fn json(results: &[ChannelResult], spectra: &[Psd]) -> serde_json::Result<String> {
     let channels = results
         .iter()
         .zip(spectra)

@@ -3,7 +3,9 @@
 use std::fmt;
 use std::str::FromStr;
 
-/// What one sample of a channel is.
+/// What one sample of a channel is. The default, increments, is the one default of every
+/// front end (the CLI's `--input`, a unit file's `input`, Python's `input`); the window's
+/// import dialog proposes one from the file (integers: increments, else rate) and shows it.
 #[derive(
     Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize, serde::Deserialize,
 )]

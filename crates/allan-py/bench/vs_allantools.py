@@ -41,7 +41,7 @@ def main():
     # Equal first (AllanTools' octave grid stops where the estimator has terms).
     for grid, taus_s in (("octave", "octave"), ([int(m) for m in log_m], log_m / rate)):
         taus, devs, _, _ = allantools.oadev(x, rate=rate, data_type="freq", taus=taus_s)
-        ours = allan_studio.allan_variance(x, 1 / rate, taus=grid)
+        ours = allan_studio.allan_variance(x, 1 / rate, taus=grid, input="rate")
         theirs = dict(zip(np.rint(taus * rate).astype(int), devs**2))
         common = [(m, v) for m, v in zip(ours.m.astype(int), ours.avar) if m in theirs]
         assert len(common) >= len(ours) - 1, (len(common), len(ours))
@@ -51,16 +51,16 @@ def main():
     cases = [
         ("1 channel, octave",
          lambda: allantools.oadev(x, rate=rate, data_type="freq", taus="octave"),
-         lambda: allan_studio.allan_variance(x, 1 / rate, taus="octave")),
+         lambda: allan_studio.allan_variance(x, 1 / rate, taus="octave", input="rate")),
         (f"1 channel, {len(log_m)} log-spaced taus",
          lambda: allantools.oadev(x, rate=rate, data_type="freq", taus=log_m / rate),
-         lambda: allan_studio.allan_variance(x, 1 / rate, taus=[int(m) for m in log_m])),
+         lambda: allan_studio.allan_variance(x, 1 / rate, taus=[int(m) for m in log_m], input="rate")),
         ("8 channels, octave",
          lambda: [allantools.oadev(c, rate=rate, data_type="freq", taus="octave") for c in channels],
-         lambda: [allan_studio.allan_variance(c, 1 / rate, taus="octave") for c in channels]),
+         lambda: [allan_studio.allan_variance(c, 1 / rate, taus="octave", input="rate") for c in channels]),
         ("1 channel, octave, with the MPO fit",
          None,
-         lambda: allan_studio.fit(allan_studio.allan_variance(x, 1 / rate))),
+         lambda: allan_studio.fit(allan_studio.allan_variance(x, 1 / rate, input="rate"))),
     ]
     print(f"{a.samples} samples, {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"AllanTools {allantools.__version__}, NumPy {np.__version__}; best of {a.repeat}")

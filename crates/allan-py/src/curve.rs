@@ -12,7 +12,7 @@ use numpy::{AllowTypeChange, PyArray1, PyArrayLike1};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyString};
 
-use crate::errors::{from_json, parse, value_error};
+use crate::errors::{parse, value_error};
 
 /// A variance curve: one point per averaging time, with the settings it was made with.
 #[pyclass(frozen, module = "allan_studio")]
@@ -128,6 +128,42 @@ impl AllanCurve {
     fn __len__(&self) -> usize {
         self.curve.points.len()
     }
+    /// The fitted model at `tau` (s; None: the curve's taus) as this curve's estimator
+    /// sees it: each term times the estimator's response at tau (1 for the Allan variance;
+    /// MVAR, TOTVAR, Theo1 ... differ), interpolated between the curve's points. `fit`:
+    /// the dict fit() returns, or a dict of coefficients. terms=True: each term's part.
+    #[pyo3(signature = (fit, tau = None, terms = false))]
+    fn model<'py>(
+        &self,
+        py: Python<'py>,
+        fit: &Bound<'py, PyAny>,
+        tau: Option<&Bound<'py, PyAny>>,
+        terms: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        crate::notebook::curve_model(py, self, fit, tau, terms)
+    }
+    /// The points as a pandas DataFrame: tau_s, m, avar, adev, ci_low, ci_high, edf,
+    /// rel_error, alpha, terms (needs pandas).
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        crate::notebook::helpers(slf.py())?.call_method1("table", (slf,))
+    }
+    /// Draws the curve on log-log axes `ax` (a new figure when None; needs matplotlib):
+    /// the points with their intervals, and with `fit` the model and (terms=True) each
+    /// term. deviation=True draws sigma instead of sigma^2. Returns the axes.
+    #[pyo3(signature = (ax = None, fit = None, deviation = false, terms = true))]
+    fn plot<'py>(
+        slf: &Bound<'py, Self>,
+        ax: Option<&Bound<'py, PyAny>>,
+        fit: Option<&Bound<'py, PyAny>>,
+        deviation: bool,
+        terms: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        crate::notebook::helpers(slf.py())?.call_method1("plot", (slf, ax, fit, deviation, terms))
+    }
+    /// The settings and the points as HTML (Jupyter shows it).
+    fn _repr_html_<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        crate::notebook::helpers(slf.py())?.call_method1("summary_html", (slf,))
+    }
     fn __repr__(&self) -> String {
         format!(
             "AllanCurve({} points, estimator={}, input={}, dt={} s, samples={}, taus={})",
@@ -196,8 +232,9 @@ fn real_array<'py>(x: &Bound<'py, PyAny>) -> PyResult<PyArrayLike1<'py, f64, All
 /// in (u/s)^2 for samples in u/s after `scale`. Each point carries its terms, eq. (1)
 /// relative error 1/sqrt(2 (L/m - 1)), noise type, EDF and chi-squared interval.
 ///
-/// input: 'rate' (u/s; the CLI's default is 'increments'), 'increments' (u per sample)
-///     or 'angle' (cumulative u).
+/// input: 'increments' (u per sample; the default of the CLI, unit files and here: an
+///     AnalysisWarning says so when it is not given), 'rate' (u/s) or 'angle'
+///     (cumulative u).
 /// estimator: oavar, avar, mvar, ohvar, hvar, totvar, mtotvar, htotvar, theo1, theobr,
 ///     theoh.
 /// taus: None or 'octave' (m = 1, 2, 4, ...), 'decade', 'all', points per decade (int),
@@ -210,16 +247,16 @@ fn real_array<'py>(x: &Bound<'py, PyAny>) -> PyResult<PyArrayLike1<'py, f64, All
 /// converted first); the engine makes its one working copy, the cumulative sum, from it.
 /// Raises ValueError.
 #[pyfunction]
-#[pyo3(signature = (x, dt, input = "rate", estimator = "oavar", taus = None, confidence = Some(ONE_SIGMA), scale = 1.0, unit = None))]
+#[pyo3(signature = (x, dt, input = None, estimator = "oavar", taus = None, confidence = Some(ONE_SIGMA), scale = 1.0, unit = None))]
 #[pyo3(
-    text_signature = "(x, dt, input='rate', estimator='oavar', taus=None, confidence=0.6826894921370859, scale=1.0, unit=None)"
+    text_signature = "(x, dt, input=None, estimator='oavar', taus=None, confidence=0.6826894921370859, scale=1.0, unit=None)"
 )]
 #[allow(clippy::too_many_arguments)] // the keywords of a Python function
 pub fn allan_variance(
     py: Python<'_>,
     x: &Bound<'_, PyAny>,
     dt: f64,
-    input: &str,
+    input: Option<&str>,
     estimator: &str,
     taus: Option<&Bound<'_, PyAny>>,
     confidence: Option<f64>,
@@ -227,7 +264,7 @@ pub fn allan_variance(
     unit: Option<&str>,
 ) -> PyResult<AllanCurve> {
     let x = real_array(x)?;
-    let kind: SampleKind = parse("input", input)?;
+    let kind: SampleKind = input.map_or(Ok(SampleKind::default()), |i| parse("input", i))?;
     let estimator: Estimator = parse("estimator", estimator)?;
     let unit: Option<RateUnit> = unit.map(|u| parse("unit", u)).transpose()?;
     let (grid, taus) = grid_of(taus)?;
@@ -246,6 +283,9 @@ pub fn allan_variance(
     let curve = py
         .detach(|| analyze_samples(samples, dt, kind, scale, &options))
         .map_err(value_error)?;
+    if input.is_none() {
+        crate::errors::emit_notes(py, vec![crate::errors::default_input_note()])?;
+    }
     Ok(AllanCurve {
         curve,
         samples: n,
@@ -296,7 +336,7 @@ pub fn fit<'py>(
         skip_band_limited,
     };
     let done = py.detach(
-        || -> anyhow::Result<(String, Vec<allan_cli::files::Note>)> {
+        || -> Result<(serde_json::Value, Vec<allan_cli::files::Note>), Box<dyn std::error::Error + Send + Sync>> {
             let fit = fit_curve(&curve.curve, &options)?;
             let notes = allan_cli::files::fit_notes("fit()", &curve.curve, &fit);
             let text = allan_cli::analyze_json::fit_json(&ChannelResult {
@@ -314,7 +354,7 @@ pub fn fit<'py>(
             Ok((text, notes))
         },
     );
-    let (text, notes) = done.map_err(value_error)?;
+    let (value, notes) = done.map_err(value_error)?;
     crate::errors::emit_notes(py, notes)?;
-    from_json(py, &text)
+    crate::errors::to_python(py, &value)
 }

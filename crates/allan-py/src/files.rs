@@ -6,7 +6,7 @@ use std::path::Path;
 
 use allan_cli::analyze::{Format, analyze_files};
 use allan_cli::args::input_format;
-use allan_cli::files::Settings;
+use allan_cli::files::{FileError, Settings};
 use allan_core::load::{Table, load, sample_interval};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -15,7 +15,7 @@ use pyo3::types::PyDict;
 use allan_cli::files::Note;
 
 use crate::args::{analyze_args, paths};
-use crate::errors::{data_error, from_json};
+use crate::errors::{data_error, to_python, value_error};
 
 /// The notes of an analysis, gathered on the engine's threads, said once the GIL is back.
 #[derive(Default)]
@@ -45,18 +45,19 @@ impl Notes {
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         let given = options.is_some_and(|o| o.contains("input").unwrap_or(false));
         if !given && args.files.iter().any(|f| !allan_core::load::bag::is_bag(f)) {
-            notes.insert(
-                0,
-                Note::warning("no input given: the samples are read as increments (u per sample), the CLI's default; give input='rate' for rates (u/s) or input='angle'".to_owned()),
-            );
+            notes.insert(0, crate::errors::default_input_note());
         }
         crate::errors::emit_notes(py, notes)
     }
 }
 
-/// The `channels` of a JSON document of the CLI.
-fn channels<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
-    from_json(py, text)?.get_item("channels")
+/// The Python error of an analysis of files: the options (checked before, so rare) a
+/// `ValueError`, a file a `DataError`.
+fn analyze_error(e: &allan_cli::analyze::AnalyzeError) -> PyErr {
+    match e {
+        allan_cli::analyze::AnalyzeError::Settings(e) => value_error(e),
+        allan_cli::analyze::AnalyzeError::File(e) => data_error(e),
+    }
 }
 
 /// Every channel of the files at `path` (one or a list), analysed and fitted as
@@ -76,10 +77,11 @@ pub fn analyze<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let args = analyze_args("analyze", &paths(path)?, options, None)?;
     let notes = Notes::default();
-    let text =
-        py.detach(|| allan_cli::analyze_json::json(&analyze_files(&args, false, &notes.sink())?));
+    let results = py.detach(|| analyze_files(&args, false, &notes.sink()));
     notes.emit(py, options, &args)?;
-    channels(py, &text.map_err(data_error)?)
+    let results = results.map_err(|e| analyze_error(&e))?;
+    let value = allan_cli::analyze_json::channels_value(&results).map_err(value_error)?;
+    to_python(py, &value)
 }
 
 /// The Welch PSD of each channel's rate with its white level, as `allan-studio spectrum`
@@ -96,7 +98,12 @@ pub fn spectrum<'py>(
     let notes = Notes::default();
     let text = py.detach(|| allan_cli::spectrum::document(&args, &notes.sink()));
     notes.emit(py, options, &args)?;
-    channels(py, &text.map_err(data_error)?)
+    let text = text.map_err(|e| match e {
+        allan_cli::spectrum::SpectrumDocError::Analyze(e) => analyze_error(&e),
+        e => value_error(e),
+    })?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(value_error)?;
+    to_python(py, &value["channels"])
 }
 
 /// The keywords of `read`: how a file is read, not how it is analysed.
@@ -173,8 +180,11 @@ impl Recording {
 }
 
 /// Reads one file as the CLI does (ROS bag, raw binary or text) and its sample interval.
-fn read_table(path: &Path, args: &allan_cli::analyze::AnalyzeArgs) -> anyhow::Result<(Table, f64)> {
-    let settings = Settings::of(args)?;
+fn read_table(
+    path: &Path,
+    args: &allan_cli::analyze::AnalyzeArgs,
+    settings: &Settings,
+) -> Result<(Table, f64), FileError> {
     let format = input_format(path, args.topic.as_deref(), args.binary)?;
     let table = load(path, &format, &settings.text, &args.columns, None)?;
     let (dt, _) = sample_interval(args.dt, &table, None)?;
@@ -198,7 +208,10 @@ pub fn read<'py>(
         return Err(crate::errors::value_error("read(): one file at a time"));
     };
     let args = analyze_args("read", &files, options, Some(&READ_OPTIONS))?;
-    let (table, dt) = py.detach(|| read_table(file, &args)).map_err(data_error)?;
+    let settings = Settings::of(&args).map_err(value_error)?;
+    let (table, dt) = py
+        .detach(|| read_table(file, &args, &settings))
+        .map_err(|e| data_error(&e))?;
     let bag = table.topic.is_some();
     let channels = PyDict::new(py);
     let units = PyDict::new(py);

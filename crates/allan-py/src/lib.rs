@@ -11,6 +11,7 @@ mod args;
 mod curve;
 mod errors;
 mod files;
+mod notebook;
 mod plan;
 mod report;
 
@@ -40,6 +41,7 @@ fn allan_studio(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(files::spectrum, m)?)?;
     m.add_function(wrap_pyfunction!(files::read, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan, m)?)?;
+    m.add_function(wrap_pyfunction!(notebook::model, m)?)?;
     m.add_function(wrap_pyfunction!(report::report, m)?)?;
     m.add_function(wrap_pyfunction!(report::figure, m)?)?;
     Ok(())

@@ -57,11 +57,9 @@ fn report_options(
 /// Reads the unit and makes its report with `o`, the GIL released.
 fn made(py: Python<'_>, unit_file: &Bound<'_, PyAny>, o: &UnitReportOptions) -> PyResult<Vec<u8>> {
     let path = path_of(unit_file)?;
-    py.detach(|| -> anyhow::Result<Vec<u8>> {
-        let unit = read_unit(&path)?;
-        Ok(unit_report(&unit, o)?)
-    })
-    .map_err(data_error)
+    let unit = py.detach(|| read_unit(&path)).map_err(|e| data_error(&e))?;
+    py.detach(|| unit_report(&unit, o))
+        .map_err(|e| data_error(&e))
 }
 
 /// The report of a unit file (TOML), as `allan-studio report` writes it with the same

@@ -68,12 +68,12 @@ def test_angle_input_is_phase_data():
 
 def test_intervals_and_settings_are_kept():
     x = run(1 << 12)
-    c = allan_studio.allan_variance(x, DT, taus="decade", confidence=0.95, unit="deg/s")
+    c = allan_studio.allan_variance(x, DT, taus="decade", confidence=0.95, unit="deg/s", input="rate")
     assert (c.dt, c.input, c.estimator, c.confidence, c.taus, c.unit, c.samples) == (
         DT, "rate", "oavar", 0.95, "decade", "deg/s", 1 << 12,
     )
     assert np.all(c.ci_low < c.avar) and np.all(c.avar < c.ci_high)
     # eq. (1): the Allan family's relative error 1 / sqrt(2 (L/m - 1)).
     np.testing.assert_allclose(c.rel_error, 1 / np.sqrt(2 * ((1 << 12) / c.m - 1)), rtol=1e-12)
-    no_ci = allan_studio.allan_variance(x, DT, confidence=None)
+    no_ci = allan_studio.allan_variance(x, DT, confidence=None, input="rate")
     assert np.all(np.isnan(no_ci.ci_low))

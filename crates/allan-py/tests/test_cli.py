@@ -82,7 +82,7 @@ def test_fit_recovers_a_simulated_white_noise():
     """Known truth: white rate noise of density N = sigma sqrt(dt)."""
     dt, sigma = 0.01, 0.02
     x = np.random.default_rng(7).normal(0.0, sigma, size=400_000)
-    got = allan_studio.fit(allan_studio.allan_variance(x, dt), terms="N")["coefficients"]["N"]
+    got = allan_studio.fit(allan_studio.allan_variance(x, dt, input="rate"), terms="N")["coefficients"]["N"]
     assert got == pytest.approx(sigma * np.sqrt(dt), rel=0.01)
 
 
@@ -110,9 +110,9 @@ def test_plan_is_the_cli_plan():
 def test_a_list_of_factors_is_a_list_even_of_one():
     """taus=[64] is m = 64 alone (its text "64" would be 64 points per decade)."""
     x = np.random.default_rng(11).normal(size=10_000)
-    one = allan_studio.allan_variance(x, 0.01, taus=[64])
+    one = allan_studio.allan_variance(x, 0.01, taus=[64], input="rate")
     assert list(one.m) == [64] and one.taus == "64"
-    assert list(allan_studio.allan_variance(x, 0.01, taus=np.array([4, 64])).m) == [4, 64]
+    assert list(allan_studio.allan_variance(x, 0.01, taus=np.array([4, 64]), input="rate").m) == [4, 64]
     assert [len(c["tau"]) for c in allan_studio.analyze(FOG, dt=0.004, taus=[64])] == [1]
     want = cli_json("analyze", "--dt", "0.004", "--taus", "1,8,64", FOG)["channels"]
     assert allan_studio.analyze(FOG, dt=0.004, taus=(1, 8, 64)) == want

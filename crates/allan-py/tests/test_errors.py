@@ -40,19 +40,19 @@ def test_bad_samples_name_the_index():
     y = X.copy()
     y[1234] = np.nan
     with pytest.raises(ValueError, match="1234"):
-        allan_studio.allan_variance(y, 0.01)
+        allan_studio.allan_variance(y, 0.01, input="rate")
     with pytest.raises(ValueError, match="dt|interval"):
-        allan_studio.allan_variance(X, -1.0)
+        allan_studio.allan_variance(X, -1.0, input="rate")
     with pytest.raises(ValueError, match="single sample"):
-        allan_studio.allan_variance(X[:1], 0.01)
+        allan_studio.allan_variance(X[:1], 0.01, input="rate")
     with pytest.raises(ValueError, match="one-dimensional"):
-        allan_studio.allan_variance(np.ones((3, 3)), 0.01)
+        allan_studio.allan_variance(np.ones((3, 3)), 0.01, input="rate")
     with pytest.raises(ValueError, match="dtype"):
-        allan_studio.allan_variance(["a", "b", "c"], 0.01)
+        allan_studio.allan_variance(["a", "b", "c"], 0.01, input="rate")
 
 
 def test_bad_fit_arguments():
-    c = allan_studio.allan_variance(X, 0.01)
+    c = allan_studio.allan_variance(X, 0.01, input="rate")
     for kwargs, words in ((dict(method="cubic"), "method"), (dict(terms="XYZ"), "terms"),
                           (dict(max_error=0.0), "max_error"), (dict(tau_min=5.0, tau_max=1.0), "tau range")):
         with pytest.raises(ValueError, match=words):
@@ -62,7 +62,7 @@ def test_bad_fit_arguments():
 def test_complex_and_text_samples_are_refused():
     for x, words in ((X + 1j, "complex"), (np.array(["1", "2", "3"]), "dtype"), (np.array([1, None, 2]), "object")):
         with pytest.raises(ValueError, match=words):
-            allan_studio.allan_variance(x, 0.01)
+            allan_studio.allan_variance(x, 0.01, input="rate")
 
 
 @pytest.mark.parametrize("kwargs,words", [
@@ -192,7 +192,7 @@ def test_doubts_are_warnings_and_notes_are_logged(caplog):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         allan_studio.analyze(SAMPLES / "imu_rate.csv.gz", input="rate", columns=["gx"])  # nothing to doubt
-    short = allan_studio.allan_variance(X[:64], 0.01)
+    short = allan_studio.allan_variance(X[:64], 0.01, input="rate")
     with pytest.warns(allan_studio.AnalysisWarning, match=r"uses \d+ points for 5 terms"):
         allan_studio.fit(short)
     with caplog.at_level("INFO", logger="allan_studio"):
@@ -202,4 +202,4 @@ def test_doubts_are_warnings_and_notes_are_logged(caplog):
 
 def test_a_two_dimensional_array_names_its_shape():
     with pytest.raises(ValueError, match=r"shape \(1000, 3\).*x\[:, k\]"):
-        allan_studio.allan_variance(np.zeros((1000, 3)), 0.01)
+        allan_studio.allan_variance(np.zeros((1000, 3)), 0.01, input="rate")

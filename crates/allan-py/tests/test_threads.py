@@ -12,14 +12,14 @@ def test_other_threads_run_while_a_curve_is_computed():
     x = np.random.default_rng(5).normal(size=1 << 22)
     # Many taus: a long computation on the same buffer (the GIL-held conversion is short).
     t0 = time.perf_counter()
-    allan_studio.allan_variance(x, 0.01, taus=60)
+    allan_studio.allan_variance(x, 0.01, taus=60, input="rate")
     one_call = time.perf_counter() - t0
     assert one_call > 0.05, "a call long enough to see"
     done = threading.Event()
 
     def work():
         for _ in range(2):
-            allan_studio.allan_variance(x, 0.01, taus=60)
+            allan_studio.allan_variance(x, 0.01, taus=60, input="rate")
         done.set()
 
     worker = threading.Thread(target=work)

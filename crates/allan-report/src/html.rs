@@ -28,9 +28,26 @@ pub struct RunFile {
     pub sha256: String,
 }
 
+/// A file that could not be read to be hashed.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: cannot read: {source}", path.display())]
+pub struct ReadError {
+    /// The file.
+    pub path: PathBuf,
+    /// What the system said.
+    pub source: std::io::Error,
+}
+
 impl RunFile {
     /// Size and SHA-256 of the file at `path` (read in blocks, never whole into memory).
-    pub fn read(path: &Path) -> std::io::Result<Self> {
+    pub fn read(path: &Path) -> Result<Self, ReadError> {
+        Self::hash(path).map_err(|source| ReadError {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+
+    fn hash(path: &Path) -> std::io::Result<Self> {
         let mut f = std::fs::File::open(path)?;
         let mut hash = Sha256::new();
         let mut buf = vec![0u8; 1 << 16];

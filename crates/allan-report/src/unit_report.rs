@@ -3,8 +3,6 @@
 //! one-file HTML report; the curves figure as SVG or PNG. The command line's `report`
 //! and Python's `report()`/`figure()` both call [`unit_report`].
 
-use std::path::PathBuf;
-
 use allan_core::AllanVariance;
 use allan_core::prepare::ReportError;
 use allan_core::report::{Report, ReportOptions, analyze_unit_checked, report_from_curves};
@@ -12,7 +10,7 @@ use allan_core::unit::UnitSpec;
 use serde_json::json;
 
 use crate::figure::{Figure, FigureError, FigureOptions, Plotted, channel_panel, png, svg};
-use crate::html::{HtmlOptions, RunFile, html_report};
+use crate::html::{HtmlOptions, ReadError, RunFile, html_report};
 use crate::provenance::Provenance;
 use crate::{Style, long, paper};
 
@@ -69,11 +67,8 @@ pub struct UnitReportOptions {
 pub enum UnitReportError {
     #[error(transparent)]
     Analysis(#[from] ReportError),
-    #[error("{}: cannot read: {source}", path.display())]
-    Read {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Read(#[from] ReadError),
     #[error("no channel {name} in {unit}: it has {known}")]
     NoChannel {
         name: String,
@@ -82,8 +77,6 @@ pub enum UnitReportError {
     },
     #[error(transparent)]
     Figure(#[from] FigureError),
-    #[error("{0}")]
-    Provenance(String),
     #[error(transparent)]
     Json(#[from] serde_json::Error),
 }
@@ -109,7 +102,7 @@ pub fn unit_report(unit: &UnitSpec, o: &UnitReportOptions) -> Result<Vec<u8>, Un
     provenance
         .notes
         .extend(crate::preprocess_text::stationarity_lines(unit, &checks));
-    let settings = provenance.lines().map_err(UnitReportError::Provenance)?;
+    let settings = provenance.lines()?;
     let max_error = options.fit.max_error;
     let csv = Style::Csv {
         decimal_comma: o.decimal_comma,
@@ -119,12 +112,7 @@ pub fn unit_report(unit: &UnitSpec, o: &UnitReportOptions) -> Result<Vec<u8>, Un
             let files = unit
                 .runs
                 .iter()
-                .map(|p| {
-                    RunFile::read(p).map_err(|source| UnitReportError::Read {
-                        path: p.clone(),
-                        source,
-                    })
-                })
+                .map(|p| RunFile::read(p))
                 .collect::<Result<Vec<_>, _>>()?;
             let html = HtmlOptions {
                 quantity: Plotted::Variance,
@@ -135,9 +123,7 @@ pub fn unit_report(unit: &UnitSpec, o: &UnitReportOptions) -> Result<Vec<u8>, Un
         }
         (ReportFormat::Svg | ReportFormat::Png, _) => {
             let mut fig = unit_figure(&report, &curves, &o.channels, max_error)?;
-            fig.caption = provenance
-                .caption_with_files()
-                .map_err(UnitReportError::Provenance)?;
+            fig.caption = provenance.caption_with_files()?;
             fig.metadata = settings;
             if o.format == ReportFormat::Png {
                 return Ok(png(&fig, &o.figure)?);

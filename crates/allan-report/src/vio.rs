@@ -126,22 +126,35 @@ fn combine(v: &[AxisNoise], pick: impl Fn(&AxisNoise) -> Coefficient, axes: Axes
     (value, format!("{}; {which}", per_axis.join(", ")))
 }
 
+/// Why an axis gives no noise for a VIO config.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AxisNoiseError {
+    /// The curve could not be fitted (or refitted for the bootstrap).
+    #[error(transparent)]
+    Fit(#[from] allan_core::fit::FitError),
+    /// The fit gives no positive white noise N.
+    #[error("the white noise N is not resolved")]
+    NoWhiteNoise,
+    /// The fit gives no K and no point of the curve bounds it.
+    #[error("K is not resolved and no point bounds it")]
+    NoRandomWalkBound,
+}
+
 /// N, K and B of one axis's curve (SI units), K bounded where the fit sets it to zero: the
 /// bootstrap's 95 % quantile, else the +1/2 tangent (IEEE 952's slope read-off).
 pub fn axis_noise(
     curve: &AllanVariance,
     fit: &FitOptions,
     bootstrap: usize,
-) -> Result<AxisNoise, String> {
-    let f = fit_curve(curve, fit).map_err(|e| e.to_string())?;
+) -> Result<AxisNoise, AxisNoiseError> {
+    let f = fit_curve(curve, fit)?;
     let get = |t: Term| f.coefficients.get(t).filter(|v| *v > 0.0);
-    let n = get(Term::N).ok_or("the white noise N is not resolved")?;
+    let n = get(Term::N).ok_or(AxisNoiseError::NoWhiteNoise)?;
     let k = if let Some(k) = get(Term::K) {
         Coefficient::Fitted(k)
     } else {
         let q = if bootstrap > 0 {
-            coefficient_quantile(curve, fit, bootstrap, 0x5eed, 0.95).map_err(|e| e.to_string())?
-                [Term::K.index()]
+            coefficient_quantile(curve, fit, bootstrap, 0x5eed, 0.95)?[Term::K.index()]
         } else {
             None
         };
@@ -149,7 +162,7 @@ pub fn axis_noise(
             Coefficient::Bound(b, "95 % of the bootstrap refits")
         } else {
             let t = allan_core::readout::upper_bound(curve, &f, Term::K, fit.max_error)
-                .ok_or("K is not resolved and no point bounds it")?;
+                .ok_or(AxisNoiseError::NoRandomWalkBound)?;
             Coefficient::Bound(t.coefficient, "the +1/2 tangent")
         }
     };

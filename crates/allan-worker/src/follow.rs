@@ -12,7 +12,7 @@ use allan_core::{SampleKind, TauGrid};
 
 use crate::envelope::Envelope;
 use crate::output::{ChannelRun, LoadedRun, LoadedUnit};
-use crate::worker::{Context, WorkerError};
+use crate::worker::{Context, NotFollowed, WorkerError};
 
 /// Where a followed recording stands after a step.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,17 +52,12 @@ impl Follower {
     /// written), and the estimators and grids that cannot be kept up to date.
     pub fn open(spec: UnitSpec, analysis: &AnalysisOptions) -> Result<Self, WorkerError> {
         if spec.runs.len() != 1 {
-            return Err(WorkerError::job(format!(
-                "a recording is followed one file at a time, not {}",
-                spec.runs.len()
-            )));
+            return Err(NotFollowed::SeveralRuns(spec.runs.len()).into());
         }
         let stepped = spec.preprocess != Default::default()
             || spec.run_preprocess.iter().any(|p| *p != Default::default());
         if stepped {
-            return Err(WorkerError::job(
-                "a recording is followed as it is written: its preprocessing steps apply to the finished file (take them out of the import, or open the file once finished)",
-            ));
+            return Err(NotFollowed::Preprocessed.into());
         }
         let analysis = AnalysisOptions {
             // A grid the follower cannot keep (every factor) falls back to the octaves.
@@ -73,12 +68,7 @@ impl Follower {
             ..analysis.clone()
         };
         let (path, follow) = FollowSpec::of_unit(&spec, 0, &analysis);
-        let growing = Growing::open(&path, follow)
-            .map_err(|e| WorkerError::Job {
-                message: e.to_string(),
-                file: Some(path.clone()),
-            })?
-            .keep_samples();
+        let growing = Growing::open(&path, follow)?.keep_samples();
         Ok(Self {
             spec,
             growing,
@@ -94,11 +84,7 @@ impl Follower {
     /// Reads what was written since (`at_end`: a short file is laid out from what it has)
     /// into the samples kept.
     fn read(&mut self, at_end: bool) -> Result<allan_core::follow::Update, WorkerError> {
-        let path = self.growing.path().to_path_buf();
-        let mut update = self.growing.poll(at_end).map_err(|e| WorkerError::Job {
-            message: e.to_string(),
-            file: Some(path),
-        })?;
+        let mut update = self.growing.poll(at_end)?;
         if !update.restarted.is_empty() {
             self.values.clear();
         }
@@ -136,20 +122,19 @@ impl Follower {
     pub fn finish(&mut self, analysis: &AnalysisOptions) -> Result<LoadedUnit, WorkerError> {
         self.read(true)?;
         let path = self.growing.path().to_path_buf();
-        let error = |e: &dyn std::fmt::Display| WorkerError::Job {
-            message: format!("{}: {e}", path.display()),
-            file: Some(path.clone()),
-        };
         let dt_s = self
             .growing
             .dt_s()
-            .ok_or_else(|| error(&"no sample interval: nothing was read"))?;
+            .ok_or_else(|| NotFollowed::NothingRead { path: path.clone() })?;
         let mut channels = Vec::with_capacity(self.values.len());
         for (k, values) in self.values.iter().enumerate() {
             let scale = self.spec.channels.get(k).map_or(1.0, |c| c.scale);
             let curve =
                 allan_core::analyze_samples(values.clone(), dt_s, self.spec.input, scale, analysis)
-                    .map_err(|e| error(&e))?;
+                    .map_err(|source| allan_core::follow::FollowError::Analysis {
+                        path: path.clone(),
+                        source,
+                    })?;
             channels.push(self.channel_run(k, curve, dt_s));
         }
         Ok(LoadedUnit {

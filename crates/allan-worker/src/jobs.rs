@@ -9,7 +9,7 @@ use std::sync::Arc;
 use allan_core::fit::coefficient_uncertainty;
 use allan_core::fit::{Fit, FitMethod, FitOptions, fit_curve};
 use allan_core::load::bag::{TopicInfo, topics};
-use allan_core::load::{Preview, Progress, TextOptions, preview};
+use allan_core::load::{LoadError, Preview, Progress, TextOptions, preview};
 use allan_core::report::{REPORT_SEED, analyze_channel, load_run};
 use allan_core::spectrum::{Psd, segment_for, welch};
 use allan_core::unit::{UnitSpec, read_unit};
@@ -18,15 +18,14 @@ use allan_core::{AllanVariance, AnalysisOptions, SampleKind};
 use crate::envelope::Envelope;
 
 /// The Welch PSD of a channel's rate, segments chosen by [`segment_for`].
-fn channel_spectrum(rate: &[f64], dt_s: f64) -> Result<Psd, String> {
-    welch(rate, dt_s, segment_for(rate.len())).map_err(|e| e.to_string())
+fn channel_spectrum(rate: &[f64], dt_s: f64) -> Result<Psd, SpectrumFailure> {
+    Ok(welch(rate, dt_s, segment_for(rate.len()))?)
 }
-use crate::output::{ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, Uncertainties};
+use crate::output::{
+    ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, SpectrumFailure,
+    StationarityError, Uncertainties,
+};
 use crate::worker::{Context, WorkerError};
-
-fn job_error(e: impl std::fmt::Display) -> WorkerError {
-    WorkerError::job(e.to_string())
-}
 
 /// Analyses every run of a unit described elsewhere (the window's import dialog).
 pub fn open_spec(
@@ -37,13 +36,13 @@ pub fn open_spec(
 }
 
 /// `read` of each file of `paths` in turn, with `stage` as the progress; a file that
-/// cannot be read gives its message and the others go on.
+/// cannot be read gives its error and the others go on.
 fn each_file<T>(
     ctx: &Context,
     paths: &[PathBuf],
     stage: &str,
-    read: impl Fn(&PathBuf) -> Result<T, String>,
-) -> Vec<Result<T, String>> {
+    read: impl Fn(&PathBuf) -> Result<T, LoadError>,
+) -> PerFile<T> {
     let n = paths.len().max(1) as f32;
     paths
         .iter()
@@ -61,7 +60,7 @@ pub fn preview_files(
     text: TextOptions,
 ) -> impl FnOnce(&Context) -> Result<PerFile<Preview>, WorkerError> + Send + 'static {
     move |ctx| {
-        let read = |p: &PathBuf| preview(p, &text).map_err(|e| e.to_string());
+        let read = |p: &PathBuf| preview(p, &text);
         Ok(each_file(ctx, &paths, "previewing", read))
     }
 }
@@ -73,8 +72,7 @@ pub fn preview_growing_files(
     text: TextOptions,
 ) -> impl FnOnce(&Context) -> Result<PerFile<Preview>, WorkerError> + Send + 'static {
     move |ctx| {
-        let read =
-            |p: &PathBuf| allan_core::load::preview_growing(p, &text).map_err(|e| e.to_string());
+        let read = |p: &PathBuf| allan_core::load::preview_growing(p, &text);
         Ok(each_file(ctx, &paths, "previewing", read))
     }
 }
@@ -84,7 +82,7 @@ pub fn bag_topics(
     paths: Vec<PathBuf>,
 ) -> impl FnOnce(&Context) -> Result<PerFile<Vec<TopicInfo>>, WorkerError> + Send + 'static {
     move |ctx| {
-        let read = |p: &PathBuf| topics(p).map_err(|e| e.to_string());
+        let read = |p: &PathBuf| topics(p);
         Ok(each_file(ctx, &paths, "listing the topics", read))
     }
 }
@@ -265,7 +263,7 @@ pub fn stationarity(
         }
         ctx.progress("stationarity", 0.0);
         let result = if kind == SampleKind::Angle {
-            Err("not drawn for cumulative (angle) samples: allan-studio dynamic computes it from the file".to_owned())
+            Err(StationarityError::AngleSamples)
         } else {
             let rate: Vec<f64> = channel
                 .envelope
@@ -292,7 +290,7 @@ pub fn stationarity(
                         halves,
                     })
                 })
-                .map_err(|e| e.to_string())
+                .map_err(StationarityError::from)
         };
         let _ = channel.stationarity.set(result);
         Ok(())
@@ -310,7 +308,7 @@ pub fn fit(
             .iter()
             .map(|&method| fit_curve(&curve, &FitOptions { method, ..options }))
             .collect::<Result<Vec<Fit>, _>>()
-            .map_err(job_error)
+            .map_err(WorkerError::from)
     }
 }
 
@@ -338,8 +336,12 @@ pub fn bootstrap(
                     method: b.of.2,
                     ..options
                 };
-                let u = coefficient_uncertainty(&b.curve, &fit, replicates, REPORT_SEED)
-                    .map_err(|e| WorkerError::job(format!("{}: {e}", b.label)))?;
+                let u = coefficient_uncertainty(&b.curve, &fit, replicates, REPORT_SEED).map_err(
+                    |source| WorkerError::Bootstrap {
+                        label: b.label.clone(),
+                        source,
+                    },
+                )?;
                 let n = done.fetch_add(1, Ordering::Relaxed) + 1;
                 ctx.progress("bootstrap", n as f32 / wanted.len() as f32);
                 Ok::<(FitOf, _), WorkerError>((b.of, u))

@@ -21,6 +21,9 @@ mod worker;
 
 pub use envelope::Envelope;
 pub use output::{
-    ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, Stationarity, Uncertainties,
+    ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, SpectrumFailure, Stationarity,
+    StationarityError, Uncertainties,
 };
-pub use worker::{Context, Event, JobHandle, JobId, NoParts, Slot, Worker, WorkerError};
+pub use worker::{
+    Context, Event, JobHandle, JobId, NoParts, NotFollowed, Slot, Worker, WorkerError,
+};

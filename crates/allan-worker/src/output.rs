@@ -5,7 +5,7 @@ use std::sync::{Arc, OnceLock};
 
 use allan_core::AllanVariance;
 use allan_core::fit::FitMethod;
-use allan_core::spectrum::Psd;
+use allan_core::spectrum::{Psd, SpectrumError};
 use allan_core::unit::UnitSpec;
 
 use crate::envelope::Envelope;
@@ -31,7 +31,7 @@ pub enum OpenPart {
 pub type Uncertainties = Vec<(FitOf, [Option<f64>; 5])>;
 
 /// One file's result of a job over several files, or why that file cannot be read.
-pub type PerFile<T> = Vec<Result<T, String>>;
+pub type PerFile<T> = Vec<Result<T, allan_core::load::LoadError>>;
 
 /// One channel of one run: its variance curve, its samples for drawing, and the Welch PSD
 /// of its rate (physical unit^2 / Hz, one-sided), filled in once computed: a job of its
@@ -40,9 +40,9 @@ pub type PerFile<T> = Vec<Result<T, String>>;
 pub struct ChannelRun {
     pub curve: Arc<AllanVariance>,
     pub envelope: Arc<Envelope>,
-    pub spectrum: Arc<OnceLock<Result<Psd, String>>>,
+    pub spectrum: Arc<OnceLock<Result<Psd, SpectrumFailure>>>,
     /// The dynamic Allan deviation and the halves check, made when first looked at.
-    pub stationarity: Arc<OnceLock<Result<Stationarity, String>>>,
+    pub stationarity: Arc<OnceLock<Result<Stationarity, StationarityError>>>,
     /// The run's temperature column for drawing beside the rate (one for every channel of
     /// the run), with its name.
     pub temperature: Option<Arc<(String, Envelope)>>,
@@ -50,7 +50,7 @@ pub struct ChannelRun {
 
 impl ChannelRun {
     /// The spectrum, `None` while it is being computed.
-    pub fn spectrum(&self) -> Option<&Result<Psd, String>> {
+    pub fn spectrum(&self) -> Option<&Result<Psd, SpectrumFailure>> {
         self.spectrum.get()
     }
 }
@@ -63,6 +63,31 @@ pub struct Stationarity {
     pub step_s: f64,
     pub windows: Vec<allan_core::dynamic::Window>,
     pub halves: allan_core::dynamic::Halves,
+}
+
+/// Why a channel has no spectrum.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum SpectrumFailure {
+    /// The channel's rate gives none.
+    #[error(transparent)]
+    Spectrum(#[from] SpectrumError),
+    /// The job that makes the spectra of its source failed (its error, shared by every
+    /// channel it left without).
+    #[error("the spectra job failed: {0}")]
+    Job(Arc<crate::WorkerError>),
+}
+
+/// Why a channel's stationarity is not drawn.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StationarityError {
+    /// Cumulative samples: their drawn f32 copy has lost the digits their differences need.
+    #[error(
+        "not drawn for cumulative (angle) samples: allan-studio dynamic computes it from the file"
+    )]
+    AngleSamples,
+    /// The map or the halves check could not be made.
+    #[error(transparent)]
+    Dynamic(#[from] allan_core::dynamic::DynamicError),
 }
 
 /// One run: its sample interval and its channels, in the unit's channel order.

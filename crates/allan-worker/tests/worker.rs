@@ -132,7 +132,7 @@ fn dropping_a_handle_cancels_its_job() {
             while !ctx.cancelled() {
                 std::thread::sleep(Duration::from_millis(1));
             }
-            Err(WorkerError::job("stopped"))
+            Err(WorkerError::caller(None, "stopped"))
         },
         Msg::Nothing,
     );
@@ -202,17 +202,15 @@ fn errors_and_panics_come_back_as_events() {
     );
     match next(&w) {
         Event::Done {
-            message: Msg::Unit(Err(WorkerError::Job { message: m, file })),
+            message: Msg::Unit(Err(e @ WorkerError::Load(_))),
             ..
         } => {
+            let (m, file) = (e.to_string(), e.file());
             assert!(
                 m.contains("bad.csv") && m.contains("line 3, column 2 ('gy'): 'x' is not a number"),
                 "{m}"
             );
-            assert_eq!(
-                file.as_deref().and_then(|f| f.file_name()),
-                Some("bad.csv".as_ref())
-            );
+            assert_eq!(file.and_then(|f| f.file_name()), Some("bad.csv".as_ref()));
         }
         e => panic!("{e:?}"),
     }
@@ -227,12 +225,13 @@ fn errors_and_panics_come_back_as_events() {
     );
     match next(&w) {
         Event::Done {
-            message: Msg::Unit(Err(WorkerError::Job { message: m, file })),
+            message: Msg::Unit(Err(e @ WorkerError::Unit(_))),
             ..
         } => {
+            let (m, file) = (e.to_string(), e.file());
             assert!(m.contains("missing.toml"), "{m}");
             assert_eq!(
-                file.as_deref().and_then(|f| f.file_name()),
+                file.and_then(|f| f.file_name()),
                 Some("missing.toml".as_ref())
             );
         }

@@ -108,7 +108,7 @@ pub fn figure_render(model: &Model, path: &Path) -> Result<Render, String> {
         fig.caption = provenance
             .iter()
             .map(|(name, p)| {
-                let c = p.caption_with_files()?;
+                let c = p.caption_with_files().map_err(|e| e.to_string())?;
                 Ok(if provenance.len() == 1 {
                     c
                 } else {
@@ -142,7 +142,7 @@ pub fn report_render(model: &Model) -> Result<Render, String> {
     };
     let provenance = provenance::of_source(s)?;
     Ok(Box::new(move || {
-        let settings = provenance.lines()?;
+        let settings = provenance.lines().map_err(|e| e.to_string())?;
         let files = runs
             .iter()
             .map(|p| RunFile::read(p).map_err(|e| format!("{}: {e}", p.display())))

@@ -58,7 +58,8 @@ pub fn gather(model: &Model, command: &Command) -> Option<(PathBuf, Result<Rende
                 let s = model.chosen_source().ok_or("nothing to export")?;
                 let provenance = provenance::of_source(s)?;
                 Ok(Box::new(move || {
-                    Ok(allan_report::with_comments(&provenance.lines()?, &csv).into_bytes())
+                    let lines = provenance.lines().map_err(|e| e.to_string())?;
+                    Ok(allan_report::with_comments(&lines, &csv).into_bytes())
                 }) as Render)
             });
             (path.clone(), render)

@@ -72,7 +72,7 @@ pub fn of_sources<'a>(
 pub fn lines(all: &[(String, Provenance)]) -> Result<Vec<String>, String> {
     let mut out = Vec::new();
     for (name, p) in all {
-        let lines = p.lines()?;
+        let lines = p.lines().map_err(|e| e.to_string())?;
         if all.len() > 1 {
             out.extend(lines.into_iter().map(|l| format!("{name}: {l}")));
         } else {

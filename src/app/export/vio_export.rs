@@ -171,7 +171,7 @@ pub fn imu_config_render(model: &Model) -> Result<Render, String> {
     };
     Ok(Box::new(move || {
         let noise = ImuNoise {
-            provenance: provenance.lines()?,
+            provenance: provenance.lines().map_err(|e| e.to_string())?,
             ..noise
         };
         let program = format!("Allan Studio {}", env!("CARGO_PKG_VERSION"));

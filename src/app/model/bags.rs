@@ -49,7 +49,7 @@ pub fn file_name(p: &std::path::Path) -> String {
 pub fn request(
     id: u64,
     paths: Vec<PathBuf>,
-    lists: Vec<Result<Vec<TopicInfo>, String>>,
+    lists: allan_worker::PerFile<Vec<TopicInfo>>,
     errors: &mut Vec<String>,
 ) -> Option<BagRequest> {
     let mut keep = (Vec::new(), Vec::new());

@@ -47,7 +47,7 @@ pub const MIN_ROWS: usize = 3;
 /// the reason of every file that cannot be read.
 pub fn request(
     id: u64,
-    results: Vec<Result<Preview, String>>,
+    results: PerFile<Preview>,
     replace: Option<u64>,
     prefill: Option<ImportSpec>,
     remembered: &[(String, ImportSpec)],
@@ -98,9 +98,12 @@ pub fn on_previews(
 ) -> Vec<String> {
     if let Some((request, text)) = job.reread {
         // A re-read is of files previewed once already: one failing is the error.
-        let previews = result
-            .map_err(|e| e.to_string())
-            .and_then(|files| files.into_iter().collect());
+        let previews = result.map_err(|e| e.to_string()).and_then(|files| {
+            files
+                .into_iter()
+                .collect::<Result<_, _>>()
+                .map_err(|e| e.to_string())
+        });
         if let Some(r) = open.as_mut().filter(|r| r.id == request) {
             r.reread = Some(Reread { id, text, previews });
         }

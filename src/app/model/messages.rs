@@ -74,12 +74,14 @@ impl Model {
             Message::Spectra(source, Err(e)) => {
                 // Each channel left without its spectrum says why (never asked again).
                 if let Some(s) = self.source(source) {
-                    let why = format!("the spectra job failed: {e}");
+                    let line = format!("Spectra of {}: {e}", s.name());
+                    let e = std::sync::Arc::new(e);
                     for (c, _) in s.unit.channels() {
-                        let _ = c.spectrum.set(Err(why.clone()));
+                        let _ = c
+                            .spectrum
+                            .set(Err(allan_worker::SpectrumFailure::Job(e.clone())));
                     }
-                    let name = s.name().to_owned();
-                    self.errors.push(format!("Spectra of {name}: {e}"));
+                    self.errors.push(line);
                 }
             }
             Message::Stationarity(_, Ok(())) => {}

@@ -344,11 +344,9 @@ impl Model {
         };
         let (target, inputs) = (path.clone(), self.inputs());
         self.jobs.export(path, move || {
-            let bytes = render().map_err(WorkerError::job)?;
-            allan_report::write_atomic(&target, &bytes, &inputs).map_err(|e| WorkerError::Job {
-                message: e.to_string(),
-                file: Some(target.clone()),
-            })
+            let bytes = render().map_err(|e| WorkerError::caller(None, e))?;
+            allan_report::write_atomic(&target, &bytes, &inputs)
+                .map_err(|e| WorkerError::caller(Some(target.clone()), e))
         });
     }
 

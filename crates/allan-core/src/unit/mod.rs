@@ -213,7 +213,7 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
             .map_err(|e| invalid(e.to_string()))?,
         // A bag's IMU messages are rates.
         None if bags => SampleKind::Rate,
-        None => SampleKind::Increments,
+        None => SampleKind::default(),
     };
     let delimiter = match raw.delimiter.as_deref() {
         None => None,

@@ -20,7 +20,7 @@ mod parts;
 pub use parts::points_lines;
 use parts::{CAPTION_STEPS, bias_lines, bound_text, files_of, steps_lines};
 
-use crate::html::RunFile;
+use crate::html::{ReadError, RunFile};
 use crate::preprocess_text::plain_digits;
 
 /// Where the runs' sample interval came from.
@@ -174,10 +174,10 @@ impl Provenance {
     }
 
     /// Every line, the files read and hashed (an error names the file that could not be).
-    pub fn lines(&self) -> Result<Vec<String>, String> {
+    pub fn lines(&self) -> Result<Vec<String>, ReadError> {
         let mut out = vec![format!("Allan Studio {}", env!("CARGO_PKG_VERSION"))];
         for p in self.files.iter().flat_map(|p| files_of(p)) {
-            let f = RunFile::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let f = RunFile::read(&p)?;
             let modified = std::fs::metadata(&p).and_then(|m| m.modified()).ok();
             let changed = match (modified, self.read_at) {
                 (Some(m), Some(r)) if m > r => {
@@ -205,10 +205,10 @@ impl Provenance {
 
     /// [`Self::caption`] with the files read: each one's name and the start of its
     /// SHA-256 (a PNG has no room for more, and no metadata).
-    pub fn caption_with_files(&self) -> Result<String, String> {
+    pub fn caption_with_files(&self) -> Result<String, ReadError> {
         let mut files = Vec::new();
         for p in self.files.iter().flat_map(|p| files_of(p)) {
-            let f = RunFile::read(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let f = RunFile::read(&p)?;
             let name = p.file_name().map_or_else(
                 || p.display().to_string(),
                 |n| n.to_string_lossy().into_owned(),
