@@ -14,14 +14,20 @@ use crate::series::F64_EXACT_INT;
 /// Type of one sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SampleType {
+    /// Signed 16-bit integer (`i16`), read as its count value.
     I16,
+    /// Signed 32-bit integer (`i32`), read as its count value.
     I32,
+    /// Signed 64-bit integer (`i64`); counts beyond 2^53 do not convert to `f64` exactly.
     I64,
+    /// IEEE 754 single precision (`f32`).
     F32,
+    /// IEEE 754 double precision (`f64`).
     F64,
 }
 
 impl SampleType {
+    /// Bytes per sample: 2, 4 or 8.
     pub fn size(self) -> usize {
         match self {
             Self::I16 => 2,
@@ -34,9 +40,13 @@ impl SampleType {
 /// Layout of a binary file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BinaryFormat {
+    /// The type every sample has.
     pub sample: SampleType,
+    /// Byte order of the samples: `true` little-endian (`le`), `false` big-endian (`be`).
     pub little_endian: bool,
+    /// Interleaved channels per record (one sample of each per record).
     pub channels: usize,
+    /// Bytes skipped at the start of the file before the first record (0 when not written).
     pub header_bytes: u64,
 }
 

@@ -36,10 +36,12 @@ pub enum Format {
     /// Delimited text, gzip-compressed when the name ends in `.gz`.
     #[default]
     Text,
+    /// Raw interleaved binary samples of the layout given.
     Binary(BinaryFormat),
     /// A ROS bag: the `sensor_msgs/Imu` topic named, or the bag's only one.
     #[cfg(feature = "bags")]
     Bag {
+        /// The `sensor_msgs/Imu` topic to read; `None`: the bag's only IMU topic.
         topic: Option<String>,
     },
 }

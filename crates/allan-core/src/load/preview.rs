@@ -17,8 +17,11 @@ pub const PREVIEW_ROWS: usize = 8;
 /// One channel column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ColumnSurvey {
+    /// The column's name (header name, or `column N`).
     pub name: String,
+    /// Mean of the column's values, in the file's unit.
     pub mean: f64,
+    /// Population standard deviation (divided by n) of the values, in the file's unit.
     pub std: f64,
     /// Every value is a whole number (code increments, most likely).
     pub integers: bool,
@@ -27,12 +30,17 @@ pub struct ColumnSurvey {
 /// The preview of a text file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Preview {
+    /// The file looked at.
     pub path: PathBuf,
+    /// The field separator, as given or detected.
     pub delimiter: Delimiter,
+    /// Whether `,` is read as the decimal mark, as given or detected.
     pub decimal_comma: bool,
+    /// Whether the first line is a header, as given or detected.
     pub header: bool,
     /// Every column of the file, the time column included.
     pub names: Vec<String>,
+    /// The time column's name, when the file has one (asked for, or named like a time).
     pub time_column: Option<String>,
     /// The temperature column (named like one, or asked for), left out of `columns`.
     pub temperature_column: Option<String>,
@@ -40,6 +48,8 @@ pub struct Preview {
     pub first_rows: Vec<Vec<String>>,
     /// Data rows in the file.
     pub rows: usize,
+    /// The time column's interval, jitter, gaps and backward steps; `None` without a time
+    /// column (or with too few times to survey).
     pub time: Option<TimeSurvey>,
     /// The channel columns (all but the time column).
     pub columns: Vec<ColumnSurvey>,

@@ -8,8 +8,11 @@ use std::sync::atomic::AtomicBool;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Delimiter {
+    /// `,` between fields (never detected together with a decimal comma).
     Comma,
+    /// `;` between fields.
     Semicolon,
+    /// A tab character between fields.
     Tab,
     /// One or more spaces or tabs.
     Whitespace,
@@ -19,8 +22,14 @@ pub enum Delimiter {
 #[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct TextOptions {
+    /// The field separator; `None` detects it from the first lines (tab, then `;`, then `,`,
+    /// else whitespace).
     pub delimiter: Option<Delimiter>,
+    /// Whether `,` is the decimal mark (`1,5` = 1.5); `None` detects it (never with a `,`
+    /// delimiter).
     pub decimal_comma: Option<bool>,
+    /// Whether the first line is a header of column names; `None`: it is when one of its
+    /// fields is not a number.
     pub header: Option<bool>,
     /// The time column (name or 1-based number); `None` takes a column named like a time
     /// (t, time, `time_s`, timestamp, sec, ...) if there is one.
@@ -51,14 +60,19 @@ impl TextOptions {
 /// One channel of a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
+    /// The column's header name, or `column N` (1-based) in a file without a header.
     pub name: String,
+    /// One value per data row, in file order, as read (no unit conversion).
     pub values: Vec<f64>,
 }
 
 /// What a file held.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Table {
+    /// The file that was read.
     pub path: PathBuf,
+    /// The channels read, in the order asked for (all non-time, non-temperature columns
+    /// when none were named); the time and temperature columns are not among them.
     pub columns: Vec<Column>,
     /// Sample interval from a time column, when the file has one.
     pub dt_s: Option<f64>,
@@ -81,7 +95,9 @@ pub struct Table {
 /// (the step over the interval, less one, rounded).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Gap {
+    /// 0-based index of the first data row after the gap.
     pub row: usize,
+    /// Samples absent before that row: round(step / dt) - 1.
     pub missing: usize,
 }
 
@@ -101,7 +117,10 @@ pub fn gaps_of(times: &[f64], dt_s: f64) -> Vec<Gap> {
 /// Progress of a load: called with (bytes read, total bytes of the file), and a flag that
 /// stops the load when set.
 pub struct Progress<'a> {
+    /// Called with (bytes read so far, total bytes of the file).
     pub report: &'a (dyn Fn(u64, u64) + Sync),
+    /// Set from another thread to stop the load; the loader then returns
+    /// [`LoadError::Cancelled`].
     pub cancel: &'a AtomicBool,
 }
 
@@ -109,114 +128,210 @@ pub struct Progress<'a> {
 /// (header and comments included); columns are 1-based.
 #[derive(Debug, thiserror::Error)]
 pub enum LoadError {
+    /// The file could not be opened or read.
     #[error("{path}: {source}")]
     Io {
+        /// The file being read.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The path names a directory.
     #[error("{path}: is a directory, not a file")]
-    Directory { path: PathBuf },
+    Directory {
+        /// The directory.
+        path: PathBuf,
+    },
+    /// The path names something that is neither a regular file nor a directory (a device,
+    /// a FIFO, a socket).
     #[error("{path}: is a {kind}, not a file: only regular files are read")]
-    NotAFile { path: PathBuf, kind: &'static str },
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is instead ("character device", "named pipe (FIFO)", "socket", ...).
+        kind: &'static str,
+    },
+    /// A line is longer than the line limit ([`TextOptions::line_limit`]).
     #[error(
         "{path}: line {line} is longer than {}: is this a text file? (a longer line limit can be asked for)",
         size_text(*limit as u64)
     )]
     LineTooLong {
+        /// The file being read.
         path: PathBuf,
+        /// 1-based number of the offending line.
         line: u64,
+        /// The limit in force, in bytes.
         limit: usize,
     },
+    /// A settings file (unit file, session) larger than its limit: likely a recording
+    /// opened by mistake.
     #[error(
         "{path}: {bytes} bytes, too large for a {what} (at most {}): is this a {what}?",
         size_text(*limit)
     )]
     SettingsTooLarge {
+        /// The file being read.
         path: PathBuf,
+        /// Its size in bytes.
         bytes: u64,
+        /// The limit in bytes (`SETTINGS_FILE_MAX_BYTES`).
         limit: u64,
+        /// What the file was opened as ("unit file", "session file").
         what: &'static str,
     },
+    /// Decompressed text outgrew the memory share allowed for it.
     #[error(
         "{path}: the decompressed text passes {} and {} of memory are available: is this a compressed recording? (analyse it in parts)",
         size_text(*bytes),
         size_text(*available_bytes)
     )]
     DecodedTooLarge {
+        /// The file being read.
         path: PathBuf,
+        /// Decompressed bytes held when the load stopped.
         bytes: u64,
+        /// Memory available, in bytes (the system's, capped by the environment limit).
         available_bytes: u64,
     },
+    /// A ROS bag or MCAP file could not be read as IMU messages.
     #[error("{path}: {}{reason}", topic.as_ref().map_or(String::new(), |t| format!("topic {t}: ")))]
     Bag {
+        /// The file being read.
         path: PathBuf,
+        /// The topic concerned, when the error is about one.
         topic: Option<String>,
+        /// What went wrong, for people.
         reason: String,
     },
+    /// A line that cannot be read as text rows (e.g. not UTF-8).
     #[error("{path}: line {line}: {message}")]
     Syntax {
+        /// The file being read.
         path: PathBuf,
+        /// 1-based line number.
         line: u64,
+        /// What is wrong with it.
         message: String,
     },
+    /// A field that does not parse as a number.
     #[error("{path}: line {line}, column {column} ('{name}'): '{value}' is not a number")]
     NotANumber {
+        /// The file being read.
         path: PathBuf,
+        /// 1-based line number.
         line: u64,
+        /// 1-based column number.
         column: usize,
+        /// The column's name.
         name: String,
+        /// The field's text.
         value: String,
     },
+    /// A field that parses to NaN or an infinity.
     #[error("{path}: line {line}, column {column} ('{name}'): {value} is not a finite number")]
     NonFinite {
+        /// The file being read.
         path: PathBuf,
+        /// 1-based line number.
         line: u64,
+        /// 1-based column number.
         column: usize,
+        /// The column's name.
         name: String,
+        /// The field's text.
         value: String,
     },
+    /// A row with a different number of fields than the first row.
     #[error("{path}: line {line} has {found} fields, expected {expected}")]
     Ragged {
+        /// The file being read.
         path: PathBuf,
+        /// 1-based line number.
         line: u64,
+        /// Fields on that line.
         found: usize,
+        /// Fields on the first row.
         expected: usize,
     },
+    /// The file holds no data: no lines but blank or comment ones, or no binary records.
     #[error("{path}: the file is empty")]
-    Empty { path: PathBuf },
+    Empty {
+        /// The file being read.
+        path: PathBuf,
+    },
+    /// The file has a header line but no data rows after it.
     #[error("{path}: the file has a header but no data rows")]
-    NoRows { path: PathBuf },
+    NoRows {
+        /// The file being read.
+        path: PathBuf,
+    },
+    /// A column asked for (by name or 1-based number) is not in the file.
     #[error("{path}: no column '{wanted}' (the file has: {available})")]
     NoColumn {
+        /// The file being read.
         path: PathBuf,
+        /// The name or number asked for.
         wanted: String,
+        /// The file's column names, comma-separated.
         available: String,
     },
+    /// The time column is unusable: not increasing, or with gaps when gaps are not read on
+    /// over.
     #[error("{path}: line {line}: {message}")]
     Time {
+        /// The file being read.
         path: PathBuf,
+        /// 1-based line number of the offending time.
         line: u64,
+        /// What is wrong with the time there.
         message: String,
     },
+    /// A binary recording that does not match its layout (e.g. a truncated record).
     #[error("{path}: {message}")]
-    Binary { path: PathBuf, message: String },
+    Binary {
+        /// The file being read.
+        path: PathBuf,
+        /// What does not match, for people.
+        message: String,
+    },
+    /// No sample interval: none given for the run, no time column, no fallback
+    /// ([`sample_interval`]).
     #[error(
         "{path}: no sample interval: the file has no time column; give dt (--dt, the unit file's dt, or the window's import settings)"
     )]
-    NoInterval { path: PathBuf },
+    NoInterval {
+        /// The file being read.
+        path: PathBuf,
+    },
+    /// The chosen sample interval is not a finite number > 0.
     #[error("{path}: the sample interval {dt_s} s must be a number > 0")]
-    BadInterval { path: PathBuf, dt_s: f64 },
+    BadInterval {
+        /// The file being read.
+        path: PathBuf,
+        /// The interval that was chosen, in seconds.
+        dt_s: f64,
+    },
+    /// The load was stopped through [`Progress::cancel`].
     #[error("{path}: the load was cancelled")]
-    Cancelled { path: PathBuf },
+    Cancelled {
+        /// The file being read.
+        path: PathBuf,
+    },
+    /// The samples asked for would not fit in the memory available for analysis.
     #[error(
         "{path}: {values} samples need about {} of memory to analyse, and {} are available: choose fewer channels, or analyse the recording in parts",
         size_text(*needed_bytes),
         size_text(*available_bytes)
     )]
     TooLarge {
+        /// The file being read.
         path: PathBuf,
+        /// Number of samples (rows times channels) to load.
         values: u64,
+        /// Estimated memory needed to load and analyse them, in bytes.
         needed_bytes: u64,
+        /// Memory available, in bytes (the system's, capped by the environment limit).
         available_bytes: u64,
     },
 }

@@ -9,8 +9,11 @@ use crate::series::SampleKind;
 /// (`spanning`): its angle change belongs to `missing + 1` intervals.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RateGap {
+    /// 0-based index of the first rate sample after the gap (in the rate as read).
     pub at: usize,
+    /// Samples absent in the gap.
     pub missing: usize,
+    /// Whether rate sample `at - 1` is a difference across the gap (angle data).
     pub spanning: bool,
 }
 

@@ -6,6 +6,7 @@ use super::spec::{Detrend, GapMode};
 /// What the outlier step found.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct OutlierLog {
+    /// Samples found to be outliers (all of them, not only the listed ones).
     pub count: usize,
     /// The samples the step tested (those kept by the trim): the denominator of
     /// [`OutlierLog::fraction`].
@@ -22,6 +23,7 @@ pub struct OutlierLog {
 }
 
 impl OutlierLog {
+    /// How many outlier positions [`OutlierLog::positions`] holds at most.
     pub const LISTED: usize = 100;
 
     /// The share of the tested samples above which the step is taken to have met
@@ -66,7 +68,9 @@ impl OutlierLog {
 /// outliers ([`OutlierLog::contamination`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Contamination {
+    /// Samples found to be outliers.
     pub count: usize,
+    /// Samples tested.
     pub tested: usize,
     /// Whether the run was split at them (left out) rather than they were replaced.
     pub split: bool,
@@ -99,13 +103,18 @@ impl std::fmt::Display for Contamination {
 /// kept, in the rate's unit (per s, per s^2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DetrendLog {
+    /// The polynomial fitted.
     pub kind: Detrend,
+    /// `c[k]`, the coefficient of `t^k` (k = 0 to the degree), t in s from the first sample
+    /// kept, in the rate's unit per s^k.
     pub coefficients: Vec<f64>,
 }
 
 /// What the average step did.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AverageLog {
+    /// Samples per group: each output sample is the mean of `factor` consecutive input
+    /// samples, the interval multiplied by `factor`.
     pub factor: usize,
     /// The new sample interval (s).
     pub dt_s: f64,
@@ -118,13 +127,22 @@ pub struct AverageLog {
 pub struct PreprocessLog {
     /// Samples read, and samples analysed.
     pub samples_in: usize,
+    /// Samples left to analyse after every step.
     pub samples_out: usize,
+    /// Duration trimmed from the start (s, the samples cut times the interval read); `None`
+    /// when not asked for.
     pub trim_start_s: Option<f64>,
+    /// Duration trimmed from the end (s); `None` when not asked for.
     pub trim_end_s: Option<f64>,
+    /// The outlier step's findings, when it ran.
     pub outliers: Option<OutlierLog>,
+    /// The drift removed, when the step ran.
     pub detrend: Option<DetrendLog>,
+    /// The averaging, when the step ran.
     pub average: Option<AverageLog>,
+    /// The gap step's findings, when it ran.
     pub gaps: Option<GapLog>,
+    /// The temperature column's survey (and compensation), whenever the run has one.
     pub temperature: Option<TemperatureLog>,
 }
 
@@ -145,6 +163,7 @@ impl PreprocessLog {
 /// What the gap step found and did.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct GapLog {
+    /// Whether the gaps were filled or the run split at them.
     pub mode: GapMode,
     /// Gaps in the part of the run kept.
     pub count: usize,
@@ -166,7 +185,9 @@ pub struct TemperatureLog {
     pub column: String,
     /// The mean temperature T0, and its extremes, over the samples kept.
     pub mean: f64,
+    /// Lowest temperature over the samples kept (the column's unit).
     pub min: f64,
+    /// Highest temperature over the samples kept (the column's unit).
     pub max: f64,
     /// Pearson's correlation of the rate with the temperature (`None` when it is constant).
     pub correlation: Option<f64>,

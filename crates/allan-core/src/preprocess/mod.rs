@@ -57,8 +57,11 @@ use crate::series::SampleKind;
 /// the gaps of its time column and the file's temperature column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
+    /// The rate samples, in the physical unit per second (e.g. deg/s), one per interval.
     pub rate: Vec<f64>,
+    /// The sample interval (s).
     pub dt_s: f64,
+    /// The time column's gaps, as positions in `rate`.
     pub gaps: Vec<RateGap>,
     /// The temperature's column name and its value at each rate sample.
     pub temperature: Option<(String, Vec<f64>)>,
@@ -106,9 +109,13 @@ impl Run {
 /// segments (one unless split at gaps) and the log.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prepared {
+    /// The rate to analyse, physical unit per second; the segments' samples back to back.
     pub rate: Vec<f64>,
+    /// Its sample interval (s): the one read, times the averaging factor.
     pub dt_s: f64,
+    /// The segments of `rate` and their places in time (one unless split at gaps or outliers).
     pub segments: Segments,
+    /// What each step did.
     pub log: PreprocessLog,
 }
 

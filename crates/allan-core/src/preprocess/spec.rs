@@ -129,7 +129,9 @@ impl FromStr for Outliers {
 /// The polynomial of time a drift removal fits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Detrend {
+    /// A straight line, `c0 + c1 t` (degree 1).
     Linear,
+    /// A parabola, `c0 + c1 t + c2 t^2` (degree 2).
     Quadratic,
 }
 
@@ -256,16 +258,24 @@ impl fmt::Display for TempComp {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Step {
+    /// [`Preprocess::trim_start`].
     TrimStart,
+    /// [`Preprocess::trim_end`].
     TrimEnd,
+    /// [`Preprocess::outliers`].
     Outliers,
+    /// [`Preprocess::detrend`].
     Detrend,
+    /// [`Preprocess::average`].
     Average,
+    /// [`Preprocess::gaps`].
     Gaps,
+    /// [`Preprocess::temp_comp`].
     TempComp,
 }
 
 impl Step {
+    /// Every step, in the order of [`Preprocess`]'s fields (not the order they apply in).
     pub const ALL: [Self; 7] = [
         Self::TrimStart,
         Self::TrimEnd,
@@ -280,13 +290,22 @@ impl Step {
 /// The steps asked for (none: the run as it was read).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Preprocess {
+    /// Cut from the start of the run, before any other step; `None` keeps it.
     pub trim_start: Option<Span>,
+    /// Cut from the end of the run, before any other step; `None` keeps it.
     pub trim_end: Option<Span>,
+    /// The windowed median/MAD outlier test; `None` tests nothing.
     pub outliers: Option<Outliers>,
+    /// Least-squares polynomial of time subtracted from the rate (one polynomial of the whole
+    /// run's time when split at gaps; fitted jointly with the temperature slope when both are
+    /// asked for); `None` removes none.
     pub detrend: Option<Detrend>,
     /// Averaging factor (>= 1; 1 changes nothing).
     pub average: Option<usize>,
+    /// What to do at gaps in the time column; `None` analyses the samples as if contiguous.
     pub gaps: Option<GapMode>,
+    /// Temperature compensation of the rate; needs a temperature column. `None` compensates
+    /// nothing (the temperature is still surveyed when there is a column).
     pub temp_comp: Option<TempComp>,
 }
 
@@ -344,48 +363,77 @@ impl Preprocess {
 /// Why preprocessing cannot go on.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PreprocessError {
+    /// A step's text did not parse (drift, gap mode, temperature model).
     #[error(transparent)]
     Parse(#[from] crate::ParseError),
+    /// A length that is not `NUMBER` followed by `s`, `sec`, `min`, `h` or `samples`; holds
+    /// the text.
     #[error(
         "'{0}' is not a length: give a time (600s, 10min, 1.5h) or a sample count (5000samples)"
     )]
     Span(String),
+    /// The two trims together leave fewer than 2 samples.
     #[error("trimming {trimmed} of {samples} samples leaves fewer than 2")]
-    TrimTooLong { trimmed: usize, samples: usize },
+    TrimTooLong {
+        /// Samples the two trims cut together.
+        trimmed: usize,
+        /// Samples in the run before trimming.
+        samples: usize,
+    },
+    /// An outlier test that is not `mad:FACTOR[:WINDOW][:split]`; holds the text.
     #[error(
         "'{0}' is not an outlier test: give mad:FACTOR or mad:FACTOR:WINDOW, optionally ending in :split (e.g. mad:6, mad:6:split)"
     )]
     OutlierSpec(String),
+    /// An outlier factor that is not finite and > 0.
     #[error("the outlier factor {0} must be a number > 0")]
     Factor(f64),
+    /// An outlier window of fewer than 3 samples.
     #[error("the outlier window of {0} samples must hold at least 3")]
     Window(usize),
+    /// An averaging factor of 0.
     #[error("the averaging factor must be at least 1")]
     AverageZero,
+    /// Averaging leaves fewer than 2 samples.
     #[error("averaging by {factor} leaves {groups} samples of {samples}: at least 2 are needed")]
     AverageTooLong {
+        /// The averaging factor.
         factor: usize,
+        /// Samples before averaging.
         samples: usize,
+        /// Whole groups of `factor` samples (samples after averaging).
         groups: usize,
     },
+    /// Too few samples for the drift polynomial (degree + 2, or degree + 3 when fitted with
+    /// the temperature slope).
     #[error("{kind} drift removal needs at least {needed} samples, the run has {samples}")]
     DetrendTooShort {
+        /// The drift asked for.
         kind: Detrend,
+        /// Samples the fit needs.
         needed: usize,
+        /// Samples the run has when the drift is fitted (after the trim and gap steps).
         samples: usize,
     },
+    /// Temperature compensation asked for, but the file has no temperature column.
     #[error(
         "temperature compensation needs a temperature column (one named temp, temperature, T_degC, ... or chosen)"
     )]
     NoTemperature,
+    /// The temperature column does not have one value per rate sample.
     #[error("the temperature column '{column}' has {values} values for {samples} rate samples")]
     TemperatureLength {
+        /// The temperature column's name.
         column: String,
+        /// Temperature values.
         values: usize,
+        /// Rate samples (before trimming).
         samples: usize,
     },
+    /// The temperature (column named) is constant, or its slope cannot be fitted.
     #[error("the temperature column '{0}' does not vary: no slope can be fitted")]
     ConstantTemperature(String),
+    /// A step that needs a run without gaps (the step's name).
     #[error("{0} needs a run without gaps: give --gaps fill (split analyses the segments apart)")]
     NeedsRegular(&'static str),
 }

@@ -11,18 +11,25 @@ use super::spec::{Preprocess, PreprocessError};
 #[derive(Debug, Clone, Default, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StepsText {
+    /// How much to cut at the start, as [`Span`](super::Span) reads it (`10min`, `5000samples`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trim_start: Option<String>,
+    /// How much to cut at the end, as a span (`600s`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub trim_end: Option<String>,
+    /// The outlier test (`mad:6`, `mad:6:2000:split`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub outliers: Option<String>,
+    /// The drift to remove (`linear`, `quadratic`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub detrend: Option<String>,
+    /// The averaging factor (samples per group).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub average: Option<usize>,
+    /// What to do at gaps (`split`, `fill`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gaps: Option<String>,
+    /// The temperature compensation (`linear`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub temp_comp: Option<String>,
 }
@@ -57,8 +64,11 @@ impl std::fmt::Display for StepsText {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{key} = \"{value}\": {reason}")]
 pub struct StepError {
+    /// The step's key, as in a unit file (`trim_start`, `outliers`, ...).
     pub key: &'static str,
+    /// The text given for it.
     pub value: String,
+    /// Why it does not read.
     pub reason: PreprocessError,
 }
 

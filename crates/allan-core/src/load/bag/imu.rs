@@ -8,8 +8,11 @@
 /// specific force (m/s^2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ImuSample {
+    /// Header stamp, ns since the epoch (0 when the publisher left it unset).
     pub stamp_ns: i64,
+    /// `angular_velocity` x, y, z in rad/s.
     pub gyro: [f64; 3],
+    /// `linear_acceleration` x, y, z (specific force) in m/s^2.
     pub accel: [f64; 3],
 }
 

@@ -23,10 +23,16 @@ pub const CHANNELS: [&str; 6] = [
 /// message (ns).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TopicInfo {
+    /// The topic's name, e.g. `/imu/data`.
     pub name: String,
+    /// Message type as the bag writes it (`sensor_msgs/Imu` in ROS 1, `sensor_msgs/msg/Imu`
+    /// in ROS 2).
     pub msg_type: String,
+    /// Messages on the topic.
     pub count: u64,
+    /// Record time of the first message, ns since the epoch.
     pub first_ns: i64,
+    /// Record time of the last message, ns since the epoch.
     pub last_ns: i64,
 }
 
