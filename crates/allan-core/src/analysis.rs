@@ -14,7 +14,9 @@ use crate::total::total_variance;
 /// What to compute.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalysisOptions {
+    /// The variance to compute (OAVAR, AVAR, MVAR, Hadamard, total, Theo1 ...).
     pub estimator: Estimator,
+    /// The averaging factors m (tau = m dt) to evaluate.
     pub grid: TauGrid,
     /// Two-sided confidence level of the chi-squared intervals; `None` computes none.
     pub confidence: Option<f64>,
@@ -33,26 +35,39 @@ impl Default for AnalysisOptions {
 /// Why an analysis failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AnalysisError {
+    /// The samples are not a valid series.
     #[error(transparent)]
     Series(#[from] SeriesError),
+    /// The tau grid is not valid for this series.
     #[error(transparent)]
     Grid(#[from] GridError),
+    /// A confidence level outside (0, 1).
     #[error("the confidence level {0} must lie strictly between 0 and 1")]
     Level(f64),
+    /// An estimator that cannot be pooled over segments (total, Theo1) asked of a split run;
+    /// holds its name.
     #[error(
         "the {0} estimator cannot be pooled over a run split (at its gaps or outliers): choose one of the Allan family (oavar, avar, mvar, ohvar, hvar), or fill the gaps and replace the outliers"
     )]
     Segments(&'static str),
+    /// An estimator other than OAVAR asked of a recording being followed; holds its name.
     #[error(
         "a recording followed as it grows is analysed with the overlapping Allan variance (oavar), not {0}: analyse the finished file with {0}"
     )]
     Follow(&'static str),
+    /// Theo1 asked at an averaging factor that is odd or below 10.
     #[error("Theo1 needs an even averaging factor of at least 10, not m = {0}")]
     Theo1Factor(usize),
+    /// The physical variance at a point over- or underflows an `f64`.
     #[error(
         "the variance at tau = {tau_s} s is about 1e{exponent:.0} (unit/s)^2, beyond what a 64-bit float holds (1e-308 .. 1e308): give the samples in a unit nearer their size (the scale factor)"
     )]
-    Range { tau_s: f64, exponent: f64 },
+    Range {
+        /// The point's averaging time (s).
+        tau_s: f64,
+        /// Decimal exponent of the variance, in (physical unit/s)^2.
+        exponent: f64,
+    },
 }
 
 /// One point of the variance curve.
@@ -60,6 +75,8 @@ pub enum AnalysisError {
 pub struct AllanPoint {
     /// Averaging factor (samples per interval).
     pub m: usize,
+    /// Averaging time (s): `m dt`, or `0.75 m dt` at a Theo point of Theo1, `TheoBR` or
+    /// `TheoH` ([`Estimator::tau_ratio`]).
     pub tau_s: f64,
     /// The variance of the rate, (physical unit/s)^2.
     pub avar: f64,
@@ -98,12 +115,17 @@ impl AllanPoint {
 /// A variance curve of one series.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AllanVariance {
+    /// The estimator that made the curve.
     pub estimator: Estimator,
+    /// The sample interval of the series analysed (s); after averaging, the averaged one.
     pub dt_s: f64,
     /// Number of intervals `L`.
     pub intervals: usize,
+    /// What the samples were (increments, rate, angle) before they became a rate.
     pub kind: SampleKind,
+    /// The two-sided confidence level of each point's `ci`; `None` when none were computed.
     pub confidence: Option<f64>,
+    /// The points, in increasing tau.
     pub points: Vec<AllanPoint>,
     /// What was done to the samples before (none: the run as read).
     pub preprocess: Option<crate::preprocess::PreprocessLog>,

@@ -24,6 +24,7 @@ pub enum Term {
 }
 
 impl Term {
+    /// The five terms in the order of the exponent, Q (-2) to R (+2).
     pub const ALL: [Self; 5] = [Self::Q, Self::N, Self::B, Self::K, Self::R];
 
     /// Exponent of tau in the polynomial (the slope of sigma^2 on log-log axes).
@@ -31,14 +32,17 @@ impl Term {
         self.index() as i32 - 2
     }
 
+    /// Position in [`Term::ALL`], 0 (Q) to 4 (R): the index of arrays of five per term.
     pub fn index(self) -> usize {
         self as usize
     }
 
+    /// The term's letter, `Q`, `N`, `B`, `K` or `R`.
     pub fn letter(self) -> char {
         ['Q', 'N', 'B', 'K', 'R'][self.index()]
     }
 
+    /// The noise's name in words, e.g. "rate random walk".
     pub fn name(self) -> &'static str {
         match self {
             Self::Q => "quantization noise",
@@ -96,24 +100,32 @@ impl From<TermSet> for String {
 }
 
 impl TermSet {
+    /// All five terms.
     pub const ALL: Self = Self(0b11111);
+    /// No term.
     pub const EMPTY: Self = Self(0);
 
+    /// Whether `t` is in the set.
     pub fn contains(self, t: Term) -> bool {
         self.0 & (1 << t.index()) != 0
     }
+    /// The set with `t` added.
     pub fn with(self, t: Term) -> Self {
         Self(self.0 | (1 << t.index()))
     }
+    /// The set without `t`.
     pub fn without(self, t: Term) -> Self {
         Self(self.0 & !(1 << t.index()))
     }
+    /// The terms of the set in the order of [`Term::ALL`].
     pub fn iter(self) -> impl Iterator<Item = Term> {
         Term::ALL.into_iter().filter(move |&t| self.contains(t))
     }
+    /// Number of terms in the set (0 to 5).
     pub fn len(self) -> usize {
         self.0.count_ones() as usize
     }
+    /// Whether the set holds no term.
     pub fn is_empty(self) -> bool {
         self.0 == 0
     }
@@ -168,9 +180,11 @@ impl FromStr for TermSet {
 pub struct Coefficients(pub [Option<f64>; 5]);
 
 impl Coefficients {
+    /// Coefficient of `t` (`None` when the term is off).
     pub fn get(&self, t: Term) -> Option<f64> {
         self.0[t.index()]
     }
+    /// Sets the coefficient of `t` (`None` switches it off).
     pub fn set(&mut self, t: Term, v: Option<f64>) {
         self.0[t.index()] = v;
     }

@@ -28,7 +28,9 @@ use crate::model::{Coefficients, Term};
 /// What the plan assumes of the analysis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanOptions {
+    /// The sample interval the run would be recorded at (s).
     pub dt_s: f64,
+    /// The estimator the run would be analysed with (its EDF enters the uncertainty).
     pub estimator: Estimator,
     /// The fit's reliability bound (docs/method.md: 0.1).
     pub max_error: f64,
@@ -39,27 +41,38 @@ pub struct PlanOptions {
 /// Why no plan could be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
+    /// A term or target that does not parse.
     #[error(transparent)]
     Parse(#[from] crate::ParseError),
+    /// A sample interval that is not finite and > 0 (s).
     #[error("the sample interval dt = {0} s must be a finite number > 0")]
     Interval(f64),
+    /// A reliability bound that is not > 0.
     #[error("the reliability bound {0} must be a number > 0")]
     Bound(f64),
+    /// A term has a target but no level to predict from.
     #[error("term {0} has no level: give its coefficient (or fit a run that has it)")]
     NoLevel(Term),
+    /// A term's level that is negative or not finite.
     #[error("the level of {0} must be a finite number >= 0 (0: the term is absent), not {1}")]
     Level(Term, f64),
+    /// A term's target (relative uncertainty) outside (0, 1).
     #[error("the target for {0} must lie between 0 and 1 (a relative uncertainty), not {1}")]
     Target(Term, f64),
+    /// The target would take more than [`MAX_SAMPLES`] samples.
     #[error(
         "{term} within {:.0} % needs more than {max_samples} samples ({:.0} h): its level is too low against the other terms",
         100.0 * target,
         hours
     )]
     TooLong {
+        /// The term.
         term: Term,
+        /// Its target, a relative standard uncertainty.
         target: f64,
+        /// The most samples a plan considers ([`MAX_SAMPLES`]).
         max_samples: usize,
+        /// That many samples in hours at the plan's interval.
         hours: f64,
     },
 }
@@ -273,6 +286,7 @@ pub fn required_samples(
 /// Where a run stands against one target: [`target_status`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TargetStatus {
+    /// The term the target is for.
     pub term: Term,
     /// The relative standard uncertainty wanted.
     pub target: f64,
@@ -285,6 +299,7 @@ pub struct TargetStatus {
 }
 
 impl TargetStatus {
+    /// Whether the target is met already (no more samples needed).
     pub fn met(&self) -> bool {
         self.samples_needed == Some(0)
     }

@@ -13,8 +13,12 @@ use crate::unit::UnitSpec;
 /// A channel's samples as loaded, with what the file says about the run.
 #[derive(Debug, Clone)]
 pub struct ChannelSamples<'a> {
+    /// The channel's samples as read from the file, in its unit (codes or physical), before
+    /// the scale factor.
     pub values: Vec<f64>,
+    /// The run's sample interval (s), as [`sample_interval`] chose it.
     pub dt_s: f64,
+    /// What each sample is (increment, rate or cumulative angle).
     pub kind: SampleKind,
     /// Physical units per code.
     pub scale: f64,
@@ -27,8 +31,10 @@ pub struct ChannelSamples<'a> {
 /// Why a channel could not be analysed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PrepareError {
+    /// A preprocessing step failed.
     #[error(transparent)]
     Preprocess(#[from] PreprocessError),
+    /// The variance could not be computed.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
 }
@@ -96,18 +102,27 @@ fn analyze_keeping(
 /// Why a report failed; each names the run file and channel where that applies.
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
+    /// A run file could not be loaded.
     #[error(transparent)]
     Load(#[from] LoadError),
+    /// A channel's steps or variance failed.
     #[error("{run}: channel '{channel}': {source}")]
     Analysis {
+        /// The run file, as its path is displayed.
         run: String,
+        /// The channel's name in the unit.
         channel: String,
+        /// What failed.
         source: PrepareError,
     },
+    /// A channel's curve could not be fitted.
     #[error("{run}: channel '{channel}': {source}")]
     Fit {
+        /// The run file, as its path is displayed.
         run: String,
+        /// The channel's name in the unit.
         channel: String,
+        /// Why the fit failed.
         source: FitError,
     },
 }
@@ -116,11 +131,15 @@ pub enum ReportError {
 /// sample interval, and what the file says about the run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunSamples {
+    /// The samples of each of the unit's channels as read, `columns[channel][row]`, in the
+    /// file's unit (the scale factor not yet applied).
     pub columns: Vec<Vec<f64>>,
     /// By [`sample_interval`]: the unit's, else the file's time column, else the unit's
     /// fallback.
     pub dt_s: f64,
+    /// The gaps in the file's time column (read on over).
     pub gaps: Vec<Gap>,
+    /// The file's temperature column, when it has one.
     pub temperature: Option<Column>,
 }
 
@@ -142,6 +161,7 @@ pub fn analyze_unit(
 /// half), or why that could not be done.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Stationarity {
+    /// The two halves' curves, compared.
     Halves(Halves),
     /// Too short for two halves with a common tau, or an estimator that cannot be pooled
     /// over a split run.

@@ -20,9 +20,11 @@ pub use crate::prepare::{
 /// What the report computes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReportOptions {
+    /// The variance computed for every run and channel.
     pub analysis: AnalysisOptions,
     /// Fit options; the method is set per column of the report.
     pub fit: FitOptions,
+    /// The fit methods, one column each, in this order (MPO and LS by default).
     pub methods: Vec<FitMethod>,
     /// Bootstrap refits per fit for the coefficient uncertainty (0: none).
     pub bootstrap: usize,
@@ -42,8 +44,11 @@ impl Default for ReportOptions {
 /// One characteristic of one channel by one method.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Entry {
+    /// Index of the channel in the unit's channels.
     pub channel: usize,
+    /// The noise term.
     pub term: Term,
+    /// The fit method.
     pub method: FitMethod,
     /// Report unit of the values.
     pub unit: &'static str,
@@ -58,6 +63,8 @@ pub struct Entry {
     pub estimable: bool,
     /// Each run's fit quality, [`crate::Fit::misfit`] (the same for every term of a fit).
     pub misfit: Vec<f64>,
+    /// Mean of `per_run` over the runs (report units; a run that did not resolve the term
+    /// counts with 0).
     pub mean: f64,
     /// Half-width of the 68.27 % interval of the mean: `coverage_factor` times the combined
     /// standard uncertainty ([`MeanUncertainty`]; `None` without bootstrap).
@@ -66,6 +73,7 @@ pub struct Entry {
     pub budget: Option<MeanUncertainty>,
     /// Sample standard deviation between runs (0 for a single run).
     pub spread: f64,
+    /// The datasheet limit, report units; `None` without one.
     pub limit: Option<f64>,
     /// What the limit bounds ([`BiasLimit`]; for terms other than B the coefficient).
     pub limit_basis: BiasLimit,
@@ -80,7 +88,9 @@ pub struct Entry {
 /// What the table says of an entry against its limit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Verdict {
+    /// The judged value is within the limit.
     Pass,
+    /// The judged value exceeds the limit.
     Fail,
     /// A run's fit set the term to zero: only an upper bound is known, nothing is judged.
     NotResolved,
@@ -114,6 +124,7 @@ impl Entry {
         self.misfit.iter().any(|&m| m > crate::Fit::MISFIT_LIMIT)
     }
 
+    /// What the tables say of this entry against its limit.
     pub fn verdict(&self) -> Verdict {
         if !self.estimable {
             return Verdict::NotEstimable;
@@ -135,7 +146,10 @@ impl Entry {
 /// (in the units of the fit, not report units; `None` without bootstrap).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunFit {
+    /// The fit.
     pub fit: Fit,
+    /// Bootstrap standard uncertainty of each coefficient, Q N B K R in the fit's units (`None`
+    /// for a term off); `None` without bootstrap.
     pub uncertainty: Option<[Option<f64>; 5]>,
 }
 
@@ -167,6 +181,7 @@ pub fn fit_methods(
 /// The whole report.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Report {
+    /// The unit reported.
     pub unit: UnitSpec,
     /// Methods in the order of the options (the third index of `fits`).
     pub methods: Vec<FitMethod>,
@@ -176,6 +191,7 @@ pub struct Report {
     pub fits: Vec<Vec<Vec<RunFit>>>,
     /// Each run's sample interval (s), as its curves were analysed with.
     pub dt_s: Vec<f64>,
+    /// One entry per channel, method and term, in that nesting order.
     pub entries: Vec<Entry>,
 }
 

@@ -11,14 +11,20 @@ use crate::model::{Coefficients, TermSet};
 )]
 #[serde(rename_all = "lowercase")]
 pub enum FitMethod {
+    /// Multi-parameter optimisation, the method's own fit: minimum of the sum of absolute log
+    /// residuals (docs/method.md eq. (3)).
     #[default]
     Mpo,
+    /// Least squares on sigma^2 (IEEE Std 952 Annex C), as non-negative least squares.
     Ls,
+    /// Least squares on the relative residuals `1 - p^2 / sigma^2`.
     Wls,
 }
 
 impl FitMethod {
+    /// Every method, in the order MPO, LS, WLS.
     pub const ALL: [Self; 3] = [Self::Mpo, Self::Ls, Self::Wls];
+    /// The name as written on the command line and in files: `mpo`, `ls`, `wls`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Mpo => "mpo",
@@ -60,7 +66,9 @@ impl FromStr for FitMethod {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct FitOptions {
+    /// The fit to make.
     pub method: FitMethod,
+    /// The terms switched on (the others are held at 0 and have no coefficient).
     pub terms: TermSet,
     /// Points whose eq. (1) relative error exceeds this are left out (docs/method.md: 0.1).
     pub max_error: f64,
@@ -104,20 +112,31 @@ impl FitOptions {
 /// Why a fit could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitError {
+    /// The term set is empty.
     #[error("no noise term is switched on")]
     NoTerms,
+    /// No point of the curve passes the bound and the tau range with a variance > 0.
     #[error(
         "no point is left to fit: {total} points, none with relative error <= {max_error} inside the tau range and a positive variance"
     )]
-    NoPoints { total: usize, max_error: f64 },
+    NoPoints {
+        /// Points the curve has.
+        total: usize,
+        /// The reliability bound in force.
+        max_error: f64,
+    },
+    /// A reliability bound that is NaN or not > 0.
     #[error("the bound max_error = {0} must be a number > 0")]
     BadBound(f64),
+    /// Every variance of the curve is 0.
     #[error("the signal is constant (every variance is 0): there is no noise to fit")]
     Constant,
+    /// The fitted polynomial over- or underflows an `f64`.
     #[error(
         "the fitted polynomial leaves what a 64-bit float holds (variances near 1e±300): give the samples in a unit nearer their size (the scale factor)"
     )]
     Range,
+    /// A tau range (s) that is empty, reversed or not finite at its lower end.
     #[error("the tau range {0} .. {1} s is empty or not finite")]
     BadRange(f64, f64),
 }
@@ -125,6 +144,7 @@ pub enum FitError {
 /// A fitted noise polynomial.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fit {
+    /// The method that made the fit.
     pub method: FitMethod,
     /// The terms fitted: those asked for that the estimator can estimate.
     pub terms: TermSet,

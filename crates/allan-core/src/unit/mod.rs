@@ -20,7 +20,10 @@ use crate::units::{RateUnit, SensorKind};
 /// A validated unit description.
 #[derive(Debug, Clone, PartialEq)]
 pub struct UnitSpec {
+    /// The unit file read (for a unit made without one, such as `imu_unit`'s, the first
+    /// run file).
     pub path: PathBuf,
+    /// The unit's name: the file's `name`, else the file's stem.
     pub name: String,
     /// Sample interval given for every run; `None` takes it from the time column of each
     /// run (see [`crate::load::sample_interval`]).
@@ -28,11 +31,17 @@ pub struct UnitSpec {
     /// The interval of a run that has no time column when `dt_s` is `None` (the window's
     /// setting for data files; a unit file has none).
     pub fallback_dt_s: Option<f64>,
+    /// What the samples of every channel are (`input`): increments unless given; rates for
+    /// bag runs.
     pub input: SampleKind,
+    /// How the run files are read: text, a binary layout (`binary`) or bags (`topic`).
     pub format: Format,
+    /// How text run files are read (delimiter, decimal comma, header, time and temperature
+    /// columns).
     pub text: TextOptions,
     /// Run files, resolved against the TOML's folder.
     pub runs: Vec<PathBuf>,
+    /// The channels analysed, in the order of the file's `[[channel]]` tables.
     pub channels: Vec<ChannelSpec>,
     /// The preprocessing of every run (`[preprocess]`).
     pub preprocess: Preprocess,
@@ -44,7 +53,9 @@ pub struct UnitSpec {
 /// One channel of the unit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChannelSpec {
+    /// The channel's name, as reports print it.
     pub name: String,
+    /// Gyro or accelerometer (`kind`): decides the report units of its coefficients.
     pub sensor: SensorKind,
     /// Column in the run files: header name or 1-based number (`chN` for binary).
     pub column: String,
@@ -72,6 +83,7 @@ pub enum BiasLimit {
 }
 
 impl BiasLimit {
+    /// The `B_definition` text of the limit: `coefficient` or `adev_min`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Coefficient => "coefficient",
@@ -83,12 +95,25 @@ impl BiasLimit {
 /// Why a unit file was refused. Every message names the file.
 #[derive(Debug, thiserror::Error)]
 pub enum UnitError {
+    /// The unit file (or a run file) could not be read.
     #[error(transparent)]
     Read(#[from] crate::load::LoadError),
+    /// The file is not TOML of the unit file's keys.
     #[error("{path}: {message}")]
-    Toml { path: PathBuf, message: String },
+    Toml {
+        /// The unit file.
+        path: PathBuf,
+        /// The TOML parser's message.
+        message: String,
+    },
+    /// A value in the file is not valid (a unit, a kind, a step, a limit, ...).
     #[error("{path}: {message}")]
-    Invalid { path: PathBuf, message: String },
+    Invalid {
+        /// The unit file.
+        path: PathBuf,
+        /// What is wrong, for people.
+        message: String,
+    },
 }
 
 impl UnitError {

@@ -16,8 +16,10 @@ use crate::series::SampleKind;
 /// Why a unit could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum WriteUnitError {
+    /// A run file whose path is not valid UTF-8, so TOML cannot hold it.
     #[error("{0}: the run file name is not valid UTF-8")]
     Path(PathBuf),
+    /// The TOML serialiser's error.
     #[error("the unit could not be written as TOML: {0}")]
     Toml(String),
 }
