@@ -15,16 +15,25 @@ use crate::series::SampleKind;
 pub struct Window {
     /// Start of the window from the start of the run (s).
     pub start_s: f64,
+    /// The window's variance curve (its samples analysed as a rate, scale 1).
     pub curve: AllanVariance,
 }
 
 /// Why a map or a check cannot be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DynamicError {
+    /// The window is longer than the run.
     #[error("a window of {window} samples does not fit in a run of {samples}")]
-    WindowTooLong { window: usize, samples: usize },
+    WindowTooLong {
+        /// Samples per window.
+        window: usize,
+        /// Samples in the run.
+        samples: usize,
+    },
+    /// A window of fewer than 2 samples or a step of 0 (window, step).
     #[error("the window ({0} samples) and its step ({1}) must hold at least 2 and 1 samples")]
     Empty(usize, usize),
+    /// A window's or a half's analysis failed.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
 }
@@ -71,6 +80,7 @@ pub fn dynamic(
 /// Where the run's two halves disagree at one tau.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HalvesPoint {
+    /// Averaging time (s), common to both halves.
     pub tau_s: f64,
     /// sigma^2 of the first half over that of the second.
     pub ratio: f64,

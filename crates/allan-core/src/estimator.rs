@@ -63,6 +63,7 @@ pub enum Family {
 }
 
 impl Estimator {
+    /// Every estimator, in the order of the enum.
     pub const ALL: [Self; 11] = [
         Self::Overlapping,
         Self::NonOverlapping,
@@ -95,6 +96,7 @@ impl Estimator {
         }
     }
 
+    /// Which computation the estimator belongs to.
     pub fn family(self) -> Family {
         match self {
             Self::Total | Self::ModifiedTotal | Self::HadamardTotal => Family::Total,
@@ -111,10 +113,13 @@ impl Estimator {
         }
     }
 
+    /// Whether the estimator overlaps its averaging windows (all but AVAR and HVAR).
     pub fn is_overlapping(self) -> bool {
         !matches!(self, Self::NonOverlapping | Self::Hadamard)
     }
 
+    /// Whether it is a modified variance (MVAR, MTOT), whose differences are of the phase
+    /// averaged over m samples.
     pub fn is_modified(self) -> bool {
         matches!(self, Self::Modified | Self::ModifiedTotal)
     }

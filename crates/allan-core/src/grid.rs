@@ -22,28 +22,43 @@ pub enum TauGrid {
 /// Why a grid could not be made.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GridError {
+    /// A grid text that is not `octave`, `decade`, `all`, a count per decade or a list of
+    /// factors; holds the text.
     #[error(
         "'{0}' is not a tau grid (expected octave, decade, all, a number of points per decade, or a list m1,m2,...)"
     )]
     Syntax(String),
+    /// A points-per-decade count outside 1 ..= 1000.
     #[error("points per decade must be between 1 and 1000, not {0}")]
     PerDecade(u32),
+    /// A listed factor that is 0 or above the estimator's largest.
     #[error(
         "averaging factor m = {m} is out of range: the estimator allows 1 <= m <= {max} on {intervals} intervals"
     )]
     OutOfRange {
+        /// The factor asked for.
         m: usize,
+        /// The largest factor the estimator allows on this series.
         max: usize,
+        /// Intervals of the series (samples of the rate).
         intervals: usize,
     },
+    /// The series admits no averaging factor at all.
     #[error("the series is too short: no averaging factor has a term ({intervals} intervals)")]
-    TooShort { intervals: usize },
+    TooShort {
+        /// Intervals of the series.
+        intervals: usize,
+    },
+    /// The `all` grid would cost more than 2e10 factor-intervals of work.
     #[error(
         "the 'all' grid has {count} factors on {intervals} intervals (about {work:.1e} operations); use points per decade or a list"
     )]
     TooLarge {
+        /// Factors the grid would have (every m up to the largest).
         count: usize,
+        /// Intervals of the series.
         intervals: usize,
+        /// Factors times intervals, the work estimate.
         work: f64,
     },
 }

@@ -32,6 +32,7 @@ pub enum Dominant {
 }
 
 impl Dominant {
+    /// As tables print it: `within-run` or `between runs`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::WithinRun => "within-run",

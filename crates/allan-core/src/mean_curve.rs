@@ -7,19 +7,36 @@ use crate::confidence::{ONE_SIGMA, chi2_interval};
 /// Why the runs of a channel have no mean curve.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeanCurveError {
+    /// Fewer than two runs; holds how many were given.
     #[error("a mean curve needs two runs or more, got {0}")]
     TooFewRuns(usize),
+    /// A run whose sample interval differs from the first run's by more than [`SAME`].
     #[error("run {run} is sampled every {dt_s} s, run 1 every {first_s} s")]
-    OtherInterval { run: usize, dt_s: f64, first_s: f64 },
+    OtherInterval {
+        /// 1-based number of the run.
+        run: usize,
+        /// Its sample interval (s).
+        dt_s: f64,
+        /// The first run's sample interval (s).
+        first_s: f64,
+    },
+    /// A run computed with another estimator than the first run.
     #[error("run {run} was computed with {other}, run 1 with {first}")]
     OtherEstimator {
+        /// 1-based number of the run.
         run: usize,
+        /// Its estimator's name.
         other: &'static str,
+        /// The first run's estimator's name.
         first: &'static str,
     },
+    /// No tau is common to every run.
     #[error("the runs share no averaging time")]
     NoCommonTau,
 }
+
+/// Relative difference within which two runs' sample intervals, or taus, are the same.
+pub const SAME: f64 = 1e-3;
 
 /// The mean of the runs' curves at every tau they all have (the same averaging factor `m`
 /// and tau within [`SAME`] relative: intervals read from time stamps differ a little from
@@ -37,9 +54,6 @@ pub enum MeanCurveError {
 ///
 /// The point's `edf` is the Satterthwaite EDF and its relative error `1 / sqrt(2 edf)` (the
 /// runs' own noise only); `terms` and `intervals` are the runs' sums.
-/// Relative difference within which two runs' sample intervals, or taus, are the same.
-pub const SAME: f64 = 1e-3;
-
 pub fn mean_curve(runs: &[&AllanVariance]) -> Result<AllanVariance, MeanCurveError> {
     let (first, rest) = match runs {
         [first, rest @ ..] if !rest.is_empty() => (*first, rest),

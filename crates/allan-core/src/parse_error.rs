@@ -4,16 +4,25 @@
 /// What a text was to be read as.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Parsed {
+    /// An input kind ([`SampleKind`](crate::SampleKind)).
     SampleKind,
+    /// A fit method ([`FitMethod`](crate::FitMethod)).
     FitMethod,
+    /// A binary layout, `TYPE:CHANNELS[:HEADER_BYTES]`.
     BinaryFormat,
+    /// A set of term letters (`QNB`).
     TermSet,
     /// A term letter with a relative uncertainty (`B=10%`).
     Target,
+    /// A rate unit (`deg/s`, `rad/s`, `m/s^2`, ...).
     RateUnit,
+    /// A variance estimator's name (`oavar`, `mvar`, ...).
     Estimator,
+    /// A drift to remove (`linear`, `quadratic`).
     Drift,
+    /// A gap treatment (`split`, `fill`).
     GapMode,
+    /// A temperature compensation (`linear`).
     TemperatureModel,
 }
 

@@ -25,6 +25,7 @@ pub const LINE_SHARE: f64 = 0.8;
 /// A tangent: the term's model line through the point that bounds it lowest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tangent {
+    /// The term whose line the tangent is.
     pub term: Term,
     /// Tau of the point it touches (s).
     pub tau_s: f64,
@@ -44,6 +45,7 @@ pub struct Readouts {
     /// Allan deviation reads it (the estimator's value over its response to flicker), and
     /// its tau.
     pub adev_min: Option<f64>,
+    /// Tau of `adev_min` (s).
     pub tau_adev_min_s: Option<f64>,
     /// `adev_min / sqrt(2 ln 2 / pi)`, `adev_min / 0.664`.
     pub b_from_min: Option<f64>,

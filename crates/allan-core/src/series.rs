@@ -20,8 +20,11 @@ pub enum SampleKind {
 }
 
 impl SampleKind {
+    /// The three kinds, in the order increments, rate, angle.
     pub const ALL: [Self; 3] = [Self::Increments, Self::Rate, Self::Angle];
 
+    /// The name as written on the command line and in unit files: `increments`, `rate`,
+    /// `angle`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Increments => "increments",
@@ -53,16 +56,28 @@ impl FromStr for SampleKind {
 /// Why a series was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SeriesError {
+    /// No samples at all.
     #[error("the series is empty")]
     Empty,
+    /// One sample only: no interval to difference.
     #[error("the series has a single sample; the Allan variance needs at least two intervals")]
     SingleSample,
+    /// A floating-point sample that is NaN or infinite.
     #[error("sample {index} is not a finite number ({value})")]
-    NonFinite { index: usize, value: f64 },
+    NonFinite {
+        /// 0-based index of the first such sample.
+        index: usize,
+        /// Its value (NaN or an infinity).
+        value: f64,
+    },
+    /// A sample interval that is not finite and > 0 (s).
     #[error("the sample interval dt = {0} s must be a finite number > 0")]
     BadInterval(f64),
+    /// A scale factor that is 0 or not finite.
     #[error("the scale factor {0} must be a finite number other than 0")]
     BadScale(f64),
+    /// Integer codes whose differences or cumulative sum leave `i64`; holds the sample
+    /// index near which (0 when the whole sum is refused).
     #[error("the cumulative sum of the integer samples overflows 64 bits near sample {0}")]
     Overflow(usize),
 }
@@ -137,12 +152,15 @@ impl Series {
         Ok(self)
     }
 
+    /// The sample interval (s).
     pub fn dt_s(&self) -> f64 {
         self.dt_s
     }
+    /// What each sample is: increment, rate or cumulative angle.
     pub fn kind(&self) -> SampleKind {
         self.kind
     }
+    /// Physical units per sample unit (1 unless set by [`Series::with_scale`]).
     pub fn scale(&self) -> f64 {
         self.scale
     }

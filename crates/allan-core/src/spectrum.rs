@@ -15,12 +15,21 @@ use rustfft::num_complex::Complex;
 /// Why a spectrum could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SpectrumError {
+    /// A segment length below 8 samples.
     #[error("a Welch segment needs at least 8 samples (asked for {0})")]
     SegmentTooShort(usize),
+    /// The rate is shorter than one segment.
     #[error("{samples} samples are fewer than one segment of {segment}")]
-    TooFewSamples { samples: usize, segment: usize },
+    TooFewSamples {
+        /// Rate samples given.
+        samples: usize,
+        /// The segment length asked for.
+        segment: usize,
+    },
+    /// A sample interval that is not finite and > 0 (s).
     #[error("the sample interval dt = {0} s must be a finite number > 0")]
     BadInterval(f64),
+    /// A rate sample that is NaN or infinite; holds its 0-based index.
     #[error("sample {0} is not a finite number")]
     NonFinite(usize),
 }
@@ -29,9 +38,13 @@ pub enum SpectrumError {
 /// segments of `segment_len` samples.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Psd {
+    /// Bin frequencies, `k fs / segment_len` for k = 0 ..= segment_len / 2 (Hz).
     pub freq_hz: Vec<f64>,
+    /// One-sided PSD at each frequency, (rate unit)^2 / Hz.
     pub psd: Vec<f64>,
+    /// Segments averaged (half-overlapping).
     pub segments: usize,
+    /// Samples per segment (the FFT length).
     pub segment_len: usize,
 }
 
@@ -171,6 +184,7 @@ pub fn white_band(psd: &Psd, c: &Coefficients, dt_s: f64) -> Option<(f64, f64)> 
 pub struct WhiteReading {
     /// The flat stretch the level was read over (Hz).
     pub lo_hz: f64,
+    /// Upper end of that stretch (Hz).
     pub hi_hz: f64,
     /// Mean one-sided PSD over the stretch, each of its log-spaced bins weighing the same
     /// (rate unit^2 / Hz).

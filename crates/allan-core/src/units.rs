@@ -21,7 +21,10 @@ use crate::model::Term;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum SensorKind {
+    /// A gyro: base rate deg/s; coefficients reported in arcsec, deg/sqrt(h), deg/h, ...
     Gyro,
+    /// An accelerometer: base rate (specific force) m/s^2; coefficients reported in m/s,
+    /// m/s/sqrt(h), m/s^2, ...
     Accelerometer,
 }
 
@@ -46,8 +49,12 @@ impl std::fmt::Display for SensorKind {
 /// m/s^2 for an accelerometer).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RateUnit {
+    /// The sensor kind the unit belongs to.
     pub sensor: SensorKind,
+    /// Base rate units (deg/s, or m/s^2) per one of this unit: 1/3600 for `deg/h`, 9.80665
+    /// for `g`.
     pub to_base: f64,
+    /// The unit as written (trimmed), what reports print.
     pub label: String,
 }
 
@@ -95,7 +102,9 @@ impl fmt::Display for RateUnit {
 /// A value with its unit.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Quantity {
+    /// The number, in `unit`.
     pub value: f64,
+    /// The unit's label, e.g. `deg/sqrt(h)`.
     pub unit: &'static str,
 }
 

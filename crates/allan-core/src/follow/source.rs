@@ -12,10 +12,13 @@ use crate::series::SampleKind;
 /// What a followed recording is read as, and analysed with.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FollowSpec {
+    /// How the file is read (text or binary layout).
     pub format: Format,
+    /// How text is read (delimiter, decimal comma, header, time column).
     pub text: TextOptions,
     /// Channels by name or 1-based number (empty: all).
     pub columns: Vec<String>,
+    /// What the samples are (increments, rate, angle).
     pub kind: SampleKind,
     /// The scale factor of each channel in order (physical units per code); a channel
     /// beyond the list takes its last entry, an empty list 1.
@@ -24,6 +27,7 @@ pub struct FollowSpec {
     pub dt_s: Option<f64>,
     /// The interval of a file without a time column when none is given.
     pub fallback_dt_s: Option<f64>,
+    /// What each channel's curve is computed with (the estimator must be OAVAR).
     pub analysis: AnalysisOptions,
 }
 
@@ -63,11 +67,15 @@ impl FollowSpec {
 /// Why a followed recording cannot be analysed.
 #[derive(Debug, thiserror::Error)]
 pub enum FollowError {
+    /// The file could not be opened, read or decoded.
     #[error(transparent)]
     Load(#[from] LoadError),
+    /// A channel's curve could not be started (bad interval, scale or options).
     #[error("{path}: {source}")]
     Analysis {
+        /// The recording.
         path: PathBuf,
+        /// What the analysis refused.
         source: AnalysisError,
     },
 }
@@ -120,6 +128,7 @@ impl Growing {
         })
     }
 
+    /// The recording followed.
     pub fn path(&self) -> &Path {
         self.tail.path()
     }

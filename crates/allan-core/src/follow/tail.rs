@@ -23,7 +23,12 @@ pub const POLL_MAX_BYTES: usize = 8 << 20;
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Restart {
     /// The file is shorter than what was read.
-    Truncated { read_bytes: u64, now_bytes: u64 },
+    Truncated {
+        /// Bytes read before.
+        read_bytes: u64,
+        /// The file's size now (bytes).
+        now_bytes: u64,
+    },
     /// Another file has the name now (the one read was moved or deleted).
     Replaced,
     /// The file's first bytes changed: it was written again from its start.
@@ -104,6 +109,7 @@ impl Tail {
         })
     }
 
+    /// The file followed.
     pub fn path(&self) -> &Path {
         &self.path
     }

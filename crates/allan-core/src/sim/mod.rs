@@ -29,10 +29,16 @@ use crate::model::{Coefficients, Term};
 /// Amplitudes of the five terms (0 for a term absent).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct NoiseSpec {
+    /// Quantization noise Q (u): the cumulative output's white uniform error has this
+    /// standard deviation.
     pub q: f64,
+    /// Angle/velocity random walk N (u/sqrt(s)): white rate noise of variance `N^2 / dt`.
     pub n: f64,
+    /// Bias instability B (u/s): flicker rate noise of one-sided PSD `B^2 / (pi f)`.
     pub b: f64,
+    /// Rate random walk K (u/s^1.5): the rate's Brownian diffusion is `K^2` per second.
     pub k: f64,
+    /// Rate ramp R (u/s^2): the rate grows as `R t`.
     pub r: f64,
 }
 
@@ -48,6 +54,7 @@ impl NoiseSpec {
         ])
     }
 
+    /// The amplitude of term `t`.
     pub fn get(&self, t: Term) -> f64 {
         [self.q, self.n, self.b, self.k, self.r][t.index()]
     }
