@@ -7,13 +7,18 @@ use std::path::{Path, PathBuf};
 /// Why a file was not written.
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
+    /// The target is one of the input files; holds the path.
     #[error("{0}: refusing to overwrite an input file")]
     Input(PathBuf),
+    /// The target path has no file name (e.g. ends in `..` or is a root).
     #[error("{0}: not a file name")]
     NotAFile(PathBuf),
+    /// Creating, writing, syncing or renaming failed.
     #[error("{path}: cannot write: {source}")]
     Io {
+        /// The file being written.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
 }

@@ -7,11 +7,18 @@ use allan_core::fit::{Fit, FitMethod};
 
 /// One curve to write: its unit, channel, run and rate unit, and its fits.
 pub struct CurveRows<'a> {
+    /// The unit's name (`unit` column).
     pub unit: &'a str,
+    /// The channel's name (`channel` column).
     pub channel: &'a str,
+    /// The run, as its file is named (`run` column).
     pub run: &'a str,
+    /// The channel's rate unit (`rate_unit` column): the unit of sigma is this.
     pub rate_unit: &'a str,
+    /// The curve whose points become rows.
     pub curve: &'a AllanVariance,
+    /// Its fits: the first decides the `used` column; each gives the residual column of its
+    /// method.
     pub fits: Vec<&'a Fit>,
 }
 

@@ -22,7 +22,9 @@ use crate::figure::{
 /// One run's file as read for the report.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct RunFile {
+    /// The file as given.
     pub path: PathBuf,
+    /// Its size in bytes.
     pub bytes: u64,
     /// SHA-256 of the file's bytes, lower-case hex.
     pub sha256: String,
@@ -55,9 +57,11 @@ impl RunFile {
 /// How the report draws its figures.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HtmlOptions {
+    /// Variance or deviation on the figures' y axes.
     pub quantity: Plotted,
     /// Eq. (1) bound (the tangents touch points within it).
     pub max_error: f64,
+    /// Size, resolution and residual panel of each figure.
     pub figure: FigureOptions,
 }
 

@@ -8,7 +8,9 @@
 /// deg/h, never 0.0374 under 10^3 deg/h beside rows in plain deg/h).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RowScale {
+    /// Power of ten the row's numbers are divided by (0 or a multiple of 3).
     pub exponent: i32,
+    /// Decimals printed after the point (0 to 9).
     pub decimals: usize,
 }
 
@@ -72,6 +74,7 @@ impl RowScale {
         }
     }
 
+    /// `v` divided by `10^exponent`, with `decimals` decimals.
     pub fn format(self, v: f64) -> String {
         let d = self.decimals;
         format!("{:.d$}", v / 10f64.powi(self.exponent))

@@ -10,8 +10,11 @@ use allan_core::units::to_report;
 /// How a report table is written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Style {
+    /// Markdown tables, numbers rounded to their uncertainty.
     Markdown,
+    /// CSV, numbers in full.
     Csv {
+        /// Decimal commas, fields separated by `;`.
         decimal_comma: bool,
     },
     /// HTML tables (for the one-file report), numbers rounded as in Markdown.

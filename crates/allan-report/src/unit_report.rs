@@ -31,9 +31,12 @@ pub enum Layout {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 pub enum ReportFormat {
+    /// The tables as Markdown (the default).
     #[default]
     Md,
+    /// The tables as CSV (`,`, or `;` with decimal commas), settings as `# ` lines.
     Csv,
+    /// The report as one JSON document.
     Json,
     /// One self-contained HTML file: runs, settings, tables, methods, figures (inline SVG).
     Html,
@@ -55,35 +58,50 @@ impl ReportFormat {
 pub struct UnitReportOptions {
     /// Analysis, fits (the bound of the points they use) and bootstrap.
     pub report: ReportOptions,
+    /// How the tables are laid out (paper or long).
     pub layout: Layout,
+    /// The file written.
     pub format: ReportFormat,
     /// CSV with decimal commas (fields then separated by semicolons).
     pub decimal_comma: bool,
     /// Channels of the SVG/PNG figure, by name (empty: every channel).
     pub channels: Vec<String>,
+    /// Size, resolution and residual panel of the SVG/PNG figure and of the HTML report's
+    /// figures.
     pub figure: FigureOptions,
 }
 
 /// Why a unit's report was not made.
 #[derive(Debug, thiserror::Error)]
 pub enum UnitReportError {
+    /// A run could not be loaded, analysed or fitted.
     #[error(transparent)]
     Analysis(#[from] ReportError),
+    /// A run file could not be read to hash it for the provenance.
     #[error("{}: cannot read: {source}", path.display())]
     Read {
+        /// The run file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// A figure channel asked for by name is not in the unit.
     #[error("no channel {name} in {unit}: it has {known}")]
     NoChannel {
+        /// The name asked for.
         name: String,
+        /// The unit's name.
         unit: String,
+        /// The unit's channel names, comma-separated.
         known: String,
     },
+    /// The figure could not be drawn or encoded.
     #[error(transparent)]
     Figure(#[from] FigureError),
+    /// A file named in the provenance could not be read and hashed (the message names it).
     #[error("{0}")]
     Provenance(String),
+    /// The JSON could not be written.
     #[error(transparent)]
     Json(#[from] serde_json::Error),
 }

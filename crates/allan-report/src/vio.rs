@@ -13,15 +13,21 @@ use allan_core::{AllanVariance, Term};
 /// The estimator the block is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Target {
+    /// Kalibr's `imu.yaml`.
     Kalibr,
+    /// The IMU block of `OpenVINS`' `kalibr_imu_chain.yaml`.
     OpenVins,
+    /// The IMU keys of a VINS-Mono / VINS-Fusion config.
     Vins,
+    /// The `IMU.*` keys of an ORB-SLAM3 settings file.
     OrbSlam3,
 }
 
 impl Target {
+    /// Every target, in the order Kalibr, `OpenVINS`, VINS, ORB-SLAM3.
     pub const ALL: [Self; 4] = [Self::Kalibr, Self::OpenVins, Self::Vins, Self::OrbSlam3];
 
+    /// The target as people read it, e.g. "Kalibr imu.yaml".
     pub fn label(self) -> &'static str {
         match self {
             Self::Kalibr => "Kalibr imu.yaml",
@@ -47,18 +53,21 @@ impl Target {
 pub enum Axes {
     /// The largest of the three (the estimator then never trusts an axis too much).
     Worst,
+    /// The mean of the three.
     Mean,
 }
 
 /// A coefficient of one axis: fitted, or an upper bound where the fit set it to zero.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Coefficient {
+    /// The fit's coefficient (> 0).
     Fitted(f64),
     /// Not resolved; the bound and where it comes from.
     Bound(f64, &'static str),
 }
 
 impl Coefficient {
+    /// The number written: the fitted value or the bound.
     pub fn value(self) -> f64 {
         match self {
             Self::Fitted(v) | Self::Bound(v, _) => v,
@@ -76,15 +85,20 @@ impl Coefficient {
 /// One axis: N, K and (for reference) B, in SI units of its sensor.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxisNoise {
+    /// White-noise coefficient N, the noise density (rad/s/sqrt(Hz) or m/s^2/sqrt(Hz)).
     pub n: f64,
+    /// Rate random walk K (rad/s^2/sqrt(Hz) or m/s^3/sqrt(Hz)), or its upper bound.
     pub k: Coefficient,
+    /// Bias instability B (rad/s or m/s^2), for the comments only; `None` where not resolved.
     pub b: Option<f64>,
 }
 
 /// What the block is made from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ImuNoise {
+    /// The IMU topic written (`rostopic`, `imu_topic`); `None` writes `/imu0`.
     pub topic: Option<String>,
+    /// The IMU's sample rate (Hz), written as `update_rate` or `IMU.Frequency`.
     pub rate_hz: f64,
     /// The recordings (and which fits of them), for the header comment.
     pub sources: Vec<String>,

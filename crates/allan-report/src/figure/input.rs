@@ -47,8 +47,11 @@ impl Plotted {
 
 /// One curve to draw.
 pub struct CurveInput<'a> {
+    /// The curve's name in the legend.
     pub name: String,
+    /// Its colour, sRGB.
     pub rgb: [u8; 3],
+    /// The curve.
     pub curve: &'a AllanVariance,
     /// The fits of the drawn method and of the method beside it (its residuals only).
     pub fits: [Option<&'a Fit>; 2],
@@ -61,11 +64,15 @@ pub struct CurveInput<'a> {
 /// What is drawn.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PanelStyle {
+    /// Variance or deviation, and so the y axis.
     pub quantity: Plotted,
     /// Eq. (1) bound of the points the tangents may touch (and, without a fit, are used).
     pub max_error: f64,
+    /// Whether the confidence intervals are drawn.
     pub intervals: bool,
+    /// Whether the decorated curve's term lines are drawn.
     pub terms: bool,
+    /// Whether the decorated curve's tangents are drawn.
     pub tangents: bool,
     /// The index of the curve whose term lines and tangents are drawn.
     pub decorated: Option<usize>,

@@ -3,11 +3,17 @@
 /// A symbol of the legends' key (window and figures).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Key {
+    /// A filled circle: a point the fit used.
     Filled,
+    /// A hollow circle: a point left out (reliability bound, tau range).
     Hollow,
+    /// A vertical bar: a confidence interval.
     Bar,
+    /// A solid line: the fitted polynomial.
     Solid,
+    /// A dashed line: one term of the fit.
     Dashed,
+    /// A dotted line: a tangent (slope read-off, an upper bound).
     Dotted,
     /// Hollow squares: the residuals of the method beside the drawn one.
     Squares,

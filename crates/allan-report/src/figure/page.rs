@@ -7,7 +7,9 @@ use super::plot::Panel;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(default)]
 pub struct FigureOptions {
+    /// Figure width (mm).
     pub width_mm: f64,
+    /// Figure height (mm).
     pub height_mm: f64,
     /// Pixels per inch of a PNG (an SVG is laid out at the CSS 96 per inch).
     pub dpi: f64,
@@ -36,8 +38,11 @@ impl FigureOptions {
 
 /// One plot of a figure.
 pub struct FigurePanel {
+    /// The panel's title (the report's: the channel and the fit method).
     pub title: String,
+    /// The y axis label, with the drawn unit.
     pub y_label: String,
+    /// What the panel draws.
     pub panel: Panel,
     /// Names of the drawn method and the one beside it (legend, residual key).
     pub methods: [String; 2],
@@ -45,7 +50,9 @@ pub struct FigurePanel {
 
 /// A figure: a title over a grid of panels, a caption under them.
 pub struct Figure {
+    /// The title over the panels.
     pub title: String,
+    /// The panels, laid out in a grid.
     pub panels: Vec<FigurePanel>,
     /// What produced its numbers in a line or two, printed under the panels (empty: none).
     pub caption: String,
@@ -59,10 +66,18 @@ pub enum FigureError {
     /// plotters refused a drawing step (its backend's message).
     #[error("cannot draw the figure: {0}")]
     Draw(String),
+    /// The SVG backend's output has no `<svg>` element to put the metadata in.
     #[error("cannot write the figure's SVG: the document has no <svg> element")]
     NoSvgElement,
+    /// The PNG's pixel buffer is not `width x height` RGB.
     #[error("cannot make the PNG: its pixels do not fill {width} x {height}")]
-    Buffer { width: u32, height: u32 },
+    Buffer {
+        /// Width asked for (pixels).
+        width: u32,
+        /// Height asked for (pixels).
+        height: u32,
+    },
+    /// The PNG encoder's error.
     #[error("cannot encode the PNG: {0}")]
     Png(#[from] image::ImageError),
 }

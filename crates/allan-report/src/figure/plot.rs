@@ -13,9 +13,13 @@ use super::tangent::tangent;
 /// One curve as drawn.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trace {
+    /// The curve's name in the legend.
     pub name: String,
+    /// Its colour, sRGB.
     pub rgb: [u8; 3],
+    /// Points the drawn method's fit used, `[log10 tau, y]`.
     pub filled: Vec<[f64; 2]>,
+    /// Points it left out, `[log10 tau, y]`.
     pub hollow: Vec<[f64; 2]>,
     /// Vertical segments of the confidence intervals.
     pub intervals: Vec<[[f64; 2]; 2]>,
@@ -28,15 +32,20 @@ pub struct Trace {
 /// A term line (dashed) or a tangent (dotted).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MarkKind {
+    /// A term of the fit alone, `C_n tau^n` (dashed).
     Term,
+    /// A tangent, IEEE 952's slope read-off (dotted).
     Tangent,
 }
 
 /// A line of the decorated curve with its label.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mark {
+    /// Term line or tangent.
     pub kind: MarkKind,
+    /// The line, in plot coordinates.
     pub path: Vec<[f64; 2]>,
+    /// Its label (the term and the value read off).
     pub text: String,
     /// Candidate label centres in order of preference: a plot point and a downward offset
     /// in text heights (the renderer scales it to its font).
@@ -46,7 +55,9 @@ pub struct Mark {
 /// A whole plot.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Panel {
+    /// The curves, in drawing order.
     pub traces: Vec<Trace>,
+    /// The decorated curve's term lines and tangents.
     pub marks: Vec<Mark>,
     /// log10 tau range of the points and a margin.
     pub x_bounds: Option<(f64, f64)>,

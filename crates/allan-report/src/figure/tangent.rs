@@ -8,6 +8,7 @@ use allan_core::{AllanVariance, Term, readout};
 /// A tangent of term `term` in log10 sigma^2 against log10 tau.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tangent {
+    /// The term whose line this is.
     pub term: Term,
     /// log10 tau of the point it touches.
     pub log_tau: f64,

@@ -29,7 +29,10 @@ pub enum IntervalSource {
     /// The unit file's `dt`.
     UnitFile,
     /// Each run's time column (else, for a run without one, `fallback_s`).
-    TimeColumn { fallback_s: Option<f64> },
+    TimeColumn {
+        /// The interval (s) of a run without a time column; `None`: no fallback.
+        fallback_s: Option<f64>,
+    },
     /// Typed in the import dialog (as an interval or a rate).
     Typed,
     /// The window's default for files without a time column, confirmed in the import dialog.
@@ -75,10 +78,13 @@ impl IntervalSource {
 pub struct Provenance {
     /// The files read (each run's, then the unit file where there is one).
     pub files: Vec<PathBuf>,
+    /// Where the sample intervals came from.
     pub interval: IntervalSource,
     /// Each run's sample interval (s), as its curves were analysed with.
     pub dt_s: Vec<f64>,
+    /// The estimator, tau grid and confidence level of the curves.
     pub analysis: AnalysisOptions,
+    /// The fit options (terms, reliability bound, tau range, band-limited points).
     pub fit: FitOptions,
     /// The methods the numbers are of (the chosen one first).
     pub methods: Vec<FitMethod>,
