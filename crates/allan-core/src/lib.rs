@@ -41,6 +41,8 @@
 //! coefficients to report units; [`load`] reads files, [`unit`](mod@unit) unit files, [`report`] a
 //! unit's table, [`plan`] the length to record, [`sim`] simulates the terms.
 
+#![warn(missing_docs)]
+
 mod analysis;
 pub mod confidence;
 pub mod dynamic;

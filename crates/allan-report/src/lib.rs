@@ -5,6 +5,8 @@
 //! PNG through plotters) and atomic file writing. Shared by the command line
 //! (`allan-cli`), the window and the Python module.
 
+#![warn(missing_docs)]
+
 pub mod atomic;
 pub mod curves;
 pub mod figure;
