@@ -44,8 +44,8 @@ pub enum AnalysisError {
     /// A confidence level outside (0, 1).
     #[error("the confidence level {0} must lie strictly between 0 and 1")]
     Level(f64),
-    /// An estimator that cannot be pooled over segments (total, Theo1) asked of a split run;
-    /// holds its name.
+    /// An estimator that cannot be pooled over segments (the total and Theo families) asked
+    /// of a split run; holds its name.
     #[error(
         "the {0} estimator cannot be pooled over a run split (at its gaps or outliers): choose one of the Allan family (oavar, avar, mvar, ohvar, hvar), or fill the gaps and replace the outliers"
     )]

@@ -47,10 +47,10 @@ pub enum PlanError {
     /// A sample interval that is not finite and > 0 (s).
     #[error("the sample interval dt = {0} s must be a finite number > 0")]
     Interval(f64),
-    /// A reliability bound that is not > 0.
+    /// A reliability bound that is NaN or <= 0.
     #[error("the reliability bound {0} must be a number > 0")]
     Bound(f64),
-    /// A term has a target but no level to predict from.
+    /// A term has a target but no level (0 or none) to predict from.
     #[error("term {0} has no level: give its coefficient (or fit a run that has it)")]
     NoLevel(Term),
     /// A term's level that is negative or not finite.

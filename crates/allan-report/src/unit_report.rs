@@ -77,7 +77,7 @@ pub enum UnitReportError {
     /// A run could not be loaded, analysed or fitted.
     #[error(transparent)]
     Analysis(#[from] ReportError),
-    /// A run file could not be read to hash it for the provenance.
+    /// A run file could not be read to list its size and SHA-256 in the HTML report.
     #[error("{}: cannot read: {source}", path.display())]
     Read {
         /// The run file.

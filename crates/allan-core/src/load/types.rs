@@ -60,7 +60,8 @@ impl TextOptions {
 /// One channel of a file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Column {
-    /// The column's header name, or `column N` (1-based) in a file without a header.
+    /// The column's header name; in a text file without a header `column N` (1-based), in a
+    /// binary file `chN`, in a bag `gyro_x` .. `accel_z`.
     pub name: String,
     /// One value per data row, in file order, as read (no unit conversion).
     pub values: Vec<f64>,

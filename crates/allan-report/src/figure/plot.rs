@@ -32,7 +32,7 @@ pub struct Trace {
 /// A term line (dashed) or a tangent (dotted).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MarkKind {
-    /// A term of the fit alone, `C_n tau^n` (dashed).
+    /// One term of the fit alone (dashed).
     Term,
     /// A tangent, IEEE 952's slope read-off (dotted).
     Tangent,
