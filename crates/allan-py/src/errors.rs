@@ -104,7 +104,7 @@ impl Fault for UnitError {
     }
     fn os_error(&self) -> Option<i32> {
         match self {
-            UnitError::Read(e) => load_os_error(e),
+            Self::Read(e) => load_os_error(e),
             _ => None,
         }
     }
@@ -113,15 +113,15 @@ impl Fault for UnitError {
 impl Fault for UnitReportError {
     fn file(&self) -> Option<&Path> {
         match self {
-            UnitReportError::Analysis(ReportError::Load(e)) => Some(e.path()),
-            UnitReportError::Read(e) => Some(&e.path),
+            Self::Analysis(ReportError::Load(e)) => Some(e.path()),
+            Self::Read(e) => Some(&e.path),
             _ => None,
         }
     }
     fn os_error(&self) -> Option<i32> {
         match self {
-            UnitReportError::Analysis(ReportError::Load(e)) => load_os_error(e),
-            UnitReportError::Read(e) => e.source.raw_os_error(),
+            Self::Analysis(ReportError::Load(e)) => load_os_error(e),
+            Self::Read(e) => e.source.raw_os_error(),
             _ => None,
         }
     }

@@ -165,7 +165,7 @@ impl From<allan_core::follow::FollowError> for WorkerError {
     fn from(e: allan_core::follow::FollowError) -> Self {
         match e {
             allan_core::follow::FollowError::Load(e) => e.into(),
-            e => Self::Follow(e),
+            e @ allan_core::follow::FollowError::Analysis { .. } => Self::Follow(e),
         }
     }
 }

@@ -75,15 +75,24 @@ pub fn legend_ui(
     egui::CollapsingHeader::new(egui::RichText::new("Symbols").strong())
         .id_salt("legend-symbols")
         .default_open(tall)
-        .show(ui, |ui| symbols_ui(ui, method, other, fitted, neutral));
+        .show(ui, |ui| {
+            symbols_ui(ui, method, other, drawn.confidence, fitted, neutral);
+        });
     ui.separator();
     ui.strong(format!("Curves ({})", curves.len()));
     curve_rows(ui, curves, style, out);
 }
 
 /// The symbols of the plot, explained.
-fn symbols_ui(ui: &mut egui::Ui, method: &str, other: &str, fitted: bool, neutral: egui::Color32) {
-    for (key, text) in legend_key(method, other)
+fn symbols_ui(
+    ui: &mut egui::Ui,
+    method: &str,
+    other: &str,
+    confidence: Option<f64>,
+    fitted: bool,
+    neutral: egui::Color32,
+) {
+    for (key, text) in legend_key(method, other, confidence)
         .into_iter()
         .filter(|(k, _)| *k != Key::Squares)
         .filter(|(k, _)| fitted || matches!(k, Key::Filled | Key::Hollow | Key::Bar))

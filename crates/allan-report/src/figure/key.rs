@@ -20,12 +20,17 @@ pub enum Key {
 }
 
 /// The legends' key: each symbol and what it means, for the drawn method `method` and the
-/// one beside it, `other` (whose residuals are hollow squares).
-pub fn legend_key(method: &str, other: &str) -> [(Key, String); 7] {
+/// one beside it, `other` (whose residuals are hollow squares), the intervals at
+/// `confidence` (`None`: the level is not one).
+pub fn legend_key(method: &str, other: &str, confidence: Option<f64>) -> [(Key, String); 7] {
+    let interval = confidence.map_or_else(
+        || "confidence interval".to_owned(),
+        |c| format!("confidence interval ({} %)", percent(c)),
+    );
     [
         (Key::Filled, format!("point used by the {method} fit")),
         (Key::Hollow, "left out (reliability bound, τ range)".into()),
-        (Key::Bar, "confidence interval (68 %)".into()),
+        (Key::Bar, interval),
         (Key::Solid, format!("fitted polynomial ({method})")),
         (Key::Dashed, "each term of the fit, its slope".into()),
         (Key::Dotted, "tangent: slope read-off (≤)".into()),
@@ -34,4 +39,30 @@ pub fn legend_key(method: &str, other: &str) -> [(Key, String); 7] {
             format!("residuals: {method} filled, {other} squares"),
         ),
     ]
+}
+
+/// A level as a percentage to a tenth, without a trailing `.0`: 0.6827 -> `68.3`, 0.95 -> `95`.
+fn percent(level: f64) -> String {
+    let tenths = (level * 1000.0).round() / 10.0;
+    if tenths.fract() == 0.0 {
+        format!("{tenths:.0}")
+    } else {
+        format!("{tenths:.1}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_interval_key_names_its_level() {
+        let bar = |c| legend_key("MPO", "LS", c)[2].1.clone();
+        assert_eq!(
+            bar(Some(allan_core::confidence::ONE_SIGMA)),
+            "confidence interval (68.3 %)"
+        );
+        assert_eq!(bar(Some(0.95)), "confidence interval (95 %)");
+        assert_eq!(bar(None), "confidence interval");
+    }
 }

@@ -37,7 +37,7 @@ pub fn draw_legend<DB: DrawingBackend>(
     }
     y += line / 2;
     let [method, other] = &p.methods;
-    let keys = legend_key(method, other);
+    let keys = legend_key(method, other, p.panel.confidence);
     for (key, text) in keys {
         let cy = y + s.px(3.5);
         let (x0, x1) = (x, x + s.px(12.0));

@@ -67,6 +67,9 @@ pub struct Panel {
     pub decorated: Option<String>,
     /// Read-off lines of the decorated curve: fitted value and tangent bound per term.
     pub readout: Vec<String>,
+    /// The confidence level of the intervals drawn (the curves'; `None`: none, or the
+    /// curves' levels differ).
+    pub confidence: Option<f64>,
 }
 
 /// log10 tau range of `curves` and 0.3 decades each side.
@@ -228,6 +231,12 @@ fn marks(
     out
 }
 
+/// The one level of `levels`, `None` when there is none or they differ.
+fn one_level(mut levels: impl Iterator<Item = Option<f64>>) -> Option<f64> {
+    let first = levels.next()??;
+    levels.all(|l| l == Some(first)).then_some(first)
+}
+
 impl Panel {
     /// The plot of `curves` drawn as `style` says.
     pub fn build(curves: &[CurveInput<'_>], style: &PanelStyle) -> Self {
@@ -245,6 +254,7 @@ impl Panel {
             y_bounds,
             decorated: decorated.map(|c| c.name.clone()),
             readout: decorated.map(|c| readout(c, style)).unwrap_or_default(),
+            confidence: one_level(curves.iter().map(|c| c.curve.confidence)),
         }
     }
 

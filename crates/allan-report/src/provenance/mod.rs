@@ -45,10 +45,11 @@ impl IntervalSource {
     /// Where a unit spec's interval comes from, as far as the spec says (a unit file's
     /// `dt`, else the time columns; bags from their stamps).
     pub fn of_unit(unit: &UnitSpec) -> Self {
-        if unit.runs.iter().any(|p| allan_core::load::bag::is_bag(p)) {
-            Self::BagStamps
-        } else if unit.dt_s.is_some() {
+        // A given interval wins over a bag's stamps, as `sample_interval` has it.
+        if unit.dt_s.is_some() {
             Self::UnitFile
+        } else if unit.runs.iter().any(|p| allan_core::load::bag::is_bag(p)) {
+            Self::BagStamps
         } else {
             Self::TimeColumn {
                 fallback_s: unit.fallback_dt_s,
@@ -259,5 +260,24 @@ impl Provenance {
             ));
         }
         parts.join(" · ")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::IntervalSource;
+
+    /// The loader takes a given interval before a bag's stamps (`sample_interval`): the
+    /// provenance says the same.
+    #[test]
+    fn a_given_interval_is_named_before_a_bags_stamps() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../sample_data/bins/unit.toml");
+        let mut unit = allan_core::unit::read_unit(&path).unwrap();
+        unit.runs = vec!["flight.bag".into()];
+        unit.dt_s = Some(0.005);
+        assert_eq!(IntervalSource::of_unit(&unit), IntervalSource::UnitFile);
+        unit.dt_s = None;
+        assert_eq!(IntervalSource::of_unit(&unit), IntervalSource::BagStamps);
     }
 }
