@@ -87,6 +87,28 @@ pub fn document(
     if !matches!(format, Format::Json | Format::Csv) {
         return Err(SpectrumDocError::Format);
     }
+    let (results, spectra) = spectra(args, report)?;
+    Ok(match format {
+        Format::Csv => csv(&results, &spectra),
+        _ => crate::analyze_json::channels_json(json_channels(&results, &spectra))?,
+    })
+}
+
+/// The list `channels` of the JSON document as a value (Python's `spectrum`: the numbers
+/// without text between).
+pub fn channels_value(
+    args: &AnalyzeArgs,
+    report: crate::files::NoteSink<'_>,
+) -> Result<serde_json::Value, SpectrumDocError> {
+    let (results, spectra) = spectra(args, report)?;
+    Ok(serde_json::to_value(json_channels(&results, &spectra))?)
+}
+
+/// Each channel of the files of `args` analysed, with the Welch PSD of its rate.
+fn spectra(
+    args: &AnalyzeArgs,
+    report: crate::files::NoteSink<'_>,
+) -> Result<(Vec<ChannelResult>, Vec<Psd>), SpectrumDocError> {
     let results = analyze_files(args, true, report)?;
     let spectra: Vec<Psd> = results
         .iter()
@@ -101,14 +123,11 @@ pub fn document(
             })
         })
         .collect::<Result<_, _>>()?;
-    Ok(match format {
-        Format::Csv => csv(&results, &spectra),
-        _ => json(&results, &spectra)?,
-    })
+    Ok((results, spectra))
 }
 
-fn json(results: &[ChannelResult], spectra: &[Psd]) -> serde_json::Result<String> {
-    let channels = results
+fn json_channels<'a>(results: &'a [ChannelResult], spectra: &'a [Psd]) -> Vec<JsonChannel<'a>> {
+    results
         .iter()
         .zip(spectra)
         .map(|(r, p)| {
@@ -135,8 +154,7 @@ fn json(results: &[ChannelResult], spectra: &[Psd]) -> serde_json::Result<String
                 preprocess: r.preprocess.as_ref().map(Into::into),
             }
         })
-        .collect();
-    crate::analyze_json::channels_json(channels)
+        .collect()
 }
 
 fn csv(results: &[ChannelResult], spectra: &[Psd]) -> String {

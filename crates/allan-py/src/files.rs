@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use allan_cli::analyze::{Format, analyze_files};
+use allan_cli::analyze::analyze_files;
 use allan_cli::args::input_format;
 use allan_cli::files::{FileError, Settings};
 use allan_core::load::{Table, load, sample_interval};
@@ -93,17 +93,15 @@ pub fn spectrum<'py>(
     path: &Bound<'py, PyAny>,
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let mut args = analyze_args("spectrum", &paths(path)?, options, None)?;
-    args.format = Some(Format::Json);
+    let args = analyze_args("spectrum", &paths(path)?, options, None)?;
     let notes = Notes::default();
-    let text = py.detach(|| allan_cli::spectrum::document(&args, &notes.sink()));
+    let value = py.detach(|| allan_cli::spectrum::channels_value(&args, &notes.sink()));
     notes.emit(py, options, &args)?;
-    let text = text.map_err(|e| match e {
+    let value = value.map_err(|e| match e {
         allan_cli::spectrum::SpectrumDocError::Analyze(e) => analyze_error(&e),
         e => value_error(e),
     })?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(value_error)?;
-    to_python(py, &value["channels"])
+    to_python(py, &value)
 }
 
 /// The keywords of `read`: how a file is read, not how it is analysed.

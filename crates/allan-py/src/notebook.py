@@ -56,9 +56,13 @@ def plot(curve, ax, fit, deviation, terms):
     has_ci = np.isfinite(low) & np.isfinite(high)
     yerr = np.vstack([np.where(has_ci, value - low, 0.0), np.where(has_ci, high - value, 0.0)])
     level = curve.confidence
-    name = f"{curve.estimator.upper()}" + (f", {level:.3g} interval" if level and has_ci.any() else "")
+    name = f"{curve.estimator.upper()}" + (f", {100 * level:.3g} % interval" if level and has_ci.any() else "")
     ax.errorbar(tau, value, yerr=yerr if has_ci.any() else None, fmt="o", ms=3, capsize=2,
                 color="C0", label=name)
+    used = fit.get("fit_used") if isinstance(fit, dict) else None
+    if used is not None and len(used) == len(tau) and not all(used):
+        out = ~np.asarray(used, dtype=bool)
+        ax.plot(tau[out], value[out], "o", ms=5, mfc="white", color="C0", label="left out of the fit")
     if fit is not None:
         fine = np.geomspace(tau.min(), tau.max(), 200)
         total = curve.model(fit, fine, terms=False)

@@ -94,11 +94,14 @@ def test_plot_draws_the_points_the_model_and_its_terms():
     assert "deg/s" in ax.get_ylabel() and ax.get_xlabel() == "tau (s)"
     lines = {line.get_label(): line for line in ax.get_lines()}
     (points,) = ax.containers
-    assert points.get_label() == "OAVAR, 0.683 interval"
+    assert points.get_label() == "OAVAR, 68.3 % interval"
     np.testing.assert_array_equal(points.lines[0].get_ydata(), curve.avar)
     model = lines["MPO fit"]
     np.testing.assert_allclose(model.get_ydata(), allan_studio.model(fit, model.get_xdata()), rtol=1e-12)
     assert "white noise N" in lines
+    unused = ~np.asarray(fit["fit_used"])
+    if unused.any():
+        np.testing.assert_array_equal(lines["left out of the fit"].get_xdata(), curve.tau[unused])
     dev = curve.plot(deviation=True)
     np.testing.assert_allclose(dev.get_lines()[0].get_ydata(), curve.adev, rtol=1e-15)
     assert dev.get_ylabel() == "sigma(tau) (deg/s)"

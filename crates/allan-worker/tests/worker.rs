@@ -225,7 +225,7 @@ fn errors_and_panics_come_back_as_events() {
     );
     match next(&w) {
         Event::Done {
-            message: Msg::Unit(Err(e @ WorkerError::Unit(_))),
+            message: Msg::Unit(Err(e @ WorkerError::Load(_))),
             ..
         } => {
             let (m, file) = (e.to_string(), e.file());
