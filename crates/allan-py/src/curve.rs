@@ -140,7 +140,7 @@ impl AllanCurve {
         tau: Option<&Bound<'py, PyAny>>,
         terms: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
-        crate::notebook::curve_model(py, self, fit, tau, terms)
+        crate::notebook::curve_model(py, &self.curve, fit, tau, terms)
     }
     /// The points as a pandas DataFrame: tau_s, m, avar, adev, ci_low, ci_high, edf,
     /// rel_error, alpha, terms (needs pandas).

@@ -9,7 +9,6 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyModule};
 
-use crate::curve::AllanCurve;
 use crate::errors::value_error;
 
 /// The module of `notebook.py`, loaded on first use.
@@ -136,11 +135,11 @@ pub fn model<'py>(
     evaluate(py, &c, &taus(tau)?, |_| [1.0; 5], terms)
 }
 
-/// [`AllanCurve`]'s `model`: the fit at `tau` (the curve's taus when None) with the
-/// curve's estimator response.
+/// `AllanCurve.model`: the fit at `tau` (the curve's taus when None) with the curve's
+/// estimator response.
 pub fn curve_model<'py>(
     py: Python<'py>,
-    curve: &AllanCurve,
+    curve: &allan_core::AllanVariance,
     fit: &Bound<'py, PyAny>,
     tau: Option<&Bound<'py, PyAny>>,
     terms: bool,
@@ -148,7 +147,7 @@ pub fn curve_model<'py>(
     let c = coefficients(fit)?;
     let tau = match tau {
         Some(t) => taus(t)?,
-        None => curve.curve.points.iter().map(|p| p.tau_s).collect(),
+        None => curve.points.iter().map(|p| p.tau_s).collect(),
     };
-    evaluate(py, &c, &tau, |t| curve.curve.response_at(t), terms)
+    evaluate(py, &c, &tau, |t| curve.response_at(t), terms)
 }
