@@ -11,7 +11,7 @@ use allan_core::{
 };
 use clap::{Args, ValueEnum};
 
-use crate::files::{NoteSink, ReadSettings, Settings, analyze_file, to_stderr};
+use crate::files::{NoteSink, ReadSettings, Settings, SettingsError, to_stderr};
 use crate::output;
 use crate::preprocess_args::PreprocessArgs;
 use crate::result::ChannelResult;
@@ -38,23 +38,23 @@ pub struct AnalyzeArgs {
     #[arg(long, value_delimiter = ',')]
     pub columns: Vec<String>,
     /// Multiply every sample by this factor (physical units per code).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = ReadSettings::default().scale)]
     pub scale: f64,
     /// Rate unit of the scaled samples (deg/s, deg/h, rad/s, m/s^2, g, ...): adds the
     /// coefficients in report units (arcsec, deg/sqrt(h), deg/h, ...).
     #[arg(long, value_parser = crate::args::parse_from_str::<RateUnit>)]
     pub unit: Option<RateUnit>,
     /// Fit method: mpo (log-domain L1), ls (IEEE 952 least squares), wls (relative LS).
-    #[arg(long, default_value = "mpo", value_parser = crate::args::parse_from_str::<FitMethod>)]
+    #[arg(long, default_value_t = FitOptions::default().method, value_parser = crate::args::parse_from_str::<FitMethod>)]
     pub method: FitMethod,
     /// Noise terms to fit, letters of QNBKR.
-    #[arg(long, default_value = "QNBKR", value_parser = crate::args::parse_from_str::<TermSet>)]
+    #[arg(long, default_value_t = FitOptions::default().terms, value_parser = crate::args::parse_from_str::<TermSet>)]
     pub terms: TermSet,
     /// Tau grid: octave | decade | all | N (points per decade) | m1,m2,... (samples per interval).
-    #[arg(long, default_value = "octave", value_parser = crate::args::parse_from_str::<TauGrid>)]
+    #[arg(long, default_value_t = AnalysisOptions::default().grid, value_parser = crate::args::parse_from_str::<TauGrid>)]
     pub taus: TauGrid,
     /// Relative-error bound of the points the fit uses: eq. (1) for the Allan family, 1/sqrt(2 EDF) for the total and Theo estimators.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = FitOptions::default().max_error)]
     pub max_error: f64,
     /// Fit only points with tau >= this (s).
     #[arg(long)]
@@ -71,10 +71,10 @@ pub struct AnalyzeArgs {
     #[arg(long, hide = true)]
     pub skip_band_limited: bool,
     /// Estimator: oavar (overlapping Allan), avar, mvar (modified), ohvar, hvar (Hadamard), totvar (total), mtotvar, htotvar, theo1 (tau = 0.75 m dt), theobr (bias-removed Theo1), theoh (OAVAR below T/10, `TheoBR` above).
-    #[arg(long, default_value = "oavar", value_parser = crate::args::parse_from_str::<Estimator>)]
+    #[arg(long, default_value_t = AnalysisOptions::default().estimator, value_parser = crate::args::parse_from_str::<Estimator>)]
     pub estimator: Estimator,
     /// Confidence level of the intervals.
-    #[arg(long, default_value_t = ONE_SIGMA)]
+    #[arg(long, default_value_t = AnalysisOptions::default().confidence.unwrap_or(ONE_SIGMA))]
     pub confidence: f64,
     /// Field separator of text files (default: detected).
     #[arg(long, value_enum)]
@@ -169,28 +169,9 @@ pub fn analyze_files(
     report: NoteSink<'_>,
 ) -> Result<Vec<ChannelResult>, AnalyzeError> {
     let settings = Settings::of(a)?;
-    let mut results = Vec::new();
-    for path in &a.files {
-        results.extend(analyze_file(path, &settings, with_rate, report)?);
-    }
-    Ok(results)
-}
-
-/// Options that make no settings (checked before any file is read).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SettingsError {
-    /// `--dt` not a positive number of seconds.
-    #[error("--dt {0} must be a number of seconds > 0")]
-    Dt(f64),
-    /// `--confidence` outside (0, 1).
-    #[error("--confidence {0} must lie strictly between 0 and 1")]
-    Confidence(f64),
-    /// A bound or tau range the fit refuses.
-    #[error(transparent)]
-    Fit(#[from] allan_core::FitError),
-    /// `--scale` zero or not finite.
-    #[error("--scale {0} must be a finite number other than 0")]
-    Scale(f64),
+    Ok(crate::files::analyze_paths(
+        &a.files, &settings, with_rate, report,
+    )?)
 }
 
 /// Why files could not be analysed: the options, or a file.
@@ -207,11 +188,6 @@ pub enum AnalyzeError {
 impl Settings {
     /// The settings of `a` (checked).
     pub fn of(a: &AnalyzeArgs) -> Result<Self, SettingsError> {
-        if let Some(dt) = a.dt
-            && !(dt.is_finite() && dt > 0.0)
-        {
-            return Err(SettingsError::Dt(dt));
-        }
         let text = TextOptions {
             delimiter: a.delimiter.map(|d| match d {
                 DelimiterArg::Comma => Delimiter::Comma,
@@ -223,35 +199,14 @@ impl Settings {
             header: a.no_header.then_some(false),
             time_column: a.time_column.clone(),
             temperature_column: a.preprocess.temperature_column.clone(),
-            // Gaps split or filled are read on over.
-            ignore_gaps: a.ignore_gaps || a.preprocess.gaps.is_some(),
+            ignore_gaps: a.ignore_gaps,
             max_line_bytes: a.max_line_bytes,
         };
-        if !(a.confidence > 0.0 && a.confidence < 1.0) {
-            return Err(SettingsError::Confidence(a.confidence));
-        }
         let tau_range = match (a.tau_min, a.tau_max) {
             (None, None) => None,
             (lo, hi) => Some((lo.unwrap_or(0.0), hi.unwrap_or(f64::INFINITY))),
         };
-        let fit_options = FitOptions {
-            method: a.method,
-            terms: a.terms,
-            max_error: a.max_error,
-            tau_range,
-            skip_band_limited: !a.include_band_limited,
-        };
-        // Checked before any file is read (the bound, the tau range, the scale factor).
-        fit_options.validate()?;
-        if !(a.scale.is_finite() && a.scale != 0.0) {
-            return Err(SettingsError::Scale(a.scale));
-        }
-        let options = AnalysisOptions {
-            estimator: a.estimator,
-            grid: a.taus.clone(),
-            confidence: Some(a.confidence),
-        };
-        Ok(Self {
+        Self {
             read: ReadSettings {
                 dt_s: a.dt,
                 input: a.input,
@@ -262,10 +217,43 @@ impl Settings {
                 topic: a.topic.clone(),
             },
             text,
-            analysis: options,
-            fit: fit_options,
+            analysis: AnalysisOptions {
+                estimator: a.estimator,
+                grid: a.taus.clone(),
+                confidence: Some(a.confidence),
+            },
+            fit: FitOptions {
+                method: a.method,
+                terms: a.terms,
+                max_error: a.max_error,
+                tau_range,
+                skip_band_limited: !a.include_band_limited,
+            },
             steps: a.preprocess.steps(),
             whole_lines: false,
-        })
+        }
+        .checked()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::Parser;
+
+    use super::AnalyzeArgs;
+    use crate::files::Settings;
+
+    #[derive(Parser)]
+    struct Call {
+        #[command(flatten)]
+        args: AnalyzeArgs,
+    }
+
+    /// The options the CLI shows as defaults are the engine's, which Python's keywords
+    /// start from: one set of defaults.
+    #[test]
+    fn the_cli_defaults_are_the_settings_defaults() {
+        let call = Call::try_parse_from(["analyze", "run.csv"]).unwrap();
+        assert_eq!(Settings::of(&call.args).unwrap(), Settings::default());
     }
 }

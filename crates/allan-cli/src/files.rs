@@ -160,7 +160,7 @@ impl FileError {
 }
 
 /// How a file's channels are read: which, at what interval, as what samples.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ReadSettings {
     /// The sample interval given (s); `None`: from the time column or the stamps.
     pub dt_s: Option<f64>,
@@ -177,8 +177,11 @@ pub struct ReadSettings {
 }
 
 /// How files are read, analysed and fitted: what every front end (the CLI's arguments,
-/// Python's keywords, `imu-config`) turns its options into, once checked.
-#[derive(Debug, Clone)]
+/// Python's keywords, `imu-config`) turns its options into, once checked. Its `Default` is
+/// the one set of defaults: the engine's (`SampleKind`, `AnalysisOptions`, `FitOptions`
+/// and `TextOptions` defaults, scale 1, every file's channels), which the CLI's options
+/// show as theirs.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Settings {
     pub read: ReadSettings,
     pub text: TextOptions,
@@ -187,6 +190,76 @@ pub struct Settings {
     pub steps: allan_core::preprocess::Preprocess,
     /// Text files are read to their last whole line (a recording followed).
     pub whole_lines: bool,
+}
+
+impl Default for ReadSettings {
+    fn default() -> Self {
+        Self {
+            dt_s: None,
+            input: SampleKind::default(),
+            columns: Vec::new(),
+            scale: 1.0,
+            unit: None,
+            binary: None,
+            topic: None,
+        }
+    }
+}
+
+/// Settings that cannot be used (checked before any file is read). The messages name the
+/// CLI's options; the Python module says its keywords instead.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    /// The sample interval is not a positive number of seconds.
+    #[error("--dt {0} must be a number of seconds > 0")]
+    Dt(f64),
+    /// The confidence level lies outside (0, 1).
+    #[error("--confidence {0} must lie strictly between 0 and 1")]
+    Confidence(f64),
+    /// A bound or tau range the fit refuses.
+    #[error(transparent)]
+    Fit(#[from] allan_core::FitError),
+    /// The scale factor is zero or not finite.
+    #[error("--scale {0} must be a finite number other than 0")]
+    Scale(f64),
+}
+
+impl Settings {
+    /// The settings, checked, with what follows from them: gaps split or filled are read
+    /// on over (`text.ignore_gaps`). Every front end ends with this.
+    pub fn checked(mut self) -> Result<Self, SettingsError> {
+        if let Some(dt) = self.read.dt_s
+            && !(dt.is_finite() && dt > 0.0)
+        {
+            return Err(SettingsError::Dt(dt));
+        }
+        if let Some(c) = self.analysis.confidence
+            && !(c > 0.0 && c < 1.0)
+        {
+            return Err(SettingsError::Confidence(c));
+        }
+        self.fit.validate()?;
+        let scale = self.read.scale;
+        if !(scale.is_finite() && scale != 0.0) {
+            return Err(SettingsError::Scale(scale));
+        }
+        self.text.ignore_gaps |= self.steps.gaps.is_some();
+        Ok(self)
+    }
+}
+
+/// Every channel of every file of `paths`, in file and column order (see [`analyze_file`]).
+pub fn analyze_paths(
+    paths: &[std::path::PathBuf],
+    settings: &Settings,
+    with_rate: bool,
+    report: NoteSink<'_>,
+) -> Result<Vec<ChannelResult>, FileError> {
+    let mut results = Vec::new();
+    for path in paths {
+        results.extend(analyze_file(path, settings, with_rate, report)?);
+    }
+    Ok(results)
 }
 
 /// Every channel of the file at `path`, analysed and fitted as `settings` ask; notes to

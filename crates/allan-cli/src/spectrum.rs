@@ -8,7 +8,8 @@ use allan_core::spectrum::{Psd, read_white, segment_for, welch};
 use clap::Args;
 use serde::Serialize;
 
-use crate::analyze::{AnalyzeArgs, Format, analyze_files};
+use crate::analyze::{AnalyzeArgs, Format};
+use crate::files::Settings;
 use crate::result::ChannelResult;
 
 #[derive(Debug, Args)]
@@ -87,7 +88,8 @@ pub fn document(
     if !matches!(format, Format::Json | Format::Csv) {
         return Err(SpectrumDocError::Format);
     }
-    let (results, spectra) = spectra(args, report)?;
+    let settings = Settings::of(args).map_err(crate::analyze::AnalyzeError::from)?;
+    let (results, spectra) = spectra(&args.files, &settings, report)?;
     Ok(match format {
         Format::Csv => csv(&results, &spectra),
         _ => crate::analyze_json::channels_json(json_channels(&results, &spectra))?,
@@ -97,19 +99,22 @@ pub fn document(
 /// The list `channels` of the JSON document as a value (Python's `spectrum`: the numbers
 /// without text between).
 pub fn channels_value(
-    args: &AnalyzeArgs,
+    paths: &[std::path::PathBuf],
+    settings: &Settings,
     report: crate::files::NoteSink<'_>,
 ) -> Result<serde_json::Value, SpectrumDocError> {
-    let (results, spectra) = spectra(args, report)?;
+    let (results, spectra) = spectra(paths, settings, report)?;
     Ok(serde_json::to_value(json_channels(&results, &spectra))?)
 }
 
-/// Each channel of the files of `args` analysed, with the Welch PSD of its rate.
+/// Each channel of the files of `paths` analysed, with the Welch PSD of its rate.
 fn spectra(
-    args: &AnalyzeArgs,
+    paths: &[std::path::PathBuf],
+    settings: &Settings,
     report: crate::files::NoteSink<'_>,
 ) -> Result<(Vec<ChannelResult>, Vec<Psd>), SpectrumDocError> {
-    let results = analyze_files(args, true, report)?;
+    let results = crate::files::analyze_paths(paths, settings, true, report)
+        .map_err(crate::analyze::AnalyzeError::from)?;
     let spectra: Vec<Psd> = results
         .iter()
         .map(|r| {

@@ -1,24 +1,19 @@
-//! Keyword arguments read as the command line's options: `analyze(path, tau_min=1.0,
-//! outliers="mad:6")` is `allan-studio analyze --tau-min 1 --outliers mad:6 PATH`, parsed
-//! by the CLI's own parser, so every option means what it means there.
+//! Keyword arguments read into the typed settings every front end makes
+//! (`allan_cli::files::Settings`): `analyze(path, tau_min=1.0, outliers="mad:6")` starts
+//! from `Settings::default()` (the engine's defaults, which the CLI shows as its own),
+//! sets each keyword's field with the engine's own parser of its value, and ends with
+//! `Settings::checked`, as the CLI's arguments do. The keywords are the CLI's options'
+//! names, so each means what its option means.
 
-use std::ffi::OsString;
 use std::path::PathBuf;
 
-use allan_cli::analyze::AnalyzeArgs;
+use allan_cli::files::{Settings, SettingsError};
 use allan_core::TauGrid;
-use clap::Parser;
+use allan_core::load::Delimiter;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyFloat, PyList, PyString, PyTuple};
+use pyo3::types::{PyDict, PyList, PyString, PyTuple};
 
 use crate::errors::value_error;
-
-#[derive(Parser)]
-#[command(name = "analyze")]
-struct Call {
-    #[command(flatten)]
-    args: AnalyzeArgs,
-}
 
 /// Options of the CLI that a function call has no use for (it returns its result).
 const NOT_HERE: [(&str, &str); 7] = [
@@ -127,77 +122,218 @@ pub fn factor_list(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<Vec<usize
         .map(Some)
 }
 
-/// One keyword on the command line.
-enum Token {
-    /// `True`: the option alone.
-    Flag,
-    /// The option and this value.
-    Value(String),
+/// Every keyword of `analyze` and `spectrum`: the CLI's options.
+pub const KEYWORDS: [&str; 31] = [
+    "dt",
+    "input",
+    "columns",
+    "scale",
+    "unit",
+    "method",
+    "terms",
+    "taus",
+    "max_error",
+    "tau_min",
+    "tau_max",
+    "include_band_limited",
+    "skip_band_limited",
+    "estimator",
+    "confidence",
+    "delimiter",
+    "decimal_comma",
+    "no_header",
+    "time_column",
+    "ignore_gaps",
+    "max_line_bytes",
+    "binary",
+    "topic",
+    "trim_start",
+    "trim_end",
+    "outliers",
+    "detrend",
+    "average",
+    "gaps",
+    "temperature_column",
+    "temp_comp",
+];
+
+/// One keyword's value, read as its field needs it; `None` and `False` leave a field as
+/// it is (an empty list too).
+struct Value<'a, 'py> {
+    key: &'a str,
+    v: &'a Bound<'py, PyAny>,
 }
 
-/// One keyword's value as the CLI's text: True a flag (None and False: absent, as an
-/// empty list is), a list comma-separated, a float in its shortest exact form.
-fn value_text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<Token>> {
-    let bad = || {
-        value_error(format!(
-            "{key}: a str, number, bool, path or list of them, not {}",
-            type_name(v)
-        ))
-    };
-    if v.is_none() {
-        return Ok(None);
+impl Value<'_, '_> {
+    fn bad(&self, what: &str) -> PyErr {
+        value_error(format!("{}={}: {what}", self.key, repr(self.v)))
     }
-    if is_bool(v) {
-        return Ok(v.is_truthy()?.then_some(Token::Flag));
+
+    fn absent(&self) -> PyResult<bool> {
+        Ok(self.v.is_none() || (is_bool(self.v) && !self.v.is_truthy()?))
     }
-    let value = |s: String| Ok(Some(Token::Value(s)));
-    if let Ok(s) = v.cast::<PyString>() {
-        return value(s.to_cow()?.into_owned());
-    }
-    if let Some(i) = whole(v)? {
-        return value(i.to_string());
-    }
-    if v.is_instance_of::<PyFloat>() || v.hasattr("__float__")? {
-        return value(v.call_method0("__float__")?.extract::<f64>()?.to_string());
-    }
-    if let Some(list) = items(v)? {
-        if list.is_empty() {
-            return Ok(None);
+
+    /// A str, or a path for the keywords that name files and columns.
+    fn text(&self) -> PyResult<String> {
+        if let Ok(s) = self.v.cast::<PyString>() {
+            return Ok(s.to_cow()?.into_owned());
         }
-        let mut texts = Vec::new();
-        for item in &list {
-            match value_text(key, item)? {
-                Some(Token::Value(t)) => texts.push(t),
-                _ => return Err(bad()),
-            }
+        if let Some(i) = whole(self.v)? {
+            return Ok(i.to_string());
         }
-        return value(texts.join(","));
+        Err(self.bad(&format!("a str, not {}", type_name(self.v))))
     }
-    if v.hasattr("__fspath__")? {
-        return value(path_of(v)?.display().to_string());
+
+    /// A value the engine parses from its text (`T::from_str`, the CLI's parser too).
+    fn parsed<T: std::str::FromStr>(&self) -> PyResult<T>
+    where
+        T::Err: std::fmt::Display,
+    {
+        let text = if is_bool(self.v) {
+            return Err(self.bad("a str, not a bool"));
+        } else if let Some(i) = whole(self.v)? {
+            i.to_string()
+        } else if self.v.hasattr("__float__")? && self.v.cast::<PyString>().is_err() {
+            self.number()?.to_string()
+        } else {
+            self.text()?
+        };
+        text.parse::<T>().map_err(|e| self.bad(&e.to_string()))
     }
-    Err(bad())
+
+    fn number(&self) -> PyResult<f64> {
+        if is_bool(self.v) || self.v.cast::<PyString>().is_ok() || !self.v.hasattr("__float__")? {
+            return Err(self.bad(&format!("a number, not {}", type_name(self.v))));
+        }
+        self.v.call_method0("__float__")?.extract::<f64>()
+    }
+
+    fn count(&self) -> PyResult<usize> {
+        match whole(self.v)? {
+            Some(n) => usize::try_from(n).map_err(|_| self.bad("a whole number >= 0")),
+            None => Err(self.bad(&format!("a whole number, not {}", type_name(self.v)))),
+        }
+    }
+
+    fn flag(&self) -> PyResult<bool> {
+        if is_bool(self.v) {
+            self.v.is_truthy()
+        } else {
+            Err(self.bad(&format!("True or False, not {}", type_name(self.v))))
+        }
+    }
+
+    /// A list of names or 1-based indices (a str alone is one).
+    fn names(&self) -> PyResult<Vec<String>> {
+        match items(self.v)? {
+            Some(list) => list
+                .iter()
+                .map(|item| {
+                    Value {
+                        key: self.key,
+                        v: item,
+                    }
+                    .text()
+                })
+                .collect(),
+            None => Ok(self.text()?.split(',').map(str::to_owned).collect()),
+        }
+    }
 }
 
-/// The `analyze` arguments of a call of `function` on `files` with `kwargs`; `allowed`
-/// (when given) lists the only keywords it takes. Every check the CLI makes before it
-/// reads a file is made here (a `ValueError`), so that what fails later is the file's.
-pub fn analyze_args(
+fn repr(v: &Bound<'_, PyAny>) -> String {
+    v.repr().map_or_else(|_| "?".to_owned(), |r| r.to_string())
+}
+
+/// The delimiter a keyword names, as the CLI's `--delimiter`.
+fn delimiter(v: &Value<'_, '_>) -> PyResult<Delimiter> {
+    match v.text()?.to_ascii_lowercase().as_str() {
+        "comma" => Ok(Delimiter::Comma),
+        "semicolon" => Ok(Delimiter::Semicolon),
+        "tab" => Ok(Delimiter::Tab),
+        "space" => Ok(Delimiter::Whitespace),
+        _ => Err(v.bad("comma, semicolon, tab or space")),
+    }
+}
+
+/// The tau grid of `taus`: a list of averaging factors m, a number of points per decade,
+/// or a grid's name.
+fn grid(v: &Value<'_, '_>) -> PyResult<TauGrid> {
+    if let Some(ms) = factor_list(v.key, v.v)? {
+        return Ok(TauGrid::List(ms));
+    }
+    v.parsed()
+}
+
+/// The field of `s` that keyword `key` sets, set from `v`; a tau bound into `tau`.
+fn set(s: &mut Settings, tau: &mut [Option<f64>; 2], v: &Value<'_, '_>) -> PyResult<()> {
+    if v.absent()? || items(v.v)?.is_some_and(|l| l.is_empty()) {
+        return Ok(());
+    }
+    let (read, text, steps) = (&mut s.read, &mut s.text, &mut s.steps);
+    match v.key {
+        "dt" => read.dt_s = Some(v.number()?),
+        "input" => read.input = v.parsed()?,
+        "columns" => read.columns = v.names()?,
+        "scale" => read.scale = v.number()?,
+        "unit" => read.unit = Some(v.parsed()?),
+        "binary" => read.binary = Some(v.parsed()?),
+        "topic" => read.topic = Some(v.text()?),
+        "method" => s.fit.method = v.parsed()?,
+        "terms" => s.fit.terms = v.parsed()?,
+        "taus" => s.analysis.grid = grid(v)?,
+        "max_error" => s.fit.max_error = v.number()?,
+        "tau_min" => tau[0] = Some(v.number()?),
+        "tau_max" => tau[1] = Some(v.number()?),
+        "include_band_limited" => s.fit.skip_band_limited = !v.flag()?,
+        "skip_band_limited" => s.fit.skip_band_limited = v.flag()?,
+        "estimator" => s.analysis.estimator = v.parsed()?,
+        "confidence" => s.analysis.confidence = Some(v.number()?),
+        "delimiter" => text.delimiter = Some(delimiter(v)?),
+        "decimal_comma" => text.decimal_comma = v.flag()?.then_some(true),
+        "no_header" => text.header = v.flag()?.then_some(false),
+        "time_column" => text.time_column = Some(v.text()?),
+        "ignore_gaps" => text.ignore_gaps = v.flag()?,
+        "max_line_bytes" => text.max_line_bytes = Some(v.count()?),
+        "trim_start" => steps.trim_start = Some(v.parsed()?),
+        "trim_end" => steps.trim_end = Some(v.parsed()?),
+        "outliers" => steps.outliers = Some(v.parsed()?),
+        "detrend" => steps.detrend = Some(v.parsed()?),
+        "average" => steps.average = Some(v.count()?),
+        "gaps" => steps.gaps = Some(v.parsed()?),
+        "temperature_column" => text.temperature_column = Some(v.text()?),
+        "temp_comp" => steps.temp_comp = Some(v.parsed()?),
+        _ => unreachable!("keywords are checked against KEYWORDS first"),
+    }
+    Ok(())
+}
+
+/// A `SettingsError` in the keywords' names.
+fn settings_error(function: &str, e: &SettingsError) -> PyErr {
+    value_error(match e {
+        SettingsError::Dt(dt) => format!("{function}(): dt={dt}: a number of seconds > 0"),
+        SettingsError::Confidence(c) => {
+            format!("{function}(): confidence={c}: a level strictly between 0 and 1")
+        }
+        SettingsError::Scale(k) => {
+            format!("{function}(): scale={k}: a finite number other than 0")
+        }
+        SettingsError::Fit(e) => format!("{function}(): {e}"),
+    })
+}
+
+/// The settings of a call of `function` on `files` with `kwargs`; `allowed` (when given)
+/// lists the only keywords it takes. Every check that needs no file is made here (a
+/// `ValueError`), so that what fails later is the file's.
+pub fn settings(
     function: &str,
     files: &[PathBuf],
     kwargs: Option<&Bound<'_, PyDict>>,
     allowed: Option<&[&str]>,
-) -> PyResult<AnalyzeArgs> {
-    let mut argv: Vec<OsString> = vec!["analyze".into()];
-    // A list of averaging factors is the grid `List` itself (its text would read one
-    // factor as a number of points per decade).
-    let mut factors = None;
-    let command = <Call as clap::CommandFactory>::command();
-    let known: Vec<&str> = command
-        .get_arguments()
-        .filter_map(clap::Arg::get_long)
-        .filter(|l| !NOT_HERE.iter().any(|(n, _)| *n == *l))
-        .collect();
+) -> PyResult<Settings> {
+    let known = &KEYWORDS;
+    let mut s = Settings::default();
+    let mut tau = [None, None];
     for (k, v) in kwargs.into_iter().flat_map(|d| d.iter()) {
         let key: String = k.extract()?;
         if let Some((_, why)) = NOT_HERE.iter().find(|(n, _)| *n == key) {
@@ -205,15 +341,10 @@ pub fn analyze_args(
                 "{function}() takes no '{key}' ({why})"
             )));
         }
-        let option = format!("--{}", key.replace('_', "-"));
-        if !known.contains(&&option[2..]) {
+        if !known.contains(&key.as_str()) {
             return Err(value_error(format!(
                 "{function}() takes no '{key}' (its keywords are the CLI's options: {})",
-                known
-                    .iter()
-                    .map(|k| k.replace('-', "_"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
+                known.join(", ")
             )));
         }
         if let Some(allowed) = allowed
@@ -224,37 +355,16 @@ pub fn analyze_args(
                 allowed.join(", ")
             )));
         }
-        if key == "taus"
-            && let Some(ms) = factor_list("taus", &v)?
-        {
-            factors = Some(ms);
-            continue;
-        }
-        match value_text(&key, &v)? {
-            Some(Token::Flag) => argv.push(option.into()),
-            // `--key=value`: a value that begins with '-' stays a value.
-            Some(Token::Value(text)) => argv.push(format!("{option}={text}").into()),
-            None => {}
-        }
+        set(&mut s, &mut tau, &Value { key: &key, v: &v })
+            .map_err(|e| value_error(format!("{function}(): {}", e.value(k.py()))))?;
     }
-    argv.push("--".into());
-    argv.extend(files.iter().map(|f| f.clone().into_os_string()));
-    let mut call = Call::try_parse_from(&argv).map_err(|e| {
-        let text = e.to_string();
-        let first = text.lines().next().unwrap_or_default();
-        value_error(format!(
-            "{function}(): {} (keywords are the CLI's options: tau_min=1.0 for --tau-min 1)",
-            first.trim_start_matches("error: ")
-        ))
-    })?;
-    if let Some(ms) = factors {
-        call.args.taus = TauGrid::List(ms);
+    if tau != [None, None] {
+        s.fit.tau_range = Some((tau[0].unwrap_or(0.0), tau[1].unwrap_or(f64::INFINITY)));
     }
-    let args = call.args;
-    allan_cli::files::Settings::of(&args).map_err(|e| value_error(format!("{e:#}")))?;
+    let s = s.checked().map_err(|e| settings_error(function, &e))?;
     for file in files {
-        allan_cli::args::input_format(file, args.topic.as_deref(), args.binary)
-            .map_err(|e| value_error(format!("{e:#}")))?;
+        allan_cli::args::input_format(file, s.read.topic.as_deref(), s.read.binary)
+            .map_err(|e| value_error(format!("{function}(): {e}")))?;
     }
-    Ok(args)
+    Ok(s)
 }

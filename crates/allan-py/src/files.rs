@@ -4,8 +4,8 @@
 
 use std::path::Path;
 
-use allan_cli::analyze::analyze_files;
 use allan_cli::args::input_format;
+use allan_cli::files::analyze_paths;
 use allan_cli::files::{FileError, Settings};
 use allan_core::load::{Table, load, sample_interval};
 use numpy::PyArray1;
@@ -14,7 +14,7 @@ use pyo3::types::PyDict;
 
 use allan_cli::files::Note;
 
-use crate::args::{analyze_args, paths};
+use crate::args::{paths, settings};
 use crate::errors::{data_error, to_python, value_error};
 
 /// The notes of an analysis, gathered on the engine's threads, said once the GIL is back.
@@ -37,14 +37,14 @@ impl Notes {
         self,
         py: Python<'_>,
         options: Option<&Bound<'_, PyDict>>,
-        args: &allan_cli::analyze::AnalyzeArgs,
+        files: &[std::path::PathBuf],
     ) -> PyResult<()> {
         let mut notes = self
             .0
             .into_inner()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         let given = options.is_some_and(|o| o.contains("input").unwrap_or(false));
-        if !given && args.files.iter().any(|f| !allan_core::load::bag::is_bag(f)) {
+        if !given && files.iter().any(|f| !allan_core::load::bag::is_bag(f)) {
             notes.insert(0, crate::errors::default_input_note());
         }
         crate::errors::emit_notes(py, notes)
@@ -75,11 +75,12 @@ pub fn analyze<'py>(
     path: &Bound<'py, PyAny>,
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let args = analyze_args("analyze", &paths(path)?, options, None)?;
+    let files = paths(path)?;
+    let settings = settings("analyze", &files, options, None)?;
     let notes = Notes::default();
-    let results = py.detach(|| analyze_files(&args, false, &notes.sink()));
-    notes.emit(py, options, &args)?;
-    let results = results.map_err(|e| analyze_error(&e))?;
+    let results = py.detach(|| analyze_paths(&files, &settings, false, &notes.sink()));
+    notes.emit(py, options, &files)?;
+    let results = results.map_err(|e| data_error(&e))?;
     let value = allan_cli::analyze_json::channels_value(&results).map_err(value_error)?;
     to_python(py, &value)
 }
@@ -93,10 +94,11 @@ pub fn spectrum<'py>(
     path: &Bound<'py, PyAny>,
     options: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let args = analyze_args("spectrum", &paths(path)?, options, None)?;
+    let files = paths(path)?;
+    let settings = settings("spectrum", &files, options, None)?;
     let notes = Notes::default();
-    let value = py.detach(|| allan_cli::spectrum::channels_value(&args, &notes.sink()));
-    notes.emit(py, options, &args)?;
+    let value = py.detach(|| allan_cli::spectrum::channels_value(&files, &settings, &notes.sink()));
+    notes.emit(py, options, &files)?;
     let value = value.map_err(|e| match e {
         allan_cli::spectrum::SpectrumDocError::Analyze(e) => analyze_error(&e),
         e => value_error(e),
@@ -178,14 +180,11 @@ impl Recording {
 }
 
 /// Reads one file as the CLI does (ROS bag, raw binary or text) and its sample interval.
-fn read_table(
-    path: &Path,
-    args: &allan_cli::analyze::AnalyzeArgs,
-    settings: &Settings,
-) -> Result<(Table, f64), FileError> {
-    let format = input_format(path, args.topic.as_deref(), args.binary)?;
-    let table = load(path, &format, &settings.text, &args.columns, None)?;
-    let (dt, _) = sample_interval(args.dt, &table, None)?;
+fn read_table(path: &Path, settings: &Settings) -> Result<(Table, f64), FileError> {
+    let read = &settings.read;
+    let format = input_format(path, read.topic.as_deref(), read.binary)?;
+    let table = load(path, &format, &settings.text, &read.columns, None)?;
+    let (dt, _) = sample_interval(read.dt_s, &table, None)?;
     Ok((table, dt))
 }
 
@@ -205,10 +204,9 @@ pub fn read<'py>(
     let [file] = files.as_slice() else {
         return Err(crate::errors::value_error("read(): one file at a time"));
     };
-    let args = analyze_args("read", &files, options, Some(&READ_OPTIONS))?;
-    let settings = Settings::of(&args).map_err(value_error)?;
+    let settings = settings("read", &files, options, Some(&READ_OPTIONS))?;
     let (table, dt) = py
-        .detach(|| read_table(file, &args, &settings))
+        .detach(|| read_table(file, &settings))
         .map_err(|e| data_error(&e))?;
     let bag = table.topic.is_some();
     let channels = PyDict::new(py);

@@ -139,3 +139,45 @@ def test_numpy_scalars_and_paths_as_keywords(tmp_path):
     by_bytes = allan_studio.analyze(raw, dt=0.004, scale=1e-7, max_error=0.2)
     assert [c["avar"] for c in by_bytes] == [c["avar"] for c in want]
     assert allan_studio.read(raw, dt=0.004).names == ["fog_x"]
+
+
+def test_every_keyword_means_its_option(tmp_path):
+    """Python's keywords are read into the settings by their own reader, not by the CLI's
+    parser: each keyword, on a file in the layout it is for, gives the CLI's document bit
+    for bit."""
+    rng = np.random.default_rng(11)
+    n = 30_000
+    rate = rng.normal(0.0, 0.05, size=(n, 2))
+    temp = 20 + np.linspace(0.0, 5.0, n)
+    rate[:, 0] += 0.01 * (temp - 20)
+    # Semicolons, decimal commas, no header, a time column (0.01 s) and a temperature.
+    text = tmp_path / "lab.txt"
+    lines = [f"{k * 0.01:.2f};{a:.6e};{b:.6e};{t:.4f}".replace(".", ",") for k, ((a, b), t) in enumerate(zip(rate, temp))]
+    text.write_text("\n".join(lines) + "\n")
+    # Raw little-endian int32 codes, 2 channels, an 8-byte header.
+    raw = tmp_path / "codes.bin"
+    raw.write_bytes(b"HEADER!!" + np.round(rate * 1e4).astype("<i4").tobytes())
+    # A text file with a gap of 7 rows (time column 0.01 s).
+    gappy = tmp_path / "gappy.csv"
+    keep = np.r_[0:10_000, 10_007:n]
+    gappy.write_text("time,gx\n" + "".join(f"{k * 0.01:.2f},{rate[k, 0]:.6e}\n" for k in keep))
+    cases = [
+        (text, ["--delimiter", "semicolon", "--decimal-comma", "--no-header", "--time-column", "1",
+                "--temperature-column", "4", "--temp-comp", "linear", "--input", "rate", "--columns", "column 2,column 3",
+                "--max-line-bytes", "4096", "--tau-max", "20", "--max-error", "0.2", "--include-band-limited"],
+         dict(delimiter="semicolon", decimal_comma=True, no_header=True, time_column="1",
+              temperature_column="4", temp_comp="linear", input="rate", columns=["column 2", "column 3"],
+              max_line_bytes=4096, tau_max=20.0, max_error=0.2, include_band_limited=True)),
+        (raw, ["--binary", "i32le:2:8", "--dt", "0.01", "--scale", "1e-4", "--unit", "deg/s", "--trim-end", "1000samples",
+               "--average", "2", "--taus", "all", "--terms", "NK"],
+         dict(binary="i32le:2:8", dt=0.01, scale=1e-4, unit="deg/s", trim_end="1000samples", average=2,
+              taus="all", terms="NK")),
+        (gappy, ["--input", "rate", "--gaps", "fill"], dict(input="rate", gaps="fill")),
+        (gappy, ["--input", "rate", "--ignore-gaps", "--taus", "5"], dict(input="rate", ignore_gaps=True, taus=5)),
+        (str(BAGS / "imu.bag"), ["--topic", "/imu0", "--estimator", "totvar"], dict(topic="/imu0", estimator="totvar")),
+    ]
+    for path, flags, options in cases:
+        want = cli_json("analyze", *flags, str(path))["channels"]
+        got = allan_studio.analyze(path, **options)
+        assert got == want, (path, options)
+        assert got and all(len(c["avar"]) > 3 for c in got)
