@@ -7,12 +7,12 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 mod steps;
+mod validate;
 mod write;
 
 pub use write::{WriteUnitError, to_toml};
 
-use crate::load::{BinaryFormat, Delimiter, Format, TextOptions};
-use crate::model::Term;
+use crate::load::{Format, TextOptions};
 use crate::preprocess::Preprocess;
 use crate::series::SampleKind;
 use crate::units::{RateUnit, SensorKind};
@@ -170,156 +170,21 @@ pub fn parse_unit(text: &str, path: &Path) -> Result<UnitSpec, UnitError> {
         path: path.to_path_buf(),
         message: e.to_string().trim_end().to_owned(),
     })?;
-    if raw.runs.is_empty() {
-        return Err(invalid("'runs' lists no file".into()));
-    }
-    if raw.channels.is_empty() {
-        return Err(invalid("no [[channel]] is described".into()));
-    }
-    match raw.dt {
-        Some(dt) if !(dt.is_finite() && dt > 0.0) => {
-            return Err(invalid(format!(
-                "dt = {dt} must be a number of seconds > 0"
-            )));
-        }
-        None if raw.time_column.is_none() && raw.binary.is_some() => {
-            return Err(invalid("binary runs have no time column: give dt".into()));
-        }
-        _ => {}
-    }
+    raw.check_required().map_err(invalid)?;
     let base = path.parent().unwrap_or(Path::new("."));
     let runs: Vec<PathBuf> = raw.runs.iter().map(|r| base.join(r.file())).collect();
-    let preprocess = match &raw.preprocess {
-        Some(s) => s
-            .steps()
-            .map_err(|e| invalid(format!("[preprocess]: {e}")))?,
-        None => Preprocess::default(),
-    };
-    let run_preprocess: Vec<Preprocess> = raw
-        .runs
-        .iter()
-        .map(steps::RawRun::steps)
-        .collect::<Result<_, steps::RunStepError>>()
-        .map_err(|e| invalid(e.to_string()))?;
+    let (preprocess, run_preprocess) = raw.preprocessing().map_err(invalid)?;
     // Gaps are read on over where they are split or filled.
     let gap_mode = preprocess.gaps.is_some() || run_preprocess.iter().any(|p| p.gaps.is_some());
     #[cfg(feature = "bags")]
     let bags = raw.topic.is_some() || runs.iter().any(|r| crate::load::bag::is_bag(r));
     #[cfg(not(feature = "bags"))]
     let bags = false;
-    let input = match &raw.input {
-        Some(s) => s
-            .parse::<SampleKind>()
-            .map_err(|e| invalid(e.to_string()))?,
-        // A bag's IMU messages are rates.
-        None if bags => SampleKind::Rate,
-        None => SampleKind::Increments,
-    };
-    let delimiter = match raw.delimiter.as_deref() {
-        None => None,
-        Some("comma") => Some(Delimiter::Comma),
-        Some("semicolon") => Some(Delimiter::Semicolon),
-        Some("tab") => Some(Delimiter::Tab),
-        Some("space") => Some(Delimiter::Whitespace),
-        Some(other) => {
-            return Err(invalid(format!(
-                "delimiter '{other}' is not one of comma, semicolon, tab, space"
-            )));
-        }
-    };
-    let format = match &raw.binary {
-        Some(_) if bags => {
-            return Err(invalid(
-                "'binary' and bag runs ('topic') exclude each other".into(),
-            ));
-        }
-        Some(b) => Format::Binary(
-            b.parse::<BinaryFormat>()
-                .map_err(|e| invalid(e.to_string()))?,
-        ),
-        #[cfg(feature = "bags")]
-        None if bags => Format::Bag {
-            topic: raw.topic.clone(),
-        },
-        None => Format::Text,
-    };
-    for (r, resolved) in raw.runs.iter().map(steps::RawRun::file).zip(&runs) {
-        // A ROS 2 bag may be a folder.
-        if !(resolved.is_file() || bags && resolved.is_dir()) {
-            return Err(invalid(format!(
-                "run '{r}' ({}) is not a file",
-                resolved.display()
-            )));
-        }
-    }
-    let mut channels: Vec<ChannelSpec> = Vec::with_capacity(raw.channels.len());
-    for c in raw.channels {
-        let at = |m: String| invalid(format!("channel '{}': {m}", c.name));
-        if channels.iter().any(|o| o.name == c.name) {
-            return Err(at("the name is used twice".into()));
-        }
-        let sensor = match c.kind.to_ascii_lowercase().as_str() {
-            "gyro" => SensorKind::Gyro,
-            "accelerometer" | "accel" => SensorKind::Accelerometer,
-            other => return Err(at(format!("kind '{other}' is not gyro or accelerometer"))),
-        };
-        let unit: RateUnit = match &c.unit {
-            Some(u) => u
-                .parse()
-                .map_err(|e: crate::ParseError| at(e.to_string()))?,
-            None => (if sensor == SensorKind::Gyro {
-                "deg/s"
-            } else {
-                "m/s^2"
-            })
-            .parse()
-            .expect("known unit"),
-        };
-        if unit.sensor != sensor {
-            return Err(at(format!(
-                "unit '{}' does not belong to a {}",
-                unit.label, c.kind
-            )));
-        }
-        let scale = c.scale.unwrap_or(1.0);
-        if !(scale.is_finite() && scale != 0.0) {
-            return Err(at(format!(
-                "scale = {scale} must be a finite number other than 0"
-            )));
-        }
-        let column = match c.column {
-            ColumnKey::Name(n) => n,
-            ColumnKey::Number(0) => return Err(at("column numbers start at 1".into())),
-            ColumnKey::Number(n) => n.to_string(),
-        };
-        let l = c.limits;
-        let limits = [l.Q, l.N, l.B, l.K, l.R];
-        for (t, v) in Term::ALL.iter().zip(limits) {
-            if let Some(v) = v
-                && !(v.is_finite() && v > 0.0)
-            {
-                return Err(at(format!("limit {t} = {v} must be a number > 0")));
-            }
-        }
-        let bias_limit = match l.B_definition.as_deref() {
-            None | Some("coefficient") => BiasLimit::Coefficient,
-            Some("adev_min") => BiasLimit::DeviationMinimum,
-            Some(other) => {
-                return Err(at(format!(
-                    "B_definition = \"{other}\" is not \"coefficient\" (the fitted B) or \"adev_min\" (the Allan deviation's minimum)"
-                )));
-            }
-        };
-        channels.push(ChannelSpec {
-            name: c.name,
-            sensor,
-            column,
-            scale,
-            unit,
-            limits,
-            bias_limit,
-        });
-    }
+    let input = raw.sample_kind(bags).map_err(invalid)?;
+    let delimiter = raw.text_delimiter().map_err(invalid)?;
+    let format = raw.format(bags).map_err(invalid)?;
+    raw.check_run_files(&runs, bags).map_err(invalid)?;
+    let channels = validate::channels(raw.channels).map_err(invalid)?;
     Ok(UnitSpec {
         path: path.to_path_buf(),
         name: raw.name.unwrap_or_else(|| {
