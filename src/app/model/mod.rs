@@ -1,11 +1,13 @@
 //! The model: open sources, running jobs, errors, settings. It changes only in
 //! [`Model::apply`] (commands) and [`Model::poll`] (worker events), both here; panels read
-//! it. The files beside this one hold what these call on: the opening of sources and their
-//! arrival (`open_sources`, the rest of `Model`'s `impl`), the worker's messages taken in
-//! (`messages`), recordings followed as they grow (`follow`), the jobs (`jobs`), what opening
-//! files asks for (`opening`), a source and its table (`source`, `table`), the dialogs'
-//! requests (`import`, `bags`), settings and sessions.
+//! it. The files beside this one hold what these call on: the longer arms of `apply`
+//! (`apply`), the opening of sources and their arrival (`open_sources`, the rest of
+//! `Model`'s `impl`), the worker's messages taken in (`messages`), recordings followed as
+//! they grow (`follow`), the jobs (`jobs`), what opening files asks for (`opening`), a
+//! source and its table (`source`, `table`), the dialogs' requests (`import`, `bags`),
+//! settings and sessions.
 
+mod apply;
 pub(crate) mod bags;
 pub mod command;
 pub mod follow;
@@ -25,7 +27,6 @@ pub mod source;
 pub mod steps;
 pub(crate) mod table;
 
-use allan_core::preprocess::StepsText;
 use std::path::{Path, PathBuf};
 
 use std::sync::Arc;
@@ -36,7 +37,7 @@ use crate::app::model::bags::BagRequest;
 use crate::app::model::command::{Command, Effect};
 use crate::app::model::import::ImportRequest;
 use crate::app::model::import_spec::ImportSpec;
-use crate::app::model::jobs::{Arrival, JobKind, Jobs, Message, OpenJob, Render};
+use crate::app::model::jobs::{Arrival, Jobs, Message, OpenJob, Render};
 use crate::app::model::keys::CurveId;
 use crate::app::model::keys::ReportKey;
 use crate::app::model::opening::{names, open_error};
@@ -140,145 +141,40 @@ impl Model {
         }
     }
 
+    /// Changes the model as `command` asks: a setting kept (and what it asks for done), or
+    /// the command's own change (the longer ones in `apply.rs`).
     pub fn apply(&mut self, command: Command) {
         if let Some(effect) = command.apply_to(&mut self.settings) {
             return self.follow(effect);
         }
         match command {
             Command::Open(paths) => self.open(paths),
-            Command::Close(id) => {
-                self.follows.remove(&id);
-                self.jobs.stop_following(id);
-                self.sources.retain(|s| s.id != id);
-                self.jobs.drop_source(id);
-                if self.selected.is_some_and(|c| c.source == id) {
-                    self.selected = None;
-                }
-            }
-            Command::SetVisible(changes) => {
-                for (c, on) in changes {
-                    if let Some(s) = self.source_mut(c.source) {
-                        s.show(c.channel, c.run, on);
-                    }
-                }
-            }
+            Command::Close(id) => self.close(id),
+            Command::SetVisible(changes) => self.set_visible(changes),
             Command::Select(c) => self.selected = Some(c),
-            Command::CancelJob(id) => {
-                if let Some(JobKind::Open {
-                    paths, shown_as, ..
-                }) = self.jobs.cancel(id)
-                {
-                    // Never a part of a unit shown as the whole.
-                    if let Some(s) = shown_as {
-                        self.apply(Command::Close(s));
-                    }
-                    self.status = format!("cancelled: {}", names(&paths));
-                }
-            }
-            Command::DismissError(i) => {
-                if i < self.errors.len() {
-                    self.errors.remove(i);
-                }
-            }
+            Command::CancelJob(id) => self.cancel_job(id),
+            Command::DismissError(i) => self.dismiss_error(i),
             Command::Status(s) => self.status = s,
-            Command::Import { spec, replace } => {
-                if let Some(first) = self
-                    .import
-                    .take()
-                    .and_then(|r| r.previews.into_iter().next())
-                {
-                    import::remember(&mut self.settings.imports, &first, &spec);
-                }
-                // The dialog's steps are the unit's now (it was shown those in force):
-                // nothing typed over them.
-                let steps = replace
-                    .and_then(|id| self.source(id))
-                    .map(|s| WindowSteps {
-                        as_read: s.steps.as_read,
-                        ..WindowSteps::default()
-                    })
-                    .unwrap_or_default();
-                self.submit_open(spec.files.clone(), replace, Some(spec), steps);
-            }
+            Command::Import { spec, replace } => self.import_files(spec, replace),
             Command::CancelImport => self.import = None,
             Command::FollowFile(path) => self.jobs.preview_follow(path),
-            Command::Follow(spec) => {
-                if let Some(first) = self
-                    .import
-                    .take()
-                    .and_then(|r| r.previews.into_iter().next())
-                {
-                    import::remember(&mut self.settings.imports, &first, &spec);
-                }
-                self.start_following(spec);
-            }
+            Command::Follow(spec) => self.follow_import(spec),
             Command::StopFollowing(id) => self.stop_following(id),
             Command::SetTargets(text) => {
                 self.settings.follow_targets = text;
                 self.retarget();
             }
             Command::Reopen(s) => self.submit_open(s.files, None, s.import, s.steps),
-            Command::Stationarity(id) => {
-                if let Some(i) = self.sources.iter().position(|s| s.id == id.source) {
-                    self.jobs.stationarity(&self.sources[i], id);
-                }
-            }
-            Command::SetSteps { source, typed, off } => {
-                if let Some(s) = self.source(source) {
-                    let (opened, import) = (s.opened.clone(), s.import.clone());
-                    let steps = WindowSteps {
-                        typed,
-                        off,
-                        ..s.steps.clone()
-                    };
-                    self.submit_open(opened, Some(source), import, steps);
-                }
-            }
-            Command::OverlayAsRead(source) => {
-                if let Some(s) = self.source(source) {
-                    let (opened, import) = (s.opened.clone(), s.import.clone());
-                    let steps = WindowSteps {
-                        as_read: true,
-                        ..WindowSteps::default()
-                    };
-                    self.submit_open(opened, None, import, steps);
-                }
-            }
+            Command::Stationarity(id) => self.stationarity(id),
+            Command::SetSteps { source, typed, off } => self.set_steps(source, typed, off),
+            Command::OverlayAsRead(source) => self.overlay_as_read(source),
             Command::RereadImport {
                 request,
                 files,
                 text,
-            } => {
-                let growing = self.import.as_ref().is_some_and(|r| r.follow);
-                self.jobs.reread(request, files, text, growing);
-            }
-            Command::EditImport(id) => {
-                let import = self.source(id).and_then(|s| {
-                    let mut spec = s.import.clone()?;
-                    // Steps typed in the panel since: the dialog shows those in force.
-                    if !s.steps.typed.is_empty() || !s.steps.off.is_empty() {
-                        spec.preprocess =
-                            StepsText::of(&s.unit.spec.preprocess).unwrap_or_default();
-                    }
-                    Some(spec)
-                });
-                if let Some(spec) = import {
-                    self.jobs.preview(spec.files.clone(), Some(id), Some(spec));
-                }
-            }
-            Command::OpenBags { paths, topic } => {
-                self.bag = None;
-                let replace = self.opened_as(&paths, false);
-                let open = OpenJob {
-                    replace,
-                    import: None,
-                    paths,
-                    steps: WindowSteps::default(),
-                    analysis: self.settings.analysis,
-                };
-                let bags = opening::bags(&open.paths, Some(topic));
-                self.jobs.open(bags, open, |_| {}, &self.settings);
-            }
+            } => self.reread_import(request, files, text),
+            Command::EditImport(id) => self.edit_import(id),
+            Command::OpenBags { paths, topic } => self.open_bags(paths, topic),
             Command::CancelBags => self.bag = None,
             // Taken by the window before the model sees them: every export is gathered
             // there and written on the worker (`crate::app::export`), the writes come back
