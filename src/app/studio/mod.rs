@@ -1,10 +1,11 @@
 //! The window's contents without the eframe shell: the model, one value per panel, the
 //! screenshot plumbing. Each frame drains the worker, draws every panel (each gives back
-//! commands), turns user actions into commands, then applies them to the model.
+//! commands; their layout in `layout`), turns user actions into commands, then applies
+//! them to the model.
+
+mod layout;
 
 use std::path::PathBuf;
-
-use egui::Panel;
 
 use crate::app::dialogs::bag_dialog::BagDialog;
 use crate::app::dialogs::browser::{FileBrowser, SaveFor};
@@ -106,6 +107,36 @@ impl Studio {
             ctx.request_repaint_after(wait);
         }
         let mut actions = UICommand::pressed(&ctx);
+        let mut commands = self.queued(&ctx);
+        self.panels_ui(ui, &mut actions, &mut commands);
+        let model = &self.model;
+        commands.extend(self.settings_window.ui(&ctx, model));
+        commands.extend(self.planner.ui(&ctx, model));
+        commands.extend(self.import.ui(&ctx, model));
+        commands.extend(self.bag.ui(&ctx, model));
+        for a in actions {
+            self.action(a, &mut commands);
+        }
+        // What this frame drew (the commands below change the model for the next one).
+        self.timing.frame_drawn(&self.model);
+        self.screenshot.logic(&ctx, &self.model);
+        self.title_and_theme(&ctx);
+        commands.extend(self.browser.ui(&ctx));
+        if let Some(n) = self.browser.notice.take() {
+            commands.push(Command::Status(n));
+        }
+        for c in commands {
+            self.dispatch(&ctx, c);
+        }
+        if self.quit {
+            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+        }
+        self.status.frame_ms = start.elapsed().as_secs_f32() * 1e3;
+    }
+
+    /// The commands queued from outside, the exports that waited (once nothing is being
+    /// computed) and the opening of the files dropped on the window.
+    fn queued(&mut self, ctx: &egui::Context) -> Vec<Command> {
         let mut commands = std::mem::take(&mut self.pending);
         if !self.model.jobs.computing() {
             commands.extend(std::mem::take(&mut self.waiting));
@@ -120,108 +151,11 @@ impl Studio {
         if !dropped.is_empty() {
             commands.push(Command::Open(dropped));
         }
-        let model = &self.model;
-        Panel::top("menu").show(ui, |ui| {
-            let (a, c) = self.menu.ui(ui, model);
-            actions.extend(a);
-            commands.extend(c);
-        });
-        Panel::bottom("status").show(ui, |ui| commands.extend(self.status.ui(ui, model)));
-        // Side and bottom panels stay within bounds whatever their text (long lines are
-        // elided), so the views and the table always keep room.
-        let full = ui.available_size();
-        let side_max = (0.4 * full.x).clamp(260.0, 520.0);
-        Panel::left("side")
-            .resizable(true)
-            .default_size(310.0)
-            .size_range(240.0..=side_max)
-            .show(ui, |ui| {
-                // No text sizes the panel: its content gets the width it has (egui would
-                // let it grow to the maximum), and what does not fit is cut ("…").
-                crate::app::widgets::hold_width(ui);
-                // Wider content scrolls sideways inside the panel instead of widening it.
-                let scroll = egui::ScrollArea::both().auto_shrink([false, false]);
-                scroll.show_viewport(ui, |ui, view| {
-                    // Text cut at the visible width; only what cannot be cut scrolls.
-                    ui.set_max_width(view.width());
-                    // The fit controls first: their place never moves under the pointer.
-                    ui.heading("Fit");
-                    commands.extend(self.fit.ui(ui, model));
-                    ui.separator();
-                    ui.heading("Data");
-                    commands.extend(self.data.ui(ui, model));
-                    ui.separator();
-                    ui.heading("Preprocessing");
-                    commands.extend(self.preprocess.ui(ui, model));
-                });
-            });
-        Panel::bottom("results")
-            .resizable(true)
-            .default_size(250.0)
-            .size_range(140.0..=(0.55 * full.y).max(160.0))
-            .show(ui, |ui| {
-                commands.extend(self.results.ui(ui, model));
-            });
-        egui::CentralPanel::default().show(ui, |ui| {
-            ui.horizontal(|ui| {
-                ui.set_max_width(ui.available_width());
-                for (c, v) in [
-                    (UICommand::ViewCurves, View::Curves),
-                    (UICommand::ViewCompare, View::Compare),
-                    (UICommand::ViewRaw, View::Raw),
-                    (UICommand::ViewStationarity, View::Stationarity),
-                    (UICommand::ViewSpectrum, View::Spectrum),
-                ] {
-                    if ui
-                        .selectable_label(model.settings.view == v, c.label())
-                        .on_hover_text(c.tooltip_with_shortcut(ui.ctx()))
-                        .clicked()
-                    {
-                        commands.push(Command::SetView(v));
-                    }
-                }
-                ui.separator();
-                if ui
-                    .button(UICommand::ResetPlot.label())
-                    .on_hover_text(UICommand::ResetPlot.tooltip_with_shortcut(ui.ctx()))
-                    .clicked()
-                {
-                    actions.push(UICommand::ResetPlot);
-                }
-                if model.settings.view == View::Curves {
-                    self.curves.toolbar_ui(ui, model);
-                }
-                if matches!(model.settings.view, View::Curves | View::Compare) {
-                    commands.extend(crate::app::views::runs_drawn::runs_drawn_ui(ui, model));
-                }
-                // Cut to the width left, so that the row never widens the views.
-                let hint = match model.settings.view {
-                    View::Curves | View::Compare => {
-                        "scroll: zoom · drag: pan · right-drag: fit τ range"
-                    }
-                    View::Raw => "scroll: zoom · drag: pan · right-drag: the part kept",
-                    View::Stationarity | View::Spectrum => "scroll: zoom · drag: pan",
-                };
-                crate::app::widgets::elided(ui, egui::RichText::new(hint).weak());
-            });
-            commands.extend(match model.settings.view {
-                View::Curves => self.curves.ui(ui, model),
-                View::Compare => self.compare.ui(ui, model),
-                View::Raw => self.raw.ui(ui, model),
-                View::Stationarity => self.stationarity.ui(ui, model),
-                View::Spectrum => self.spectrum.ui(ui, model),
-            });
-        });
-        commands.extend(self.settings_window.ui(&ctx, model));
-        commands.extend(self.planner.ui(&ctx, model));
-        commands.extend(self.import.ui(&ctx, model));
-        commands.extend(self.bag.ui(&ctx, model));
-        for a in actions {
-            self.action(a, &mut commands);
-        }
-        // What this frame drew (the commands below change the model for the next one).
-        self.timing.frame_drawn(&self.model);
-        self.screenshot.logic(&ctx, &self.model);
+        commands
+    }
+
+    /// The window's title (the units open) when it changed, and the theme.
+    fn title_and_theme(&mut self, ctx: &egui::Context) {
         let title = match self.model.sources.first() {
             Some(s) if self.model.sources.len() > 1 => format!(
                 "Allan Studio — {} (+{} more)",
@@ -241,41 +175,37 @@ impl Studio {
         } else {
             egui::Theme::Light
         });
-        commands.extend(self.browser.ui(&ctx));
-        if let Some(n) = self.browser.notice.take() {
-            commands.push(Command::Status(n));
-        }
-        for c in commands {
-            match c {
-                Command::ChooseUnitFile(spec) => {
-                    let name = format!("{}.toml", spec.name);
-                    self.browser.save(
-                        "Save the unit file",
-                        &[("unit file", "toml")],
-                        &name,
-                        SaveFor::UnitFile(spec),
-                    );
-                    // The browser asks the desktop in the next frame.
-                    ctx.request_repaint();
-                }
-                c if c.exports_results() && self.model.jobs.computing() => {
-                    // Never the results of settings no longer in force, nor a mix.
-                    self.model.apply(Command::Status(
-                        "the export waits for the results being computed…".into(),
-                    ));
-                    self.waiting.push(c);
-                }
-                c => match crate::app::export::gather(&self.model, &c) {
-                    // Gathered from the model here, rendered and written on the worker.
-                    Some((path, render)) => self.model.export(path, render),
-                    None => self.model.apply(c),
-                },
+    }
+
+    /// Carries out command `c`: the unit file's save dialog, an export kept waiting while
+    /// results are computed, an export gathered and written on the worker, else the
+    /// model's change.
+    fn dispatch(&mut self, ctx: &egui::Context, c: Command) {
+        match c {
+            Command::ChooseUnitFile(spec) => {
+                let name = format!("{}.toml", spec.name);
+                self.browser.save(
+                    "Save the unit file",
+                    &[("unit file", "toml")],
+                    &name,
+                    SaveFor::UnitFile(spec),
+                );
+                // The browser asks the desktop in the next frame.
+                ctx.request_repaint();
             }
+            c if c.exports_results() && self.model.jobs.computing() => {
+                // Never the results of settings no longer in force, nor a mix.
+                self.model.apply(Command::Status(
+                    "the export waits for the results being computed…".into(),
+                ));
+                self.waiting.push(c);
+            }
+            c => match crate::app::export::gather(&self.model, &c) {
+                // Gathered from the model here, rendered and written on the worker.
+                Some((path, render)) => self.model.export(path, render),
+                None => self.model.apply(c),
+            },
         }
-        if self.quit {
-            ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-        }
-        self.status.frame_ms = start.elapsed().as_secs_f32() * 1e3;
     }
 
     /// A user action: a dialog, or a command.
