@@ -225,7 +225,7 @@ fn shade_span(pui: &mut egui_plot::PlotUi<'_>, a: f64, z: f64, color: egui::Colo
 /// The right-drag across the trace: where it starts is kept under `drag_id`; where it
 /// stops, the part between (over 1 % of the run's `duration`) becomes source `s`'s trims.
 fn kept_part(
-    ui: &mut egui::Ui,
+    ui: &egui::Ui,
     s: &Source,
     response: &egui_plot::PlotResponse<Option<egui_plot::PlotPoint>>,
     drag_id: egui::Id,
