@@ -94,7 +94,7 @@ fn wrong_units_are_refused_with_the_reason() {
         (
             "unit = \"m/s^2\"",
             "unit = \"deg/s\"",
-            "channel 'MA1': unit 'deg/s' does not belong to a accelerometer",
+            "channel 'MA1': unit 'deg/s' is for gyros, not accelerometers",
         ),
         (
             "name = \"FOG1\"",

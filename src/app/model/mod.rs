@@ -1,6 +1,7 @@
-//! The model: open sources, running jobs, errors, settings. It changes only in
-//! [`Model::apply`] (commands) and [`Model::poll`] (worker events), both here; panels read
-//! it. The files beside this one hold what these call on: the longer arms of `apply`
+//! The model: open sources, running jobs, errors, settings. Panels read it and never
+//! change it: it changes in [`Model::apply`] (commands) and [`Model::poll`] (worker
+//! events), both here, and in the few calls the frame makes on it (`tick`: follow steps
+//! and waiting exports due; `export`; `run_open`, `set_wake`). The files beside this one hold what these call on: the longer arms of `apply`
 //! (`apply`), the opening of sources and their arrival (`open_sources`, the rest of
 //! `Model`'s `impl`), the worker's messages taken in (`messages`), recordings followed as
 //! they grow (`follow`), the jobs (`jobs`), what opening files asks for (`opening`), a

@@ -161,7 +161,16 @@ fn sensor_and_unit(kind: &str, unit: Option<&str>) -> Result<(SensorKind, RateUn
         .expect("known unit"),
     };
     if unit.sensor != sensor {
-        return Err(format!("unit '{}' does not belong to a {kind}", unit.label));
+        let plural = |s: SensorKind| match s {
+            SensorKind::Gyro => "gyros",
+            SensorKind::Accelerometer => "accelerometers",
+        };
+        return Err(format!(
+            "unit '{}' is for {}, not {}",
+            unit.label,
+            plural(unit.sensor),
+            plural(sensor)
+        ));
     }
     Ok((sensor, unit))
 }
