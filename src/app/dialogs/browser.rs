@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use super::desktop::{Kind, Outcome, Pending, Request};
+use super::desktop::{Kind, Outcome, Pending, Request, waiting_ui};
 use crate::app::model::command::Command;
 
 /// What a chosen save path is for.
@@ -109,6 +109,9 @@ pub struct FileBrowser {
     asked: Option<(Request, Mode, Option<Pending>)>,
     /// The browser was said in the status line.
     said: bool,
+    /// Allan Studio's own dialog was chosen over a desktop dialog that did not come (for
+    /// the rest of the session).
+    own: bool,
     pub notice: Option<String>,
 }
 
@@ -197,9 +200,26 @@ impl FileBrowser {
         let Some((request, mode, pending)) = self.asked.take() else {
             return;
         };
+        if self.own {
+            self.start(mode);
+            return;
+        }
         let pending = pending.unwrap_or_else(|| Pending::ask(request.clone(), ctx));
         match pending.poll() {
-            None => self.asked = Some((request, mode, Some(pending))),
+            None => {
+                // The desktop's dialog may never come (a portal that hangs, a guess that
+                // was wrong): say that it is awaited, and offer the own one instead.
+                if waiting_ui(ctx, &request.title) {
+                    self.own = true;
+                    self.notice = Some(
+                        "The desktop's file dialog did not come: using Allan Studio's own for this session"
+                            .into(),
+                    );
+                    self.start(mode);
+                } else {
+                    self.asked = Some((request, mode, Some(pending)));
+                }
+            }
             Some(Outcome::Chosen(paths)) => {
                 if let Some(d) = paths[0].parent() {
                     self.listing.dir = d.to_path_buf();

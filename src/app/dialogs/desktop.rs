@@ -135,3 +135,20 @@ fn portal_file_chooser() -> bool {
         })
     })
 }
+
+/// A note while the desktop's dialog for `title` is awaited, with a way out; whether it
+/// was taken.
+pub fn waiting_ui(ctx: &egui::Context, title: &str) -> bool {
+    let mut own = false;
+    egui::Window::new("Waiting for the desktop's file dialog")
+        .id(egui::Id::unique("desktop-dialog-wait"))
+        .collapsible(false)
+        .resizable(false)
+        .anchor(egui::Align2::CENTER_TOP, [0.0, 60.0])
+        .show(ctx, |ui| {
+            ui.label(format!("\u{201c}{title}\u{201d} is shown by the desktop."));
+            ui.label("If it does not appear, or stays behind this window:");
+            own = ui.button("Use Allan Studio's own file dialog").clicked();
+        });
+    own
+}
