@@ -50,6 +50,7 @@ pub mod edf;
 mod estimator;
 pub mod fit;
 pub mod follow;
+pub mod gauss_markov;
 mod grid;
 pub mod load;
 mod mean;

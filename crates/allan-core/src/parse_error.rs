@@ -24,6 +24,8 @@ pub enum Parsed {
     GapMode,
     /// A temperature compensation (`linear`).
     TemperatureModel,
+    /// A noise model (`N+GM+K`).
+    Model,
 }
 
 /// A text that does not read as what it was to be.
