@@ -17,5 +17,6 @@ mod follow;
 mod gaps;
 mod imu_config;
 mod layout;
+mod model;
 mod preprocess;
 mod sample_unit;

@@ -56,6 +56,15 @@ pub struct AnalyzeArgs {
     /// Relative-error bound of the points the fit uses: eq. (1) for the Allan family, 1/sqrt(2 EDF) for the total and Theo estimators.
     #[arg(long, default_value_t = FitOptions::default().max_error)]
     pub max_error: f64,
+    /// A noise model fitted beside the polynomial, to every point within the bound: terms
+    /// joined by '+', the letters Q N B K R and GM, 2GM or 3GM for Gauss-Markov terms
+    /// (e.g. N+GM, N+2GM+K). Its Gauss-Markov terms come with their filter parameters.
+    #[arg(long, value_parser = crate::args::parse_from_str::<allan_core::gauss_markov::ModelSpec>)]
+    pub model: Option<allan_core::gauss_markov::ModelSpec>,
+    /// The step (s) of the filter the model's discrete parameters (phi, q_d) are also given
+    /// at (they are always given at the record's interval).
+    #[arg(long, requires = "model")]
+    pub filter_dt: Option<f64>,
     /// Fit only points with tau >= this (s).
     #[arg(long)]
     pub tau_min: Option<f64>,
@@ -231,6 +240,8 @@ impl Settings {
             },
             steps: a.preprocess.steps(),
             whole_lines: false,
+            model: a.model,
+            filter_dt_s: a.filter_dt,
         }
         .checked()
     }

@@ -53,6 +53,9 @@ struct JsonChannel<'a> {
     /// A followed recording's targets: where each stands now (only with --follow).
     #[serde(skip_serializing_if = "Option::is_none")]
     targets: Option<Vec<JsonTarget>>,
+    /// The noise model fitted beside the polynomial (only with --model).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    model: Option<crate::model_json::JsonModel>,
 }
 
 /// One target of a followed recording.
@@ -226,6 +229,10 @@ fn json_channels(
                     .map(|w| w == Some(allan_core::fit::LeftOut::BandLimited))
                     .collect(),
                 averaged: pts.iter().map(|p| p.averaged).collect(),
+                model: r
+                    .model
+                    .as_ref()
+                    .map(|m| crate::model_json::JsonModel::of(r, m)),
                 fit: JsonFit {
                     method: r.fit.method.as_str(),
                     terms: r.fit.terms.to_string(),

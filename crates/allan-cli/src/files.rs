@@ -127,6 +127,13 @@ pub enum FileError {
         column: String,
         source: allan_core::FitError,
     },
+    /// The noise model asked for could not be fitted.
+    #[error("{}: column '{column}': model: {source}", path.display())]
+    Model {
+        path: std::path::PathBuf,
+        column: String,
+        source: allan_core::gauss_markov::ModelError,
+    },
     /// The rate was asked for (a spectrum) of a run split at its gaps or outliers.
     #[error(
         "{}: column '{column}': a run split (at its gaps or outliers) is not one series: give --gaps fill, and --outliers without :split, for this",
@@ -146,6 +153,7 @@ impl FileError {
             Self::Load(e) => e.path(),
             Self::Analysis { path, .. }
             | Self::Fit { path, .. }
+            | Self::Model { path, .. }
             | Self::NotOneSeries { path, .. } => path,
         }
     }
@@ -190,6 +198,11 @@ pub struct Settings {
     pub steps: allan_core::preprocess::Preprocess,
     /// Text files are read to their last whole line (a recording followed).
     pub whole_lines: bool,
+    /// A noise model to fit beside the polynomial (`N+GM`, ...), and the filter step (s)
+    /// its discrete parameters are also given at.
+    pub model: Option<allan_core::gauss_markov::ModelSpec>,
+    /// The step of the filter that takes the model (s), when not the record's interval.
+    pub filter_dt_s: Option<f64>,
 }
 
 impl Default for ReadSettings {
@@ -222,6 +235,9 @@ pub enum SettingsError {
     /// The scale factor is zero or not finite.
     #[error("--scale {0} must be a finite number other than 0")]
     Scale(f64),
+    /// The filter step is not a positive number of seconds.
+    #[error("--filter-dt {0} must be a number of seconds > 0")]
+    FilterDt(f64),
 }
 
 impl Settings {
@@ -242,6 +258,11 @@ impl Settings {
         let scale = self.read.scale;
         if !(scale.is_finite() && scale != 0.0) {
             return Err(SettingsError::Scale(scale));
+        }
+        if let Some(dt) = self.filter_dt_s
+            && !(dt.is_finite() && dt > 0.0)
+        {
+            return Err(SettingsError::FilterDt(dt));
         }
         self.text.ignore_gaps |= self.steps.gaps.is_some();
         Ok(self)
@@ -356,6 +377,31 @@ pub fn analyze_file(
             for note in fit_notes(&where_(), &curve, &fit) {
                 report(note);
             }
+            let model = settings
+                .model
+                .map(|spec| allan_core::gauss_markov::fit_model(&curve, spec, fit_options))
+                .transpose()
+                .map_err(|source| FileError::Model {
+                    path: path.to_path_buf(),
+                    column: col.name.clone(),
+                    source,
+                })?
+                .map(|fit| crate::result::ChannelModel {
+                    fit,
+                    filter_dt_s: settings.filter_dt_s,
+                });
+            if let Some(m) = model
+                .as_ref()
+                .map(|m| &m.fit)
+                .filter(|m| m.misfit > allan_core::Fit::MISFIT_LIMIT)
+            {
+                report(Note::warning(format!(
+                    "{}: the {} model misses its points (a point lies {:.1} standard errors from it)",
+                    where_(),
+                    m.spec,
+                    m.misfit
+                )));
+            }
             Ok(ChannelResult {
                 file: file.clone(),
                 topic: topic.clone(),
@@ -371,6 +417,7 @@ pub fn analyze_file(
                 fit_options: *fit_options,
                 rate,
                 preprocess,
+                model,
             })
         };
         let done: Vec<Result<ChannelResult, FileError>> =

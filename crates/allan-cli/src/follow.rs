@@ -218,6 +218,7 @@ fn results_now(
             let curve = curve?;
             let fit: Fit = followed.fit(&curve, &settings.fit, samples)?.clone();
             Ok(ChannelResult {
+                model: None,
                 file: file.clone(),
                 topic: None,
                 name,

@@ -87,6 +87,8 @@ fn settings(a: &ImuConfigArgs) -> Settings {
         fit: FitOptions::default(),
         steps: a.preprocess.steps(),
         whole_lines: false,
+        model: None,
+        filter_dt_s: None,
     }
 }
 

@@ -16,6 +16,7 @@ pub mod dynamic;
 pub mod files;
 pub mod follow;
 pub mod imu_config;
+pub mod model_json;
 pub mod output;
 pub mod plan;
 pub mod preprocess_args;

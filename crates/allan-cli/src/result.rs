@@ -23,6 +23,15 @@ pub struct ChannelResult {
     pub rate: Option<Vec<f64>>,
     /// What preprocessing did (none asked: `None`).
     pub preprocess: Option<crate::preprocess_args::Preprocessed>,
+    /// The noise model fitted beside the polynomial (`--model`; none asked: `None`).
+    pub model: Option<ChannelModel>,
+}
+
+/// A channel's noise model, with the filter step its discrete parameters are also given at.
+pub struct ChannelModel {
+    pub fit: allan_core::gauss_markov::ModelFit,
+    /// `--filter-dt` (s), when given.
+    pub filter_dt_s: Option<f64>,
 }
 
 const GENERIC_RATE: &str = "u/s";

@@ -123,7 +123,7 @@ pub fn factor_list(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<Vec<usize
 }
 
 /// Every keyword of `analyze` and `spectrum`: the CLI's options.
-pub const KEYWORDS: [&str; 31] = [
+pub const KEYWORDS: [&str; 33] = [
     "dt",
     "input",
     "columns",
@@ -133,6 +133,8 @@ pub const KEYWORDS: [&str; 31] = [
     "terms",
     "taus",
     "max_error",
+    "model",
+    "filter_dt",
     "tau_min",
     "tau_max",
     "include_band_limited",
@@ -283,6 +285,8 @@ fn set(s: &mut Settings, tau: &mut [Option<f64>; 2], v: &Value<'_, '_>) -> PyRes
         "terms" => s.fit.terms = v.parsed()?,
         "taus" => s.analysis.grid = grid(v)?,
         "max_error" => s.fit.max_error = v.number()?,
+        "model" => s.model = Some(v.parsed()?),
+        "filter_dt" => s.filter_dt_s = Some(v.number()?),
         "tau_min" => tau[0] = Some(v.number()?),
         "tau_max" => tau[1] = Some(v.number()?),
         "include_band_limited" => s.fit.skip_band_limited = !v.flag()?,
@@ -319,6 +323,9 @@ fn settings_error(function: &str, e: &SettingsError) -> PyErr {
             format!("{function}(): scale={k}: a finite number other than 0")
         }
         SettingsError::Fit(e) => format!("{function}(): {e}"),
+        SettingsError::FilterDt(dt) => {
+            format!("{function}(): filter_dt={dt}: a number of seconds > 0")
+        }
     })
 }
 

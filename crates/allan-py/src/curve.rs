@@ -340,6 +340,7 @@ pub fn fit<'py>(
             let fit = fit_curve(&curve.curve, &options)?;
             let notes = allan_cli::files::fit_notes("fit()", &curve.curve, &fit);
             let text = allan_cli::analyze_json::fit_json(&ChannelResult {
+                model: None,
                 file: String::new(),
                 topic: None,
                 name: String::new(),

@@ -135,6 +135,9 @@ CASES = {
                                                             "--outliers", "mad:3:500:split", "--detrend", "quadratic"]),
     "ROS 1 bag": (str(BAGS / "imu.bag"), []),
     "MCAP bag, WLS": (str(BAGS / "imu_mcap"), ["--method", "wls"]),
+    "imu rate, a Gauss-Markov model at a filter step": (IMU, ["--input", "rate", "--unit", "deg/s", "--columns", "gx,gz",
+                                                             "--model", "N+GM+K", "--filter-dt", "0.005"]),
+    "fog, a model of the polynomial's terms": (FOG, ["--dt", "0.004", "--model", "Q+N+B"]),
 }
 
 

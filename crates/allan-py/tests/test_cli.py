@@ -35,6 +35,8 @@ CASES = {
                       dict(input="rate", estimator="mvar", confidence=0.95, skip_band_limited=True)),
     "ros1-bag": (str(BAGS / "imu.bag"), [], {}),
     "mcap-bag": (str(BAGS / "imu_mcap"), ["--method", "wls"], dict(method="wls")),
+    "imu-rate-gauss-markov": (IMU, ["--input", "rate", "--columns", "gy", "--model", "N+2GM", "--filter-dt", "0.004"],
+                              dict(input="rate", columns=["gy"], model="N+2GM", filter_dt=0.004)),
 }
 
 
