@@ -202,3 +202,36 @@ fn a_term_beyond_the_curve_is_not_resolved_and_other_estimators_are_refused() {
         Err(ModelError::Estimator(Estimator::Modified))
     ));
 }
+
+#[test]
+fn a_model_of_the_polynomials_terms_is_the_polynomial() {
+    // White noise N plus a rate random walk K, simulated: the model N+K finds both (the
+    // columns carry C_n: K^2 tau / 3), and its curve is the polynomial's.
+    let dt = 0.01;
+    let spec = allan_core::sim::NoiseSpec {
+        n: 1e-3,
+        k: 2e-4,
+        ..Default::default()
+    };
+    let increments = allan_core::sim::simulate(&spec, dt, 1 << 21, 21);
+    let curve = analyze_samples(
+        increments,
+        dt,
+        SampleKind::Increments,
+        1.0,
+        &AnalysisOptions::default(),
+    )
+    .unwrap();
+    let fit = fit_model(&curve, "N+K".parse().unwrap(), &FitOptions::default()).unwrap();
+    let (n, k) = (
+        fit.coefficients.get(allan_core::Term::N).unwrap(),
+        fit.coefficients.get(allan_core::Term::K).unwrap(),
+    );
+    assert!((n / 1e-3 - 1.0).abs() < 0.03, "N {n}");
+    assert!((k / 2e-4 - 1.0).abs() < 0.25, "K {k}");
+    assert!(fit.misfit < 3.0, "misfit {}", fit.misfit);
+    for p in &curve.points {
+        let poly = fit.coefficients.model_with(p.tau_s, &p.response);
+        assert!((fit.avar_at(p) / poly - 1.0).abs() < 1e-12);
+    }
+}

@@ -16,9 +16,9 @@ use crate::readout::log_standard_error;
 pub struct GaussMarkovFit {
     /// sigma (rate unit) and T_c (s).
     pub term: GaussMarkov,
-    /// T_c lies within the taus of the points fitted: outside them the curve shows only
-    /// one side of the term (it reads as a rate random walk above, white noise below) and
-    /// T_c is not measured.
+    /// sigma > 0 and T_c lies within the taus of the points fitted: outside them the curve
+    /// shows only one side of the term (it reads as a rate random walk above, white noise
+    /// below) and T_c is not measured; with sigma 0 the data show no such term.
     pub resolved: bool,
 }
 
@@ -44,14 +44,20 @@ pub struct ModelFit {
 }
 
 impl ModelFit {
-    /// The model's Allan variance at `tau_s`, (u/s)^2.
+    /// The model's Allan variance at `tau_s`, (u/s)^2 (the polynomial's terms as the
+    /// overlapping Allan variance sees them at long records, [`Coefficients::model`]).
     pub fn avar(&self, tau_s: f64) -> f64 {
-        self.coefficients.model(tau_s)
-            + self
-                .gauss_markov
-                .iter()
-                .map(|g| g.term.avar(tau_s))
-                .sum::<f64>()
+        self.coefficients.model(tau_s) + self.gauss_markov_avar(tau_s)
+    }
+
+    /// The model at the point `p` of the curve it was fitted to, with the estimator's
+    /// response to each polynomial term there (what the fit minimised).
+    pub fn avar_at(&self, p: &crate::AllanPoint) -> f64 {
+        self.coefficients.model_with(p.tau_s, &p.response) + self.gauss_markov_avar(p.tau_s)
+    }
+
+    fn gauss_markov_avar(&self, tau_s: f64) -> f64 {
+        self.gauss_markov.iter().map(|g| g.term.avar(tau_s)).sum()
     }
 }
 
@@ -116,13 +122,14 @@ impl Points {
                 .map(|i| self.weight[i] * (self.ln_y[i] - m[i].ln()).powi(2))
                 .sum()
         };
-        // Start from the relative least squares (the model against the points as they are).
+        // Start from the relative least squares (the model against the points as they are),
+        // then Gauss-Newton steps on ln m, each shortened until the cost falls.
+        let root: Vec<f64> = self.weight.iter().map(|w| w.sqrt()).collect();
         let mut m: Vec<f64> = self.ln_y.iter().map(|v| v.exp()).collect();
         let mut c = vec![0.0; cols.len()];
         let mut best = f64::INFINITY;
-        for _ in 0..12 {
-            // Gauss-Newton on ln m: rows a_ij / m_i, targets 1 + ln(y_i / m_i), weighted.
-            let root: Vec<f64> = self.weight.iter().map(|w| w.sqrt()).collect();
+        for _ in 0..60 {
+            // Rows a_ij / m_i, targets 1 + ln(y_i / m_i), weighted: ln m linearised at m.
             let scaled: Vec<Vec<f64>> = cols
                 .iter()
                 .map(|col| (0..n).map(|i| root[i] * col[i] / m[i]).collect())
@@ -132,16 +139,35 @@ impl Points {
                 .collect();
             let refs: Vec<&[f64]> = scaled.iter().map(Vec::as_slice).collect();
             let next = crate::fit::nnls::nnls(&refs, &target);
-            let m_next = model(&next);
-            let f = cost(&m_next);
-            if f.is_nan() || f >= best {
-                break;
+            // The step from c towards `next` (both >= 0, so every point between is too).
+            let mut accepted = None;
+            let mut step = 1.0;
+            for _ in 0..20 {
+                let trial: Vec<f64> = if best.is_finite() {
+                    c.iter()
+                        .zip(&next)
+                        .map(|(a, b)| a + step * (b - a))
+                        .collect()
+                } else {
+                    next.clone()
+                };
+                let m_trial = model(&trial);
+                let f = cost(&m_trial);
+                if f < best {
+                    accepted = Some((trial, m_trial, f));
+                    break;
+                }
+                if !best.is_finite() {
+                    break;
+                }
+                step /= 2.0;
             }
-            let done = best - f < 1e-10 * f.max(1e-300);
-            best = f;
-            c = next;
-            m = m_next;
-            if done {
+            let Some((trial, m_trial, f)) = accepted else {
+                break;
+            };
+            let gain = best - f;
+            (c, m, best) = (trial, m_trial, f);
+            if gain < 1e-12 * f.max(1e-300) {
                 break;
             }
         }
@@ -237,8 +263,10 @@ pub fn fit_model(
     let (tau_lo, tau_hi) = (points.tau[0], points.tau[points.tau.len() - 1]);
     let (tau_c, c, cost) = search(&points, spec.gauss_markov, tau_lo, tau_hi);
     let mut coefficients = Coefficients::default();
+    // The columns are `C_n tau^n` at a unit coefficient: the variance found is the
+    // coefficient squared.
     for (t, v) in terms.iter().zip(&c) {
-        coefficients.set(*t, Some(t.from_poly(*v)));
+        coefficients.set(*t, Some(v.max(0.0).sqrt()));
     }
     let mut gauss_markov: Vec<GaussMarkovFit> = tau_c
         .iter()
@@ -265,7 +293,7 @@ pub fn fit_model(
         .points
         .iter()
         .map(|p| {
-            let m = fit.avar(p.tau_s);
+            let m = fit.avar_at(p);
             (p.avar > 0.0 && m > 0.0).then(|| p.avar.ln() - m.ln())
         })
         .collect();
