@@ -47,24 +47,8 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("allan-studio: {}", message(&e));
+            eprintln!("allan-studio: {}", allan_cli::notes::error_text(e.as_ref()));
             ExitCode::FAILURE
         }
     }
-}
-
-/// The error and each of its causes that its text does not already say (the engine's
-/// errors say their cause; a context added at the edge does not).
-fn message(e: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in e.chain() {
-        let cause = cause.to_string();
-        if !text.contains(&cause) {
-            if !text.is_empty() {
-                text.push_str(": ");
-            }
-            text.push_str(&cause);
-        }
-    }
-    text
 }

@@ -11,7 +11,8 @@ use allan_core::{
 };
 use clap::{Args, ValueEnum};
 
-use crate::files::{NoteSink, ReadSettings, Settings, SettingsError, to_stderr};
+use crate::files::{ReadSettings, Settings, SettingsError};
+use crate::notes::{NoteSink, to_stderr};
 use crate::output;
 use crate::preprocess_args::PreprocessArgs;
 use crate::result::ChannelResult;

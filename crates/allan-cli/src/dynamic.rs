@@ -74,7 +74,7 @@ pub fn run(a: &DynamicArgs) -> anyhow::Result<()> {
     if !matches!(format, Format::Json | Format::Csv) {
         bail!("dynamic writes --format json or csv");
     }
-    let results = analyze_files(args, true, &crate::files::to_stderr)?;
+    let results = analyze_files(args, true, &crate::notes::to_stderr)?;
     let options = allan_core::AnalysisOptions {
         estimator: args.estimator,
         grid: args.taus.clone(),

@@ -141,7 +141,7 @@ pub fn run(a: &AnalyzeArgs) -> anyhow::Result<()> {
         whole_lines: !ends_a_line(path),
         ..settings
     };
-    let results = analyze_file(path, &settings, false, &crate::files::to_stderr)?;
+    let results = analyze_file(path, &settings, false, &crate::notes::to_stderr)?;
     let samples = results.first().map_or(0, |r| r.samples);
     let dt = results.first().map_or(f64::NAN, |r| r.curve.dt_s);
     let status = results

@@ -14,7 +14,9 @@ use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use rayon::prelude::*;
 
-use crate::files::{ReadSettings, Settings, analyze_file, to_stderr};
+use crate::files::{ReadSettings, Settings, analyze_file};
+use crate::notes::to_stderr;
+use crate::result::ChannelResult;
 
 use allan_report::vio::{Axes, AxisNoise, Coefficient, ImuNoise, Target, axis_noise, config_text};
 
@@ -102,9 +104,9 @@ fn recording(
     let channels = analyze_file(path, settings, false, &to_stderr)?;
     // The interval the recording was read at (the VIO's IMU rate), not the curve's after
     // an --average.
-    let dt_s = channels.first().map_or(f64::NAN, |c| {
-        c.preprocess.as_ref().map_or(c.curve.dt_s, |p| p.dt_in_s)
-    });
+    let dt_s = channels
+        .first()
+        .map_or(f64::NAN, ChannelResult::recorded_dt_s);
     let topic = channels.first().and_then(|c| c.topic.clone());
     // The six axes in parallel (each one's fit and bootstrap alone); results in order.
     let axes: Vec<AxisNoise> = channels

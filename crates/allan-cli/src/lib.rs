@@ -17,6 +17,7 @@ pub mod files;
 pub mod follow;
 pub mod imu_config;
 pub mod model_json;
+pub mod notes;
 pub mod output;
 pub mod plan;
 pub mod preprocess_args;

@@ -65,7 +65,7 @@ impl JsonModel {
         let fit = &m.fit;
         let terms: Vec<_> = fit.spec.terms.iter().collect();
         // The filter runs at the recording's rate, not the curve's after --average.
-        let dt_s = r.preprocess.as_ref().map_or(r.curve.dt_s, |p| p.dt_in_s);
+        let dt_s = r.recorded_dt_s();
         let term = |g: &GaussMarkovFit| {
             let t = g.term;
             JsonGaussMarkov {

@@ -34,6 +34,16 @@ pub struct ChannelModel {
     pub filter_dt_s: Option<f64>,
 }
 
+impl ChannelResult {
+    /// The interval the recording was read at (s): a filter's or a VIO's IMU step, not the
+    /// curve's after `--average`.
+    pub fn recorded_dt_s(&self) -> f64 {
+        self.preprocess
+            .as_ref()
+            .map_or(self.curve.dt_s, |p| p.dt_in_s)
+    }
+}
+
 const GENERIC_RATE: &str = "u/s";
 
 /// The rate unit's label (`u/s` without `--unit`).

@@ -53,7 +53,7 @@ struct JsonWhite {
 
 pub fn run(a: &SpectrumArgs) -> anyhow::Result<()> {
     let args = &a.analyze;
-    let text = document(args, &crate::files::to_stderr)?;
+    let text = document(args, &crate::notes::to_stderr)?;
     crate::args::emit(text.as_bytes(), args.output.as_deref(), &args.files)
 }
 
@@ -82,7 +82,7 @@ pub enum SpectrumDocError {
 /// notes to `report`.
 pub fn document(
     args: &AnalyzeArgs,
-    report: crate::files::NoteSink<'_>,
+    report: crate::notes::NoteSink<'_>,
 ) -> Result<String, SpectrumDocError> {
     let format = args.format.unwrap_or(Format::Json);
     if !matches!(format, Format::Json | Format::Csv) {
@@ -101,7 +101,7 @@ pub fn document(
 pub fn channels_value(
     paths: &[std::path::PathBuf],
     settings: &Settings,
-    report: crate::files::NoteSink<'_>,
+    report: crate::notes::NoteSink<'_>,
 ) -> Result<serde_json::Value, SpectrumDocError> {
     let (results, spectra) = spectra(paths, settings, report)?;
     Ok(serde_json::to_value(json_channels(&results, &spectra))?)
@@ -111,7 +111,7 @@ pub fn channels_value(
 fn spectra(
     paths: &[std::path::PathBuf],
     settings: &Settings,
-    report: crate::files::NoteSink<'_>,
+    report: crate::notes::NoteSink<'_>,
 ) -> Result<(Vec<ChannelResult>, Vec<Psd>), SpectrumDocError> {
     let results = crate::files::analyze_paths(paths, settings, true, report)
         .map_err(crate::analyze::AnalyzeError::from)?;

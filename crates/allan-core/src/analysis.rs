@@ -1,5 +1,6 @@
 //! One call from a series to its variance curve: the estimator on a tau grid, each point
 //! with its term count, eq. (1) error, identified noise type, EDF and confidence interval.
+//! One concern (the curve and its points); just over 400 lines with every field documented.
 
 use crate::confidence::{ONE_SIGMA, chi2_interval, relative_error};
 use crate::edf::point_edf;

@@ -336,9 +336,9 @@ pub fn fit<'py>(
         skip_band_limited,
     };
     let done = py.detach(
-        || -> Result<(serde_json::Value, Vec<allan_cli::files::Note>), Box<dyn std::error::Error + Send + Sync>> {
+        || -> Result<(serde_json::Value, Vec<allan_cli::notes::Note>), Box<dyn std::error::Error + Send + Sync>> {
             let fit = fit_curve(&curve.curve, &options)?;
-            let notes = allan_cli::files::fit_notes("fit()", &curve.curve, &fit);
+            let notes = allan_cli::notes::fit_notes("fit()", &curve.curve, &fit);
             let text = allan_cli::analyze_json::fit_json(&ChannelResult {
                 model: None,
                 file: String::new(),

@@ -2,7 +2,8 @@
 
 use std::path::Path;
 
-use allan_cli::files::{FileError, Note, Severity};
+use allan_cli::files::FileError;
+use allan_cli::notes::{Note, Severity};
 use allan_core::load::LoadError;
 use allan_core::prepare::ReportError;
 use allan_core::unit::UnitError;
@@ -131,18 +132,7 @@ impl Fault for UnitReportError {
 /// of its causes that it does not already say; `errno` when the system refused (and
 /// `strerror`, the message), `path` the file when the reader knows it (None otherwise).
 pub fn data_error(e: &dyn Fault) -> PyErr {
-    let mut message = String::new();
-    let mut cause: Option<&(dyn std::error::Error + 'static)> = Some(e);
-    while let Some(c) = cause {
-        let text = c.to_string();
-        if !message.contains(&text) {
-            if !message.is_empty() {
-                message.push_str(": ");
-            }
-            message.push_str(&text);
-        }
-        cause = c.source();
-    }
+    let message = allan_cli::notes::error_text(e);
     let err = DataError::new_err(message.clone());
     let code = e.os_error();
     let path = e.file().map(|p| p.display().to_string());

@@ -12,7 +12,7 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use allan_cli::files::Note;
+use allan_cli::notes::Note;
 
 use crate::args::{paths, settings};
 use crate::errors::{data_error, to_python, value_error};

@@ -11,8 +11,9 @@ use allan_core::unit::UnitSpec;
 use allan_core::{SampleKind, TauGrid};
 
 use crate::envelope::Envelope;
+use crate::error::{NotFollowed, WorkerError};
 use crate::output::{ChannelRun, LoadedRun, LoadedUnit};
-use crate::worker::{Context, NotFollowed, WorkerError};
+use crate::worker::Context;
 
 /// Where a followed recording stands after a step.
 #[derive(Debug, Clone, PartialEq)]

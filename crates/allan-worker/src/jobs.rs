@@ -21,11 +21,12 @@ use crate::envelope::Envelope;
 fn channel_spectrum(rate: &[f64], dt_s: f64) -> Result<Psd, SpectrumFailure> {
     Ok(welch(rate, dt_s, segment_for(rate.len()))?)
 }
+use crate::error::WorkerError;
 use crate::output::{
     ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, SpectrumFailure,
     StationarityError, Uncertainties,
 };
-use crate::worker::{Context, WorkerError};
+use crate::worker::Context;
 
 /// Analyses every run of a unit described elsewhere (the window's import dialog).
 pub fn open_spec(

@@ -14,16 +14,16 @@
 //! Nothing here knows about egui.
 
 pub mod envelope;
+mod error;
 pub mod follow;
 pub mod jobs;
 mod output;
 mod worker;
 
 pub use envelope::Envelope;
+pub use error::{NotFollowed, WorkerError};
 pub use output::{
     ChannelRun, FitOf, LoadedRun, LoadedUnit, OpenPart, PerFile, SpectrumFailure, Stationarity,
     StationarityError, Uncertainties,
 };
-pub use worker::{
-    Context, Event, JobHandle, JobId, NoParts, NotFollowed, Slot, Worker, WorkerError,
-};
+pub use worker::{Context, Event, JobHandle, JobId, NoParts, Slot, Worker};

@@ -57,15 +57,23 @@ pub fn fit_curve(curve: &AllanVariance, options: &FitOptions) -> Result<Fit, Fit
     fit_used(curve, options, fit_selection(curve, options)?)
 }
 
-/// The fit of the points `used` of `curve`.
-fn fit_used(curve: &AllanVariance, options: &FitOptions, used: Vec<bool>) -> Result<Fit, FitError> {
-    let picked: Vec<&crate::analysis::AllanPoint> = curve
+/// The points of `curve` that `used` marks.
+pub(crate) fn points_used<'a>(
+    curve: &'a AllanVariance,
+    used: &[bool],
+) -> Vec<&'a crate::analysis::AllanPoint> {
+    curve
         .points
         .iter()
-        .zip(&used)
+        .zip(used)
         .filter(|(_, u)| **u)
         .map(|(p, _)| p)
-        .collect();
+        .collect()
+}
+
+/// The fit of the points `used` of `curve`.
+fn fit_used(curve: &AllanVariance, options: &FitOptions, used: Vec<bool>) -> Result<Fit, FitError> {
+    let picked = points_used(curve, &used);
     if picked.is_empty() {
         return Err(FitError::NoPoints {
             total: curve.points.len(),

@@ -12,7 +12,7 @@
 
 mod bootstrap;
 mod canonical;
-mod curve;
+pub(crate) mod curve;
 mod left_out;
 mod local;
 mod mpo;

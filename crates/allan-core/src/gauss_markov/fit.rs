@@ -227,13 +227,7 @@ pub fn fit_model(
     if spec.gauss_markov > 0 && !allan {
         return Err(ModelError::Estimator(curve.estimator));
     }
-    let chosen: Vec<&crate::AllanPoint> = curve
-        .points
-        .iter()
-        .zip(&used)
-        .filter(|(_, u)| **u)
-        .map(|(p, _)| p)
-        .collect();
+    let chosen = crate::fit::curve::points_used(curve, &used);
     let terms: Vec<Term> = spec.terms.iter().collect();
     let parameters = terms.len() + 2 * spec.gauss_markov;
     if chosen.len() < parameters.max(1) {

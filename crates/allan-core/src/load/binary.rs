@@ -6,9 +6,10 @@ use std::io::Read;
 use std::path::Path;
 use std::str::FromStr;
 
+use super::error::{LoadError, no_column};
 use super::memory::{ROOM_EVERY, check_room};
 use super::stream::{io_error, open};
-use super::types::{Column, LoadError, Progress, Table, no_column, select};
+use super::types::{Column, Progress, Table, select};
 use crate::series::F64_EXACT_INT;
 
 /// Type of one sample.

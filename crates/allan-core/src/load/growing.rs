@@ -6,10 +6,11 @@
 use std::path::{Path, PathBuf};
 
 use super::binary::decode;
+use super::error::{LoadError, no_column};
 use super::rows::{RowValues, next_line};
 use super::text::{Layout, SNIFF_LINES};
 use super::time::check;
-use super::types::{LoadError, TextOptions, no_column, select};
+use super::types::{TextOptions, select};
 use super::{BinaryFormat, Format};
 
 /// Rows decoded from a growing file.

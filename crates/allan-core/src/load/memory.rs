@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use super::types::LoadError;
+use super::error::LoadError;
 
 /// Bytes of memory one loaded value takes through the analysis: its `f64` (which the
 /// analysis turns into the cumulative sum in place) and room for the `i32` sums of integer

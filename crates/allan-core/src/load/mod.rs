@@ -6,6 +6,7 @@
 #[cfg(feature = "bags")]
 pub mod bag;
 mod binary;
+mod error;
 mod fast;
 mod growing;
 pub mod memory;
@@ -20,14 +21,14 @@ mod types;
 use std::path::Path;
 
 pub use binary::{BinaryFormat, SampleType};
+pub use error::LoadError;
 pub use growing::GrowingRows;
 pub use preview::{
     ColumnSurvey, GROWING_HEAD_BYTES, PREVIEW_ROWS, Preview, preview, preview_growing,
 };
 pub use time::{TimeSurvey, survey_times};
 pub use types::{
-    Column, Delimiter, DtSource, Gap, LoadError, Progress, Table, TextOptions, gaps_of,
-    sample_interval,
+    Column, Delimiter, DtSource, Gap, Progress, Table, TextOptions, gaps_of, sample_interval,
 };
 
 /// How to read a file.

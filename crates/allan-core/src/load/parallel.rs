@@ -9,11 +9,12 @@ use std::borrow::Cow;
 use std::io::{BufRead, Read};
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use super::error::LoadError;
 use super::fast::FastRow;
 use super::memory::{available_bytes, check_room};
 use super::rows::{Line, RowParser, RowValues, Sink, read_line};
 use super::stream::io_error;
-use super::types::{LoadError, Progress};
+use super::types::Progress;
 
 /// Bytes per block (a block ends at a line end, so it may be a line longer).
 const BLOCK_BYTES: usize = 4 << 20;
@@ -306,8 +307,9 @@ mod tests {
     /// line limit and names the line, in bounded memory.
     #[test]
     fn a_long_line_in_a_stream_is_named() {
+        use super::super::error::LoadError;
         use super::super::rows::RowParser;
-        use super::super::types::{Delimiter, LoadError};
+        use super::super::types::Delimiter;
         let header = vec!["x".to_owned()];
         let parser = RowParser {
             delimiter: Delimiter::Comma,

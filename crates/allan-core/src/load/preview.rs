@@ -5,11 +5,12 @@
 
 use std::path::{Path, PathBuf};
 
+use super::error::LoadError;
 use super::rows::split;
 use super::text::{Rows, first_lines, read_head_rows, read_rows, sniff};
 pub use super::time::TimeSurvey;
 use super::time::survey_times;
-use super::types::{Delimiter, LoadError, TextOptions};
+use super::types::{Delimiter, TextOptions};
 
 /// Rows of the preview.
 pub const PREVIEW_ROWS: usize = 8;

@@ -3,9 +3,9 @@
 use std::io::BufRead;
 use std::path::Path;
 
+use super::error::LoadError;
 use super::stream::io_error;
 use super::types::Delimiter;
-use super::types::LoadError;
 
 /// The fields of a line, trimmed and unquoted.
 pub(super) fn split(line: &str, d: Delimiter) -> Fields<'_> {

@@ -5,7 +5,8 @@ use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 use std::sync::atomic::Ordering;
 
-use super::types::{LoadError, Progress};
+use super::error::LoadError;
+use super::types::Progress;
 
 /// Reports at most this often (bytes).
 const REPORT_EVERY: u64 = 1 << 20;

@@ -5,14 +5,14 @@
 
 use std::path::Path;
 
+use super::error::{LoadError, no_column};
 use super::memory::{ROOM_EVERY, check_room};
 use super::parallel::{Rest, parse_parallel};
 use super::rows::{RowParser, Sink, next_line, parse_number, split};
 use super::stream::open;
 use super::time::{TEMPERATURE_NAMES, TIME_NAMES, check};
 use super::types::{
-    Column, Delimiter, LoadError, MAX_LINE_BYTES, Progress, Table, TextOptions, gaps_of, no_column,
-    select,
+    Column, Delimiter, MAX_LINE_BYTES, Progress, Table, TextOptions, gaps_of, select,
 };
 
 /// Plain files at least this large are parsed on all threads.

@@ -1,6 +1,7 @@
 //! What the steps are asked to do: lengths, the outlier test, the drift, gaps and the
 //! temperature compensation, each read from and written as the text the CLI and the unit
-//! file use (`10min`, `mad:6`, `linear`, `split`).
+//! file use (`10min`, `mad:6`, `linear`, `split`). One concern, the steps' specs: over 400
+//! lines with the documentation of every field the `missing_docs` lint asks for.
 
 use std::fmt;
 use std::str::FromStr;

@@ -1,5 +1,7 @@
 //! The legends' key, the same in the window and the figures: each symbol and its meaning.
 
+use crate::preprocess_text::plain_digits;
+
 /// A symbol of the legends' key (window and figures).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Key {
@@ -25,7 +27,7 @@ pub enum Key {
 pub fn legend_key(method: &str, other: &str, confidence: Option<f64>) -> [(Key, String); 7] {
     let interval = confidence.map_or_else(
         || "confidence interval".to_owned(),
-        |c| format!("confidence interval ({} %)", percent(c)),
+        |c| format!("confidence interval ({} %)", plain_digits(100.0 * c, 3)),
     );
     [
         (Key::Filled, format!("point used by the {method} fit")),
@@ -39,16 +41,6 @@ pub fn legend_key(method: &str, other: &str, confidence: Option<f64>) -> [(Key, 
             format!("residuals: {method} filled, {other} squares"),
         ),
     ]
-}
-
-/// A level as a percentage to a tenth, without a trailing `.0`: 0.6827 -> `68.3`, 0.95 -> `95`.
-fn percent(level: f64) -> String {
-    let tenths = (level * 1000.0).round() / 10.0;
-    if tenths.fract() == 0.0 {
-        format!("{tenths:.0}")
-    } else {
-        format!("{tenths:.1}")
-    }
 }
 
 #[cfg(test)]

@@ -10,8 +10,9 @@ mod mcap_reader;
 
 use std::path::{Path, PathBuf};
 
+use super::error::LoadError;
 use super::time::{interval, survey_times};
-use super::types::{Column, LoadError, Table, gaps_of};
+use super::types::{Column, Table, gaps_of};
 use containers::Topic;
 
 /// The channels of an IMU topic, in this order.
