@@ -82,10 +82,13 @@ impl ImportDialog {
         } else {
             "Import data files"
         };
+        // As tall as the screen allows (up to 900 px): six runs and three channels fit
+        // without scrolling at 1400x900.
+        let tall = (ctx.content_rect().height() - 60.0).clamp(660.0, 900.0);
         egui::Window::new(title)
             .id(egui::Id::unique("import"))
             .collapsible(false)
-            .default_size([980.0, 660.0])
+            .default_size([980.0, tall])
             .max_size(ctx.content_rect().size() - egui::vec2(24.0, 24.0))
             .anchor(egui::Align2::CENTER_CENTER, [0.0, 0.0])
             .show(ctx, |ui| {
