@@ -30,7 +30,7 @@ pub enum LoadError {
         /// What it is instead ("character device", "named pipe (FIFO)", "socket", ...).
         kind: &'static str,
     },
-    /// A line is longer than the line limit ([`TextOptions::line_limit`]).
+    /// A line is longer than the line limit ([`TextOptions::line_limit`](super::TextOptions::line_limit)).
     #[error(
         "{path}: line {line} is longer than {}: is this a text file? (a longer line limit can be asked for)",
         size_text(*limit as u64)
@@ -175,7 +175,7 @@ pub enum LoadError {
         message: String,
     },
     /// No sample interval: none given for the run, no time column, no fallback
-    /// ([`sample_interval`]).
+    /// ([`sample_interval`](super::sample_interval)).
     #[error(
         "{path}: no sample interval: the file has no time column; give dt (--dt, the unit file's dt, or the window's import settings)"
     )]
@@ -191,7 +191,7 @@ pub enum LoadError {
         /// The interval that was chosen, in seconds.
         dt_s: f64,
     },
-    /// The load was stopped through [`Progress::cancel`].
+    /// The load was stopped through [`Progress::cancel`](super::Progress::cancel).
     #[error("{path}: the load was cancelled")]
     Cancelled {
         /// The file being read.
